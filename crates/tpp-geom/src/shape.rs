@@ -1,0 +1,521 @@
+//! Obstacle shapes: rectangles, circles and simple polygons, held as parry2d shapes.
+//!
+//! A [`Shape`] is the plain description of the world file. [`PlacedShape`] is its geometry: a parry
+//! [`SharedShape`] placed in the world frame plus the exact distance queries DA-TPP needs. Rectangles and
+//! circles answer segment distances in closed form (they are most obstacles and the hot path); polygons go
+//! through parry (convex ones as a `ConvexPolygon`, concave ones as a compound of ear-clipped triangles).
+
+use parry2d_f64::bounding_volume::Aabb;
+use parry2d_f64::math::Isometry;
+use parry2d_f64::query::Ray;
+use parry2d_f64::shape::{Segment, SharedShape};
+
+use crate::math::{point, point_segment_distance, Point, Real, Vector};
+
+/// The geometry of one obstacle, as the world file gives it.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Shape {
+    /// An axis-aligned box from `min` to `max`.
+    Rect {
+        /// Lower-left corner.
+        min: Point,
+        /// Upper-right corner.
+        max: Point,
+    },
+    /// A disc.
+    Circle {
+        /// Centre.
+        center: Point,
+        /// Radius (> 0).
+        radius: Real,
+    },
+    /// A simple polygon (convex or concave, either winding, not self-intersecting).
+    Polygon {
+        /// Vertices in order, at least 3, the last not repeating the first.
+        points: Vec<Point>,
+    },
+}
+
+impl Shape {
+    /// Axis-aligned bounding box as (min, max).
+    pub fn bounding_box(&self) -> (Point, Point) {
+        match self {
+            Shape::Rect { min, max } => (*min, *max),
+            Shape::Circle { center, radius } => (
+                point(center.x - radius, center.y - radius),
+                point(center.x + radius, center.y + radius),
+            ),
+            Shape::Polygon { points } => {
+                let mut lo = point(Real::INFINITY, Real::INFINITY);
+                let mut hi = point(Real::NEG_INFINITY, Real::NEG_INFINITY);
+                for p in points {
+                    lo = point(lo.x.min(p.x), lo.y.min(p.y));
+                    hi = point(hi.x.max(p.x), hi.y.max(p.y));
+                }
+                (lo, hi)
+            }
+        }
+    }
+
+    /// Area in square metres.
+    pub fn area(&self) -> Real {
+        match self {
+            Shape::Rect { min, max } => (max.x - min.x) * (max.y - min.y),
+            Shape::Circle { radius, .. } => std::f64::consts::PI * radius * radius,
+            Shape::Polygon { points } => signed_area(points).abs(),
+        }
+    }
+
+    /// Moves the shape by `offset`.
+    pub fn translated(&self, offset: Vector) -> Shape {
+        match self {
+            Shape::Rect { min, max } => Shape::Rect { min: min + offset, max: max + offset },
+            Shape::Circle { center, radius } => Shape::Circle { center: center + offset, radius: *radius },
+            Shape::Polygon { points } => Shape::Polygon { points: points.iter().map(|p| p + offset).collect() },
+        }
+    }
+}
+
+/// The signed area of a polygon (positive when counter-clockwise), by the shoelace formula.
+pub fn signed_area(points: &[Point]) -> Real {
+    let n = points.len();
+    let mut s = 0.0;
+    for i in 0..n {
+        let p = points[i];
+        let q = points[(i + 1) % n];
+        s += p.x * q.y - q.x * p.y;
+    }
+    0.5 * s
+}
+
+/// Why a polygon is not a simple polygon of positive area.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum PolygonDefect {
+    /// Fewer than 3 points.
+    TooFewPoints,
+    /// Two consecutive points coincide (a zero-length edge).
+    RepeatedPoint(usize),
+    /// Edges `i` and `j` cross or touch (edge `i` runs from point `i` to point `i + 1`).
+    SelfIntersecting(usize, usize),
+    /// The area is zero (all points on a line).
+    ZeroArea,
+}
+
+/// Checks that `points` form a simple polygon of positive area.
+pub fn check_polygon(points: &[Point]) -> Result<(), PolygonDefect> {
+    let n = points.len();
+    if n < 3 {
+        return Err(PolygonDefect::TooFewPoints);
+    }
+    for i in 0..n {
+        if points[i] == points[(i + 1) % n] {
+            return Err(PolygonDefect::RepeatedPoint(i));
+        }
+    }
+    let collinear = (2..n).all(|k| orient(points[0], points[1], points[k]) == 0.0);
+    if collinear {
+        return Err(PolygonDefect::ZeroArea);
+    }
+    for i in 0..n {
+        let (a, b) = (points[i], points[(i + 1) % n]);
+        for j in (i + 1)..n {
+            let (c, d) = (points[j], points[(j + 1) % n]);
+            let adjacent = j == i + 1 || (i == 0 && j == n - 1);
+            if adjacent {
+                // Adjacent edges share one endpoint; they must not fold back onto each other.
+                let (shared, p, q) = if j == i + 1 { (b, a, d) } else { (a, b, c) };
+                let u = p - shared;
+                let v = q - shared;
+                if cross(u, v) == 0.0 && u.dot(&v) > 0.0 {
+                    return Err(PolygonDefect::SelfIntersecting(i, j));
+                }
+            } else if segment_segment_distance(a, b, c, d) == 0.0 {
+                return Err(PolygonDefect::SelfIntersecting(i, j));
+            }
+        }
+    }
+    let scale = points.iter().map(|p| p.x.abs().max(p.y.abs())).fold(1.0, Real::max);
+    if signed_area(points).abs() <= 1e-12 * scale * scale {
+        return Err(PolygonDefect::ZeroArea);
+    }
+    Ok(())
+}
+
+#[inline]
+fn cross(u: Vector, v: Vector) -> Real {
+    u.x * v.y - u.y * v.x
+}
+
+/// Orientation of `c` relative to the directed line `a`-`b`: positive to the left.
+#[inline]
+fn orient(a: Point, b: Point, c: Point) -> Real {
+    cross(b - a, c - a)
+}
+
+fn on_segment(a: Point, b: Point, p: Point) -> bool {
+    p.x >= a.x.min(b.x) && p.x <= a.x.max(b.x) && p.y >= a.y.min(b.y) && p.y <= a.y.max(b.y)
+}
+
+/// True when the closed segments `a`-`b` and `c`-`d` share a point.
+pub fn segments_intersect(a: Point, b: Point, c: Point, d: Point) -> bool {
+    let d1 = orient(c, d, a);
+    let d2 = orient(c, d, b);
+    let d3 = orient(a, b, c);
+    let d4 = orient(a, b, d);
+    if ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0)) && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0)) {
+        return true;
+    }
+    (d1 == 0.0 && on_segment(c, d, a))
+        || (d2 == 0.0 && on_segment(c, d, b))
+        || (d3 == 0.0 && on_segment(a, b, c))
+        || (d4 == 0.0 && on_segment(a, b, d))
+}
+
+/// Distance between the closed segments `a`-`b` and `c`-`d` (0 when they meet).
+pub fn segment_segment_distance(a: Point, b: Point, c: Point, d: Point) -> Real {
+    if segments_intersect(a, b, c, d) {
+        return 0.0;
+    }
+    point_segment_distance(a, c, d)
+        .min(point_segment_distance(b, c, d))
+        .min(point_segment_distance(c, a, b))
+        .min(point_segment_distance(d, a, b))
+}
+
+/// Distance from the segment `a`-`b` to the solid axis-aligned box `lo`-`hi` (0 when they meet).
+pub fn segment_box_distance(a: Point, b: Point, lo: Point, hi: Point) -> Real {
+    if segment_hits_box(a, b, lo, hi) {
+        return 0.0;
+    }
+    // Disjoint convex sets: the closest pair has a vertex of one of them.
+    let corners = [lo, point(hi.x, lo.y), hi, point(lo.x, hi.y)];
+    let mut best = point_box_distance(a, lo, hi).min(point_box_distance(b, lo, hi));
+    for c in corners {
+        best = best.min(point_segment_distance(c, a, b));
+    }
+    best
+}
+
+/// Distance from `p` to the solid box `lo`-`hi` (0 inside).
+#[inline]
+pub fn point_box_distance(p: Point, lo: Point, hi: Point) -> Real {
+    let dx = (lo.x - p.x).max(0.0).max(p.x - hi.x);
+    let dy = (lo.y - p.y).max(0.0).max(p.y - hi.y);
+    (dx * dx + dy * dy).sqrt()
+}
+
+/// Slab test: does the closed segment `a`-`b` meet the closed box `lo`-`hi`?
+fn segment_hits_box(a: Point, b: Point, lo: Point, hi: Point) -> bool {
+    let mut t0: Real = 0.0;
+    let mut t1: Real = 1.0;
+    let d = b - a;
+    for axis in 0..2 {
+        let (p, dp, l, h) = (a[axis], d[axis], lo[axis], hi[axis]);
+        if dp == 0.0 {
+            if p < l || p > h {
+                return false;
+            }
+        } else {
+            let mut ta = (l - p) / dp;
+            let mut tb = (h - p) / dp;
+            if ta > tb {
+                std::mem::swap(&mut ta, &mut tb);
+            }
+            t0 = t0.max(ta);
+            t1 = t1.min(tb);
+            if t0 > t1 {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// Splits a simple polygon into triangles by ear clipping (O(n^2)); the result is counter-clockwise.
+pub fn triangulate(points: &[Point]) -> Vec<[Point; 3]> {
+    let mut poly: Vec<Point> = points.to_vec();
+    if signed_area(&poly) < 0.0 {
+        poly.reverse();
+    }
+    let mut idx: Vec<usize> = (0..poly.len()).collect();
+    let mut out = Vec::with_capacity(poly.len().saturating_sub(2));
+    let mut guard = 0;
+    while idx.len() > 3 && guard < 10 * points.len() * points.len() + 10 {
+        guard += 1;
+        let m = idx.len();
+        let mut clipped = false;
+        for k in 0..m {
+            let (ia, ib, ic) = (idx[(k + m - 1) % m], idx[k], idx[(k + 1) % m]);
+            let (a, b, c) = (poly[ia], poly[ib], poly[ic]);
+            if orient(a, b, c) <= 0.0 {
+                continue; // reflex or flat vertex: not an ear
+            }
+            let blocked = idx.iter().any(|&j| {
+                j != ia && j != ib && j != ic && {
+                    let p = poly[j];
+                    orient(a, b, p) >= 0.0 && orient(b, c, p) >= 0.0 && orient(c, a, p) >= 0.0
+                }
+            });
+            if !blocked {
+                out.push([a, b, c]);
+                idx.remove(k);
+                clipped = true;
+                break;
+            }
+        }
+        if !clipped {
+            // Only collinear runs are left: drop a flat vertex and go on.
+            let k = (0..m)
+                .find(|&k| orient(poly[idx[(k + m - 1) % m]], poly[idx[k]], poly[idx[(k + 1) % m]]) == 0.0)
+                .unwrap_or(0);
+            idx.remove(k);
+        }
+    }
+    if idx.len() == 3 {
+        let (a, b, c) = (poly[idx[0]], poly[idx[1]], poly[idx[2]]);
+        if orient(a, b, c) > 0.0 {
+            out.push([a, b, c]);
+        }
+    }
+    out
+}
+
+/// Even-odd point-in-polygon test; points on the boundary may go either way (callers then find distance 0
+/// through the edge distances anyway).
+pub fn point_in_polygon(p: Point, points: &[Point]) -> bool {
+    let n = points.len();
+    let mut inside = false;
+    let mut j = n - 1;
+    for i in 0..n {
+        let (a, b) = (points[i], points[j]);
+        if (a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x {
+            inside = !inside;
+        }
+        j = i;
+    }
+    inside
+}
+
+fn is_convex(points: &[Point]) -> bool {
+    let n = points.len();
+    let sign = signed_area(points).signum();
+    (0..n).all(|i| orient(points[i], points[(i + 1) % n], points[(i + 2) % n]) * sign >= 0.0)
+}
+
+/// The fast closed-form representation of a shape, used by the hot queries.
+#[derive(Clone, Debug)]
+enum Primitive {
+    Box { lo: Point, hi: Point },
+    Disc { center: Point, radius: Real },
+    /// Polygon vertices (counter-clockwise) for the edge loop; queries go through parry.
+    Polygon { points: Vec<Point> },
+}
+
+/// A [`Shape`] placed in the world frame as a parry shape, with exact distance queries.
+#[derive(Clone)]
+pub struct PlacedShape {
+    shape: Shape,
+    parry: SharedShape,
+    position: Isometry<Real>,
+    primitive: Primitive,
+    aabb: Aabb,
+}
+
+impl std::fmt::Debug for PlacedShape {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("PlacedShape").field("shape", &self.shape).finish()
+    }
+}
+
+impl PlacedShape {
+    /// Places `shape`. Polygons must pass [`check_polygon`]; a polygon that does not is kept as the
+    /// compound of whatever triangles ear clipping finds.
+    pub fn new(shape: &Shape) -> Self {
+        let (parry, position, primitive) = match shape {
+            Shape::Rect { min, max } => {
+                let half = (max - min) * 0.5;
+                let centre = min + half;
+                (
+                    SharedShape::cuboid(half.x, half.y),
+                    Isometry::translation(centre.x, centre.y),
+                    Primitive::Box { lo: *min, hi: *max },
+                )
+            }
+            Shape::Circle { center, radius } => (
+                SharedShape::ball(*radius),
+                Isometry::translation(center.x, center.y),
+                Primitive::Disc { center: *center, radius: *radius },
+            ),
+            Shape::Polygon { points } => {
+                let mut ccw = points.clone();
+                if signed_area(&ccw) < 0.0 {
+                    ccw.reverse();
+                }
+                let parry = if is_convex(&ccw) {
+                    SharedShape::convex_polyline(ccw.clone())
+                } else {
+                    None
+                }
+                .unwrap_or_else(|| {
+                    let parts = triangulate(&ccw)
+                        .into_iter()
+                        .map(|[a, b, c]| (Isometry::identity(), SharedShape::triangle(a, b, c)))
+                        .collect();
+                    SharedShape::compound(parts)
+                });
+                (parry, Isometry::identity(), Primitive::Polygon { points: ccw })
+            }
+        };
+        let aabb = parry.compute_aabb(&position);
+        Self { shape: shape.clone(), parry, position, primitive, aabb }
+    }
+
+    /// The shape as given.
+    pub fn shape(&self) -> &Shape {
+        &self.shape
+    }
+
+    /// The parry shape (in its local frame) and its position in the world.
+    pub fn parry(&self) -> (&SharedShape, &Isometry<Real>) {
+        (&self.parry, &self.position)
+    }
+
+    /// Bounding box in the world frame.
+    pub fn aabb(&self) -> Aabb {
+        self.aabb
+    }
+
+    /// Distance from `p` to the solid shape (0 inside or on it).
+    #[inline]
+    pub fn distance_to_point(&self, p: Point) -> Real {
+        match &self.primitive {
+            Primitive::Box { lo, hi } => point_box_distance(p, *lo, *hi),
+            Primitive::Disc { center, radius } => ((p - center).norm() - radius).max(0.0),
+            Primitive::Polygon { points } => {
+                if point_in_polygon(p, points) {
+                    return 0.0;
+                }
+                let n = points.len();
+                (0..n).map(|i| point_segment_distance(p, points[i], points[(i + 1) % n])).fold(Real::INFINITY, Real::min)
+            }
+        }
+    }
+
+    /// Distance from the segment `a`-`b` to the solid shape (0 when they meet).
+    #[inline]
+    pub fn distance_to_segment(&self, a: Point, b: Point) -> Real {
+        match &self.primitive {
+            Primitive::Box { lo, hi } => segment_box_distance(a, b, *lo, *hi),
+            Primitive::Disc { center, radius } => (point_segment_distance(*center, a, b) - radius).max(0.0),
+            Primitive::Polygon { points } => {
+                if point_in_polygon(a, points) {
+                    return 0.0;
+                }
+                let n = points.len();
+                (0..n)
+                    .map(|i| segment_segment_distance(a, b, points[i], points[(i + 1) % n]))
+                    .fold(Real::INFINITY, Real::min)
+            }
+        }
+    }
+
+    /// Distance along the ray from `origin` in direction `dir` (a unit vector) to the shape, if it is hit
+    /// within `max_range`.
+    pub fn cast_ray(&self, origin: Point, dir: Vector, max_range: Real) -> Option<Real> {
+        let ray = Ray::new(origin, dir);
+        self.parry.cast_ray(&self.position, &ray, max_range, true)
+    }
+
+    /// Does this shape overlap the closed disc of `radius` around `center`?
+    pub fn intersects_disc(&self, center: Point, radius: Real) -> bool {
+        self.distance_to_point(center) <= radius
+    }
+
+    /// Segment distance through parry's generic query, used to test the closed forms.
+    pub fn distance_to_segment_parry(&self, a: Point, b: Point) -> Real {
+        let seg = Segment::new(a, b);
+        parry2d_f64::query::distance(&Isometry::identity(), &seg, &self.position, &*self.parry)
+            .unwrap_or(Real::NAN)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn polygon_checks() {
+        let tri = vec![point(0.0, 0.0), point(1.0, 0.0), point(0.0, 1.0)];
+        assert_eq!(check_polygon(&tri), Ok(()));
+        assert_eq!(check_polygon(&tri[..2]), Err(PolygonDefect::TooFewPoints));
+        let bowtie = vec![point(0.0, 0.0), point(1.0, 1.0), point(1.0, 0.0), point(0.0, 1.0)];
+        assert!(matches!(check_polygon(&bowtie), Err(PolygonDefect::SelfIntersecting(..))));
+        let flat = vec![point(0.0, 0.0), point(1.0, 0.0), point(2.0, 0.0)];
+        assert_eq!(check_polygon(&flat), Err(PolygonDefect::ZeroArea));
+        let rep = vec![point(0.0, 0.0), point(0.0, 0.0), point(2.0, 0.0), point(1.0, 1.0)];
+        assert_eq!(check_polygon(&rep), Err(PolygonDefect::RepeatedPoint(0)));
+    }
+
+    #[test]
+    fn concave_polygon_is_triangulated_and_solid() {
+        // An L shape, clockwise.
+        let l = vec![
+            point(0.0, 0.0),
+            point(0.0, 2.0),
+            point(1.0, 2.0),
+            point(1.0, 1.0),
+            point(2.0, 1.0),
+            point(2.0, 0.0),
+        ];
+        assert_eq!(check_polygon(&l), Ok(()));
+        let tris = triangulate(&l);
+        let area: Real = tris.iter().map(|t| signed_area(t)).sum();
+        assert!((area - 3.0).abs() < 1e-12);
+        let s = PlacedShape::new(&Shape::Polygon { points: l });
+        assert_eq!(s.distance_to_point(point(0.5, 0.5)), 0.0);
+        assert_eq!(s.distance_to_point(point(1.5, 0.5)), 0.0);
+        assert!((s.cast_ray(point(1.5, 3.0), Vector::new(0.0, -1.0), 10.0).unwrap() - 2.0).abs() < 1e-12);
+        assert!((s.cast_ray(point(0.5, 3.0), Vector::new(0.0, -1.0), 10.0).unwrap() - 1.0).abs() < 1e-12);
+        assert!((s.distance_to_point(point(1.5, 1.5)) - 0.5).abs() < 1e-12);
+        assert!((s.distance_to_point(point(1.6, 1.9)) - 0.6).abs() < 1e-12);
+        // A segment in the notch misses the L.
+        assert!((s.distance_to_segment(point(1.5, 1.5), point(3.0, 3.0)) - 0.5).abs() < 1e-12);
+        assert_eq!(s.distance_to_segment(point(-1.0, 0.5), point(3.0, 0.5)), 0.0);
+    }
+
+    #[test]
+    fn closed_forms_agree_with_parry() {
+        let shapes = [
+            Shape::Rect { min: point(1.0, 1.0), max: point(3.0, 2.0) },
+            Shape::Circle { center: point(5.0, 5.0), radius: 1.5 },
+            Shape::Polygon { points: vec![point(0.0, 5.0), point(2.0, 4.0), point(3.0, 7.0), point(1.0, 6.0)] },
+        ];
+        let mut state = 12345u64;
+        let mut next = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((state >> 11) as f64 / (1u64 << 53) as f64) * 10.0 - 1.0
+        };
+        for shape in &shapes {
+            let s = PlacedShape::new(shape);
+            for _ in 0..500 {
+                let a = point(next(), next());
+                let b = point(next(), next());
+                let ours = s.distance_to_segment(a, b);
+                let theirs = s.distance_to_segment_parry(a, b);
+                assert!((ours - theirs).abs() < 1e-7, "{shape:?} {a} {b}: {ours} vs {theirs}");
+                let p = point(next(), next());
+                let ours = s.distance_to_point(p);
+                let theirs = parry2d_f64::query::PointQuery::distance_to_point(&*s.parry, &s.position, &p, true);
+                assert!((ours - theirs).abs() < 1e-9);
+            }
+        }
+    }
+
+    #[test]
+    fn ray_cast_hits_box_face() {
+        let s = PlacedShape::new(&Shape::Rect { min: point(5.0, -1.0), max: point(6.0, 1.0) });
+        let hit = s.cast_ray(point(0.0, 0.0), Vector::new(1.0, 0.0), 30.0);
+        assert!((hit.unwrap() - 5.0).abs() < 1e-12);
+        assert_eq!(s.cast_ray(point(0.0, 0.0), Vector::new(-1.0, 0.0), 30.0), None);
+    }
+}

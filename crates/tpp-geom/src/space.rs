@@ -1,0 +1,386 @@
+//! [`Space`]: the obstacles of a map in one R-tree, with exact clearance, validity and eq. (1) cost.
+//!
+//! A `Space` is the robot's view of a world: the bounds (walls), the robot radius, the cost weights and the
+//! obstacles it knows about. Obstacles can be added and removed at run time (sensed obstacles) without
+//! rebuilding anything: the R-tree takes single insertions and removals, and the optional
+//! [`ClearanceField`] is patched locally.
+//!
+//! Every query here is exact. [`Space::fast`] gives a [`CostSpace`] view that samples clearance from the
+//! field instead (search only); validity stays exact in both views.
+
+use rstar::{PointDistance, RTree, RTreeObject, AABB};
+
+use crate::cost::{path_cost_with, segment_cost_with, state_cost_from_clearance};
+use crate::field::ClearanceField;
+use crate::ids::ObstacleId;
+use crate::math::{point, polyline_length, Point, Real};
+use crate::shape::{PlacedShape, Shape};
+use crate::world::{Bounds, CostParams, World};
+
+/// The queries planners make of a cost space. `tpp-trrt` and `tpp-dynamic` see geometry only through this.
+pub trait CostSpace {
+    /// The walls.
+    fn bounds(&self) -> Bounds;
+    /// The disc robot's radius.
+    fn robot_radius(&self) -> Real;
+    /// Eq. (1) weights.
+    fn cost_params(&self) -> CostParams;
+    /// Clearance `delta(q)`: distance to the nearest obstacle or wall minus the robot radius.
+    fn clearance(&self, q: Point) -> Real;
+    /// The state cost `c(q) = 1/delta(q)^2`, `+inf` where `q` is not free.
+    fn state_cost(&self, q: Point) -> Real {
+        state_cost_from_clearance(self.clearance(q))
+    }
+    /// True when every point of the segment is free (exact, continuous).
+    fn segment_valid(&self, a: Point, b: Point) -> bool;
+    /// Eq. (1) cost of the segment under this space's clearance (see [`crate::cost`]); no validity check.
+    fn segment_cost(&self, a: Point, b: Point) -> Real {
+        let params = self.cost_params();
+        segment_cost_with(a, b, &params, |q| self.clearance(q))
+    }
+    /// The cost of moving along the segment: its eq. (1) cost when valid, `+inf` otherwise.
+    fn motion_cost(&self, a: Point, b: Point) -> Real {
+        if self.segment_valid(a, b) {
+            self.segment_cost(a, b)
+        } else {
+            Real::INFINITY
+        }
+    }
+}
+
+/// Which obstacles of a world a [`Space`] holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ObstacleSet {
+    /// Only those on the robot's map (`known = true`): what planners see.
+    Known,
+    /// Every obstacle, known or not: the true world, as the simulator sees it.
+    All,
+}
+
+/// An obstacle in the R-tree: its id and its placed shape.
+#[derive(Clone, Debug)]
+struct Entry {
+    id: ObstacleId,
+    shape: PlacedShape,
+}
+
+impl PartialEq for Entry {
+    fn eq(&self, other: &Self) -> bool {
+        self.id == other.id
+    }
+}
+
+impl RTreeObject for Entry {
+    type Envelope = AABB<[Real; 2]>;
+    fn envelope(&self) -> Self::Envelope {
+        let b = self.shape.aabb();
+        AABB::from_corners([b.mins.x, b.mins.y], [b.maxs.x, b.maxs.y])
+    }
+}
+
+impl PointDistance for Entry {
+    fn distance_2(&self, p: &[Real; 2]) -> Real {
+        let d = self.shape.distance_to_point(point(p[0], p[1]));
+        d * d
+    }
+}
+
+/// The result of scoring a polyline by the rules of `CONTRACTS.md` section 1.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PathScore {
+    /// Every point of every segment free.
+    pub valid: bool,
+    /// Eq. (1) cost (`+inf` when a cost sample is not free).
+    pub cost: Real,
+    /// Polyline length.
+    pub length: Real,
+    /// The smallest clearance along the path (exact, continuous; negative where it overlaps an obstacle).
+    pub min_clearance: Real,
+}
+
+/// The obstacles of a map with exact geometric queries; see the module docs.
+#[derive(Clone, Debug)]
+pub struct Space {
+    bounds: Bounds,
+    radius: Real,
+    params: CostParams,
+    shapes: Vec<Option<PlacedShape>>,
+    index: RTree<Entry>,
+    field: Option<ClearanceField>,
+}
+
+impl Space {
+    /// An empty space: walls only.
+    pub fn new(bounds: Bounds, robot_radius: Real, params: CostParams) -> Self {
+        Self { bounds, radius: robot_radius, params, shapes: Vec::new(), index: RTree::new(), field: None }
+    }
+
+    /// The space of `world` with the obstacles `which` selects, loaded in one bulk R-tree build.
+    /// Obstacle ids follow the order of `world.obstacles` among the selected ones.
+    pub fn from_world(world: &World, which: ObstacleSet) -> Self {
+        let shapes: Vec<Option<PlacedShape>> = world
+            .obstacles
+            .iter()
+            .filter(|o| which == ObstacleSet::All || o.known)
+            .map(|o| Some(PlacedShape::new(&o.shape)))
+            .collect();
+        let entries = shapes
+            .iter()
+            .enumerate()
+            .filter_map(|(i, s)| s.as_ref().map(|s| Entry { id: ObstacleId::from_index(i), shape: s.clone() }))
+            .collect();
+        Self {
+            bounds: world.bounds,
+            radius: world.robot.radius,
+            params: world.cost,
+            shapes,
+            index: RTree::bulk_load(entries),
+            field: None,
+        }
+    }
+
+    /// The walls.
+    pub fn bounds(&self) -> Bounds {
+        self.bounds
+    }
+
+    /// The robot radius.
+    pub fn robot_radius(&self) -> Real {
+        self.radius
+    }
+
+    /// The eq. (1) weights.
+    pub fn cost_params(&self) -> CostParams {
+        self.params
+    }
+
+    /// Number of obstacles present now.
+    pub fn obstacle_count(&self) -> usize {
+        self.index.size()
+    }
+
+    /// The obstacle `id`, if present.
+    pub fn obstacle(&self, id: ObstacleId) -> Option<&PlacedShape> {
+        self.shapes.get(id.index()).and_then(|s| s.as_ref())
+    }
+
+    /// Every obstacle present, in id order.
+    pub fn obstacles(&self) -> impl Iterator<Item = (ObstacleId, &PlacedShape)> + '_ {
+        self.shapes.iter().enumerate().filter_map(|(i, s)| s.as_ref().map(|s| (ObstacleId::from_index(i), s)))
+    }
+
+    /// Adds an obstacle; the R-tree and the field (if built) are updated locally.
+    pub fn add_obstacle(&mut self, shape: &Shape) -> ObstacleId {
+        let id = ObstacleId::from_index(self.shapes.len());
+        let placed = PlacedShape::new(shape);
+        self.shapes.push(Some(placed.clone()));
+        self.index.insert(Entry { id, shape: placed.clone() });
+        if let Some(mut field) = self.field.take() {
+            field.insert_obstacle(&placed, self.radius);
+            self.field = Some(field);
+        }
+        id
+    }
+
+    /// Removes obstacle `id`; returns false when it was not present. The field (if built) is recomputed
+    /// where that obstacle was the nearest.
+    pub fn remove_obstacle(&mut self, id: ObstacleId) -> bool {
+        let Some(placed) = self.shapes.get_mut(id.index()).and_then(Option::take) else {
+            return false;
+        };
+        self.index.remove(&Entry { id, shape: placed.clone() });
+        if let Some(mut field) = self.field.take() {
+            field.remove_obstacle(&placed, self.radius, |q| self.clearance(q));
+            self.field = Some(field);
+        }
+        true
+    }
+
+    /// Distance from `q` to the nearest obstacle (not the walls), `+inf` when there is none.
+    #[inline]
+    pub fn obstacle_distance(&self, q: Point) -> Real {
+        match self.index.nearest_neighbor(&[q.x, q.y]) {
+            Some(e) => e.shape.distance_to_point(q),
+            None => Real::INFINITY,
+        }
+    }
+
+    /// Exact clearance `delta(q)`: distance to the nearest obstacle or wall, minus the robot radius.
+    #[inline]
+    pub fn clearance(&self, q: Point) -> Real {
+        self.bounds.wall_distance(q).min(self.obstacle_distance(q)) - self.radius
+    }
+
+    /// True when the robot disc at `q` touches nothing: `delta(q) > 0`.
+    pub fn is_free(&self, q: Point) -> bool {
+        let r = self.radius;
+        if self.bounds.wall_distance(q) <= r {
+            return false;
+        }
+        let env = AABB::from_corners([q.x - r, q.y - r], [q.x + r, q.y + r]);
+        self.index.locate_in_envelope_intersecting(&env).all(|e| e.shape.distance_to_point(q) > r)
+    }
+
+    /// Exact, continuous validity of the segment `a`-`b`: every point of it is free.
+    pub fn segment_valid(&self, a: Point, b: Point) -> bool {
+        let r = self.radius;
+        // The free part of the bounds is convex: the endpoints decide.
+        if self.bounds.wall_distance(a) <= r || self.bounds.wall_distance(b) <= r {
+            return false;
+        }
+        let env = AABB::from_corners([a.x.min(b.x) - r, a.y.min(b.y) - r], [a.x.max(b.x) + r, a.y.max(b.y) + r]);
+        self.index.locate_in_envelope_intersecting(&env).all(|e| e.shape.distance_to_segment(a, b) > r)
+    }
+
+    /// The obstacles whose shape comes within `margin` of the segment `a`-`b`, in id order.
+    pub fn obstacles_near_segment(&self, a: Point, b: Point, margin: Real) -> Vec<ObstacleId> {
+        let env = AABB::from_corners(
+            [a.x.min(b.x) - margin, a.y.min(b.y) - margin],
+            [a.x.max(b.x) + margin, a.y.max(b.y) + margin],
+        );
+        let mut ids: Vec<ObstacleId> = self
+            .index
+            .locate_in_envelope_intersecting(&env)
+            .filter(|e| e.shape.distance_to_segment(a, b) <= margin)
+            .map(|e| e.id)
+            .collect();
+        ids.sort_unstable();
+        ids
+    }
+
+    /// The smallest exact clearance along the segment `a`-`b` (negative when it overlaps an obstacle,
+    /// `-radius` where it touches one).
+    pub fn segment_min_clearance(&self, a: Point, b: Point) -> Real {
+        // Wall distance is linear along a segment inside the bounds, so its minimum is at an endpoint.
+        let walls = self.bounds.wall_distance(a).min(self.bounds.wall_distance(b));
+        // No obstacle farther than the nearest one to `a` can be the closest to the segment.
+        let reach = self.obstacle_distance(a).min(self.obstacle_distance(b));
+        let mut best = walls.min(reach);
+        if reach.is_finite() {
+            let env = AABB::from_corners(
+                [a.x.min(b.x) - reach, a.y.min(b.y) - reach],
+                [a.x.max(b.x) + reach, a.y.max(b.y) + reach],
+            );
+            for e in self.index.locate_in_envelope_intersecting(&env) {
+                best = best.min(e.shape.distance_to_segment(a, b));
+            }
+        }
+        best - self.radius
+    }
+
+    /// Exact eq. (1) cost of the segment (no validity check; see [`crate::cost::segment_cost_with`]).
+    pub fn segment_cost(&self, a: Point, b: Point) -> Real {
+        segment_cost_with(a, b, &self.params, |q| self.clearance(q))
+    }
+
+    /// Scores a polyline by the rules of `CONTRACTS.md` section 1, with exact clearance.
+    pub fn score_path(&self, path: &[Point]) -> PathScore {
+        let length = polyline_length(path);
+        let cost = path_cost_with(path, &self.params, |q| self.clearance(q));
+        let min_clearance = match path {
+            [] => Real::NAN,
+            [p] => self.clearance(*p),
+            _ => path.windows(2).map(|w| self.segment_min_clearance(w[0], w[1])).fold(Real::INFINITY, Real::min),
+        };
+        let valid = !path.is_empty() && path.windows(2).all(|w| self.segment_valid(w[0], w[1])) && {
+            path.len() > 1 || self.is_free(path[0])
+        };
+        PathScore { valid, cost, length, min_clearance }
+    }
+
+    /// The first obstacle hit by the ray from `origin` along the unit vector `dir` within `max_range`, as
+    /// (distance, obstacle). Walls are not reported.
+    pub fn cast_ray(&self, origin: Point, dir: crate::math::Vector, max_range: Real) -> Option<(Real, ObstacleId)> {
+        let end = origin + dir * max_range;
+        let env = AABB::from_corners(
+            [origin.x.min(end.x), origin.y.min(end.y)],
+            [origin.x.max(end.x), origin.y.max(end.y)],
+        );
+        let mut best: Option<(Real, ObstacleId)> = None;
+        for e in self.index.locate_in_envelope_intersecting(&env) {
+            if let Some(t) = e.shape.cast_ray(origin, dir, max_range) {
+                if best.is_none_or(|(bt, bid)| t < bt || (t == bt && e.id < bid)) {
+                    best = Some((t, e.id));
+                }
+            }
+        }
+        best
+    }
+
+    /// Builds (or rebuilds) the clearance field at grid spacing `spacing` metres. Later obstacle changes patch
+    /// it. See [`ClearanceField`] for its error bound.
+    pub fn build_field(&mut self, spacing: Real) {
+        let field = ClearanceField::build(self, spacing);
+        self.field = Some(field);
+    }
+
+    /// The clearance field, when built.
+    pub fn field(&self) -> Option<&ClearanceField> {
+        self.field.as_ref()
+    }
+
+    /// Clearance from the field when built (within its bound of the exact value), else exact.
+    #[inline]
+    pub fn fast_clearance(&self, q: Point) -> Real {
+        match &self.field {
+            Some(f) => f.clearance(q),
+            None => self.clearance(q),
+        }
+    }
+
+    /// A [`CostSpace`] view that samples clearance from the field (search only; validity stays exact).
+    pub fn fast(&self) -> FastSpace<'_> {
+        FastSpace { space: self }
+    }
+}
+
+impl CostSpace for Space {
+    fn bounds(&self) -> Bounds {
+        self.bounds
+    }
+    fn robot_radius(&self) -> Real {
+        self.radius
+    }
+    fn cost_params(&self) -> CostParams {
+        self.params
+    }
+    fn clearance(&self, q: Point) -> Real {
+        Space::clearance(self, q)
+    }
+    fn segment_valid(&self, a: Point, b: Point) -> bool {
+        Space::segment_valid(self, a, b)
+    }
+}
+
+/// A [`CostSpace`] over a [`Space`] whose clearance comes from its [`ClearanceField`] (exact when the field
+/// is not built). For search: reported costs must use the exact [`Space`].
+#[derive(Clone, Copy, Debug)]
+pub struct FastSpace<'a> {
+    space: &'a Space,
+}
+
+impl FastSpace<'_> {
+    /// The exact space behind this view.
+    pub fn exact(&self) -> &Space {
+        self.space
+    }
+}
+
+impl CostSpace for FastSpace<'_> {
+    fn bounds(&self) -> Bounds {
+        self.space.bounds
+    }
+    fn robot_radius(&self) -> Real {
+        self.space.radius
+    }
+    fn cost_params(&self) -> CostParams {
+        self.space.params
+    }
+    #[inline]
+    fn clearance(&self, q: Point) -> Real {
+        self.space.fast_clearance(q)
+    }
+    fn segment_valid(&self, a: Point, b: Point) -> bool {
+        self.space.segment_valid(a, b)
+    }
+}

@@ -1,0 +1,216 @@
+//! The world model of `CONTRACTS.md` section 1, as checked values.
+//!
+//! A [`World`] is what a world file says once it has been parsed and checked (see [`crate::io`]): bounds,
+//! robot, cost weights, planner settings, obstacles known and unknown, landmarks and the mission. It is plain
+//! data; the geometry that answers clearance and cost queries over it is a [`crate::Space`].
+
+use crate::ids::LandmarkId;
+use crate::math::{Point, Real};
+use crate::shape::Shape;
+
+/// The axis-aligned rectangle the robot must stay in. Its sides are walls.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bounds {
+    /// Lower-left corner.
+    pub min: Point,
+    /// Upper-right corner.
+    pub max: Point,
+}
+
+impl Bounds {
+    /// Builds bounds from two corners.
+    pub fn new(min: Point, max: Point) -> Self {
+        Self { min, max }
+    }
+
+    /// Width (x extent) in metres.
+    pub fn width(&self) -> Real {
+        self.max.x - self.min.x
+    }
+
+    /// Height (y extent) in metres.
+    pub fn height(&self) -> Real {
+        self.max.y - self.min.y
+    }
+
+    /// Area in square metres.
+    pub fn area(&self) -> Real {
+        self.width() * self.height()
+    }
+
+    /// The larger of width and height.
+    pub fn max_extent(&self) -> Real {
+        self.width().max(self.height())
+    }
+
+    /// Length of the diagonal.
+    pub fn diagonal(&self) -> Real {
+        (self.max - self.min).norm()
+    }
+
+    /// True when `p` lies inside or on the rectangle.
+    pub fn contains(&self, p: Point) -> bool {
+        p.x >= self.min.x && p.x <= self.max.x && p.y >= self.min.y && p.y <= self.max.y
+    }
+
+    /// Distance from `p` to the nearest wall; 0 outside the bounds (the outside counts as solid).
+    #[inline]
+    pub fn wall_distance(&self, p: Point) -> Real {
+        let d = (p.x - self.min.x)
+            .min(self.max.x - p.x)
+            .min(p.y - self.min.y)
+            .min(self.max.y - p.y);
+        d.max(0.0)
+    }
+}
+
+/// The disc robot and its sensor (`[robot]`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Robot {
+    /// Disc radius in metres (> 0).
+    pub radius: Real,
+    /// Driving speed in m/s (> 0), used by the simulator.
+    pub speed: Real,
+    /// Laser range in metres (> 0).
+    pub sensor_range: Real,
+    /// Beams per laser scan (>= 1).
+    pub sensor_rays: u32,
+}
+
+impl Default for Robot {
+    fn default() -> Self {
+        Self { radius: 0.5, speed: 1.0, sensor_range: 30.0, sensor_rays: 360 }
+    }
+}
+
+/// The weights and sampling step of eq. (1) (`[cost]`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CostParams {
+    /// Weight of the integral of the state cost `c = 1/delta^2` (>= 0).
+    pub w_a: Real,
+    /// Weight of the length (>= 0; not both weights 0).
+    pub w_b: Real,
+    /// Sampling step along a segment in metres (> 0).
+    pub resolution: Real,
+}
+
+impl Default for CostParams {
+    fn default() -> Self {
+        Self { w_a: 1.0, w_b: 1.0, resolution: 0.5 }
+    }
+}
+
+/// Planner settings of the world file (`[planner]`); command-line flags override them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlannerParams {
+    /// Seed of every random choice.
+    pub seed: u64,
+    /// Anytime improvement threshold of eq. (2), in [0, 1).
+    pub eta_a: Real,
+    /// Dynamic re-planning threshold of eq. (3), in [0, 1).
+    pub eta_d: Real,
+}
+
+impl Default for PlannerParams {
+    fn default() -> Self {
+        Self { seed: 1, eta_a: 0.03, eta_d: 0.05 }
+    }
+}
+
+/// Where an obstacle came from, for error messages and drawings.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum ObstacleSource {
+    /// The `index`-th `[[obstacles]]` entry of the world file (0-based).
+    Listed(usize),
+    /// Merged occupied cells of the `index`-th `[[occupancy]]` map (0-based).
+    Occupancy(usize),
+    /// Made by a program (a generator, a test, a sensor).
+    Generated,
+}
+
+/// One obstacle of the world.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Obstacle {
+    /// Its geometry.
+    pub shape: Shape,
+    /// True when it is on the robot's map; false when only the sensor can find it.
+    pub known: bool,
+    /// Where it came from.
+    pub source: ObstacleSource,
+}
+
+/// A place the robot may have to visit.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Landmark {
+    /// Unique name.
+    pub name: String,
+    /// Position of the robot centre there.
+    pub at: Point,
+    /// Names of the actions to perform there, each once.
+    pub tasks: Vec<String>,
+}
+
+/// Where the mission starts and ends (`[mission]`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Mission {
+    /// The landmark the robot starts at.
+    pub start: LandmarkId,
+    /// The landmark it must end at, if any.
+    pub goal: Option<LandmarkId>,
+}
+
+/// A checked world: every rule of `CONTRACTS.md` section 1 holds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct World {
+    /// Name (the file stem when the file gives none).
+    pub name: String,
+    /// The walls.
+    pub bounds: Bounds,
+    /// The robot.
+    pub robot: Robot,
+    /// The weights of eq. (1).
+    pub cost: CostParams,
+    /// Planner settings.
+    pub planner: PlannerParams,
+    /// All obstacles, listed ones first, then those of occupancy maps.
+    pub obstacles: Vec<Obstacle>,
+    /// The landmarks in file order.
+    pub landmarks: Vec<Landmark>,
+    /// Start and goal.
+    pub mission: Mission,
+}
+
+impl World {
+    /// The landmark with id `id`.
+    ///
+    /// # Panics
+    /// When `id` is not a landmark of this world.
+    pub fn landmark(&self, id: LandmarkId) -> &Landmark {
+        &self.landmarks[id.index()]
+    }
+
+    /// The id of the landmark named `name`.
+    pub fn landmark_id(&self, name: &str) -> Option<LandmarkId> {
+        self.landmarks.iter().position(|l| l.name == name).map(LandmarkId::from_index)
+    }
+
+    /// Iterates over the ids of all landmarks, in file order.
+    pub fn landmark_ids(&self) -> impl Iterator<Item = LandmarkId> + '_ {
+        (0..self.landmarks.len()).map(LandmarkId::from_index)
+    }
+
+    /// The obstacles on the robot's map.
+    pub fn known_obstacles(&self) -> impl Iterator<Item = &Obstacle> + '_ {
+        self.obstacles.iter().filter(|o| o.known)
+    }
+
+    /// The obstacles only the sensor can find.
+    pub fn unknown_obstacles(&self) -> impl Iterator<Item = &Obstacle> + '_ {
+        self.obstacles.iter().filter(|o| !o.known)
+    }
+
+    /// Total number of tasks over all landmarks.
+    pub fn task_count(&self) -> usize {
+        self.landmarks.iter().map(|l| l.tasks.len()).sum()
+    }
+}

@@ -1,0 +1,63 @@
+//! The `da-tpp` subcommands. Each lives in its own module with an `Args` struct and a `run` function that
+//! returns the process exit code, or a [`CliError`] carrying the code and one sentence for stderr.
+
+use clap::{Parser, Subcommand};
+
+/// Exit code: success.
+pub const EXIT_OK: u8 = 0;
+/// Exit code: any failure that is not bad input and not "no plan exists".
+pub const EXIT_FAILURE: u8 = 1;
+/// Exit code: bad input (file, flag or value).
+pub const EXIT_BAD_INPUT: u8 = 2;
+/// Exit code: no plan exists (for example an unreachable task landmark).
+pub const EXIT_NO_PLAN: u8 = 3;
+
+/// A failure of a subcommand: the exit code and one sentence for stderr.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct CliError {
+    /// Process exit code.
+    pub code: u8,
+    /// One clear sentence, printed after `da-tpp: `.
+    pub message: String,
+}
+
+impl CliError {
+    /// Bad input (exit 2).
+    pub fn bad_input(message: impl Into<String>) -> Self {
+        Self { code: EXIT_BAD_INPUT, message: message.into() }
+    }
+
+    /// Any other failure (exit 1).
+    pub fn failure(message: impl Into<String>) -> Self {
+        Self { code: EXIT_FAILURE, message: message.into() }
+    }
+}
+
+impl std::fmt::Display for CliError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for CliError {}
+
+/// Result of a subcommand: the exit code on success paths (0, or 3 for "no plan" with JSON printed).
+pub type CliResult = Result<u8, CliError>;
+
+/// `da-tpp`: dynamic, anytime task and path planning for mobile robots.
+#[derive(Debug, Parser)]
+#[command(name = "da-tpp", version, about, long_about = None)]
+pub struct Cli {
+    /// The subcommand.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands of `CONTRACTS.md` section 2.
+#[derive(Debug, Subcommand)]
+pub enum Command {}
+
+/// Runs a parsed command line.
+pub fn run(cli: Cli) -> CliResult {
+    match cli.command {}
+}
