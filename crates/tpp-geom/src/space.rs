@@ -196,6 +196,55 @@ impl Space {
         true
     }
 
+    /// A box outside which adding `shape` to this space (or removing it, when called on the space without it)
+    /// changes neither the exact clearance nor the field's clearance: the region where `shape` is (or was) the
+    /// nearest obstacle, found by flooding a grid outward from the shape while it is nearer than everything
+    /// else, then padded. `tpp-dynamic` uses it to find the tree edges whose eq. (1) cost changes, since a new
+    /// obstacle raises the cost of every edge whose samples it comes closest to, not only the edges it blocks.
+    ///
+    /// The region is star-shaped around the obstacle (moving a point of it toward its nearest point on the shape
+    /// keeps it in the region), so the flood over 8-neighbours with a slack of two cells reaches all of it.
+    pub fn influence_region(&self, shape: &Shape) -> (Point, Point) {
+        let placed = PlacedShape::new(shape);
+        let (lo, hi) = shape.bounding_box();
+        let b = self.bounds;
+        let h = (b.max_extent() / 256.0).clamp(0.05, 1.0);
+        let field_h = self.field.as_ref().map_or(0.0, ClearanceField::spacing);
+        let nx = (b.width() / h).ceil() as i64 + 1;
+        let ny = (b.height() / h).ceil() as i64 + 1;
+        let cell = |p: Point| (((p.x - b.min.x) / h).floor() as i64, ((p.y - b.min.y) / h).floor() as i64);
+        let node = |i: i64, j: i64| point(b.min.x + i as Real * h, b.min.y + j as Real * h);
+        let (ci0, cj0) = cell(lo);
+        let (ci1, cj1) = cell(hi);
+        let mut seen = std::collections::BTreeSet::new();
+        let mut stack = Vec::new();
+        for j in (cj0 - 1).max(0)..=(cj1 + 2).min(ny - 1) {
+            for i in (ci0 - 1).max(0)..=(ci1 + 2).min(nx - 1) {
+                if seen.insert((i, j)) {
+                    stack.push((i, j));
+                }
+            }
+        }
+        let (mut rlo, mut rhi) = (lo, hi);
+        while let Some((i, j)) = stack.pop() {
+            let p = node(i, j);
+            let d = placed.distance_to_point(p) - self.radius;
+            if d - 2.0 * h >= self.clearance(p) {
+                continue;
+            }
+            rlo = point(rlo.x.min(p.x), rlo.y.min(p.y));
+            rhi = point(rhi.x.max(p.x), rhi.y.max(p.y));
+            for (di, dj) in [(-1, -1), (0, -1), (1, -1), (-1, 0), (1, 0), (-1, 1), (0, 1), (1, 1)] {
+                let (ni, nj) = (i + di, j + dj);
+                if ni >= 0 && nj >= 0 && ni < nx && nj < ny && seen.insert((ni, nj)) {
+                    stack.push((ni, nj));
+                }
+            }
+        }
+        let pad = 2.0 * h + 2.0 * field_h;
+        (point(rlo.x - pad, rlo.y - pad), point(rhi.x + pad, rhi.y + pad))
+    }
+
     /// Distance from `q` to the nearest obstacle (not the walls), `+inf` when there is none.
     #[inline]
     pub fn obstacle_distance(&self, q: Point) -> Real {
@@ -382,5 +431,52 @@ impl CostSpace for FastSpace<'_> {
     }
     fn segment_valid(&self, a: Point, b: Point) -> bool {
         self.space.segment_valid(a, b)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn influence_region_holds_every_changed_point() {
+        let mut space = Space::new(Bounds::new(point(0.0, 0.0), point(40.0, 30.0)), 0.5, CostParams::default());
+        space.add_obstacle(&Shape::Rect { min: point(5.0, 5.0), max: point(9.0, 8.0) });
+        space.add_obstacle(&Shape::Circle { center: point(30.0, 20.0), radius: 3.0 });
+        space.add_obstacle(&Shape::Rect { min: point(18.0, 0.0), max: point(19.0, 12.0) });
+        space.build_field(0.25);
+        let before = space.clone();
+        let new = Shape::Circle { center: point(12.0, 20.0), radius: 1.0 };
+        let (lo, hi) = space.influence_region(&new);
+        space.add_obstacle(&new);
+        let mut changed = 0;
+        for j in 0..=300 {
+            for i in 0..=400 {
+                let p = point(i as Real * 0.1, j as Real * 0.1);
+                let exact_changed = before.clearance(p) != space.clearance(p);
+                let field_changed = before.fast_clearance(p) != space.fast_clearance(p);
+                if exact_changed || field_changed {
+                    changed += 1;
+                    assert!(p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y, "{p} outside {lo} {hi}");
+                }
+            }
+        }
+        assert!(changed > 100, "the test must see changes");
+        assert!(hi.x - lo.x < 40.0, "the region is local, not the whole map");
+    }
+
+    #[test]
+    fn min_clearance_and_validity_agree() {
+        let mut space = Space::new(Bounds::new(point(0.0, 0.0), point(20.0, 20.0)), 0.5, CostParams::default());
+        space.add_obstacle(&Shape::Rect { min: point(8.0, 8.0), max: point(12.0, 12.0) });
+        // A segment parallel to the box's top at 1.5 m: clearance 1.0 along it.
+        let (a, b) = (point(2.0, 13.5), point(18.0, 13.5));
+        assert!((space.segment_min_clearance(a, b) - 1.0).abs() < 1e-12);
+        assert!(space.segment_valid(a, b));
+        // Grazing a corner between samples: both endpoints free, the middle is not.
+        let (c, d) = (point(7.0, 13.0), point(13.0, 7.0));
+        assert!(space.is_free(c) && space.is_free(d));
+        assert!(!space.segment_valid(c, d));
+        assert!(space.segment_min_clearance(c, d) < 0.0);
     }
 }
