@@ -104,11 +104,11 @@ fn bench_geometry(c: &mut Criterion) {
         b.iter_batched(
             || {
                 i = (i + 1) & 1023;
-                (space.clone(), box_at(points[i]))
+                (space.clone(), box_at(points[i]), points[i])
             },
-            |(mut s, shape)| {
+            |(mut s, shape, q)| {
                 let id = s.add_obstacle(&shape);
-                assert!(!s.is_free(points[i]));
+                assert!(!s.is_free(q));
                 (s, id)
             },
             BatchSize::LargeInput,
