@@ -5,6 +5,12 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod baselines;
+mod bench;
+mod grid_optimum;
+mod paths_bench;
+mod task_bench;
+
 /// `cargo xtask`: benchmarks and reports for DA-TPP.
 #[derive(Debug, Parser)]
 #[command(name = "xtask", about)]
@@ -14,11 +20,22 @@ struct Cli {
 }
 
 #[derive(Debug, Subcommand)]
-enum Command {}
+enum Command {
+    /// The paper's evaluation: DA-TPP against isolated TP and UP2TA, with Fig. 3, 4 and 5 (docs/BENCHMARKS.md).
+    Bench(bench::BenchArgs),
+    /// The native task solvers against LPG-td and ENHSP, side by side (docs/PERFORMANCE.md).
+    TaskBench(task_bench::TaskBenchArgs),
+    /// The path layer against a fine-grid optimum and one bidirectional T-RRT* per pair (docs/PERFORMANCE.md).
+    PathsBench(paths_bench::PathsBenchArgs),
+}
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let result: anyhow::Result<()> = match cli.command {};
+    let result: anyhow::Result<()> = match cli.command {
+        Command::Bench(args) => bench::run(&args),
+        Command::TaskBench(args) => task_bench::run(&args),
+        Command::PathsBench(args) => paths_bench::run(&args),
+    };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

@@ -3,6 +3,9 @@
 //! and obstacle insertion. Inputs are seeded; each benchmark asserts something of its answer so that a broken
 //! query cannot look fast. Targets and measured medians are in `docs/PERFORMANCE.md`.
 
+// `criterion_group!` defines a public function that cannot carry a doc comment.
+#![allow(missing_docs)]
+
 use std::hint::black_box;
 use std::path::Path;
 

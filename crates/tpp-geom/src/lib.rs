@@ -12,6 +12,8 @@
 //! - [`Space`]: the obstacles in one R-tree (parry2d shapes) with exact queries, obstacles added and
 //!   removed at run time; [`ClearanceField`] a fast interpolated clearance with a proven error bound.
 //! - [`cost`]: eq. (1) for segments and paths.
+//! - [`io`]: world files in and out ([`load_world`], [`parse_world`], [`world_to_toml`]) with errors that name
+//!   the file, the field and its line ([`WorldError`]), and ROS map_server import ([`io::ros`]).
 //!
 //! ```
 //! use tpp_geom::{point, Bounds, CostParams, CostSpace, Shape, Space};
@@ -35,7 +37,9 @@
 
 pub mod cost;
 pub mod field;
+pub mod generate;
 pub mod ids;
+pub mod io;
 pub mod math;
 pub mod shape;
 pub mod space;
@@ -43,6 +47,7 @@ pub mod world;
 
 pub use field::ClearanceField;
 pub use ids::{LandmarkId, ObstacleId};
+pub use io::{load_world, parse_world, world_to_toml, WorldError};
 pub use math::{point, Point, Real, Vector};
 pub use shape::{PlacedShape, Shape};
 pub use space::{CostSpace, FastSpace, ObstacleSet, PathScore, Space};

@@ -3,6 +3,17 @@
 
 use clap::{Parser, Subcommand};
 
+pub mod common;
+pub mod cost;
+pub mod generate;
+pub mod paths;
+pub mod plan;
+pub mod planning;
+pub mod render;
+pub mod simulate;
+pub mod task;
+pub mod validate;
+
 /// Exit code: success.
 pub const EXIT_OK: u8 = 0;
 /// Exit code: any failure that is not bad input and not "no plan exists".
@@ -55,9 +66,35 @@ pub struct Cli {
 
 /// The subcommands of `CONTRACTS.md` section 2.
 #[derive(Debug, Subcommand)]
-pub enum Command {}
+pub enum Command {
+    /// Parse and check a world; print a one-line summary, or the error (exit 2).
+    Validate(validate::ValidateArgs),
+    /// Score polylines: print valid, cost, length and min_clearance of each path by the rules of the world file.
+    Cost(cost::CostArgs),
+    /// Print a random world (TOML) of the paper's kinds: cluttered or structured, S x S metres.
+    Generate(generate::GenerateArgs),
+    /// Draw a world, and a plan over it, as SVG.
+    Render(render::RenderArgs),
+    /// The base planner: all landmark-pair paths, then the task plan (CONTRACTS.md section 3 with --json).
+    Plan(plan::PlanArgs),
+    /// The full DA-TPP in simulation: plan, execute with anytime improvement, sensing, local correction and global re-planning.
+    Simulate(simulate::SimulateArgs),
+    /// The task layer alone on a cost matrix (CONTRACTS.md section 4).
+    Task(task::TaskArgs),
+    /// The path layer alone: the multi-tree T-RRT* between every landmark pair (CONTRACTS.md section 6 with --json).
+    Paths(paths::PathsArgs),
+}
 
 /// Runs a parsed command line.
 pub fn run(cli: Cli) -> CliResult {
-    match cli.command {}
+    match cli.command {
+        Command::Validate(args) => validate::run(&args),
+        Command::Cost(args) => cost::run(args),
+        Command::Generate(args) => generate::run(&args),
+        Command::Render(args) => render::run(&args),
+        Command::Plan(args) => plan::run(&args),
+        Command::Simulate(args) => simulate::run(&args),
+        Command::Task(args) => task::run(args),
+        Command::Paths(args) => paths::run(&args),
+    }
 }

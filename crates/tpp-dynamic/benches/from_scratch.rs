@@ -1,0 +1,97 @@
+//! Repair against re-planning from scratch to the same cost: for each tree size and obstacle size, the
+//! median latency of one repair (as in `benches/repair.rs`, timed here with the clock over 15 runs) and the
+//! median time a fresh T-RRT* (tpp-trrt, three seeds) needs in the space with the obstacle to reach the
+//! repaired root-to-goal cost, capped at `TPP_SCRATCH_CAP_S` seconds (default 60). Prints a Markdown table.
+//!
+//! `TPP_BENCH_SIZES` (comma-separated vertex counts, default `5000,20000,100000`) and `TPP_BENCH_OBSTACLES`
+//! (metres, default `1,5,20`) select the cases. Run with `cargo bench -p tpp-dynamic --bench from_scratch`.
+
+#[path = "setup/mod.rs"]
+mod setup;
+
+use std::time::{Duration, Instant};
+
+use rand::SeedableRng;
+use setup::{median, obstacle_across, scenario, trrt_config, with_obstacle, OBSTACLES, SIZES};
+use tpp_geom::Real;
+use tpp_trrt::{ChaCha8Rng, TrrtStar};
+
+fn list<T: std::str::FromStr + Copy>(var: &str, default: &[T]) -> Vec<T> {
+    std::env::var(var)
+        .ok()
+        .map(|v| v.split(',').filter_map(|x| x.trim().parse().ok()).collect())
+        .filter(|v: &Vec<T>| !v.is_empty())
+        .unwrap_or_else(|| default.to_vec())
+}
+
+fn main() {
+    if std::env::args().any(|a| a == "--list") {
+        return;
+    }
+    let sizes: Vec<usize> = list("TPP_BENCH_SIZES", &SIZES);
+    let obstacles: Vec<Real> = list("TPP_BENCH_OBSTACLES", &OBSTACLES);
+    let cap = Duration::from_secs_f64(list("TPP_SCRATCH_CAP_S", &[60.0])[0]);
+    println!("| vertices | obstacle | repair median | orphans | popped | cost before | repaired cost | scratch median | scratch reached | ratio |");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
+    for &n in &sizes {
+        let s = scenario(n);
+        eprintln!(
+            "{} vertices: grown in {:.2?} ({} iterations), repair state built in {:.2?}, radius {:.2} m, {} edges, {:.0} MB",
+            s.tree.len(),
+            s.grow_time,
+            s.iterations,
+            s.build_time,
+            s.rrtx.radius(),
+            s.rrtx.edge_count(),
+            s.rrtx.memory_bytes() as f64 / 1e6
+        );
+        let before = s.tree.cost(s.goal_vertex);
+        for &size in &obstacles {
+            let shape = obstacle_across(&s, size);
+            let (space, change) = with_obstacle(&s, &shape);
+            let fast = space.fast();
+            let mut times = Vec::new();
+            let mut repaired = Real::NAN;
+            let mut stats = Default::default();
+            for _ in 0..15 {
+                let (mut tree, mut rrtx) = (s.tree.clone(), s.rrtx.clone());
+                let t0 = Instant::now();
+                stats = rrtx.apply(&mut tree, &fast, std::slice::from_ref(&change)).expect("in sync");
+                times.push(t0.elapsed().as_secs_f64());
+                repaired = tree.cost(s.goal_vertex);
+            }
+            let repair = median(&mut times);
+            let config = trrt_config(&space);
+            let mut scratch = Vec::new();
+            let mut reached = 0;
+            for seed in 1..=3u64 {
+                let mut planner = TrrtStar::new(config, s.start, s.goal, &fast).expect("free landmarks");
+                let mut rng = ChaCha8Rng::seed_from_u64(seed);
+                let t0 = Instant::now();
+                let hit = loop {
+                    planner.run_iterations(200, &fast, &mut rng);
+                    if planner.best_cost().is_some_and(|c| c <= repaired * (1.0 + 1e-9)) {
+                        break true;
+                    }
+                    if t0.elapsed() >= cap {
+                        break false;
+                    }
+                };
+                reached += usize::from(hit);
+                scratch.push(t0.elapsed().as_secs_f64());
+            }
+            let scratch_median = median(&mut scratch);
+            println!(
+                "| {} | {size} m | {:.3} ms | {} | {} | {before:.2} | {repaired:.2} | {}{:.3} s | {reached}/3 | {}{:.0}x |",
+                s.tree.len(),
+                repair * 1e3,
+                stats.orphans,
+                stats.popped,
+                if reached < 2 { ">= " } else { "" },
+                scratch_median,
+                if reached < 2 { ">= " } else { "" },
+                scratch_median / repair
+            );
+        }
+    }
+}

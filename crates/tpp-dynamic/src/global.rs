@@ -1,0 +1,201 @@
+//! [`GlobalReplanner`]: DA-TPP's global re-planning (section IV-B of the paper, `ALGORITHMS.md` section 5).
+//!
+//! Triggered by eq. (3), it makes an obstruction permanent in every tree of a [`MultiTree`]:
+//!
+//! 1. every landmark tree is repaired with RRT^X ([`Rrtx::apply`]: invalidate, orphan, cascade), each with
+//!    its own repair state, kept between calls and brought up to date with the trees' growth;
+//! 2. the planner re-costs its links ([`MultiTree::space_changed`]), links with a blocked segment or an
+//!    invalid end are dropped, and for every pair whose cost rose (or, after a removal, every pair) the link
+//!    search is re-run over the vertices of the smaller tree ([`MultiTree::relink_pair`]), which finds the new
+//!    connecting vertices; pair costs are then recomputed;
+//! 3. a temporary landmark `l_temp` at the robot's position gets, from every landmark tree, the cheapest
+//!    connection `g_i(u) + c(u, q_rob)` over free segments to vertices `u` within `R` (R doubling up to the
+//!    map's diagonal, [`crate::connect_point`]) with its path; `+inf` where none exists, which the task layer
+//!    accepts (the anytime loop may find it later).
+//!
+//! Building the task problem from the new costs is the supervisor's job.
+
+use tpp_geom::{CostSpace, Point, Real, Space};
+use tpp_trrt::{LandmarkIndex, MultiTree, PairCost};
+
+use crate::config::RrtxConfig;
+use crate::error::DynamicError;
+use crate::reconnect::connect_point;
+use crate::rrtx::{ChangeKind, ObstacleChange, RepairStats, Rrtx, RrtxDefect};
+
+/// A path from one landmark to the robot's position (the temporary landmark).
+#[derive(Clone, Debug, PartialEq)]
+pub struct RobotPath {
+    /// The landmark the path starts from.
+    pub landmark: LandmarkIndex,
+    /// The polyline from the landmark to the robot (empty when there is none); re-score it exactly before
+    /// reporting it.
+    pub points: Vec<Point>,
+    /// Its search cost, `+inf` when there is none.
+    pub cost: Real,
+}
+
+/// The temporary landmark `l_temp` at the robot's position.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TemporaryLandmark {
+    /// The robot's position.
+    pub position: Point,
+    /// One path per landmark, in landmark order.
+    pub paths: Vec<RobotPath>,
+}
+
+impl TemporaryLandmark {
+    /// The search cost from landmark `l` to the robot (`+inf` when unreachable or out of range).
+    pub fn cost(&self, l: LandmarkIndex) -> Real {
+        self.paths.get(l.index()).map_or(Real::INFINITY, |p| p.cost)
+    }
+}
+
+/// What a global re-planning did and found.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GlobalReplan {
+    /// The repair of each landmark tree, in landmark order.
+    pub repairs: Vec<RepairStats>,
+    /// Links dropped because their segment is blocked or an end is invalid.
+    pub links_dropped: usize,
+    /// Links made by re-running the link search.
+    pub links_added: usize,
+    /// Every pair's best search cost afterwards ([`MultiTree::best_costs`]).
+    pub pair_costs: Vec<PairCost>,
+    /// Paths from every landmark to the robot.
+    pub temporary: TemporaryLandmark,
+}
+
+/// The global re-planner: one RRT^X repair state per landmark tree; see the module docs.
+#[derive(Clone, Debug)]
+pub struct GlobalReplanner {
+    epsilon: Real,
+    states: Vec<Rrtx>,
+}
+
+impl GlobalReplanner {
+    /// Builds the repair state of every tree of `multi` (neighbour radius: RRT*'s ball at the tree's size,
+    /// [`RrtxConfig::for_tree`]; change threshold `epsilon`), which makes every tree consistent over its
+    /// neighbour graph (costs only drop). The trees must be consistent with `space`.
+    pub fn new(multi: &mut MultiTree, epsilon: Real, space: &impl CostSpace) -> Result<Self, DynamicError> {
+        RrtxConfig { radius: 1.0, epsilon }.validate()?;
+        let mut planner = Self {
+            epsilon,
+            states: Vec::new(),
+        };
+        planner.sync(multi, space)?;
+        Ok(planner)
+    }
+
+    /// Brings every repair state up to date with its tree's growth, and adds states for trees added to the
+    /// planner since (for example a temporary landmark made permanent).
+    pub fn sync(&mut self, multi: &mut MultiTree, space: &impl CostSpace) -> Result<(), DynamicError> {
+        for i in 0..multi.landmark_count() {
+            let l = LandmarkIndex::from_index(i);
+            if i < self.states.len() {
+                self.states[i].sync(multi.tree_mut(l), space);
+            } else {
+                let n = multi.tree(l).valid_count();
+                let config = RrtxConfig {
+                    epsilon: self.epsilon,
+                    ..RrtxConfig::for_tree(multi.config(), n)
+                };
+                let state = Rrtx::new(multi.tree_mut(l), config, space)?;
+                self.states.push(state);
+            }
+        }
+        Ok(())
+    }
+
+    /// The repair state of landmark `l`'s tree.
+    pub fn state(&self, l: LandmarkIndex) -> Option<&Rrtx> {
+        self.states.get(l.index())
+    }
+
+    /// Makes `changes` (already applied to `space`, the permanent search space; `exact` is the exact space
+    /// for re-scoring kept paths) permanent in every tree of `multi`, reconnects the pairs, and connects the
+    /// robot at `q_rob` to every landmark; see the module docs.
+    pub fn replan(
+        &mut self,
+        multi: &mut MultiTree,
+        space: &impl CostSpace,
+        exact: &Space,
+        changes: &[ObstacleChange],
+        q_rob: Point,
+    ) -> Result<GlobalReplan, DynamicError> {
+        self.sync(multi, space)?;
+        let before = multi.best_costs();
+        let mut repairs = Vec::with_capacity(self.states.len());
+        for (i, state) in self.states.iter_mut().enumerate() {
+            repairs.push(state.apply(multi.tree_mut(LandmarkIndex::from_index(i)), space, changes)?);
+        }
+        multi.space_changed(space, exact);
+        let links_dropped = multi.drop_broken_links();
+        let removal = changes.iter().any(|c| c.kind == ChangeKind::Removed);
+        let after = multi.best_costs();
+        let mut links_added = 0;
+        for (old, new) in before.iter().zip(&after) {
+            let rose = match (old.cost, new.cost) {
+                (Some(a), Some(b)) => b > a,
+                (_, None) => true,
+                (None, Some(_)) => false,
+            };
+            if removal || rose {
+                links_added += multi.relink_pair(new.pair.0, new.pair.1, space);
+            }
+        }
+        let temporary = self.temporary_landmark(multi, q_rob, space);
+        Ok(GlobalReplan {
+            repairs,
+            links_dropped,
+            links_added,
+            pair_costs: multi.best_costs(),
+            temporary,
+        })
+    }
+
+    /// The temporary landmark at `q_rob`: for every landmark tree the cheapest connection of `q_rob` (R
+    /// doubling from the tree's repair radius) with its path from the landmark; `+inf` where none exists.
+    pub fn temporary_landmark(&self, multi: &MultiTree, q_rob: Point, space: &impl CostSpace) -> TemporaryLandmark {
+        let paths = (0..multi.landmark_count())
+            .map(|i| {
+                let l = LandmarkIndex::from_index(i);
+                let tree = multi.tree(l);
+                let radius = self
+                    .states
+                    .get(i)
+                    .map_or_else(|| multi.config().step_size, Rrtx::radius);
+                match connect_point(tree, q_rob, radius, space) {
+                    Some(c) => {
+                        let mut points = Vec::new();
+                        tree.extend_with_path_points(c.vertex, &mut points);
+                        points.reverse();
+                        if points.last() != Some(&q_rob) {
+                            points.push(q_rob);
+                        }
+                        RobotPath {
+                            landmark: l,
+                            points,
+                            cost: c.cost,
+                        }
+                    }
+                    None => RobotPath {
+                        landmark: l,
+                        points: Vec::new(),
+                        cost: Real::INFINITY,
+                    },
+                }
+            })
+            .collect();
+        TemporaryLandmark { position: q_rob, paths }
+    }
+
+    /// Checks every tree against its repair state ([`Rrtx::validate`]); the first defect with its landmark.
+    pub fn validate(&self, multi: &MultiTree, space: &impl CostSpace) -> Result<(), (LandmarkIndex, RrtxDefect)> {
+        for (i, state) in self.states.iter().enumerate() {
+            let l = LandmarkIndex::from_index(i);
+            state.validate(multi.tree(l), space).map_err(|d| (l, d))?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,288 @@
+//! [`LocalCorrector`]: DA-TPP's local path correction (section IV-A of the paper, `ALGORITHMS.md` 4d).
+//!
+//! At the start of a move `l_0 -> l_g`, the tree `T_new` is assembled from the vertices of the start tree
+//! `T_0` and the goal tree `T_g` of a [`MultiTree`], rooted at the goal `q_g`. Its neighbour graph holds every
+//! tree edge of both trees and every link between them (RRT^X's `N0`), plus all pairs within the repair
+//! radius; one `reduce_inconsistency` from the root (Dijkstra) rewires it for the new root. `T_new` is a copy:
+//! the landmark trees are untouched. The root never moves while the robot advances, so nothing is re-rooted
+//! per step.
+//!
+//! While the robot drives, the caller merges sensed obstacles into a *temporary* space and hands the changes
+//! to [`LocalCorrector::apply_obstacles`]. The remaining path (robot to goal) is checked for feasibility
+//! first: when it is still free, the tree is left alone and the changes are kept pending (the paper:
+//! "otherwise, the changes to C are discarded"; they are applied with the next repair, so the tree always
+//! matches the space it is repaired in). When it is blocked, the pending changes are applied to `T_new`
+//! (invalidate, orphan, cascade: [`Rrtx::apply`]) and the robot is reconnected to its neighbouring vertices
+//! (R-doubling, [`crate::reconnect`]), giving the corrected path.
+//!
+//! Comparing the corrected cost with `(1 + eta_d) c_p'` (eq. 3) is the supervisor's job;
+//! [`crate::remaining_cost`] gives `c_p'`.
+
+use tpp_geom::{CostSpace, Point, Real};
+use tpp_trrt::{LandmarkIndex, MultiTree, Tree, VertexId};
+
+use crate::config::RrtxConfig;
+use crate::defaults::MIN_SEPARATION;
+use crate::error::DynamicError;
+use crate::reconnect::{connect_point, connection_path, polyline_cost, remaining_path};
+use crate::rrtx::{ObstacleChange, Rrtx, RrtxDefect};
+
+/// What a correction step did.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CorrectionOutcome {
+    /// The path was not repaired: it is the current path (still feasible, or freshly connected by
+    /// [`LocalCorrector::current_path`]).
+    Unchanged,
+    /// The current path was blocked; `T_new` was repaired and the robot reconnected.
+    Repaired,
+    /// No feasible path from the robot to the goal exists in `T_new`.
+    NoPath,
+}
+
+/// A path from the robot to the goal of the move, with its search cost.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Correction {
+    /// What happened.
+    pub outcome: CorrectionOutcome,
+    /// The polyline from the robot's position to the goal (empty with [`CorrectionOutcome::NoPath`]); the
+    /// caller re-scores it with the exact space before reporting it.
+    pub path: Vec<Point>,
+    /// Its search cost in the space given (`+inf` with [`CorrectionOutcome::NoPath`]).
+    pub cost: Real,
+}
+
+impl Correction {
+    fn no_path() -> Self {
+        Self {
+            outcome: CorrectionOutcome::NoPath,
+            path: Vec::new(),
+            cost: Real::INFINITY,
+        }
+    }
+}
+
+/// The local path corrector of one move; see the module docs.
+#[derive(Clone, Debug)]
+pub struct LocalCorrector {
+    from: LandmarkIndex,
+    to: LandmarkIndex,
+    tree: Tree,
+    rrtx: Rrtx,
+    sources: Vec<(LandmarkIndex, VertexId)>,
+    start: VertexId,
+    pending: Vec<ObstacleChange>,
+    path: Vec<Point>,
+    target: Option<VertexId>,
+}
+
+/// Copies the valid vertices of `source` into `tree` (merging points closer than [`MIN_SEPARATION`] to an
+/// existing vertex), recording where each came from; returns the map from `source` ids to `tree` ids.
+fn merge_vertices(
+    tree: &mut Tree,
+    source: &Tree,
+    landmark: LandmarkIndex,
+    sources: &mut Vec<(LandmarkIndex, VertexId)>,
+) -> Vec<Option<VertexId>> {
+    let mut map = vec![None; source.len()];
+    for v in source.ids() {
+        if !source.is_valid(v) {
+            continue;
+        }
+        let p = source.point(v);
+        let id = match tree.nearest(p) {
+            Some(n) if n.distance < MIN_SEPARATION => n.id,
+            _ => {
+                sources.push((landmark, v));
+                tree.insert_detached(p)
+            }
+        };
+        map[v.index()] = Some(id);
+    }
+    map
+}
+
+/// The tree edges of `source`, mapped into `T_new`, as `N0` edges with their stored costs.
+fn tree_edges(source: &Tree, map: &[Option<VertexId>], out: &mut Vec<(VertexId, VertexId, Real)>) {
+    for v in source.ids() {
+        if let (Some(p), Some(a)) = (source.parent(v), map[v.index()]) {
+            if let Some(b) = map[p.index()] {
+                if a != b && source.edge_cost(v).is_finite() {
+                    out.push((a, b, source.edge_cost(v)));
+                }
+            }
+        }
+    }
+}
+
+impl LocalCorrector {
+    /// Assembles `T_new` for the move `from -> to` from `multi`'s trees and links (see the module docs). The
+    /// trees must be consistent with `space` (their stored edge and link costs are reused). A move from a
+    /// landmark to itself uses that landmark's tree alone.
+    pub fn new(
+        multi: &MultiTree,
+        from: LandmarkIndex,
+        to: LandmarkIndex,
+        config: RrtxConfig,
+        space: &impl CostSpace,
+    ) -> Result<Self, DynamicError> {
+        config.validate()?;
+        let count = multi.landmark_count();
+        for l in [from, to] {
+            if l.index() >= count {
+                return Err(DynamicError::UnknownLandmark { index: l.0, count });
+            }
+        }
+        let goal_tree = multi.tree(to);
+        let root = goal_tree.point(VertexId::ROOT);
+        let mut tree = Tree::new(root);
+        let mut sources = vec![(to, VertexId::ROOT)];
+        let mut extra = Vec::new();
+        let mut map_goal = vec![None; goal_tree.len()];
+        map_goal[0] = Some(VertexId::ROOT);
+        for v in goal_tree.ids().skip(1) {
+            if goal_tree.is_valid(v) {
+                sources.push((to, v));
+                map_goal[v.index()] = Some(tree.insert_detached(goal_tree.point(v)));
+            }
+        }
+        tree_edges(goal_tree, &map_goal, &mut extra);
+        let mut start = VertexId::ROOT;
+        if from != to {
+            let start_tree = multi.tree(from);
+            let map_start = merge_vertices(&mut tree, start_tree, from, &mut sources);
+            tree_edges(start_tree, &map_start, &mut extra);
+            start = map_start[0].unwrap_or(VertexId::ROOT);
+            let (lo_map, hi_map) = if from.index() < to.index() {
+                (&map_start, &map_goal)
+            } else {
+                (&map_goal, &map_start)
+            };
+            for link in multi.links(from, to) {
+                let ends = (
+                    lo_map.get(link.u.index()).copied().flatten(),
+                    hi_map.get(link.v.index()).copied().flatten(),
+                );
+                if let (Some(a), Some(b)) = ends {
+                    if a != b && link.cost.is_finite() {
+                        extra.push((a, b, link.cost));
+                    }
+                }
+            }
+        }
+        let rrtx = Rrtx::with_edges(&mut tree, config, space, &extra)?;
+        Ok(Self {
+            from,
+            to,
+            tree,
+            rrtx,
+            sources,
+            start,
+            pending: Vec::new(),
+            path: Vec::new(),
+            target: None,
+        })
+    }
+
+    /// The move's start landmark.
+    pub fn from(&self) -> LandmarkIndex {
+        self.from
+    }
+
+    /// The move's goal landmark (the root of `T_new`).
+    pub fn to(&self) -> LandmarkIndex {
+        self.to
+    }
+
+    /// `T_new`.
+    pub fn tree(&self) -> &Tree {
+        &self.tree
+    }
+
+    /// The repair state of `T_new`.
+    pub fn rrtx(&self) -> &Rrtx {
+        &self.rrtx
+    }
+
+    /// The vertex of `T_new` at the start landmark.
+    pub fn start_vertex(&self) -> VertexId {
+        self.start
+    }
+
+    /// Where vertex `v` of `T_new` came from: a landmark tree and its id there. `None` for a foreign id.
+    pub fn source(&self, v: VertexId) -> Option<(LandmarkIndex, VertexId)> {
+        self.sources.get(v.index()).copied()
+    }
+
+    /// Changes handed in while the path stayed feasible, not yet applied to `T_new`.
+    pub fn pending_changes(&self) -> &[ObstacleChange] {
+        &self.pending
+    }
+
+    /// The current path (as last returned), robot position first.
+    pub fn path(&self) -> &[Point] {
+        &self.path
+    }
+
+    /// The radius the robot's reconnection starts from: RRT^X's `max(r, d(q_rob, old target))`.
+    fn start_radius(&self, q_rob: Point) -> Real {
+        let to_target = self.target.map_or(0.0, |t| (self.tree.point(t) - q_rob).norm());
+        self.rrtx.radius().max(to_target)
+    }
+
+    /// Connects the robot at `q_rob` to `T_new` and makes that the current path (at the start of the move
+    /// `q_rob` is the start landmark, a vertex, so this is the tree path). Pending changes are not applied.
+    pub fn current_path(&mut self, q_rob: Point, space: &impl CostSpace) -> Correction {
+        self.reconnect(q_rob, space, CorrectionOutcome::Unchanged)
+    }
+
+    fn reconnect(&mut self, q_rob: Point, space: &impl CostSpace, outcome: CorrectionOutcome) -> Correction {
+        match connect_point(&self.tree, q_rob, self.start_radius(q_rob), space) {
+            Some(c) => {
+                self.path = connection_path(&self.tree, q_rob, &c);
+                self.target = Some(c.vertex);
+                Correction {
+                    outcome,
+                    path: self.path.clone(),
+                    cost: c.cost,
+                }
+            }
+            None => {
+                self.path.clear();
+                self.target = None;
+                Correction::no_path()
+            }
+        }
+    }
+
+    /// Takes sensed obstacle changes (already merged into `space`, the temporary space of this move) with the
+    /// robot at `q_rob`: checks the remaining path, and repairs `T_new` and reconnects the robot only when it
+    /// is blocked (see the module docs). Fails only on a state that cannot happen through this API (the tree
+    /// out of sync with its repair state).
+    pub fn apply_obstacles(
+        &mut self,
+        space: &impl CostSpace,
+        changes: &[ObstacleChange],
+        q_rob: Point,
+    ) -> Result<Correction, DynamicError> {
+        self.pending.extend_from_slice(changes);
+        let remaining = remaining_path(&self.path, q_rob);
+        if remaining.len() >= 2 && remaining.windows(2).all(|w| space.segment_valid(w[0], w[1])) {
+            let cost = polyline_cost(&remaining, space);
+            self.path = remaining.clone();
+            return Ok(Correction {
+                outcome: CorrectionOutcome::Unchanged,
+                path: remaining,
+                cost,
+            });
+        }
+        self.rrtx.apply(&mut self.tree, space, &self.pending)?;
+        self.pending.clear();
+        Ok(self.reconnect(q_rob, space, CorrectionOutcome::Repaired))
+    }
+
+    /// Checks `T_new` and its repair state against `space` ([`Rrtx::validate`]); valid only while no change
+    /// is pending.
+    pub fn validate(&self, space: &impl CostSpace) -> Result<(), RrtxDefect> {
+        self.rrtx.validate(&self.tree, space)
+    }
+}

@@ -1,0 +1,216 @@
+//! [`Queue`]: RRT^X's priority queue of inconsistent vertices, a lazy binary heap with versions.
+//!
+//! Keys are `(min(g, lmc), g)`, compared lexicographically with `total_cmp`, smallest first, ties by vertex
+//! id (`ALGORITHMS.md` section 4b). A key may change while its vertex is queued; re-pushing bumps the
+//! vertex's version and the old entry becomes stale, skipped when it surfaces (pitfall 8: never mutate a
+//! key inside the heap). `remove` (RRT^X's removal of an orphan from `Q`) only bumps the version. The
+//! in-queue flag and the live entries agree by construction: a vertex is queued iff exactly one entry
+//! with its current version is in the heap.
+
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+use tpp_geom::Real;
+
+/// A queue key `(min(g, lmc), g)`.
+pub(crate) type Key = (Real, Real);
+
+#[derive(Clone, Copy, Debug)]
+struct Entry {
+    key: Key,
+    id: u32,
+    version: u32,
+}
+
+impl PartialEq for Entry {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other) == Ordering::Equal
+    }
+}
+
+impl Eq for Entry {}
+
+impl PartialOrd for Entry {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for Entry {
+    /// Reversed, so the max-heap pops the smallest key first.
+    fn cmp(&self, other: &Self) -> Ordering {
+        other
+            .key
+            .0
+            .total_cmp(&self.key.0)
+            .then(other.key.1.total_cmp(&self.key.1))
+            .then(other.id.cmp(&self.id))
+            .then(other.version.cmp(&self.version))
+    }
+}
+
+/// The lazy indexed heap; see the module docs.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Queue {
+    heap: BinaryHeap<Entry>,
+    version: Vec<u32>,
+    queued: Vec<bool>,
+    key: Vec<Key>,
+    live: usize,
+}
+
+/// A broken queue invariant (I13), as text for [`crate::RrtxDefect::Queue`].
+pub(crate) type QueueDefect = String;
+
+impl Queue {
+    /// Covers vertices `0..n`.
+    pub(crate) fn grow_to(&mut self, n: usize) {
+        if n > self.version.len() {
+            self.version.resize(n, 0);
+            self.queued.resize(n, false);
+            self.key.resize(n, (Real::INFINITY, Real::INFINITY));
+        }
+    }
+
+    /// Inserts `id` with `key`, or updates its key (RRT^X's `verrifyQueue`).
+    pub(crate) fn push(&mut self, id: u32, key: Key) {
+        let i = id as usize;
+        if self.queued[i] {
+            if self.key[i].0.total_cmp(&key.0).is_eq() && self.key[i].1.total_cmp(&key.1).is_eq() {
+                return;
+            }
+        } else {
+            self.live += 1;
+        }
+        self.version[i] = self.version[i].wrapping_add(1);
+        self.queued[i] = true;
+        self.key[i] = key;
+        self.heap.push(Entry {
+            key,
+            id,
+            version: self.version[i],
+        });
+    }
+
+    /// Removes and returns the vertex with the smallest key, skipping stale entries.
+    pub(crate) fn pop(&mut self) -> Option<u32> {
+        while let Some(e) = self.heap.pop() {
+            let i = e.id as usize;
+            if self.queued[i] && self.version[i] == e.version {
+                self.queued[i] = false;
+                self.live -= 1;
+                return Some(e.id);
+            }
+        }
+        None
+    }
+
+    /// Takes `id` out of the queue if it is there.
+    pub(crate) fn remove(&mut self, id: u32) {
+        let i = id as usize;
+        if self.queued[i] {
+            self.queued[i] = false;
+            self.version[i] = self.version[i].wrapping_add(1);
+            self.live -= 1;
+        }
+    }
+
+    /// True when `id` is queued.
+    #[cfg(test)]
+    pub(crate) fn contains(&self, id: u32) -> bool {
+        self.queued[id as usize]
+    }
+
+    /// Number of queued vertices.
+    pub(crate) fn len(&self) -> usize {
+        self.live
+    }
+
+    /// Drops every stale entry once the queue is empty, so the heap does not hold memory between repairs.
+    pub(crate) fn compact(&mut self) {
+        if self.live == 0 {
+            self.heap.clear();
+        }
+    }
+
+    /// Bytes held.
+    pub(crate) fn memory_bytes(&self) -> usize {
+        self.heap.capacity() * std::mem::size_of::<Entry>()
+            + self.version.capacity() * 4
+            + self.queued.capacity()
+            + self.key.capacity() * std::mem::size_of::<Key>()
+    }
+
+    /// Checks I13: each queued vertex has exactly one live entry, carrying its recorded key, and the live
+    /// count matches the flags.
+    pub(crate) fn validate(&self) -> Result<(), QueueDefect> {
+        let mut seen = vec![0u32; self.version.len()];
+        for e in self.heap.iter() {
+            let i = e.id as usize;
+            if self.queued[i] && self.version[i] == e.version {
+                seen[i] += 1;
+                if e.key != self.key[i] && !(e.key.0.is_nan() || e.key.1.is_nan()) {
+                    return Err(format!(
+                        "vertex {} is queued under a key other than its recorded one",
+                        e.id
+                    ));
+                }
+            }
+        }
+        for (i, &q) in self.queued.iter().enumerate() {
+            let expected = u32::from(q);
+            if seen[i] != expected {
+                return Err(format!(
+                    "vertex {i} has {} live entries but its in-queue flag is {q}",
+                    seen[i]
+                ));
+            }
+        }
+        let flagged = self.queued.iter().filter(|&&q| q).count();
+        if flagged != self.live {
+            return Err(format!(
+                "{flagged} vertices are flagged as queued but the count says {}",
+                self.live
+            ));
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pops_in_key_order_and_skips_stale_entries() {
+        let mut q = Queue::default();
+        q.grow_to(5);
+        q.push(3, (2.0, 2.0));
+        q.push(1, (1.0, 5.0));
+        q.push(2, (1.0, 1.0));
+        q.push(4, (0.5, 0.5));
+        q.push(4, (3.0, 3.0)); // re-keyed: the first entry is stale
+        q.remove(3);
+        q.validate().unwrap();
+        assert_eq!(q.len(), 3);
+        assert!(q.contains(4) && !q.contains(3));
+        assert_eq!(q.pop(), Some(2));
+        assert_eq!(q.pop(), Some(1));
+        assert_eq!(q.pop(), Some(4));
+        assert_eq!(q.pop(), None);
+        q.compact();
+        q.validate().unwrap();
+    }
+
+    #[test]
+    fn ties_break_by_id_and_infinite_keys_come_last() {
+        let mut q = Queue::default();
+        q.grow_to(3);
+        q.push(2, (1.0, 1.0));
+        q.push(0, (Real::INFINITY, Real::INFINITY));
+        q.push(1, (1.0, 1.0));
+        assert_eq!(q.pop(), Some(1));
+        assert_eq!(q.pop(), Some(2));
+        assert_eq!(q.pop(), Some(0));
+    }
+}

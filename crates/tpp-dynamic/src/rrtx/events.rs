@@ -1,0 +1,408 @@
+//! Obstacle events on a tree: [`ObstacleChange`] and [`Rrtx::apply`], RRT^X's `updateObstacles` with the
+//! cost-field changes of eq. (1) (`ALGORITHMS.md` section 4d [P]).
+//!
+//! # Which edges change
+//! With `c = 1/delta^2` a new obstacle raises the cost of every edge whose samples it comes closest to, not
+//! only of the edges it blocks. [`tpp_geom::Space::influence_region`] bounds the points whose clearance
+//! (exact or field) changes, so an edge can change only when its bounding box meets that region. The
+//! vertices whose edges can do so are found with one radius query of the tree's index per change (the
+//! region padded by the longest neighbour edge); then, per edge:
+//!
+//! - a **tree edge** is recomputed at once (its cost is part of the tree's costs). Blocked: the child is an
+//!   orphan root (`propagateDescendants`). Raised: the new cost is set and the child queued (its cost is now
+//!   above `g`, so `update_lmc` looks for a better parent; its children follow through the queue). Lowered
+//!   (a removal): the child is queued to rewire its neighbours (`removeObstacle`);
+//! - any **other edge** only has its cached cost marked stale (or blocked, when the new shape meets it;
+//!   exact continuous test against that shape alone) and is recomputed if a later step looks at it. After an
+//!   addition costs only rise, so non-tree edges cannot break consistency. After a removal they may fall:
+//!   both ends run `update_lmc` (RRT^X `removeObstacle`: "updateLMC(v); if lmc(v) != g(v), verrifyQueue").
+//!
+//! Vertices inside a new obstacle are invalidated (never parents again, out of the tree's index); those
+//! freed by a removal are revalidated and look for a parent. Then `reduce_inconsistency` runs until the
+//! queue is empty.
+//!
+//! Additions only lower clearance (the exact clearance is a minimum over obstacles, and the field is patched
+//! with the same minimum), removals only raise it; a batch mixing both is handled without relying on that.
+
+use tpp_geom::{CostSpace, ObstacleId, PlacedShape, Point, Real, Shape, Space};
+use tpp_trrt::{Tree, VertexId};
+
+use super::{RepairStats, Rrtx, UPDATE};
+use crate::error::DynamicError;
+use crate::graph::{STALE, UNKNOWN};
+
+/// Whether an obstacle appeared or went away.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ChangeKind {
+    /// The obstacle is new in the space.
+    Added,
+    /// The obstacle was removed from the space.
+    Removed,
+}
+
+/// One obstacle event, as [`Rrtx::apply`] takes it: the shape and the box outside which the space's
+/// clearance did not change.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ObstacleChange {
+    /// Added or removed.
+    pub kind: ChangeKind,
+    /// The obstacle.
+    pub shape: Shape,
+    /// Corners `(min, max)` of a box holding every point whose clearance changed: the space's
+    /// `influence_region` of the shape, taken on the space *without* the shape.
+    pub region: (Point, Point),
+}
+
+impl ObstacleChange {
+    /// The change of adding `shape` to `space_before` (call it before adding the shape).
+    pub fn added(space_before: &Space, shape: &Shape) -> Self {
+        Self {
+            kind: ChangeKind::Added,
+            shape: shape.clone(),
+            region: space_before.influence_region(shape),
+        }
+    }
+
+    /// The change of removing `shape` from a space, given that space after the removal.
+    pub fn removed(space_after: &Space, shape: &Shape) -> Self {
+        Self {
+            kind: ChangeKind::Removed,
+            shape: shape.clone(),
+            region: space_after.influence_region(shape),
+        }
+    }
+}
+
+/// Adds `shape` to `space` and returns its id with the change to hand to [`Rrtx::apply`] (the influence
+/// region is taken before the addition, as it must be).
+pub fn add_obstacle(space: &mut Space, shape: &Shape) -> (ObstacleId, ObstacleChange) {
+    let change = ObstacleChange::added(space, shape);
+    (space.add_obstacle(shape), change)
+}
+
+/// Removes obstacle `id` from `space` and returns the change to hand to [`Rrtx::apply`]; `None` when the
+/// obstacle is not there.
+pub fn remove_obstacle(space: &mut Space, id: ObstacleId) -> Option<ObstacleChange> {
+    let shape = space.obstacle(id)?.shape().clone();
+    space.remove_obstacle(id);
+    Some(ObstacleChange::removed(space, &shape))
+}
+
+/// A change prepared for the edge scan.
+struct Changed {
+    kind: ChangeKind,
+    placed: PlacedShape,
+    /// The shape's bounding box grown by the robot radius: segments outside it keep their validity.
+    reach: (Point, Point),
+    /// The influence region joined with `reach`: segments outside it keep their cost.
+    region: (Point, Point),
+}
+
+/// True when the bounding box of segment `a`-`b` meets the box `(lo, hi)`.
+#[inline]
+fn segment_meets_box(a: Point, b: Point, (lo, hi): (Point, Point)) -> bool {
+    a.x.min(b.x) <= hi.x && a.x.max(b.x) >= lo.x && a.y.min(b.y) <= hi.y && a.y.max(b.y) >= lo.y
+}
+
+fn join((a_lo, a_hi): (Point, Point), (b_lo, b_hi): (Point, Point)) -> (Point, Point) {
+    (
+        tpp_geom::point(a_lo.x.min(b_lo.x), a_lo.y.min(b_lo.y)),
+        tpp_geom::point(a_hi.x.max(b_hi.x), a_hi.y.max(b_hi.y)),
+    )
+}
+
+impl Rrtx {
+    /// Applies obstacle events to the tree: RRT^X `updateObstacles` (see the module docs), after which the
+    /// tree is consistent over the neighbour graph in `space` (the space *with* the changes made). Fails only
+    /// when the tree grew since the last [`Rrtx::sync`].
+    ///
+    /// Complexity: one radius query per change, a scan of the edges of the vertices near each change, and
+    /// `reduce_inconsistency` over the vertices whose cost moved (each scans its neighbour list once or
+    /// twice), `O(k log k)` for `k` such vertices.
+    pub fn apply(
+        &mut self,
+        tree: &mut Tree,
+        space: &impl CostSpace,
+        changes: &[ObstacleChange],
+    ) -> Result<RepairStats, DynamicError> {
+        self.check_sync(tree)?;
+        self.stats = RepairStats::default();
+        if changes.is_empty() {
+            return Ok(self.stats);
+        }
+        let rr = space.robot_radius();
+        let changed: Vec<Changed> = changes
+            .iter()
+            .map(|c| {
+                let (lo, hi) = c.shape.bounding_box();
+                let reach = (
+                    tpp_geom::point(lo.x - rr, lo.y - rr),
+                    tpp_geom::point(hi.x + rr, hi.y + rr),
+                );
+                Changed {
+                    kind: c.kind,
+                    placed: PlacedShape::new(&c.shape),
+                    reach,
+                    region: join(c.region, reach),
+                }
+            })
+            .collect();
+        let tighten = changed.iter().all(|c| c.kind == ChangeKind::Added);
+        let region = self.region_vertices(tree, &changed);
+        self.stats.region_vertices = region.len();
+
+        // Vertices inside a new obstacle, and invalid vertices a removal freed.
+        let blocks = |p: Point| {
+            changed
+                .iter()
+                .any(|c| c.kind == ChangeKind::Added && c.placed.distance_to_point(p) <= rr)
+        };
+        let in_reach = |p: Point, kind: ChangeKind| {
+            changed
+                .iter()
+                .any(|c| c.kind == kind && segment_meets_box(p, p, c.reach))
+        };
+        let newly_invalid: Vec<VertexId> = region
+            .iter()
+            .map(|&v| VertexId(v))
+            .filter(|&v| v != VertexId::ROOT && in_reach(tree.point(v), ChangeKind::Added) && blocks(tree.point(v)))
+            .filter(|&v| tighten || !space.segment_valid(tree.point(v), tree.point(v)))
+            .collect();
+        let freed: Vec<VertexId> = if tighten {
+            Vec::new()
+        } else {
+            let candidates = self
+                .invalid
+                .iter()
+                .copied()
+                .filter(|&w| in_reach(tree.point(w), ChangeKind::Removed));
+            candidates
+                .filter(|&w| space.segment_valid(tree.point(w), tree.point(w)))
+                .collect()
+        };
+
+        let mut orphan_roots: Vec<VertexId> = newly_invalid.iter().copied().filter(|&v| tree.is_attached(v)).collect();
+        let mut updates: Vec<(VertexId, Real)> = Vec::new();
+        let mut touched: Vec<u32> = Vec::new();
+        self.scan_edges(
+            tree,
+            space,
+            &changed,
+            &region,
+            &mut orphan_roots,
+            &mut updates,
+            &mut touched,
+        );
+
+        // Orphans first (so no edge update below walks a subtree about to be detached), then invalidation.
+        self.propagate_descendants(tree, &orphan_roots);
+        for &v in &newly_invalid {
+            self.queue.remove(v.0);
+            let done = tree.invalidate(v);
+            debug_assert!(done.is_ok(), "the root is never invalidated");
+            self.g[v.index()] = Real::INFINITY;
+            self.flags[v.index()] = 0;
+            self.invalid.push(v);
+        }
+        self.stats.invalidated = newly_invalid.len();
+
+        let mut raised = Vec::new();
+        for (c, new) in updates {
+            let old = tree.edge_cost(c);
+            // Orphaned children have no parent edge left; their edge is costed again when re-attached.
+            if tree.parent(c).is_some() && tree.set_edge_cost(c, new).is_ok() {
+                if new > old {
+                    self.stats.raised += 1;
+                    raised.push(c);
+                } else {
+                    self.stats.lowered += 1;
+                    self.push(tree, c.0);
+                }
+            }
+        }
+        self.commit_raises(tree, raised);
+
+        if !freed.is_empty() {
+            self.invalid.retain(|w| !freed.contains(w));
+            for &w in &freed {
+                let done = tree.revalidate(w);
+                debug_assert!(done.is_ok(), "an invalid vertex of the tree can be revalidated");
+                for k in 0..self.graph.neighbours(w.0).len() {
+                    let n = self.graph.neighbours(w.0)[k];
+                    self.graph.set_cost(n.edge, UNKNOWN);
+                    touched.push(n.vertex);
+                }
+                touched.push(w.0);
+            }
+            self.stats.revalidated = freed.len();
+        }
+        touched.sort_unstable();
+        touched.dedup();
+        for &v in &touched {
+            let vid = VertexId(v);
+            if tree.is_valid(vid) {
+                self.update_lmc(tree, vid, space);
+                self.flags[v as usize] |= UPDATE;
+                self.push(tree, v);
+            }
+        }
+
+        self.reduce_inconsistency(tree, space);
+        Ok(self.stats)
+    }
+
+    /// Commits the cost rises below the raised tree edges `roots`: every vertex whose cost rose by more than
+    /// `epsilon` gets `g = lmc` and is queued to look for a better parent (`update_lmc`). A rise may be
+    /// committed without telling the neighbours (what they rely on, `cost(u) <= cost(v) + d(v, u)`, only
+    /// gets weaker), and committing it means any later fall below the new `g` is propagated by
+    /// `rewire_neighbors`, even a fall to a value still above the old one that a neighbour had already
+    /// compared against. Rises only grow down a tree path, so the walk stops where one is below `epsilon`.
+    fn commit_raises(&mut self, tree: &Tree, mut stack: Vec<VertexId>) {
+        let eps = self.config.epsilon;
+        self.marks.clear();
+        while let Some(x) = stack.pop() {
+            let i = x.index();
+            let lmc = tree.cost(x);
+            // Costs are never NaN: an infinite cost over an infinite `g` is no rise.
+            if !self.marks.insert(x.0) || lmc <= self.g[i] + eps {
+                continue;
+            }
+            self.g[i] = lmc;
+            self.flags[i] |= UPDATE;
+            self.push(tree, x.0);
+            stack.extend(tree.children(x));
+        }
+    }
+
+    /// The valid vertices whose edges may have a sample in some change's region (the region padded by the
+    /// longest edge), each once, marked in `self.marks`.
+    fn region_vertices(&mut self, tree: &Tree, changed: &[Changed]) -> Vec<u32> {
+        self.marks.clear();
+        let pad = self.graph.max_length();
+        let mut out = Vec::new();
+        let mut near = std::mem::take(&mut self.near);
+        for c in changed {
+            let (lo, hi) = c.region;
+            let (lo, hi) = (
+                tpp_geom::point(lo.x - pad, lo.y - pad),
+                tpp_geom::point(hi.x + pad, hi.y + pad),
+            );
+            let centre = tpp_geom::point(0.5 * (lo.x + hi.x), 0.5 * (lo.y + hi.y));
+            let reach = 0.5 * (hi - lo).norm();
+            tree.within(centre, reach, &mut near);
+            for nb in &near {
+                if segment_meets_box(tree.point(nb.id), tree.point(nb.id), (lo, hi)) && self.marks.insert(nb.id.0) {
+                    out.push(nb.id.0);
+                }
+            }
+        }
+        self.near = near;
+        out
+    }
+
+    /// The per-edge pass of the module docs over the edges of `region` (each edge once).
+    #[allow(clippy::too_many_arguments)]
+    fn scan_edges(
+        &mut self,
+        tree: &Tree,
+        space: &impl CostSpace,
+        changed: &[Changed],
+        region: &[u32],
+        orphan_roots: &mut Vec<VertexId>,
+        updates: &mut Vec<(VertexId, Real)>,
+        touched: &mut Vec<u32>,
+    ) {
+        let rr = space.robot_radius();
+        let tighten = changed.iter().all(|c| c.kind == ChangeKind::Added);
+        for &v in region {
+            let vid = VertexId(v);
+            let pv = tree.point(vid);
+            let parent_v = tree.parent(vid);
+            for k in 0..self.graph.neighbours(v).len() {
+                let n = self.graph.neighbours(v)[k];
+                let (u, e) = (VertexId(n.vertex), n.edge);
+                if u.0 < v && self.marks.contains(u.0) {
+                    continue;
+                }
+                let pu = tree.point(u);
+                if !changed.iter().any(|c| segment_meets_box(pv, pu, c.region)) {
+                    continue;
+                }
+                let near_added = changed
+                    .iter()
+                    .any(|c| c.kind == ChangeKind::Added && segment_meets_box(pv, pu, c.reach));
+                let near_removed = changed
+                    .iter()
+                    .any(|c| c.kind == ChangeKind::Removed && segment_meets_box(pv, pu, c.reach));
+                let blocked_by_new = || {
+                    changed
+                        .iter()
+                        .any(|c| c.kind == ChangeKind::Added && c.placed.distance_to_segment(pv, pu) <= rr)
+                };
+                let child = if parent_v == Some(u) {
+                    Some(vid)
+                } else if tree.parent(u) == Some(vid) {
+                    Some(u)
+                } else {
+                    None
+                };
+                let old = self.graph.cost(e);
+                if let Some(c) = child {
+                    let new = if tighten {
+                        if near_added && blocked_by_new() {
+                            Real::INFINITY
+                        } else {
+                            space.segment_cost(pv, pu)
+                        }
+                    } else if near_added {
+                        space.motion_cost(pv, pu)
+                    } else {
+                        space.segment_cost(pv, pu)
+                    };
+                    self.graph.set_cost(e, new);
+                    self.stats.edges_evaluated += 1;
+                    if !new.is_finite() {
+                        orphan_roots.push(c);
+                    } else if new != tree.edge_cost(c) {
+                        updates.push((c, new));
+                    }
+                    if !tighten {
+                        touched.push(v);
+                        touched.push(u.0);
+                    }
+                    continue;
+                }
+                let unknown = old < 0.0;
+                let new = if old == Real::INFINITY {
+                    if !near_removed {
+                        continue;
+                    }
+                    UNKNOWN
+                } else if unknown {
+                    if tighten && near_added && blocked_by_new() {
+                        Real::INFINITY
+                    } else {
+                        UNKNOWN
+                    }
+                } else if near_added {
+                    if tighten {
+                        if blocked_by_new() {
+                            Real::INFINITY
+                        } else {
+                            STALE
+                        }
+                    } else {
+                        UNKNOWN
+                    }
+                } else {
+                    STALE
+                };
+                self.graph.set_cost(e, new);
+                if !tighten {
+                    touched.push(v);
+                    touched.push(u.0);
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,532 @@
+//! [`Rrtx`]: the RRT^X repair state of one [`Tree`] of `tpp-trrt`, kept in side tables.
+//!
+//! # What it holds
+//! Per vertex, indexed by [`VertexId`]: `g` (the cost last propagated to the neighbours), a flag byte, the
+//! queue handle (a version in [`crate::queue`]), and the parent last seen by [`Rrtx::sync`]; per edge, the
+//! [`crate::graph`] cost cache. The tree's own cost-to-root plays RRT^X's `lmc`: `tpp-trrt` keeps it exact
+//! (`cost(v) = cost(parent) + edge_cost(v)`, re-propagated on every re-parenting), so `lmc` is always the
+//! true cost of the current tree path and never optimistic (I7). Nothing is added to the tree's vertices:
+//! growth in `tpp-trrt` pays nothing for the repair layer.
+//!
+//! # The neighbour graph
+//! All pairs of vertices within `radius` of each other, plus every tree edge and link the state was given
+//! (RRT^X's `N0`: tree edges longer than the radius, made when the tree was small, stay usable). Edges are
+//! costed by the search space's `motion_cost` (`+inf` when blocked), lazily, on first use.
+//!
+//! # Procedures (Otte and Frazzoli 2016, numbered as `ALGORITHMS.md` section 4c)
+//! - [`Rrtx::update_lmc`]: the best parent among the neighbours;
+//! - [`Rrtx::rewire_neighbors`]: offer `v` as the parent of every neighbour it improves;
+//! - [`Rrtx::propagate_descendants`]: orphan whole subtrees (all generations), detach them, and queue their
+//!   non-orphan neighbours;
+//! - [`Rrtx::reduce_inconsistency`]: pop the queue by key `(min(g, lmc), g)`; run `update_lmc` when the
+//!   vertex's cost rose above `g`, `rewire_neighbors` when it fell below, queue the children whose cost
+//!   moved, commit `g = lmc`; until the queue is empty (DA-TPP's "until no further improvements").
+//!
+//! With `epsilon = 0` the result of every repair is exact: each vertex's cost is its Dijkstra distance from
+//! the root over the neighbour graph (proved by the Bellman argument in the crate docs, checked by
+//! [`Rrtx::validate`] and the property tests).
+
+mod events;
+mod validate;
+
+pub use events::{add_obstacle, remove_obstacle, ChangeKind, ObstacleChange};
+pub use validate::RrtxDefect;
+
+use tpp_geom::{CostSpace, Point, Real};
+use tpp_trrt::{Neighbour, Tree, VertexId};
+
+use crate::config::RrtxConfig;
+use crate::error::DynamicError;
+use crate::graph::{is_known, NeighbourGraph, UNKNOWN};
+use crate::queue::Queue;
+
+/// Flag: run `update_lmc` when the vertex is popped.
+const UPDATE: u8 = 1;
+/// Flag: run `rewire_neighbors` when the vertex is popped.
+const REWIRE: u8 = 2;
+/// "No parent" in [`Rrtx::synced_parent`].
+const NO_PARENT: u32 = u32::MAX;
+
+/// What one repair (or sync) did: counts for benchmarks and diagnostics.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RepairStats {
+    /// Vertices near a changed obstacle whose edges were re-examined.
+    pub region_vertices: usize,
+    /// Vertices found inside a new obstacle and invalidated.
+    pub invalidated: usize,
+    /// Invalid vertices freed by a removed obstacle.
+    pub revalidated: usize,
+    /// Vertices orphaned by `propagate_descendants`.
+    pub orphans: usize,
+    /// Tree edges whose cost rose (but stayed finite).
+    pub raised: usize,
+    /// Tree edges whose cost fell.
+    pub lowered: usize,
+    /// Vertices popped from the queue.
+    pub popped: usize,
+    /// Re-parentings made.
+    pub rewired: usize,
+    /// Edge costs evaluated in the space.
+    pub edges_evaluated: usize,
+}
+
+/// Epoch-stamped marks over vertices (scratch, reused without clearing).
+#[derive(Clone, Debug, Default)]
+struct Marks {
+    stamp: Vec<u32>,
+    epoch: u32,
+}
+
+impl Marks {
+    fn grow_to(&mut self, n: usize) {
+        if n > self.stamp.len() {
+            self.stamp.resize(n, 0);
+        }
+    }
+
+    /// Starts a new, empty set.
+    fn clear(&mut self) {
+        self.epoch = self.epoch.wrapping_add(1);
+        if self.epoch == 0 {
+            self.stamp.iter_mut().for_each(|s| *s = 0);
+            self.epoch = 1;
+        }
+    }
+
+    /// Adds `i`; true when it was not in the set.
+    fn insert(&mut self, i: u32) -> bool {
+        let s = &mut self.stamp[i as usize];
+        let new = *s != self.epoch;
+        *s = self.epoch;
+        new
+    }
+
+    fn contains(&self, i: u32) -> bool {
+        self.stamp[i as usize] == self.epoch
+    }
+}
+
+/// The RRT^X repair state of one tree; see the module docs.
+#[derive(Clone, Debug)]
+pub struct Rrtx {
+    config: RrtxConfig,
+    graph: NeighbourGraph,
+    g: Vec<Real>,
+    flags: Vec<u8>,
+    queue: Queue,
+    synced_parent: Vec<u32>,
+    /// The invalid vertices, in the order they were invalidated.
+    invalid: Vec<VertexId>,
+    marks: Marks,
+    near: Vec<Neighbour>,
+    stats: RepairStats,
+}
+
+impl Rrtx {
+    /// The repair state of `tree`: builds the neighbour graph (radius pairs plus the tree's edges) and makes
+    /// the tree consistent over it (a full `reduce_inconsistency`, which only lowers costs: the tree's edges
+    /// are in the graph). The tree's edge costs must be `space`'s `motion_cost` ([`Tree::validate`]).
+    pub fn new(tree: &mut Tree, config: RrtxConfig, space: &impl CostSpace) -> Result<Self, DynamicError> {
+        Self::with_edges(tree, config, space, &[])
+    }
+
+    /// [`Rrtx::new`] with extra neighbour edges `(a, b, cost)` (RRT^X's `N0`: links between trees, edges of
+    /// the trees `T_new` was assembled from), whose costs must be `space`'s `motion_cost`. Entries naming a
+    /// vertex outside the tree, or a vertex twice, are ignored.
+    pub fn with_edges(
+        tree: &mut Tree,
+        config: RrtxConfig,
+        space: &impl CostSpace,
+        extra: &[(VertexId, VertexId, Real)],
+    ) -> Result<Self, DynamicError> {
+        config.validate()?;
+        let mut state = Self {
+            config,
+            graph: NeighbourGraph::default(),
+            g: Vec::new(),
+            flags: Vec::new(),
+            queue: Queue::default(),
+            synced_parent: Vec::new(),
+            invalid: Vec::new(),
+            marks: Marks::default(),
+            near: Vec::new(),
+            stats: RepairStats::default(),
+        };
+        state.extend_graph(tree);
+        for &(a, b, cost) in extra {
+            if a != b && tree.contains(a) && tree.contains(b) {
+                state.set_known_edge(tree, a.0, b.0, cost);
+            }
+        }
+        state.sync_parents(tree);
+        // Every attached vertex, the root too, rewires once (its `g` is +inf): each edge is then checked from
+        // both ends.
+        for v in tree.ids() {
+            if tree.is_valid(v) && tree.is_attached(v) {
+                state.g[v.index()] = Real::INFINITY;
+                state.push(tree, v.0);
+            }
+        }
+        state.reduce_inconsistency(tree, space);
+        Ok(state)
+    }
+
+    /// Brings the state up to date after the tree grew or was rewired by `tpp-trrt` (new vertices get their
+    /// radius edges, new parent edges join the graph) and makes it consistent again. Growth only lowers
+    /// costs and adds vertices, so this is one `reduce_inconsistency` seeded with what changed.
+    pub fn sync(&mut self, tree: &mut Tree, space: &impl CostSpace) -> RepairStats {
+        self.stats = RepairStats::default();
+        let old = self.g.len();
+        self.extend_graph(tree);
+        self.sync_parents(tree);
+        let eps = self.config.epsilon;
+        for v in tree.ids() {
+            let i = v.index();
+            if !tree.is_valid(v) {
+                continue;
+            }
+            let l = tree.cost(v);
+            if i >= old {
+                self.flags[i] |= UPDATE;
+                self.push(tree, v.0);
+            } else if self.g[i] > l + eps || l > self.g[i] + eps {
+                self.push(tree, v.0);
+            }
+        }
+        self.reduce_inconsistency(tree, space);
+        self.stats
+    }
+
+    /// Covers the tree's new vertices: side tables, and radius edges to every older vertex (valid ones
+    /// through the tree's index, invalid ones from the invalid list, since the index omits them).
+    fn extend_graph(&mut self, tree: &Tree) {
+        let old = self.g.len();
+        let n = tree.len();
+        if n <= old {
+            return;
+        }
+        self.g.resize(n, Real::INFINITY);
+        self.g[0] = 0.0;
+        self.flags.resize(n, 0);
+        self.synced_parent.resize(n, NO_PARENT);
+        self.queue.grow_to(n);
+        self.marks.grow_to(n);
+        self.graph.grow_to(n);
+        let r = self.config.radius;
+        let mut near = std::mem::take(&mut self.near);
+        for i in old..n {
+            let v = VertexId(i as u32);
+            if !tree.is_valid(v) {
+                self.invalid.push(v);
+                continue;
+            }
+            let p = tree.point(v);
+            tree.within(p, r, &mut near);
+            for nb in &near {
+                if nb.id.0 < v.0 {
+                    self.graph.add_edge(v.0, nb.id.0, nb.distance, UNKNOWN);
+                }
+            }
+            for k in 0..self.invalid.len() {
+                let w = self.invalid[k];
+                let d = (tree.point(w) - p).norm();
+                if w.0 < v.0 && d <= r {
+                    self.graph.add_edge(v.0, w.0, d, UNKNOWN);
+                }
+            }
+        }
+        self.near = near;
+    }
+
+    /// Puts every parent edge that changed since the last look into the graph, with the tree's cost.
+    fn sync_parents(&mut self, tree: &Tree) {
+        for v in tree.ids() {
+            let p = tree.parent(v).map_or(NO_PARENT, |p| p.0);
+            if p != self.synced_parent[v.index()] {
+                if p != NO_PARENT {
+                    self.set_known_edge(tree, v.0, p, tree.edge_cost(v));
+                }
+                self.synced_parent[v.index()] = p;
+            }
+        }
+    }
+
+    /// Adds the edge `a`-`b` if missing and records `cost` as its known cost.
+    fn set_known_edge(&mut self, tree: &Tree, a: u32, b: u32, cost: Real) {
+        let e = match self.graph.find_edge(a, b) {
+            Some(e) => e,
+            None => {
+                let length = (tree.point(VertexId(a)) - tree.point(VertexId(b))).norm();
+                self.graph.add_edge(a, b, length, cost)
+            }
+        };
+        self.graph.set_cost(e, cost);
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &RrtxConfig {
+        &self.config
+    }
+
+    /// The neighbour radius, metres.
+    pub fn radius(&self) -> Real {
+        self.config.radius
+    }
+
+    /// Vertices covered by the side tables.
+    pub fn len(&self) -> usize {
+        self.g.len()
+    }
+
+    /// True when the state covers no vertex (never after construction: the root is covered).
+    pub fn is_empty(&self) -> bool {
+        self.g.is_empty()
+    }
+
+    /// Undirected edges of the neighbour graph.
+    pub fn edge_count(&self) -> usize {
+        self.graph.edge_count()
+    }
+
+    /// Every edge of the neighbour graph as `(a, b)` with `a < b`, in the order they were added.
+    pub fn edges(&self) -> impl Iterator<Item = (VertexId, VertexId)> + '_ {
+        self.graph.edges().iter().map(|e| (VertexId(e.a), VertexId(e.b)))
+    }
+
+    /// The neighbours of `v` in the graph. Panics when `v` is not covered.
+    pub fn neighbours(&self, v: VertexId) -> impl Iterator<Item = VertexId> + '_ {
+        self.graph.neighbours(v.0).iter().map(|n| VertexId(n.vertex))
+    }
+
+    /// RRT^X's `g` of `v`: the cost last propagated to its neighbours (equal to the tree's cost after every
+    /// repair when `epsilon = 0`). Panics when `v` is not covered.
+    pub fn g(&self, v: VertexId) -> Real {
+        self.g[v.index()]
+    }
+
+    /// Vertices currently invalid (inside an obstacle), in the order they were invalidated.
+    pub fn invalid_vertices(&self) -> &[VertexId] {
+        &self.invalid
+    }
+
+    /// What the last repair or sync did.
+    pub fn stats(&self) -> RepairStats {
+        self.stats
+    }
+
+    /// Bytes held by the side tables and the graph.
+    pub fn memory_bytes(&self) -> usize {
+        self.graph.memory_bytes()
+            + self.g.capacity() * 8
+            + self.flags.capacity()
+            + self.queue.memory_bytes()
+            + self.synced_parent.capacity() * 4
+            + self.invalid.capacity() * 4
+            + self.marks.stamp.capacity() * 4
+    }
+
+    /// Fails unless the state covers exactly the tree's vertices.
+    fn check_sync(&self, tree: &Tree) -> Result<(), DynamicError> {
+        if tree.len() == self.g.len() {
+            Ok(())
+        } else {
+            Err(DynamicError::OutOfSync {
+                tree: tree.len(),
+                state: self.g.len(),
+            })
+        }
+    }
+
+    /// Queues `v` under its current key `(min(g, lmc), g)` (RRT^X's `verrifyQueue`).
+    fn push(&mut self, tree: &Tree, v: u32) {
+        let g = self.g[v as usize];
+        let lmc = tree.cost(VertexId(v));
+        self.queue.push(v, (g.min(lmc), g));
+    }
+
+    /// The search cost of edge `e` between the points `a` and `b`, evaluated and cached when not known.
+    fn edge_cost(&mut self, e: u32, a: Point, b: Point, space: &impl CostSpace) -> Real {
+        let c = self.graph.cost(e);
+        if is_known(c) {
+            return c;
+        }
+        // A stale edge is known to be valid: only its cost changed.
+        let d = if c.is_nan() {
+            space.segment_cost(a, b)
+        } else {
+            space.motion_cost(a, b)
+        };
+        self.graph.set_cost(e, d);
+        self.stats.edges_evaluated += 1;
+        d
+    }
+
+    /// Makes `parent` the parent of `v` over an edge of cost `d`. Callers only offer strict improvements,
+    /// `cost(parent) + d < cost(v)`, so `parent` cannot descend from `v` (descendants cost at least as much
+    /// as `v`, edge costs being positive) and the tree accepts the change.
+    fn reparent(&mut self, tree: &mut Tree, v: u32, parent: VertexId, d: Real) {
+        let done = tree.reparent(VertexId(v), parent, d);
+        debug_assert!(done.is_ok(), "a strict improvement is a valid re-parenting: {done:?}");
+        if done.is_ok() {
+            self.stats.rewired += 1;
+        }
+    }
+
+    /// RRT^X `updateLMC(v)`: re-parents `v` to the neighbour `u` minimising `cost(u) + d(u, v)` when that is
+    /// below `v`'s cost. Candidates are pruned by the lower bound `cost(u) + w_b |u - v|` before an unknown
+    /// edge is evaluated. Never for the root.
+    pub fn update_lmc(&mut self, tree: &mut Tree, v: VertexId, space: &impl CostSpace) {
+        if v == VertexId::ROOT || !tree.is_valid(v) {
+            return;
+        }
+        let w_b = space.cost_params().w_b;
+        let pv = tree.point(v);
+        let mut best = tree.cost(v);
+        let mut choice = None;
+        for k in 0..self.graph.neighbours(v.0).len() {
+            let n = self.graph.neighbours(v.0)[k];
+            let u = VertexId(n.vertex);
+            // Invalid and orphaned vertices have an infinite cost and fail this test (costs are never NaN).
+            let lu = tree.cost(u);
+            if lu >= best {
+                continue;
+            }
+            let c = self.graph.cost(n.edge);
+            let d = if is_known(c) {
+                c
+            } else {
+                let pu = tree.point(u);
+                if lu + w_b * (pu - pv).norm() >= best {
+                    continue;
+                }
+                self.edge_cost(n.edge, pu, pv, space)
+            };
+            if lu + d < best {
+                best = lu + d;
+                choice = Some((u, d));
+            }
+        }
+        if let Some((u, d)) = choice {
+            self.reparent(tree, v.0, u, d);
+        }
+    }
+
+    /// RRT^X `rewireNeighbors(v)`: every neighbour `u` (not `v`'s parent) with `cost(v) + d(v, u) < cost(u)`
+    /// is re-parented to `v` and queued.
+    pub fn rewire_neighbors(&mut self, tree: &mut Tree, v: VertexId, space: &impl CostSpace) {
+        let lv = tree.cost(v);
+        if !lv.is_finite() || !tree.is_valid(v) {
+            return;
+        }
+        let w_b = space.cost_params().w_b;
+        let pv = tree.point(v);
+        let parent = tree.parent(v);
+        for k in 0..self.graph.neighbours(v.0).len() {
+            let n = self.graph.neighbours(v.0)[k];
+            let u = VertexId(n.vertex);
+            if u == VertexId::ROOT || Some(u) == parent || !tree.is_valid(u) {
+                continue;
+            }
+            let lu = tree.cost(u);
+            if lv >= lu {
+                continue;
+            }
+            let c = self.graph.cost(n.edge);
+            let d = if is_known(c) {
+                c
+            } else {
+                let pu = tree.point(u);
+                if lv + w_b * (pu - pv).norm() >= lu {
+                    continue;
+                }
+                self.edge_cost(n.edge, pv, pu, space)
+            };
+            if lv + d < lu {
+                self.reparent(tree, u.0, v, d);
+                self.push(tree, u.0);
+            }
+        }
+    }
+
+    /// RRT^X `propagateDescendants`, for the orphan roots `roots`: (1) closes the set under children, all
+    /// generations, taking each orphan out of the queue; (2) detaches every orphan, leaves first, with
+    /// `g = lmc = +inf`; (3) queues every valid, attached neighbour of an orphan for rewiring. Returns the
+    /// orphans found.
+    pub fn propagate_descendants(&mut self, tree: &mut Tree, roots: &[VertexId]) -> usize {
+        self.marks.clear();
+        let mut orphans: Vec<u32> = Vec::new();
+        for &r in roots {
+            if r != VertexId::ROOT && tree.contains(r) && self.marks.insert(r.0) {
+                orphans.push(r.0);
+            }
+        }
+        let mut i = 0;
+        while i < orphans.len() {
+            let v = VertexId(orphans[i]);
+            for c in tree.children(v) {
+                if self.marks.insert(c.0) {
+                    orphans.push(c.0);
+                }
+            }
+            i += 1;
+        }
+        // Leaves first: each detach then moves a single vertex, so the whole pass is linear.
+        for &o in orphans.iter().rev() {
+            self.queue.remove(o);
+            let detached = tree.detach(VertexId(o));
+            debug_assert!(detached.is_ok(), "orphans are non-root vertices of the tree");
+            self.g[o as usize] = Real::INFINITY;
+            self.flags[o as usize] = 0;
+        }
+        for &o in &orphans {
+            for k in 0..self.graph.neighbours(o).len() {
+                let u = self.graph.neighbours(o)[k].vertex;
+                let uid = VertexId(u);
+                if tree.is_valid(uid) && tree.is_attached(uid) && !self.marks.contains(u) {
+                    self.flags[u as usize] |= REWIRE;
+                    self.push(tree, u);
+                }
+            }
+        }
+        self.stats.orphans += orphans.len();
+        orphans.len()
+    }
+
+    /// RRT^X `reduceInconsistency`, run until the queue is empty; see the module docs.
+    pub fn reduce_inconsistency(&mut self, tree: &mut Tree, space: &impl CostSpace) {
+        while let Some(v) = self.queue.pop() {
+            self.process(tree, VertexId(v), space);
+        }
+        self.queue.compact();
+    }
+
+    /// One popped vertex: `update_lmc` if its cost rose above `g` (or it was flagged), `rewire_neighbors` if
+    /// it fell below (or it was flagged), children whose cost moved are queued, then `g = lmc`.
+    fn process(&mut self, tree: &mut Tree, v: VertexId, space: &impl CostSpace) {
+        let i = v.index();
+        let flags = std::mem::take(&mut self.flags[i]);
+        if !tree.is_valid(v) {
+            return;
+        }
+        self.stats.popped += 1;
+        let eps = self.config.epsilon;
+        if flags & UPDATE != 0 || tree.cost(v) > self.g[i] + eps {
+            self.update_lmc(tree, v, space);
+        }
+        let lmc = tree.cost(v);
+        if flags & REWIRE != 0 || self.g[i] > lmc + eps {
+            self.rewire_neighbors(tree, v, space);
+        }
+        let t: &Tree = tree;
+        for child in t.children(v) {
+            let (g, l) = (self.g[child.index()], t.cost(child));
+            if g > l + eps || l > g + eps {
+                self.push(t, child.0);
+            }
+        }
+        self.g[i] = lmc;
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,163 @@
+//! Global re-planning (paper IV-B) under random sequences of permanent obstacles, tree growth and robot
+//! positions: every landmark tree keeps its invariants and equals Dijkstra over its neighbour graph, the
+//! forest's own invariants hold (links free and costed, pair costs achieved), every pair path and every
+//! path to the temporary landmark is valid with its cost equal to a recomputation, and missing paths are
+//! infinite.
+
+mod common;
+
+use std::collections::BTreeSet;
+
+use common::*;
+use proptest::prelude::*;
+use rand::SeedableRng;
+use tpp_dynamic::{add_obstacle, polyline_cost, remove_obstacle, GlobalReplanner};
+use tpp_geom::{point, ObstacleId, Real, Space};
+use tpp_trrt::{ChaCha8Rng, LandmarkIndex, MultiTree};
+
+const LANDMARKS: [(Real, Real); 3] = [(2.0, 2.0), (18.0, 18.0), (2.0, 18.0)];
+
+#[derive(Clone, Debug)]
+enum Op {
+    Add(ObstacleSpec, (Real, Real)),
+    Remove(usize, (Real, Real)),
+    Grow(u64),
+}
+
+fn op() -> impl Strategy<Value = Op> {
+    let robot = (1.0..19.0f64, 1.0..19.0f64);
+    prop_oneof![
+        3 => (obstacle_spec(), robot.clone()).prop_map(|(s, r)| Op::Add(s, r)),
+        1 => (0usize..4, robot).prop_map(|(k, r)| Op::Remove(k, r)),
+        1 => (20u64..150).prop_map(Op::Grow),
+    ]
+}
+
+fn record_n0(multi: &MultiTree, n0: &mut [BTreeSet<(u32, u32)>]) {
+    for (i, set) in n0.iter_mut().enumerate() {
+        set.extend(parent_edges(multi.tree(LandmarkIndex::from_index(i))));
+    }
+}
+
+fn check(replanner: &GlobalReplanner, multi: &mut MultiTree, n0: &[BTreeSet<(u32, u32)>], space: &Space) {
+    replanner.validate(multi, space).unwrap();
+    multi.validate(space).unwrap();
+    for (i, set) in n0.iter().enumerate() {
+        let l = LandmarkIndex::from_index(i);
+        let state = replanner.state(l).expect("a state per tree");
+        check_oracle(
+            multi.tree(l),
+            &expected_edges(multi.tree(l), state.radius(), set),
+            space,
+        )
+        .unwrap();
+    }
+    for a in 0..LANDMARKS.len() {
+        for b in a + 1..LANDMARKS.len() {
+            let (la, lb) = (LandmarkIndex::from_index(a), LandmarkIndex::from_index(b));
+            if let Some(p) = multi.search_path(la, lb) {
+                assert!(space.score_path(&p.points).valid, "pair ({a}, {b}) has a blocked path");
+                assert!(
+                    close(p.cost, polyline_cost(&p.points, space)),
+                    "pair ({a}, {b}) cost mismatch"
+                );
+            }
+        }
+    }
+}
+
+fn scenario(seed: u64, ops: &[Op]) {
+    let landmarks: Vec<_> = LANDMARKS.iter().map(|&(x, y)| point(x, y)).collect();
+    let mut space = world(seed, 2, &landmarks);
+    let mut multi = grown_forest(&space, &landmarks, 600, seed);
+    let mut n0 = vec![BTreeSet::new(); landmarks.len()];
+    record_n0(&multi, &mut n0);
+    let mut replanner = GlobalReplanner::new(&mut multi, 0.0, &space).unwrap();
+    check(&replanner, &mut multi, &n0, &space);
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5eed);
+    let mut added: Vec<ObstacleId> = Vec::new();
+    for op in ops {
+        let (change, robot) = match op {
+            Op::Grow(k) => {
+                multi.run_iterations(*k, &space, &mut rng);
+                continue;
+            }
+            Op::Add(spec, robot) => {
+                let path = multi
+                    .search_path(LandmarkIndex(0), LandmarkIndex(1))
+                    .map(|p| p.points)
+                    .unwrap_or_default();
+                let shape = spec.shape(&path);
+                let q = point(robot.0, robot.1);
+                let mut keep = landmarks.clone();
+                keep.push(q);
+                if !keeps_free(&space, &shape, &keep) {
+                    continue;
+                }
+                let (id, change) = add_obstacle(&mut space, &shape);
+                added.push(id);
+                (change, q)
+            }
+            Op::Remove(k, robot) => {
+                if added.is_empty() || !space.is_free(point(robot.0, robot.1)) {
+                    continue;
+                }
+                let id = added.remove(k % added.len());
+                (
+                    remove_obstacle(&mut space, id).expect("present"),
+                    point(robot.0, robot.1),
+                )
+            }
+        };
+        record_n0(&multi, &mut n0);
+        let result = replanner.replan(&mut multi, &space, &space, &[change], robot).unwrap();
+        check(&replanner, &mut multi, &n0, &space);
+        assert_eq!(result.temporary.paths.len(), landmarks.len());
+        for (i, p) in result.temporary.paths.iter().enumerate() {
+            assert_eq!(p.landmark, LandmarkIndex::from_index(i));
+            if p.cost.is_finite() {
+                assert_eq!(p.points.first(), Some(&landmarks[i]));
+                assert_eq!(p.points.last(), Some(&robot));
+                assert!(space.score_path(&p.points).valid);
+                assert!(close(p.cost, polyline_cost(&p.points, &space)));
+            } else {
+                assert!(p.points.is_empty());
+                let t = multi.tree(p.landmark);
+                assert!(t
+                    .ids()
+                    .all(|v| !t.cost(v).is_finite() || !space.segment_valid(robot, t.point(v))));
+            }
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 8, ..ProptestConfig::default() })]
+
+    #[test]
+    fn global_replanning_keeps_every_invariant(seed in 0u64..10_000, ops in prop::collection::vec(op(), 1..6)) {
+        scenario(seed, &ops);
+    }
+}
+
+#[test]
+fn a_wall_between_two_landmarks_raises_their_pair_cost() {
+    let landmarks: Vec<_> = LANDMARKS.iter().map(|&(x, y)| point(x, y)).collect();
+    let mut space = world(3, 0, &landmarks);
+    let mut multi = grown_forest(&space, &landmarks, 1500, 3);
+    let mut replanner = GlobalReplanner::new(&mut multi, 0.0, &space).unwrap();
+    let (a, b) = (LandmarkIndex(0), LandmarkIndex(1));
+    let before = multi.pair_cost(a, b).expect("connected in an empty world");
+    let wall = tpp_geom::Shape::Rect {
+        min: point(6.0, 9.0),
+        max: point(14.0, 11.0),
+    };
+    let (_, change) = add_obstacle(&mut space, &wall);
+    let robot = point(5.0, 3.0);
+    let result = replanner.replan(&mut multi, &space, &space, &[change], robot).unwrap();
+    let after = multi.pair_cost(a, b).expect("still connected around the wall");
+    assert!(after > before, "{after} <= {before}");
+    assert!(result.temporary.cost(a).is_finite() && result.temporary.cost(a) < result.temporary.cost(b));
+    replanner.validate(&multi, &space).unwrap();
+    multi.validate(&space).unwrap();
+}

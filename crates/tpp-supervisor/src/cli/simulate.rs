@@ -1,0 +1,135 @@
+//! `da-tpp simulate WORLD [--seed K] [--trace FILE] [--svg FILE] [--time SECS] [--task-planner P]
+//! [--realtime]`: the full DA-TPP in simulation (`CONTRACTS.md` sections 2 and 5).
+//!
+//! Prints a summary on stdout; `--trace FILE` writes the trace JSON of section 5 (`-` for stdout, then the
+//! summary goes to stderr); `--svg FILE` draws the run over the world: the initial plan, the driven path,
+//! the unknown obstacles, and where local corrections and global re-plans happened. Simulated time runs as
+//! fast as the machine allows and the run replays exactly for the same world, flags and seed (time fields
+//! aside); `--realtime` paces it to the wall clock instead (not reproducible). Exit code 0 when the mission
+//! was completed with every task done, 3 when it could not be (a task landmark no path reaches, or a robot
+//! with no way forward); the trace is written either way.
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+use clap::Args;
+use tpp_geom::World;
+
+use super::common::load_world_arg;
+use super::planning::{print_stdout, write_output, PlanningArgs};
+use super::{CliError, CliResult, EXIT_NO_PLAN, EXIT_OK};
+use crate::defaults::SIM_ITERATIONS_PER_SECOND;
+use crate::sim::trace::EventKind;
+use crate::sim::{simulate, SimConfig, SimOutcome};
+use crate::solver::TaskSolver;
+use crate::svg::plan::MovePath;
+use crate::svg::run::{draw_run, RunOverlay};
+use crate::svg::{render_world, RenderOptions};
+
+/// Arguments of `da-tpp simulate`.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    /// The world file (TOML).
+    pub world: PathBuf,
+    /// Budget of the initial plan, seed and task planner.
+    #[command(flatten)]
+    pub planning: PlanningArgs,
+    /// Write the trace JSON (CONTRACTS.md section 5) to this file (`-` for stdout).
+    #[arg(long, value_name = "FILE")]
+    pub trace: Option<PathBuf>,
+    /// Draw the run over the world into this SVG file.
+    #[arg(long, value_name = "FILE")]
+    pub svg: Option<PathBuf>,
+    /// Pace simulated time to the wall clock; the path layer grows for whatever time each tick leaves (NOT
+    /// reproducible).
+    #[arg(long)]
+    pub realtime: bool,
+    /// Multi-tree iterations granted per simulated second (the anytime loop's work rate).
+    #[arg(long, value_name = "N", default_value_t = SIM_ITERATIONS_PER_SECOND)]
+    pub iterations_per_second: u64,
+}
+
+/// Runs `da-tpp simulate`.
+pub fn run(args: &SimulateArgs) -> CliResult {
+    let world = load_world_arg(&args.world)?;
+    let base = args.planning.config(&world)?;
+    if args.iterations_per_second > 10_000_000 {
+        return Err(CliError::bad_input(format!(
+            "--iterations-per-second {} is out of range: allowed 0 to 10000000",
+            args.iterations_per_second
+        )));
+    }
+    let solver = TaskSolver::new(args.planning.task_planner.into(), base.seed);
+    let config = SimConfig { iterations_per_second: args.iterations_per_second, realtime: args.realtime, ..SimConfig::new(base) };
+    let out = simulate(&world, &config, &solver).map_err(|e| CliError::failure(e.to_string()))?;
+    let json = out.trace.to_json_string();
+    if let Some(file) = &args.svg {
+        write_output(file, &run_svg(&world, &out), "SVG")?;
+    }
+    let text = summary(&out);
+    match &args.trace {
+        Some(file) if file.as_os_str() == "-" => {
+            print_stdout(&json)?;
+            eprint!("{text}");
+        }
+        Some(file) => {
+            write_output(file, &json, "trace")?;
+            print_stdout(&text)?;
+        }
+        None => print_stdout(&text)?,
+    }
+    let done = out.trace.completed && out.trace.unreachable.is_empty();
+    Ok(if done { EXIT_OK } else { EXIT_NO_PLAN })
+}
+
+/// The SVG of a run over `world`.
+pub fn run_svg(world: &World, out: &SimOutcome) -> String {
+    let mut scene = render_world(world, &RenderOptions::default());
+    let planned: Vec<MovePath> = out
+        .initial
+        .moves()
+        .map(|m| MovePath { from: m.from.name(world).to_string(), to: world.landmark(m.to).name.clone(), path: m.path.clone() })
+        .collect();
+    let overlay = RunOverlay {
+        planned: &planned,
+        executed: &out.executed,
+        events: &out.trace.events,
+        discovered: &out.trace.discovered,
+    };
+    draw_run(&mut scene, world, &overlay);
+    scene.to_string()
+}
+
+fn summary(out: &SimOutcome) -> String {
+    let t = &out.trace;
+    let count = |k: EventKind| t.events_of(k).count();
+    let mut s = String::new();
+    let status = if t.completed { "completed" } else { "NOT completed" };
+    let _ = writeln!(
+        s,
+        "simulated \"{}\" (seed {}): {status} in {:.1} s simulated, {}/{} tasks, {} collisions",
+        t.world, t.seed, t.mission_duration, t.tasks_done, t.tasks_total, t.collisions
+    );
+    let _ = writeln!(
+        s,
+        "driven: cost {:.3}, length {:.3} m (initial plan: cost {:.3}, length {:.3} m)",
+        t.executed_cost,
+        t.executed_length,
+        out.initial.total_cost(),
+        out.initial.total_length()
+    );
+    let _ = writeln!(
+        s,
+        "events: {} obstacles detected, {} local corrections, {} global re-plans, {} anytime improvements, {} task re-plans",
+        count(EventKind::ObstacleDetected),
+        count(EventKind::LocalCorrection),
+        count(EventKind::GlobalReplan),
+        count(EventKind::AnytimeImprovement),
+        count(EventKind::TaskReplan)
+    );
+    let _ = writeln!(s, "path layer: {} iterations; wall time {:.2} s", t.iterations, t.wall_time_s);
+    if !t.unreachable.is_empty() {
+        let _ = writeln!(s, "unreachable: {}", t.unreachable.join(", "));
+    }
+    s
+}

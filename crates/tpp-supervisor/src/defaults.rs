@@ -1,0 +1,63 @@
+//! Every default of the supervisor in one place, with its unit and where it comes from.
+//!
+//! # Work, not wall time
+//! `CONTRACTS.md` section 2 demands the same output, byte for byte, for the same world, flags and seed. A
+//! planning budget in wall-clock seconds cannot give that (a busy machine runs fewer iterations), so budgets
+//! are counted in multi-tree iterations: `--time SECS` buys `SECS * NOMINAL_ITERATIONS_PER_SECOND` iterations,
+//! the path layer's measured throughput on the 100 m cluttered fixture (release build, one core of the
+//! development machine, see `docs/PERFORMANCE.md`). `--wall-clock` turns that back into a real time budget,
+//! which is not reproducible. The simulator grants the planner a fixed number of iterations per simulated
+//! second for the same reason.
+
+use tpp_geom::Real;
+
+/// Multi-tree iterations one second of `--time` buys: the throughput of the multi-tree T-RRT* measured on
+/// `fixtures/cluttered-100.toml` over its first 20 000 iterations (release build, see `docs/PERFORMANCE.md`).
+pub const NOMINAL_ITERATIONS_PER_SECOND: u64 = 60_000;
+
+/// Default path-planning budget of `da-tpp plan` and `da-tpp simulate`, in seconds of `--time`.
+pub const DEFAULT_TIME_S: Real = 1.0;
+
+/// The planner keeps iterating past its budget until the landmark graph is connected, but stops at this
+/// many times the budget; pairs still unconnected then stay infinite.
+pub const CONNECT_CAP_FACTOR: u64 = 20;
+
+/// The budget behind the cap is at least this many iterations, so `--time 0` ("stop as soon as connected")
+/// still has a cap.
+pub const MIN_CAP_BASE_ITERATIONS: u64 = 2_000;
+
+/// Iterations run between two looks at connectivity while the base planner waits for it.
+pub const CONNECT_CHUNK_ITERATIONS: u64 = 64;
+
+/// Largest `--time` accepted, seconds (a day).
+pub const MAX_TIME_S: Real = 86_400.0;
+
+/// Multi-tree iterations the simulator grants the path layer per simulated second (the anytime loop's
+/// work rate; fixed so that a run replays exactly).
+pub const SIM_ITERATIONS_PER_SECOND: u64 = 400;
+
+/// Length of one simulator tick, simulated seconds: the robot moves, the laser scans and the planner works
+/// once per tick.
+pub const SIM_TICK_S: Real = 0.2;
+
+/// A tick never moves the robot farther than this, metres (fast robots get shorter ticks).
+pub const SIM_MAX_TICK_DISTANCE: Real = 0.25;
+
+/// The anytime loop looks at the improvements of the path layer once every this many simulated seconds.
+pub const ANYTIME_PERIOD_S: Real = 2.0;
+
+/// When the robot has no valid way forward it waits, letting the trees grow, for at most this many
+/// simulated seconds before it gives up (the trace then says `completed: false`).
+pub const SIM_WAIT_LIMIT_S: Real = 30.0;
+
+/// A simulation stops, incomplete, after this many simulated seconds per metre of the bounds' diagonal
+/// (a guard against a robot that never arrives; 20 s per metre is far beyond any sane mission at 1 m/s).
+pub const SIM_TIME_LIMIT_PER_METRE: Real = 20.0;
+
+/// Name of the temporary landmark at the robot's position after a global re-plan (a suffix is added when a
+/// landmark of the world already has this name).
+pub const TEMPORARY_LANDMARK_NAME: &str = "robot";
+
+/// Longest an external task planner (LPG-td, ENHSP, Metric-FF) may run before it is killed and the native
+/// solver answers instead, seconds.
+pub const EXTERNAL_PLANNER_TIME_LIMIT_S: Real = 30.0;

@@ -1,0 +1,475 @@
+//! `da-tpp generate` and `da-tpp render` end to end: output, determinism, exit codes, and SVG that is
+//! well-formed XML with every landmark label and the unknown-obstacle style.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+use tpp_geom::generate::{generate, GeneratorConfig, Layout, WorldKind};
+use tpp_geom::io::{as_written, parse_world};
+
+fn da_tpp(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_da-tpp"))
+        .args(args)
+        .output()
+        .expect("da-tpp runs")
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+/// A small XML well-formedness check, enough for the SVG we write: one root element, properly nested and
+/// closed tags, quoted attributes without `<` and without repeats, and `&` only in the five predefined
+/// entities or character references. Returns the element names in document order.
+fn well_formed(xml: &str) -> Result<Vec<String>, String> {
+    fn check_entities(text: &str) -> Result<(), String> {
+        let mut rest = text;
+        while let Some(i) = rest.find('&') {
+            let after = &rest[i + 1..];
+            let end = after
+                .find(';')
+                .ok_or_else(|| format!("unterminated entity near {:?}", &rest[i..]))?;
+            let name = &after[..end];
+            let ok = matches!(name, "amp" | "lt" | "gt" | "quot" | "apos")
+                || name
+                    .strip_prefix("#x")
+                    .is_some_and(|h| !h.is_empty() && h.chars().all(|c| c.is_ascii_hexdigit()))
+                || name
+                    .strip_prefix('#')
+                    .is_some_and(|d| !d.is_empty() && d.chars().all(|c| c.is_ascii_digit()));
+            if !ok {
+                return Err(format!("bad entity &{name};"));
+            }
+            rest = &after[end + 1..];
+        }
+        Ok(())
+    }
+    let is_name_start = |c: char| c.is_ascii_alphabetic() || c == '_' || c == ':';
+    let is_name_char = |c: char| c.is_ascii_alphanumeric() || "_:.-".contains(c);
+    let mut s = xml.trim_start();
+    if let Some(rest) = s.strip_prefix("<?xml") {
+        let end = rest.find("?>").ok_or("unterminated XML declaration")?;
+        s = &rest[end + 2..];
+    }
+    let mut stack: Vec<String> = Vec::new();
+    let mut names = Vec::new();
+    let mut roots = 0;
+    loop {
+        let lt = s.find('<').unwrap_or(s.len());
+        let text = &s[..lt];
+        if stack.is_empty() && !text.trim().is_empty() {
+            return Err(format!("text outside the root: {text:?}"));
+        }
+        check_entities(text)?;
+        if lt == s.len() {
+            break;
+        }
+        s = &s[lt..];
+        if let Some(rest) = s.strip_prefix("<!--") {
+            let end = rest.find("-->").ok_or("unterminated comment")?;
+            s = &rest[end + 3..];
+        } else if let Some(rest) = s.strip_prefix("</") {
+            let end = rest.find('>').ok_or("unterminated end tag")?;
+            let name = rest[..end].trim_end();
+            match stack.pop() {
+                Some(open) if open == name => {}
+                other => return Err(format!("</{name}> closes {other:?}")),
+            }
+            s = &rest[end + 1..];
+        } else {
+            let rest = &s[1..];
+            let name_len = rest.find(|c: char| !is_name_char(c)).unwrap_or(rest.len());
+            let name = &rest[..name_len];
+            if !name.starts_with(is_name_start) {
+                return Err(format!("bad tag name {name:?}"));
+            }
+            if stack.is_empty() {
+                roots += 1;
+            }
+            names.push(name.to_string());
+            let mut r = &rest[name_len..];
+            let mut attrs: Vec<&str> = Vec::new();
+            loop {
+                let trimmed = r.trim_start();
+                let had_space = trimmed.len() < r.len();
+                r = trimmed;
+                if let Some(after) = r.strip_prefix("/>") {
+                    r = after;
+                    break;
+                }
+                if let Some(after) = r.strip_prefix('>') {
+                    stack.push(name.to_string());
+                    r = after;
+                    break;
+                }
+                if !had_space {
+                    return Err(format!("attributes of <{name}> need a space before them"));
+                }
+                let eq = r
+                    .find('=')
+                    .ok_or_else(|| format!("attribute without value in <{name}>"))?;
+                let attr = r[..eq].trim_end();
+                if attr.is_empty() || !attr.starts_with(is_name_start) || !attr.chars().all(is_name_char) {
+                    return Err(format!("bad attribute name {attr:?} in <{name}>"));
+                }
+                if attrs.contains(&attr) {
+                    return Err(format!("repeated attribute {attr} in <{name}>"));
+                }
+                attrs.push(attr);
+                let v = r[eq + 1..].trim_start();
+                let quote = v
+                    .chars()
+                    .next()
+                    .filter(|q| *q == '"' || *q == '\'')
+                    .ok_or("unquoted attribute")?;
+                let close = v[1..].find(quote).ok_or("unterminated attribute")?;
+                let value = &v[1..1 + close];
+                if value.contains('<') {
+                    return Err(format!("'<' in attribute {attr}"));
+                }
+                check_entities(value)?;
+                r = &v[close + 2..];
+            }
+            s = r;
+        }
+    }
+    if !stack.is_empty() {
+        return Err(format!("unclosed elements {stack:?}"));
+    }
+    if roots != 1 {
+        return Err(format!("{roots} root elements"));
+    }
+    Ok(names)
+}
+
+#[test]
+fn the_well_formedness_check_can_fail() {
+    assert!(well_formed(r#"<?xml version="1.0"?><svg a="1"><g><text>x &amp; y</text></g></svg>"#).is_ok());
+    for bad in [
+        "<svg><g></svg>",
+        "<svg></svg><svg></svg>",
+        "<svg a=\"1\" a=\"2\"/>",
+        "<svg a=1/>",
+        "<svg><text>a & b</text></svg>",
+        "<svg><text>a &nbsp; b</text></svg>",
+        "<svg b=\"<\"/>",
+        "<svg>",
+        "text<svg/>",
+    ] {
+        assert!(well_formed(bad).is_err(), "accepted {bad}");
+    }
+}
+
+#[test]
+fn generate_prints_the_world_the_library_makes() {
+    let out = da_tpp(&[
+        "generate",
+        "cluttered",
+        "--size",
+        "40",
+        "--landmarks",
+        "5",
+        "--seed",
+        "9",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = String::from_utf8(out.stdout.clone()).unwrap();
+    assert!(text.starts_with("# da-tpp generate cluttered --size 40 --landmarks 5 --seed 9\n"));
+    let world = parse_world(&text, Path::new("x.toml")).unwrap();
+    let mut c = GeneratorConfig::for_size(WorldKind::Cluttered, 40.0);
+    c.landmarks = 5;
+    c.seed = 9;
+    assert_eq!(world, as_written(&generate(&c).unwrap()));
+    assert_eq!(world.name, "cluttered-40-seed9");
+    // Byte for byte the same on a second run.
+    let again = da_tpp(&[
+        "generate",
+        "cluttered",
+        "--size",
+        "40",
+        "--landmarks",
+        "5",
+        "--seed",
+        "9",
+    ]);
+    assert_eq!(again.stdout, out.stdout);
+}
+
+#[test]
+fn generate_options_reach_the_generator() {
+    let out = da_tpp(&[
+        "generate",
+        "structured",
+        "--size",
+        "45",
+        "--landmarks",
+        "4",
+        "--seed",
+        "3",
+        "--layout",
+        "blocks",
+        "--unknown",
+        "0.3",
+        "--density",
+        "0.02",
+        "--name",
+        "town",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let world = parse_world(&String::from_utf8(out.stdout).unwrap(), Path::new("x.toml")).unwrap();
+    let mut c = GeneratorConfig::for_size(WorldKind::Structured(Layout::Blocks), 45.0);
+    c.landmarks = 4;
+    c.seed = 3;
+    c.unknown_fraction = 0.3;
+    c.obstacle_density = 0.02;
+    c.name = Some("town".to_string());
+    assert_eq!(world, as_written(&generate(&c).unwrap()));
+    assert!(world.unknown_obstacles().count() > 0);
+    // Structured defaults to rooms.
+    let rooms = da_tpp(&["generate", "structured", "--size", "30", "--seed", "2"]);
+    let explicit = da_tpp(&[
+        "generate",
+        "structured",
+        "--size",
+        "30",
+        "--seed",
+        "2",
+        "--layout",
+        "rooms",
+    ]);
+    assert!(rooms.status.success());
+    let body = |o: &Output| {
+        String::from_utf8_lossy(&o.stdout)
+            .lines()
+            .skip(1)
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    assert_eq!(body(&rooms), body(&explicit));
+}
+
+#[test]
+fn generate_rejects_bad_values_with_exit_2_and_one_sentence() {
+    for args in [
+        &["generate", "cluttered", "--size", "2"][..],
+        &["generate", "cluttered", "--size", "NaN"],
+        &["generate", "cluttered", "--landmarks", "0"],
+        &["generate", "cluttered", "--unknown", "1.5"],
+        &["generate", "cluttered", "--density", "0.95"],
+        &["generate", "cluttered", "--layout", "rooms"],
+    ] {
+        let out = da_tpp(args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));
+        assert!(out.stdout.is_empty(), "{args:?}");
+        let err = stderr(&out);
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+        assert!(err.starts_with("da-tpp: "), "{err}");
+    }
+    // Values clap itself rejects are bad input too.
+    for args in [
+        &["generate", "mountains"][..],
+        &["generate", "cluttered", "--size", "big"],
+    ] {
+        assert_eq!(da_tpp(args).status.code(), Some(2), "{args:?}");
+    }
+}
+
+#[test]
+fn generate_failure_exits_1() {
+    let out = da_tpp(&["generate", "cluttered", "--size", "20", "--landmarks", "2000"]);
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    assert!(out.stdout.is_empty());
+    assert!(stderr(&out).contains("cannot fit"), "{}", stderr(&out));
+    let dense = da_tpp(&[
+        "generate",
+        "cluttered",
+        "--size",
+        "30",
+        "--landmarks",
+        "12",
+        "--density",
+        "0.85",
+    ]);
+    assert_eq!(dense.status.code(), Some(1), "{}", stderr(&dense));
+    assert!(
+        stderr(&dense).contains("no valid world after 20 attempts"),
+        "{}",
+        stderr(&dense)
+    );
+}
+
+const ODD_WORLD: &str = r#"
+name = "odd <names> & \"quotes\""
+[bounds]
+min = [0, 0]
+max = [30, 20]
+[[obstacles]]
+shape = "rect"
+min = [10, 5]
+max = [12, 15]
+[[obstacles]]
+shape = "circle"
+center = [20, 10]
+radius = 2
+known = false
+[[obstacles]]
+shape = "polygon"
+points = [[24, 2], [28, 2], [26, 6]]
+known = false
+[[landmarks]]
+name = "base"
+at = [3, 3]
+[[landmarks]]
+name = "a<b & 'c'"
+at = [26, 16]
+tasks = ["pick"]
+[[landmarks]]
+name = "ünï ✓"
+at = [15, 17]
+[mission]
+start = "base"
+goal = "base"
+"#;
+
+#[test]
+fn render_draws_every_label_and_the_unknown_style() {
+    let dir = tempfile::tempdir().unwrap();
+    let world_path = dir.path().join("odd.toml");
+    std::fs::write(&world_path, ODD_WORLD).unwrap();
+    let svg_path = dir.path().join("odd.svg");
+    let out = da_tpp(&[
+        "render",
+        world_path.to_str().unwrap(),
+        "-o",
+        svg_path.to_str().unwrap(),
+        "--heatmap",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(out.stdout.is_empty());
+    let svg = std::fs::read_to_string(&svg_path).unwrap();
+    let names = well_formed(&svg).unwrap_or_else(|e| panic!("not well-formed: {e}"));
+    assert_eq!(names[0], "svg");
+    for label in ["base", "a&lt;b &amp; &apos;c&apos;", "ünï ✓"] {
+        assert!(svg.contains(&format!(">{label}</text>")), "label {label} missing");
+    }
+    assert!(svg.contains("<title>odd &lt;names&gt; &amp; &quot;quotes&quot;</title>"));
+    // Two unknown obstacles plus the legend swatch carry the unknown style; the known one does not.
+    assert_eq!(svg.matches("class=\"obstacle obstacle-unknown\"").count(), 3);
+    assert_eq!(svg.matches("class=\"obstacle obstacle-known\"").count(), 2);
+    assert!(svg.contains("stroke-dasharray"));
+    assert!(svg.contains("unknown obstacle"));
+    assert!(svg.contains("class=\"heat\""));
+    assert!(svg.contains("id=\"scale-bar\""));
+    // Without --heatmap there is no heat map; the same input draws the same bytes.
+    let plain = da_tpp(&["render", world_path.to_str().unwrap(), "-o", "-"]);
+    assert!(plain.status.success());
+    let plain_svg = String::from_utf8(plain.stdout).unwrap();
+    assert!(!plain_svg.contains("class=\"heat\""));
+    well_formed(&plain_svg).unwrap();
+    let again = da_tpp(&["render", world_path.to_str().unwrap(), "-o", "-"]);
+    assert_eq!(again.stdout, plain_svg.as_bytes());
+}
+
+#[test]
+fn render_overlays_a_plan() {
+    let dir = tempfile::tempdir().unwrap();
+    let world_path = dir.path().join("odd.toml");
+    std::fs::write(&world_path, ODD_WORLD).unwrap();
+    let plan_path = dir.path().join("plan.json");
+    let plan = r#"{"world": "odd", "seed": 1, "feasible": true, "unreachable": [], "total_cost": 3.0,
+      "steps": [
+        {"action": "move", "from": "base", "to": "a<b & 'c'", "cost": 1.0, "length": 30.0,
+         "path": [[3, 3], [15, 3], [26, 16]]},
+        {"action": "pick", "at": "a<b & 'c'"},
+        {"action": "move", "from": "a<b & 'c'", "to": "base", "cost": 2.0, "length": 30.0,
+         "path": [[26, 16], [15, 18], [3, 3]]}
+      ]}"#;
+    std::fs::write(&plan_path, plan).unwrap();
+    let out = da_tpp(&[
+        "render",
+        world_path.to_str().unwrap(),
+        plan_path.to_str().unwrap(),
+        "-o",
+        "-",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let svg = String::from_utf8(out.stdout).unwrap();
+    well_formed(&svg).unwrap_or_else(|e| panic!("not well-formed: {e}"));
+    assert_eq!(svg.matches("class=\"move\"").count(), 2);
+    assert!(svg.contains("marker-end=\"url(#arrow-"));
+    assert!(svg.find(">1</text>").unwrap() < svg.find(">2</text>").unwrap());
+    assert!(svg.contains("planned move"));
+    // The plan is drawn above the obstacles and below the landmarks.
+    let (obstacles, plan_layer, landmarks) = (
+        svg.find("id=\"layer-obstacles\"").unwrap(),
+        svg.find("id=\"layer-plan\"").unwrap(),
+        svg.find("id=\"layer-landmarks\"").unwrap(),
+    );
+    assert!(obstacles < plan_layer && plan_layer < landmarks);
+}
+
+#[test]
+fn render_rejects_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let world_path = dir.path().join("odd.toml");
+    std::fs::write(&world_path, ODD_WORLD).unwrap();
+    let world = world_path.to_str().unwrap();
+    let bad_plan = dir.path().join("bad.json");
+    std::fs::write(
+        &bad_plan,
+        r#"{"steps": [{"action": "move", "from": "base", "to": "x"}]}"#,
+    )
+    .unwrap();
+    let short_plan = dir.path().join("short.json");
+    std::fs::write(&short_plan, r#"{"steps": [{"action": "move", "path": [[1, 1]]}]}"#).unwrap();
+    let not_json = dir.path().join("nope.json");
+    std::fs::write(&not_json, "steps: []").unwrap();
+    let missing = dir.path().join("missing.toml");
+    for (args, code) in [
+        (vec!["render", missing.to_str().unwrap(), "-o", "-"], 2),
+        (vec!["render", world, bad_plan.to_str().unwrap(), "-o", "-"], 2),
+        (vec!["render", world, short_plan.to_str().unwrap(), "-o", "-"], 2),
+        (vec!["render", world, not_json.to_str().unwrap(), "-o", "-"], 2),
+        (vec!["render", world, "-o", "-", "--width", "0"], 2),
+        (vec!["render", world], 2),
+        (
+            vec![
+                "render",
+                world,
+                "-o",
+                dir.path().join("no/such/dir.svg").to_str().unwrap(),
+            ],
+            1,
+        ),
+    ] {
+        let out = da_tpp(&args);
+        assert_eq!(out.status.code(), Some(code), "{args:?}: {}", stderr(&out));
+        assert!(out.stdout.is_empty(), "{args:?}");
+    }
+    let out = da_tpp(&["render", world, bad_plan.to_str().unwrap(), "-o", "-"]);
+    assert!(
+        stderr(&out).contains("steps[0] is a move without a path"),
+        "{}",
+        stderr(&out)
+    );
+}
+
+#[test]
+fn every_fixture_renders_to_well_formed_svg() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures");
+    let mut count = 0;
+    for name in [
+        "warehouse.toml",
+        "blocked-corridor.toml",
+        "small-obstacle.toml",
+        "structured-50.toml",
+        "office.toml",
+    ] {
+        let out = da_tpp(&["render", dir.join(name).to_str().unwrap(), "-o", "-"]);
+        assert!(out.status.success(), "{name}: {}", stderr(&out));
+        let svg = String::from_utf8(out.stdout).unwrap();
+        well_formed(&svg).unwrap_or_else(|e| panic!("{name}: {e}"));
+        count += 1;
+    }
+    assert_eq!(count, 5);
+}

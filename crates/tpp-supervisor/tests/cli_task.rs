@@ -1,0 +1,147 @@
+//! `da-tpp task PROBLEM.json` end to end (CONTRACTS.md section 4): the built binary on temporary files.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+const CONTRACT_EXAMPLE: &str = r#"{
+  "landmarks": ["base", "a", "b", "c"],
+  "costs": [[0, 3.0, null, 4.0], [3.0, 0, 2.0, 5.0], [null, 2.0, 0, 1.0], [4.0, 5.0, 1.0, 0]],
+  "start": "base",
+  "goal": "base",
+  "tasks": {"a": ["pick"], "c": ["drop"]}
+}"#;
+
+fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn da_tpp(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_da-tpp")).args(args).output().unwrap()
+}
+
+fn task(file: &Path, extra: &[&str]) -> Output {
+    let mut args = vec!["task", file.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    da_tpp(&args)
+}
+
+fn json(out: &Output) -> Value {
+    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&out.stdout)))
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+#[test]
+fn contract_example_is_solved_optimally() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = write(dir.path(), "problem.json", CONTRACT_EXAMPLE);
+    let out = task(&file, &[]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let v = json(&out);
+    assert_eq!(v["order"], serde_json::json!(["base", "a", "b", "c", "base"]));
+    assert_eq!(v["cost"], 10.0);
+    assert_eq!(v["optimal"], true);
+    assert_eq!(v["solver"], "native-exact");
+    assert!(v["solve_time_s"].as_f64().unwrap() >= 0.0);
+    assert_eq!(
+        v["tasks"],
+        serde_json::json!([{"action": "pick", "at": "a"}, {"action": "drop", "at": "c"}])
+    );
+    assert_eq!(v["feasible"], true);
+    assert_eq!(v["unreachable"], serde_json::json!([]));
+
+    for solver in ["exact", "heuristic", "auto"] {
+        let out = task(&file, &["--solver", solver, "--time", "5"]);
+        assert_eq!(out.status.code(), Some(0), "{solver}: {}", stderr(&out));
+        assert_eq!(json(&out)["cost"], 10.0, "{solver}");
+    }
+    // Same input, same output, except the time.
+    let (mut a, mut b) = (json(&task(&file, &[])), json(&task(&file, &[])));
+    a["solve_time_s"] = Value::Null;
+    b["solve_time_s"] = Value::Null;
+    assert_eq!(a, b);
+}
+
+#[test]
+fn bad_input_exits_2_naming_the_file_and_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases = [
+        ("malformed.json", "{\"landmarks\": [\"a\",", "invalid JSON"),
+        (
+            "ragged.json",
+            r#"{"landmarks": ["a", "b"], "costs": [[0, 1], [1]], "start": "a"}"#,
+            "costs[1]",
+        ),
+        (
+            "unknown.json",
+            r#"{"landmarks": ["a", "b"], "costs": [[0, 1], [1, 0]], "start": "a", "goal": "zz"}"#,
+            "\"zz\"",
+        ),
+        (
+            "task.json",
+            r#"{"landmarks": ["a", "b"], "costs": [[0, 1], [1, 0]], "start": "a", "tasks": {"q": ["t"]}}"#,
+            "tasks[\"q\"]",
+        ),
+        (
+            "nan.json",
+            r#"{"landmarks": ["a", "b"], "costs": [[0, "x"], [1, 0]], "start": "a"}"#,
+            "costs[0][1]",
+        ),
+    ];
+    for (name, text, want) in cases {
+        let file = write(dir.path(), name, text);
+        let out = task(&file, &[]);
+        assert_eq!(out.status.code(), Some(2), "{name}");
+        assert!(out.stdout.is_empty(), "{name}: stdout must stay empty");
+        let err = stderr(&out);
+        assert!(err.contains(name) && err.contains(want), "{name}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{name}: one sentence: {err}");
+    }
+    let missing = task(&dir.path().join("absent.json"), &[]);
+    assert_eq!(missing.status.code(), Some(2));
+    let file = write(dir.path(), "ok.json", CONTRACT_EXAMPLE);
+    assert_eq!(task(&file, &["--time", "-1"]).status.code(), Some(2));
+    assert_eq!(task(&file, &["--solver", "magic"]).status.code(), Some(2));
+}
+
+#[test]
+fn unreachable_landmark_exits_3_with_the_rest_planned() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = r#"{
+      "landmarks": ["base", "a", "island"],
+      "costs": [[0, 2, null], [2, 0, null], [null, null, 0]],
+      "start": "base", "goal": "base",
+      "tasks": {"a": ["pick"], "island": ["drop"]}
+    }"#;
+    let file = write(dir.path(), "island.json", text);
+    let out = task(&file, &[]);
+    assert_eq!(out.status.code(), Some(3), "{}", stderr(&out));
+    let v = json(&out);
+    assert_eq!(v["feasible"], false);
+    assert_eq!(v["unreachable"], serde_json::json!(["island"]));
+    assert_eq!(v["order"], serde_json::json!(["base", "a", "base"]));
+    assert_eq!(v["cost"], 4.0);
+    assert_eq!(v["tasks"], serde_json::json!([{"action": "pick", "at": "a"}]));
+}
+
+#[test]
+fn lpg_through_the_command_line() {
+    if std::env::var("TPP_SKIP_EXTERNAL").is_ok_and(|v| v == "1") {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let file = write(dir.path(), "problem.json", CONTRACT_EXAMPLE);
+    let out = task(&file, &["--solver", "lpg", "--time", "60"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let v = json(&out);
+    assert_eq!(v["solver"], "lpg");
+    assert_eq!(v["optimal"], false);
+    assert!(v["cost"].as_f64().unwrap() >= 10.0);
+    assert_eq!(v["order"][0], "base");
+}

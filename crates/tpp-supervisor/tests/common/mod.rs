@@ -1,0 +1,270 @@
+//! Shared helpers of the integration tests: running the `da-tpp` binary, and an independent validator of
+//! the plan JSON (`CONTRACTS.md` section 3) and the trace JSON (section 5) that recomputes every cost with
+//! `tpp-geom`.
+
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use serde_json::Value;
+use tpp_geom::math::polyline_length;
+use tpp_geom::{point, ObstacleSet, Point, Real, Space, World};
+
+/// The workspace's `fixtures/` directory.
+pub fn fixture(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures").join(name)
+}
+
+/// Loads a world file.
+pub fn load(path: &Path) -> World {
+    tpp_geom::load_world(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// Runs `da-tpp` with `args`.
+pub fn da_tpp(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_da-tpp")).args(args).output().expect("the da-tpp binary runs")
+}
+
+/// The JSON on stdout of a run.
+pub fn stdout_json(out: &Output) -> Value {
+    let text = String::from_utf8_lossy(&out.stdout);
+    serde_json::from_str(&text).unwrap_or_else(|e| {
+        panic!("stdout is not JSON ({e}): {text}\nstderr: {}", String::from_utf8_lossy(&out.stderr))
+    })
+}
+
+/// Removes every field that measures wall time (`*_time_s`, `latency_s`, `time_to_*`), recursively.
+pub fn strip_time_fields(v: &mut Value) {
+    match v {
+        Value::Object(map) => {
+            map.retain(|k, _| !(k.ends_with("time_s") || k == "latency_s" || k.starts_with("time_to_")));
+            for x in map.values_mut() {
+                strip_time_fields(x);
+            }
+        }
+        Value::Array(items) => items.iter_mut().for_each(strip_time_fields),
+        _ => {}
+    }
+}
+
+fn num(v: &Value, what: &str) -> Result<Real, String> {
+    v.as_f64().ok_or_else(|| format!("{what} is not a number: {v}"))
+}
+
+fn text<'a>(v: &'a Value, what: &str) -> Result<&'a str, String> {
+    v.as_str().ok_or_else(|| format!("{what} is not a string: {v}"))
+}
+
+fn close(a: Real, b: Real) -> bool {
+    (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0)
+}
+
+/// A polyline of `[x, y]` pairs.
+pub fn points(v: &Value, what: &str) -> Result<Vec<Point>, String> {
+    let items = v.as_array().ok_or_else(|| format!("{what} is not a list"))?;
+    items
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let xy = p.as_array().filter(|a| a.len() == 2).ok_or_else(|| format!("{what}[{i}] is not [x, y]"))?;
+            Ok(point(num(&xy[0], what)?, num(&xy[1], what)?))
+        })
+        .collect()
+}
+
+/// Checks a plan JSON against every rule of `CONTRACTS.md` section 3 for `world`, recomputing every cost and
+/// length with `tpp-geom` on the known obstacles. Returns the first broken rule.
+pub fn validate_plan(world: &World, plan: &Value) -> Result<(), String> {
+    let exact = Space::from_world(world, ObstacleSet::Known);
+    if text(&plan["world"], "world")? != world.name {
+        return Err(format!("world is {} but the world is named {}", plan["world"], world.name));
+    }
+    plan["seed"].as_u64().ok_or("seed is not a whole number")?;
+    text(&plan["task_planner"], "task_planner")?;
+    num(&plan["planning_time_s"], "planning_time_s")?;
+    let feasible = plan["feasible"].as_bool().ok_or("feasible is not a boolean")?;
+    let unreachable: Vec<&str> = plan["unreachable"]
+        .as_array()
+        .ok_or("unreachable is not a list")?
+        .iter()
+        .map(|u| text(u, "unreachable[]"))
+        .collect::<Result<_, _>>()?;
+    if feasible != unreachable.is_empty() {
+        return Err(format!("feasible is {feasible} but unreachable is {unreachable:?}"));
+    }
+    for u in &unreachable {
+        world.landmark_id(u).ok_or_else(|| format!("unreachable names {u}, which is not a landmark"))?;
+    }
+    let steps = plan["steps"].as_array().ok_or("steps is not a list")?;
+    let start = world.landmark(world.mission.start);
+    let mut here = start.name.clone();
+    let mut done: Vec<(String, String)> = Vec::new();
+    let (mut total_cost, mut total_length) = (0.0, 0.0);
+    let mut moves = 0;
+    for (i, step) in steps.iter().enumerate() {
+        let action = text(&step["action"], &format!("steps[{i}].action"))?;
+        if action == "move" {
+            moves += 1;
+            let from = text(&step["from"], &format!("steps[{i}].from"))?;
+            let to = text(&step["to"], &format!("steps[{i}].to"))?;
+            if from != here {
+                return Err(format!("steps[{i}] moves from {from} but the robot is at {here}"));
+            }
+            let from_lm = world.landmark(world.landmark_id(from).ok_or_else(|| format!("steps[{i}].from {from}?"))?);
+            let to_lm = world.landmark(world.landmark_id(to).ok_or_else(|| format!("steps[{i}].to {to}?"))?);
+            let path = points(&step["path"], &format!("steps[{i}].path"))?;
+            if path.len() < 2 || path[0] != from_lm.at || *path.last().unwrap() != to_lm.at {
+                return Err(format!("steps[{i}].path does not run from {from}'s point to {to}'s point exactly"));
+            }
+            let score = exact.score_path(&path);
+            if !score.valid {
+                return Err(format!("steps[{i}].path ({from} -> {to}) is not valid against the known obstacles"));
+            }
+            let cost = num(&step["cost"], &format!("steps[{i}].cost"))?;
+            let length = num(&step["length"], &format!("steps[{i}].length"))?;
+            if !close(cost, score.cost) {
+                return Err(format!("steps[{i}].cost is {cost} but the path costs {}", score.cost));
+            }
+            if !close(length, polyline_length(&path)) {
+                return Err(format!("steps[{i}].length is {length} but the path is {} long", polyline_length(&path)));
+            }
+            total_cost += cost;
+            total_length += length;
+            here = to.to_string();
+        } else {
+            let at = text(&step["at"], &format!("steps[{i}].at"))?;
+            if at != here {
+                return Err(format!("steps[{i}] does {action} at {at} but the robot is at {here}"));
+            }
+            let lm = world.landmark(world.landmark_id(at).ok_or_else(|| format!("steps[{i}].at {at}?"))?);
+            if !lm.tasks.iter().any(|t| t == action) {
+                return Err(format!("steps[{i}]: {at} has no task {action}"));
+            }
+            let key = (action.to_string(), at.to_string());
+            if done.contains(&key) {
+                return Err(format!("task {action} at {at} appears twice"));
+            }
+            done.push(key);
+        }
+    }
+    for lm in &world.landmarks {
+        for task in &lm.tasks {
+            let key = (task.clone(), lm.name.clone());
+            let listed = done.contains(&key);
+            let lost = unreachable.contains(&lm.name.as_str());
+            if listed == lost {
+                return Err(format!("task {task} at {} listed: {listed}, its landmark unreachable: {lost}", lm.name));
+            }
+        }
+    }
+    if let Some(goal) = world.mission.goal {
+        let goal = &world.landmark(goal).name;
+        if !unreachable.contains(&goal.as_str()) && here != *goal {
+            return Err(format!("the plan ends at {here}, not at the goal {goal}"));
+        }
+    }
+    let reported_cost = num(&plan["total_cost"], "total_cost")?;
+    let reported_length = num(&plan["total_length"], "total_length")?;
+    if !close(reported_cost, total_cost) || !close(reported_length, total_length) {
+        return Err(format!(
+            "totals {reported_cost} / {reported_length} but the moves sum to {total_cost} / {total_length}"
+        ));
+    }
+    if moves == 0 && world.landmarks.len() > 1 && !done.is_empty() && here != start.name {
+        return Err("no move, yet the robot ends away from the start".into());
+    }
+    Ok(())
+}
+
+/// Checks a trace JSON (`CONTRACTS.md` section 5) for `world`: the fields exist, no collision, the executed
+/// path is continuous in time and valid against every true obstacle, and `executed_cost` /
+/// `executed_length` are its section-1 cost and length against the known plus discovered obstacles.
+pub fn validate_trace(world: &World, trace: &Value) -> Result<(), String> {
+    if text(&trace["world"], "world")? != world.name {
+        return Err("world name differs".into());
+    }
+    trace["seed"].as_u64().ok_or("seed is not a whole number")?;
+    trace["completed"].as_bool().ok_or("completed is not a boolean")?;
+    let collisions = trace["collisions"].as_u64().ok_or("collisions is not a whole number")?;
+    if collisions != 0 {
+        return Err(format!("{collisions} collisions"));
+    }
+    let rows = trace["executed_path"].as_array().ok_or("executed_path is not a list")?;
+    let mut path = Vec::new();
+    let mut last_t = Real::NEG_INFINITY;
+    for (i, row) in rows.iter().enumerate() {
+        let r = row.as_array().filter(|r| r.len() == 3).ok_or_else(|| format!("executed_path[{i}] is not [t, x, y]"))?;
+        let t = num(&r[0], "t")?;
+        if t < last_t {
+            return Err(format!("executed_path[{i}] goes back in time"));
+        }
+        last_t = t;
+        path.push(point(num(&r[1], "x")?, num(&r[2], "y")?));
+    }
+    if path.first() != Some(&world.landmark(world.mission.start).at) {
+        return Err("the executed path does not start at the mission start".into());
+    }
+    let truth = Space::from_world(world, ObstacleSet::All);
+    for (i, w) in path.windows(2).enumerate() {
+        if !truth.segment_valid(w[0], w[1]) {
+            return Err(format!("executed segment {i} overlaps a true obstacle"));
+        }
+    }
+    let events = trace["events"].as_array().ok_or("events is not a list")?;
+    let kinds = [
+        "initial_plan",
+        "anytime_improvement",
+        "task_replan",
+        "obstacle_detected",
+        "local_correction",
+        "global_replan",
+        "action_done",
+        "goal_reached",
+    ];
+    let mut discovered: Vec<usize> = Vec::new();
+    let mut last_t = Real::NEG_INFINITY;
+    for (i, e) in events.iter().enumerate() {
+        let kind = text(&e["kind"], &format!("events[{i}].kind"))?;
+        if !kinds.contains(&kind) {
+            return Err(format!("events[{i}].kind {kind} is not one of section 5"));
+        }
+        let t = num(&e["t"], &format!("events[{i}].t"))?;
+        if t < last_t {
+            return Err(format!("events[{i}] goes back in time"));
+        }
+        last_t = t;
+        if kind == "obstacle_detected" {
+            let k = e["obstacle"].as_u64().ok_or("obstacle_detected without an obstacle index")? as usize;
+            let o = world.obstacles.get(k).ok_or("obstacle index out of range")?;
+            if o.known {
+                return Err(format!("events[{i}] detects obstacle {k}, which was known"));
+            }
+            discovered.push(k);
+        }
+    }
+    if trace["completed"].as_bool() == Some(true) {
+        if events.last().and_then(|e| e["kind"].as_str()) != Some("goal_reached") {
+            return Err("a completed trace must end with goal_reached".into());
+        }
+        if let Some(goal) = world.mission.goal {
+            if path.last() != Some(&world.landmark(goal).at) {
+                return Err("a completed trace must end at the goal".into());
+            }
+        }
+    }
+    let mut map = Space::from_world(world, ObstacleSet::Known);
+    for &k in &discovered {
+        map.add_obstacle(&world.obstacles[k].shape);
+    }
+    let score = map.score_path(&path);
+    let cost = num(&trace["executed_cost"], "executed_cost")?;
+    let length = num(&trace["executed_length"], "executed_length")?;
+    if !close(length, score.length) {
+        return Err(format!("executed_length {length} but the path is {} long", score.length));
+    }
+    if !close(cost, score.cost) {
+        return Err(format!("executed_cost {cost} but the path costs {}", score.cost));
+    }
+    Ok(())
+}

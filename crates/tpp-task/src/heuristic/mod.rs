@@ -1,0 +1,206 @@
+//! The heuristic solver: construction, then chained local search.
+//!
+//! 1. **Construction**: nearest neighbour and cheapest insertion (Rosenkrantz, Stearns and Lewis 1977); the
+//!    cheaper route is kept. A warm start (the previous plan's order, completed by cheapest insertion) competes
+//!    with them.
+//! 2. **Local search** to a local optimum of Or-opt, 2-opt and Or-3opt, all evaluated with directed costs
+//!    (see [`local`]).
+//! 3. **Chained local search** in the manner of chained Lin-Kernighan (Martin, Otto and Felten 1991;
+//!    Applegate, Cook and Rohe 2003): a random double-bridge kick (the segment exchange `A B C D -> A C B D`,
+//!    which needs no reversal and so suits asymmetric costs), local search again, and keep the result when it
+//!    is no worse. The number of kicks is an iteration budget, so the result depends only on the instance, the
+//!    configuration and the seed; the time budget is only a cap.
+//!
+//! Complexity per local search pass: O(m^2) for Or-opt and 2-opt, O(m^3) for Or-3opt.
+
+pub(crate) mod construct;
+pub(crate) mod local;
+
+use rand::Rng;
+use rand::SeedableRng;
+pub use rand_chacha::ChaCha8Rng;
+
+use crate::budget::Budget;
+use crate::exact::Route;
+use crate::prepared::PathInstance;
+
+/// Default seed of [`HeuristicConfig`].
+pub const DEFAULT_SEED: u64 = 1;
+
+/// Settings of the heuristic solver.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct HeuristicConfig {
+    /// Seed of the kicks. Default [`DEFAULT_SEED`].
+    pub seed: u64,
+    /// Kicks of the chained local search; `None` picks by size ([`default_kicks`]).
+    pub kicks: Option<u32>,
+}
+
+impl Default for HeuristicConfig {
+    fn default() -> Self {
+        Self {
+            seed: DEFAULT_SEED,
+            kicks: None,
+        }
+    }
+}
+
+/// Kicks used when [`HeuristicConfig::kicks`] is `None`, for `m` task landmarks: many for small problems, where
+/// a kick is cheap and near-optimality is expected, fewer per node for large ones.
+pub fn default_kicks(m: usize) -> u32 {
+    match m {
+        0..=3 => 0,
+        4..=30 => 300,
+        31..=60 => 150,
+        _ => 60,
+    }
+}
+
+/// A good route of `instance`; `None` when no finite route was found. `warm` is an optional previous order of
+/// interior indices (`1..=m`; unknown or repeated entries are ignored, missing ones inserted).
+///
+/// # Example
+/// ```
+/// use tpp_task::heuristic::{solve_path, ChaCha8Rng, HeuristicConfig};
+/// use tpp_task::{Budget, PathInstance};
+/// use rand::SeedableRng;
+/// // Six points on a line, walking left costs double: the best route goes left to right.
+/// let inst = PathInstance::new(6, |i, j| if j >= i { (j - i) as f64 } else { 2.0 * (i - j) as f64 });
+/// let mut rng = ChaCha8Rng::seed_from_u64(1);
+/// let route = solve_path(&inst, &HeuristicConfig::default(), Some(&[3, 1, 2]), &mut rng, &Budget::unlimited()).unwrap();
+/// assert_eq!(route.interior, vec![1, 2, 3, 4, 5, 6]);
+/// assert_eq!(route.cost, 7.0);
+/// ```
+pub fn solve_path(
+    instance: &PathInstance,
+    config: &HeuristicConfig,
+    warm: Option<&[u32]>,
+    rng: &mut ChaCha8Rng,
+    budget: &Budget,
+) -> Option<Route> {
+    let m = instance.interior();
+    let mut scratch = local::Prefix::default();
+    let mut starts = vec![
+        construct::nearest_neighbour(instance),
+        construct::cheapest_insertion(instance),
+    ];
+    if let Some(w) = warm {
+        starts.insert(0, construct::complete(instance, w));
+    }
+    let mut best: Option<(f64, Vec<u32>)> = None;
+    for mut route in starts {
+        let cost = local::local_search(instance, &mut route, &mut scratch);
+        if best.as_ref().is_none_or(|(bc, _)| cost < *bc) {
+            best = Some((cost, route));
+        }
+        if warm.is_some() && best.as_ref().is_some_and(|(c, _)| c.is_finite()) {
+            // A finite warm start is the point of warm starting: skip the fresh constructions.
+            break;
+        }
+    }
+    let (mut cost, mut route) = best?;
+    let kicks = config.kicks.unwrap_or_else(|| default_kicks(m));
+    if m >= 2 && cost.is_finite() {
+        let mut candidate = route.clone();
+        for _ in 0..kicks {
+            if budget.is_exhausted() {
+                break;
+            }
+            candidate.clone_from(&route);
+            double_bridge(&mut candidate, rng);
+            let c = local::local_search(instance, &mut candidate, &mut scratch);
+            if c <= cost {
+                cost = c;
+                std::mem::swap(&mut route, &mut candidate);
+            }
+        }
+    }
+    cost.is_finite().then(|| Route {
+        interior: route[1..route.len() - 1].to_vec(),
+        cost: instance.route_cost(&route),
+    })
+}
+
+/// A double-bridge kick on the interior: three random cut points `a < b < c` and `A B C D -> A C B D`.
+fn double_bridge(route: &mut [u32], rng: &mut ChaCha8Rng) {
+    let len = route.len();
+    // Cut points lie in 1..=len-1 so the start and end stay put; m >= 2 gives room for three.
+    if len < 4 {
+        return;
+    }
+    let mut cuts = [0usize; 3];
+    loop {
+        for c in &mut cuts {
+            *c = rng.random_range(1..len);
+        }
+        cuts.sort_unstable();
+        if cuts[0] < cuts[1] && cuts[1] < cuts[2] {
+            break;
+        }
+    }
+    let [a, b, c] = cuts;
+    route[a..c].rotate_left(b - a);
+}
+
+/// A generator seeded from `seed`.
+pub fn rng_from_seed(seed: u64) -> ChaCha8Rng {
+    ChaCha8Rng::seed_from_u64(seed)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::exact::{held_karp, ExactConfig};
+
+    fn random_instance(m: usize, seed: u64) -> PathInstance {
+        let mut rng = rng_from_seed(seed);
+        let pts: Vec<(f64, f64)> = (0..m + 2)
+            .map(|_| (rng.random_range(0.0..100.0), rng.random_range(0.0..100.0)))
+            .collect();
+        let skew: Vec<f64> = (0..(m + 2) * (m + 2)).map(|_| rng.random_range(1.0..1.3)).collect();
+        PathInstance::new(m, |i, j| {
+            let (a, b) = (pts[i], pts[j]);
+            ((a.0 - b.0).hypot(a.1 - b.1)) * skew[i * (m + 2) + j]
+        })
+    }
+
+    #[test]
+    fn near_optimal_on_small_asymmetric_instances() {
+        let mut total_gap = 0.0;
+        for seed in 0..6 {
+            let inst = random_instance(9, seed);
+            let opt = held_karp(&inst, &ExactConfig::default(), &Budget::unlimited())
+                .unwrap()
+                .unwrap();
+            let mut rng = rng_from_seed(3);
+            let h = solve_path(&inst, &HeuristicConfig::default(), None, &mut rng, &Budget::unlimited()).unwrap();
+            assert!(h.cost >= opt.cost - 1e-9);
+            total_gap += h.cost / opt.cost - 1.0;
+        }
+        assert!(total_gap / 6.0 < 0.01, "mean gap {}", total_gap / 6.0);
+    }
+
+    #[test]
+    fn deterministic_for_a_seed() {
+        let inst = random_instance(25, 11);
+        let config = HeuristicConfig {
+            seed: 5,
+            kicks: Some(30),
+        };
+        let run = || solve_path(&inst, &config, None, &mut rng_from_seed(5), &Budget::unlimited()).unwrap();
+        assert_eq!(run(), run());
+    }
+
+    #[test]
+    fn double_bridge_keeps_ends_and_nodes() {
+        let mut rng = rng_from_seed(9);
+        for _ in 0..50 {
+            let mut r: Vec<u32> = (0..9).collect();
+            double_bridge(&mut r, &mut rng);
+            assert_eq!((r[0], r[8]), (0, 8));
+            let mut s = r.clone();
+            s.sort_unstable();
+            assert_eq!(s, (0..9).collect::<Vec<u32>>());
+        }
+    }
+}

@@ -1,0 +1,67 @@
+//! Every default of the path layer in one place, with its unit and where it comes from.
+//!
+//! The values that depend on the map (the step size, the free area behind the RRT* radius) are computed by
+//! [`crate::Config::for_space`] from these constants.
+
+use tpp_geom::Real;
+
+/// Steering step `eta` as a fraction of the larger side of the bounds (so 3 m on a 100 m map).
+pub const STEP_FRACTION: Real = 0.03;
+
+/// RRT* rewire factor `rf` (OMPL's default): the ball constant is `rf` times the theoretical minimum.
+pub const REWIRE_FACTOR: Real = 1.1;
+
+/// Probability that a tree of the multi-tree samples another tree's root (a landmark) instead of a uniform
+/// point; for two trees it is the usual goal bias.
+pub const LANDMARK_BIAS: Real = 0.05;
+
+/// Links between two trees are kept while their cost is below this factor times the pair's best cost (RRT*
+/// rewiring lowers link costs later, so a link slightly worse than the best may become the best).
+pub const LINK_KEEP_FACTOR: Real = 1.25;
+
+/// Links kept per landmark pair (the cheapest): the best connection changes among a few candidates as the
+/// trees rewire, and 16 bytes per link add up over 45 pairs.
+pub const LINKS_PER_PAIR: usize = 64;
+
+/// Initial (and lowest) temperature of the transition test, in state-cost units (1/m^2): at first an uphill
+/// step passes when it raises `c = 1/delta^2` by less than `ln 2 = 0.69` (from open space down to about
+/// 1.2 m of clearance). Measured on the 100 m cluttered map (`docs/PERFORMANCE.md`): 1e-3 to 10 connect the
+/// landmarks equally fast there; lower values delay narrow passages by thousands of iterations.
+pub const INIT_TEMPERATURE: Real = 1.0;
+
+/// Highest temperature of the transition test (1/m^2); log T is clamped to [log T_init, log T_max].
+pub const MAX_TEMPERATURE: Real = 1e12;
+
+/// A rejected uphill extension multiplies the temperature by `2^TEMPERATURE_RATE` (M3D's `temperatureRate`).
+pub const TEMPERATURE_RATE: Real = 0.5;
+
+/// An accepted uphill extension divides the temperature by `2^(dc / (COST_RANGE_FACTOR * range))`.
+pub const COST_RANGE_FACTOR: Real = 0.1;
+
+/// Samples closer than this to an existing vertex (metres) are rejected (pitfall 6: no zero-length edges).
+pub const MIN_SEPARATION: Real = 1e-9;
+
+/// Points of the lattice used to estimate the free area of a map (per side).
+pub const FREE_AREA_LATTICE: usize = 64;
+
+/// Cost-based shortcutting tries segments spanning at most this many vertices of a path.
+pub const SHORTCUT_WINDOW: usize = 24;
+
+/// Rounds of splitting and relaxation over a path after shortcutting.
+pub const RELAX_ROUNDS: usize = 3;
+
+/// A pair's path is post-processed again once its search cost dropped by this fraction.
+pub const REOPTIMIZE_GAIN: Real = 1e-3;
+
+/// First trial displacement of a path vertex during relaxation, as a fraction of the step size.
+pub const RELAX_INITIAL_STEP_FRACTION: Real = 0.25;
+
+/// Smallest trial displacement of a path vertex during relaxation, metres.
+pub const RELAX_MIN_STEP: Real = 0.01;
+
+/// The clearance field is sampled with spacing `max_extent / FIELD_CELLS_PER_SIDE`, at least
+/// [`FIELD_MIN_SPACING`] metres.
+pub const FIELD_CELLS_PER_SIDE: Real = 800.0;
+
+/// Smallest recommended clearance-field spacing, metres.
+pub const FIELD_MIN_SPACING: Real = 0.05;

@@ -1,0 +1,459 @@
+//! [`MultiTree`]: the multi-tree T-RRT* of Wong et al. (DA-TPP's reference [7]): one tree per landmark,
+//! grown together, tracking for every landmark pair the best connection found so far.
+//!
+//! # Algorithm
+//! Trees take turns (round-robin: fair and deterministic; the seed is the only randomness). In its turn a
+//! tree samples a point (uniform over the map, or with probability `landmark_bias` another tree's root) and
+//! makes one T-RRT* extension toward it ([`crate::extend`]: transition test, choose-parent, rewire). When a
+//! vertex `q_new` is added to tree `T_i`, it looks for a connection to every other tree `T_j`: among the
+//! vertices of `T_j` in the RRT* ball around `q_new`, the one minimising `g_j(v) + c(q_new, v)` over a valid
+//! segment becomes a *link* (no transition test: a link adds no vertex). The cost of pair `(i, j)` is the
+//! minimum over its links of `g_i(u) + c(u, v) + g_j(v)`, kept lazily (see [`pairs`](self) in the source):
+//! rewiring lowers `g` values, and the next query picks that up. Links much worse than a pair's best are
+//! pruned. Trees stay separate; a vertex belongs to exactly one tree.
+//!
+//! The landmark graph (pairs with a finite cost) is connected once a task plan exists; union-find tracks
+//! it and [`MultiTree::iterations_to_connected`] records when it happened.
+//!
+//! # Anytime use
+//! [`MultiTree::step`], [`MultiTree::run_iterations`] and [`MultiTree::run_for`] continue the search where it
+//! stopped. [`MultiTree::drain_improvements`] streams the drops of pair costs since the last drain;
+//! [`MultiTree::best_costs`] gives every pair's search cost and [`MultiTree::best_paths`] every pair's best
+//! path, post-processed ([`crate::path`]) and scored with the exact [`tpp_geom::Space`].
+//!
+//! # The space
+//! The planner holds no reference to the space: each call takes the cost space to search in (typically
+//! [`tpp_geom::Space::fast`], the clearance field) so the caller may change obstacles between calls, then
+//! call [`MultiTree::space_changed`] once its trees are repaired (the `tpp-dynamic` crate does that). Search
+//! costs (links, `best_costs`, improvements) are in the search space; paths are re-scored exactly.
+//!
+//! # Complexity
+//! An iteration costs one nearest query, one ball query and about `|ball|` segment costs in its own tree, and
+//! one ball query per other tree. Memory is the trees (see [`crate::Tree`]) plus 16 bytes per kept link.
+
+mod pairs;
+mod report;
+
+pub use pairs::{Improvement, LandmarkIndex, Link, PairCost, PairPath};
+pub use report::{ForestDefect, SearchPath};
+
+use std::time::{Duration, Instant};
+
+use rand::Rng;
+use rand_chacha::ChaCha8Rng;
+use tpp_geom::{CostSpace, Point, Real};
+
+use crate::config::{Config, ConfigError, NeighbourRule};
+use crate::cost::segment_cost_below;
+use crate::extend::{sample_uniform, Extender, Extension, GrowingTree};
+use crate::tree::{Tree, VertexId};
+use pairs::{slot, Components, Pair};
+
+/// Iterations between two pruning refreshes of the pair table inside [`MultiTree::step`].
+const REFRESH_PERIOD: u64 = 256;
+
+/// What one iteration of a [`MultiTree`] did.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub struct Step {
+    /// The tree that grew (or tried to).
+    pub tree: LandmarkIndex,
+    /// The extension's outcome.
+    pub extension: Extension,
+    /// Links made from the new vertex to other trees.
+    pub new_links: u32,
+}
+
+/// The multi-tree T-RRT*; see the module docs.
+#[derive(Clone, Debug)]
+pub struct MultiTree {
+    config: Config,
+    trees: Vec<GrowingTree>,
+    pairs: Vec<Pair>,
+    components: Components,
+    extender: Extender,
+    near: Vec<(Real, u32)>,
+    candidates: Vec<(Real, Real, u32)>,
+    next_tree: usize,
+    iterations: u64,
+    iterations_to_connected: Option<u64>,
+}
+
+impl MultiTree {
+    /// One tree rooted at each landmark. Fails when `config` is out of range or a landmark is not free in
+    /// `space`. Landmarks closer than one RRT* ball are linked straight away where the segment is valid.
+    pub fn new(config: Config, landmarks: &[Point], space: &impl CostSpace) -> Result<Self, ConfigError> {
+        config.validate()?;
+        let mut planner = Self {
+            config,
+            trees: Vec::new(),
+            pairs: Vec::new(),
+            components: Components::default(),
+            extender: Extender::default(),
+            near: Vec::new(),
+            candidates: Vec::new(),
+            next_tree: 0,
+            iterations: 0,
+            iterations_to_connected: None,
+        };
+        for &q in landmarks {
+            planner.add_landmark(q, space)?;
+        }
+        Ok(planner)
+    }
+
+    /// Adds a tree rooted at `q` (for example a temporary landmark at the robot's position during global
+    /// re-planning) and links its root to the other trees. The new landmark's index is the previous count.
+    pub fn add_landmark(&mut self, q: Point, space: &impl CostSpace) -> Result<LandmarkIndex, ConfigError> {
+        let clearance = space.clearance(q);
+        if clearance.is_nan() || clearance <= 0.0 {
+            return Err(ConfigError::RootNotFree {
+                index: self.trees.len(),
+                x: q.x,
+                y: q.y,
+                clearance,
+            });
+        }
+        let k = self.trees.len();
+        self.trees.push(GrowingTree::new(q, &self.config, space));
+        for i in 0..k {
+            self.pairs.push(Pair::new(i, k));
+        }
+        self.components.add();
+        if self.components.connected() && self.iterations_to_connected.is_none() {
+            self.iterations_to_connected = Some(self.iterations);
+        } else if !self.components.connected() {
+            self.iterations_to_connected = None;
+        }
+        self.connect(k, VertexId::ROOT, space);
+        Ok(LandmarkIndex::from_index(k))
+    }
+
+    /// The configuration in use.
+    pub fn config(&self) -> &Config {
+        &self.config
+    }
+
+    /// Number of landmarks (trees).
+    pub fn landmark_count(&self) -> usize {
+        self.trees.len()
+    }
+
+    /// The root of landmark `i`'s tree. Panics when `i` is out of range.
+    pub fn landmark(&self, i: LandmarkIndex) -> Point {
+        self.trees[i.index()].tree.point(VertexId::ROOT)
+    }
+
+    /// The tree of landmark `i`. Panics when `i` is out of range.
+    pub fn tree(&self, i: LandmarkIndex) -> &Tree {
+        &self.trees[i.index()].tree
+    }
+
+    /// The tree of landmark `i`, for repair (`tpp-dynamic`). After changing trees or the space, call
+    /// [`MultiTree::space_changed`]. Panics when `i` is out of range.
+    pub fn tree_mut(&mut self, i: LandmarkIndex) -> &mut Tree {
+        &mut self.trees[i.index()].tree
+    }
+
+    /// The tree of landmark `i` with its transition-test state. Panics when `i` is out of range.
+    pub fn growing_tree(&self, i: LandmarkIndex) -> &GrowingTree {
+        &self.trees[i.index()]
+    }
+
+    /// Iterations run so far (one extension attempt of one tree each).
+    pub fn iterations(&self) -> u64 {
+        self.iterations
+    }
+
+    /// The iteration count at which the landmark graph became connected, if it is.
+    pub fn iterations_to_connected(&self) -> Option<u64> {
+        self.iterations_to_connected
+    }
+
+    /// True when the pairs with a finite cost join every landmark into one graph (always for 0 or 1).
+    pub fn is_connected(&self) -> bool {
+        self.components.connected()
+    }
+
+    /// Vertices over all trees (valid or not).
+    pub fn vertex_count(&self) -> usize {
+        self.trees.iter().map(|t| t.tree.len()).sum()
+    }
+
+    /// Links kept over all pairs.
+    pub fn link_count(&self) -> usize {
+        self.pairs.iter().map(|p| p.links.len()).sum()
+    }
+
+    /// The links of pair `(a, b)` (in either order), `u` in the lower-numbered tree. Panics when `a == b` or
+    /// either is out of range.
+    pub fn links(&self, a: LandmarkIndex, b: LandmarkIndex) -> &[Link] {
+        &self.pairs[self.pair_slot(a, b)].links
+    }
+
+    fn pair_slot(&self, a: LandmarkIndex, b: LandmarkIndex) -> usize {
+        assert!(
+            a != b && a.index() < self.trees.len() && b.index() < self.trees.len(),
+            "bad pair ({a}, {b})"
+        );
+        slot(a.index().min(b.index()), a.index().max(b.index()))
+    }
+
+    /// Bytes held: trees (arena, index, scratch) and links.
+    pub fn memory_bytes(&self) -> usize {
+        self.trees.iter().map(|t| t.tree.memory_bytes()).sum::<usize>()
+            + self
+                .pairs
+                .iter()
+                .map(|p| p.links.capacity() * std::mem::size_of::<Link>())
+                .sum::<usize>()
+            + self.pairs.capacity() * std::mem::size_of::<Pair>()
+    }
+
+    /// One iteration: the next tree in turn samples and extends, then links its new vertex to the others.
+    pub fn step(&mut self, space: &impl CostSpace, rng: &mut ChaCha8Rng) -> Step {
+        self.iterations += 1;
+        let m = self.trees.len();
+        if m == 0 {
+            return Step {
+                tree: LandmarkIndex(0),
+                extension: Extension::Rejected(crate::Rejection::NoVertex),
+                new_links: 0,
+            };
+        }
+        let i = self.next_tree;
+        self.next_tree = (i + 1) % m;
+        let q_rand = self.sample(i, space, rng);
+        let extension = self.extender.extend(&mut self.trees[i], q_rand, &self.config, space);
+        let new_links = match extension {
+            Extension::Added(v) => self.connect(i, v, space),
+            Extension::Rejected(_) => 0,
+        };
+        if self.iterations % REFRESH_PERIOD == 0 {
+            // Bound the links kept between queries: prune those far above their pair's best.
+            self.refresh();
+        }
+        Step {
+            tree: LandmarkIndex::from_index(i),
+            extension,
+            new_links,
+        }
+    }
+
+    /// Runs `n` iterations.
+    pub fn run_iterations(&mut self, n: u64, space: &impl CostSpace, rng: &mut ChaCha8Rng) {
+        for _ in 0..n {
+            self.step(space, rng);
+        }
+    }
+
+    /// Runs iterations until `budget` of wall-clock time has passed (checked every 8 iterations); returns
+    /// how many ran. The only place in this crate that reads the clock.
+    pub fn run_for(&mut self, budget: Duration, space: &impl CostSpace, rng: &mut ChaCha8Rng) -> u64 {
+        let start = Instant::now();
+        let mut done = 0;
+        while start.elapsed() < budget {
+            for _ in 0..8 {
+                self.step(space, rng);
+            }
+            done += 8;
+        }
+        done
+    }
+
+    /// `q_rand` for tree `i`: another root with probability `landmark_bias`, else uniform.
+    fn sample(&self, i: usize, space: &impl CostSpace, rng: &mut ChaCha8Rng) -> Point {
+        let m = self.trees.len();
+        if m > 1 && self.config.landmark_bias > 0.0 && rng.random::<Real>() < self.config.landmark_bias {
+            let k = rng.random_range(0..m - 1);
+            let j = if k >= i { k + 1 } else { k };
+            return self.trees[j].tree.point(VertexId::ROOT);
+        }
+        sample_uniform(space, rng)
+    }
+
+    /// Links vertex `v` of tree `i` to every other tree where a promising valid connection exists; returns
+    /// how many links were made.
+    fn connect(&mut self, i: usize, v: VertexId, space: &impl CostSpace) -> u32 {
+        let p = self.trees[i].tree.point(v);
+        let g_v = self.trees[i].tree.cost(v);
+        if !g_v.is_finite() {
+            return 0;
+        }
+        let w_b = space.cost_params().w_b;
+        let mut made = 0;
+        for j in 0..self.trees.len() {
+            if j == i {
+                continue;
+            }
+            let s = slot(i.min(j), i.max(j));
+            let best = self.pairs[s].best;
+            // Only connections below keep_factor * best are worth keeping. Any path through q_new costs at
+            // least g_v + w_b |q_new - root_j| (state costs are never negative), which skips most trees.
+            let limit = if best.is_finite() {
+                self.config.link_keep_factor * best - g_v
+            } else {
+                Real::INFINITY
+            };
+            if limit <= 0.0 || w_b * (p - self.trees[j].tree.point(VertexId::ROOT)).norm() >= limit {
+                continue;
+            }
+            let Some((u, c, value)) = self.best_connection(j, p, w_b, limit, space) else {
+                continue;
+            };
+            let link = if i < j {
+                Link { u: v, v: u, cost: c }
+            } else {
+                Link { u, v, cost: c }
+            };
+            let pair = &mut self.pairs[s];
+            let was_connected = pair.best.is_finite();
+            pair.links.push(link);
+            made += 1;
+            let total = g_v + value;
+            if total < pair.best {
+                pair.best = total;
+                pair.best_link = Some(pair.links.len() - 1);
+            }
+            if pair.links.len() >= 2 * self.config.links_per_pair {
+                // Bound memory between refreshes: this pair alone is pruned now.
+                let (lo, hi) = (&self.trees[pair.lo].tree, &self.trees[pair.hi].tree);
+                let (keep, cap) = (self.config.link_keep_factor, self.config.links_per_pair);
+                pair.recompute(|x| lo.cost(x), |x| hi.cost(x), keep, cap, true);
+                pair.epochs = (lo.cost_epoch(), hi.cost_epoch());
+            }
+            if !was_connected && pair.best.is_finite() {
+                self.components.union(i, j);
+                if self.components.connected() && self.iterations_to_connected.is_none() {
+                    self.iterations_to_connected = Some(self.iterations);
+                }
+            }
+        }
+        made
+    }
+
+    /// The vertex `u` of tree `j` near `p` minimising `g_j(u) + c(p, u) < limit` over a valid segment, as
+    /// (u, c, g_j(u) + c).
+    fn best_connection(
+        &mut self,
+        j: usize,
+        p: Point,
+        w_b: Real,
+        limit: Real,
+        space: &impl CostSpace,
+    ) -> Option<(VertexId, Real, Real)> {
+        let tree = &self.trees[j].tree;
+        self.near.clear();
+        let n = tree.valid_count();
+        match self.config.neighbours {
+            NeighbourRule::Radius => tree.within_approx(p, self.config.rewire_radius(n), &mut self.near),
+            NeighbourRule::KNearest => {
+                tree.k_nearest_raw(p, self.config.rewire_k(n), &mut self.near);
+                let eta = self.config.step_size;
+                self.near.retain(|&(d, _)| d <= eta);
+            }
+        }
+        self.candidates.clear();
+        let slack = tree.query_slack(p, self.config.step_size);
+        for &(d, u) in &self.near {
+            let g = tree.cost(VertexId(u));
+            let lower_bound = g + w_b * (d - slack).max(0.0);
+            if g.is_finite() && lower_bound < limit {
+                self.candidates.push((lower_bound, g, u));
+            }
+        }
+        self.candidates
+            .sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.2.cmp(&b.2)));
+        let mut best: Option<(VertexId, Real, Real)> = None;
+        let mut bound = limit;
+        for &(lower_bound, g, u) in &self.candidates {
+            if lower_bound >= bound {
+                break;
+            }
+            let q = tree.point(VertexId(u));
+            let c = segment_cost_below(space, p, q, bound - g);
+            if g + c < bound && space.segment_valid(p, q) {
+                bound = g + c;
+                best = Some((VertexId(u), c, g + c));
+            }
+        }
+        best
+    }
+
+    /// Re-runs the link search of pair `(a, b)` after its trees were repaired (global re-planning in
+    /// `tpp-dynamic`): every valid vertex of the smaller tree with a finite cost looks for a connection into
+    /// the other tree exactly as a newly grown vertex does, and the pair's cost and the connectivity follow.
+    /// Returns the links made. Panics when `a == b` or either is out of range.
+    pub fn relink_pair(&mut self, a: LandmarkIndex, b: LandmarkIndex, space: &impl CostSpace) -> usize {
+        let s = self.pair_slot(a, b);
+        let (lo, hi) = (a.index().min(b.index()), a.index().max(b.index()));
+        let (small, other) = if self.trees[lo].tree.valid_count() <= self.trees[hi].tree.valid_count() {
+            (lo, hi)
+        } else {
+            (hi, lo)
+        };
+        let w_b = space.cost_params().w_b;
+        let root_other = self.trees[other].tree.point(VertexId::ROOT);
+        let mut made = 0;
+        for k in 0..self.trees[small].tree.len() {
+            let v = VertexId(k as u32);
+            let (p, g_v) = (self.trees[small].tree.point(v), self.trees[small].tree.cost(v));
+            if !self.trees[small].tree.is_valid(v) || !g_v.is_finite() {
+                continue;
+            }
+            let best = self.pairs[s].best;
+            let limit = if best.is_finite() {
+                self.config.link_keep_factor * best - g_v
+            } else {
+                Real::INFINITY
+            };
+            if limit <= 0.0 || w_b * (p - root_other).norm() >= limit {
+                continue;
+            }
+            let Some((u, c, value)) = self.best_connection(other, p, w_b, limit, space) else {
+                continue;
+            };
+            let pair = &mut self.pairs[s];
+            pair.links.push(if small < other {
+                Link { u: v, v: u, cost: c }
+            } else {
+                Link { u, v, cost: c }
+            });
+            made += 1;
+            if g_v + value < pair.best {
+                pair.best = g_v + value;
+                pair.best_link = Some(pair.links.len() - 1);
+            }
+        }
+        let pair = &mut self.pairs[s];
+        let (t_lo, t_hi) = (&self.trees[lo].tree, &self.trees[hi].tree);
+        let (keep, cap) = (self.config.link_keep_factor, self.config.links_per_pair);
+        pair.recompute(|x| t_lo.cost(x), |x| t_hi.cost(x), keep, cap, true);
+        pair.epochs = (t_lo.cost_epoch(), t_hi.cost_epoch());
+        if pair.best.is_finite() {
+            self.components.union(lo, hi);
+            if self.components.connected() && self.iterations_to_connected.is_none() {
+                self.iterations_to_connected = Some(self.iterations);
+            }
+        }
+        made
+    }
+
+    /// Drops every link whose segment is blocked (`+inf`, as [`MultiTree::space_changed`] marks it) or
+    /// whose end vertex is invalid, and recomputes those pairs' costs (global re-planning in `tpp-dynamic`).
+    /// Returns how many links were dropped.
+    pub fn drop_broken_links(&mut self) -> usize {
+        let (keep, cap) = (self.config.link_keep_factor, self.config.links_per_pair);
+        let mut dropped = 0;
+        for pair in &mut self.pairs {
+            let (lo, hi) = (&self.trees[pair.lo].tree, &self.trees[pair.hi].tree);
+            let before = pair.links.len();
+            pair.links
+                .retain(|l| l.cost.is_finite() && lo.is_valid(l.u) && hi.is_valid(l.v));
+            if pair.links.len() != before {
+                dropped += before - pair.links.len();
+                pair.recompute(|x| lo.cost(x), |x| hi.cost(x), keep, cap, false);
+            }
+        }
+        dropped
+    }
+}

@@ -1,0 +1,106 @@
+//! Unit tests of the tree's mutators and queries.
+
+use super::*;
+use tpp_geom::point;
+
+/// root(0,0) -> a(1,0) -> b(2,0), root -> c(0,1)
+fn small() -> (Tree, VertexId, VertexId, VertexId) {
+    let mut t = Tree::new(point(0.0, 0.0));
+    let a = t.insert(point(1.0, 0.0), VertexId::ROOT, 1.0).unwrap();
+    let b = t.insert(point(2.0, 0.0), a, 1.5).unwrap();
+    let c = t.insert(point(0.0, 1.0), VertexId::ROOT, 2.0).unwrap();
+    (t, a, b, c)
+}
+
+#[test]
+fn insert_sets_costs_and_children() {
+    let (t, a, b, c) = small();
+    t.validate_structure().unwrap();
+    assert_eq!(t.cost(b), 2.5);
+    assert_eq!(t.parent(b), Some(a));
+    let mut kids: Vec<VertexId> = t.children(VertexId::ROOT).collect();
+    kids.sort();
+    assert_eq!(kids, vec![a, c]);
+    assert_eq!(t.path_to_root(b), vec![b, a, VertexId::ROOT]);
+    assert_eq!(t.len(), 4);
+    assert_eq!(Tree::VERTEX_BYTES, 44);
+}
+
+#[test]
+fn reparent_propagates_and_refuses_cycles() {
+    let (mut t, a, b, c) = small();
+    t.reparent(a, c, 0.5).unwrap();
+    t.validate_structure().unwrap();
+    assert_eq!(t.cost(a), 2.5);
+    assert_eq!(t.cost(b), 4.0);
+    assert!(t.cost_epoch() > 0);
+    assert_eq!(t.reparent(c, b, 1.0), Err(TreeError::Cycle { vertex: c, parent: b }));
+    assert_eq!(t.reparent(VertexId::ROOT, b, 1.0), Err(TreeError::Root));
+    assert_eq!(t.reparent(b, b, 1.0), Err(TreeError::Cycle { vertex: b, parent: b }));
+    assert!(matches!(t.reparent(b, c, 0.0), Err(TreeError::BadEdgeCost(_))));
+    assert_eq!(
+        t.reparent(VertexId(99), c, 1.0),
+        Err(TreeError::UnknownVertex(VertexId(99)))
+    );
+    t.validate_structure().unwrap();
+}
+
+#[test]
+fn detach_invalidate_and_revalidate() {
+    let (mut t, a, b, c) = small();
+    t.detach(a).unwrap();
+    t.validate_structure().unwrap();
+    assert!(!t.is_attached(a) && !t.is_attached(b));
+    assert_eq!(t.parent(b), Some(a));
+    t.reparent(a, c, 1.0).unwrap();
+    assert_eq!(t.cost(b), 4.5);
+    t.invalidate(a).unwrap();
+    t.validate_structure().unwrap();
+    assert!(!t.is_valid(a));
+    assert_eq!(t.parent(b), None);
+    assert_eq!(t.valid_count(), 3);
+    assert_eq!(t.nearest(point(1.0, 0.0)).unwrap().id, VertexId::ROOT);
+    assert_eq!(t.insert(point(5.0, 5.0), a, 1.0), Err(TreeError::Invalid(a)));
+    assert_eq!(t.invalidate(VertexId::ROOT), Err(TreeError::Root));
+    t.revalidate(a).unwrap();
+    t.validate_structure().unwrap();
+    assert_eq!(t.nearest(point(1.0, 0.1)).unwrap().id, a);
+    assert!(!t.is_attached(a));
+}
+
+#[test]
+fn set_edge_cost_blocks_and_restores() {
+    let (mut t, a, b, _) = small();
+    t.set_edge_cost(a, Real::INFINITY).unwrap();
+    assert_eq!(t.cost(b), Real::INFINITY);
+    t.validate_structure().unwrap();
+    t.set_edge_cost(a, 1.0).unwrap();
+    assert_eq!(t.cost(b), 2.5);
+    assert_eq!(
+        t.set_edge_cost(VertexId::ROOT, 1.0),
+        Err(TreeError::NoParent(VertexId::ROOT))
+    );
+}
+
+#[test]
+fn queries_are_sorted_and_exact() {
+    let (t, a, b, c) = small();
+    let mut out = Vec::new();
+    t.within(point(1.0, 0.0), 1.0, &mut out);
+    let ids: Vec<VertexId> = out.iter().map(|n| n.id).collect();
+    assert_eq!(ids, vec![a, VertexId::ROOT, b]);
+    t.k_nearest(point(0.0, 0.9), 2, &mut out);
+    assert_eq!(out.iter().map(|n| n.id).collect::<Vec<_>>(), vec![c, VertexId::ROOT]);
+    assert!(t.memory_bytes() >= 4 * Tree::VERTEX_BYTES);
+}
+
+#[test]
+fn validate_catches_corruption() {
+    let (mut t, a, b, _) = small();
+    t.costs[b.index()] = 7.0;
+    assert!(matches!(t.validate_structure(), Err(TreeDefect::Cost { .. })));
+    let (mut t, a2, b2, _) = small();
+    t.links[a2.index()].parent = b2.0;
+    assert!(t.validate_structure().is_err());
+    let _ = a;
+}

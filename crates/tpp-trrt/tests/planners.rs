@@ -1,0 +1,229 @@
+//! Integration tests of the three planners: determinism, success over a fixed list of seeds, setup errors,
+//! the anytime stream, landmarks added later, and the reaction to a changed space.
+
+use rand::SeedableRng;
+use tpp_geom::{point, Bounds, CostParams, CostSpace, Point, Real, Shape, Space};
+use tpp_trrt::{BiTrrtStar, ChaCha8Rng, Config, ConfigError, LandmarkIndex, MultiTree, TrrtStar};
+
+/// A 30 x 20 map with a wall that leaves a 2.4 m gap at the top and a few discs.
+fn map() -> Space {
+    let mut s = Space::new(
+        Bounds::new(point(0.0, 0.0), point(30.0, 20.0)),
+        0.4,
+        CostParams::default(),
+    );
+    s.add_obstacle(&Shape::Rect {
+        min: point(14.0, 0.0),
+        max: point(16.0, 17.6),
+    });
+    s.add_obstacle(&Shape::Circle {
+        center: point(6.0, 10.0),
+        radius: 2.0,
+    });
+    s.add_obstacle(&Shape::Circle {
+        center: point(23.0, 6.0),
+        radius: 2.5,
+    });
+    s.build_field(0.1);
+    s
+}
+
+fn landmarks() -> Vec<Point> {
+    vec![point(2.0, 2.0), point(28.0, 2.0), point(10.0, 17.0), point(25.0, 15.0)]
+}
+
+fn grown(seed: u64, iterations: u64) -> (Space, MultiTree) {
+    let space = map();
+    let mut planner = MultiTree::new(Config::for_space(&space.fast()), &landmarks(), &space.fast()).unwrap();
+    planner.run_iterations(iterations, &space.fast(), &mut ChaCha8Rng::seed_from_u64(seed));
+    (space, planner)
+}
+
+#[test]
+fn same_seed_same_forest_and_paths() {
+    let (space, mut a) = grown(5, 1500);
+    let (_, mut b) = grown(5, 1500);
+    assert_eq!(a.vertex_count(), b.vertex_count());
+    assert_eq!(a.link_count(), b.link_count());
+    let bits = |p: &mut MultiTree| -> Vec<u64> {
+        p.best_costs()
+            .iter()
+            .map(|c| c.cost.unwrap_or(Real::NAN).to_bits())
+            .collect()
+    };
+    assert_eq!(bits(&mut a), bits(&mut b));
+    assert_eq!(a.best_paths(&space), b.best_paths(&space));
+    let (_, mut c) = grown(6, 1500);
+    assert_ne!(bits(&mut a), bits(&mut c), "another seed grows other trees");
+}
+
+#[test]
+fn connects_every_landmark_for_every_seed() {
+    for seed in 0..8 {
+        let (space, mut planner) = grown(seed, 3000);
+        assert!(planner.is_connected(), "seed {seed}");
+        let at = planner.iterations_to_connected().unwrap();
+        assert!(at > 0 && at <= 3000);
+        // A connected graph need not join every pair directly; a few thousand more iterations do.
+        planner.run_iterations(5000, &space.fast(), &mut ChaCha8Rng::seed_from_u64(100 + seed));
+        planner.validate(&space.fast()).unwrap();
+        for pair in planner.best_paths(&space) {
+            let path = pair
+                .path
+                .unwrap_or_else(|| panic!("seed {seed}: pair {:?} has no path", pair.pair));
+            let score = space.score_path(&path.points);
+            assert!(score.valid);
+            assert!((score.cost - path.cost).abs() <= 1e-9 * path.cost);
+            assert_eq!(path.points[0], landmarks()[pair.pair.0.index()]);
+            assert_eq!(*path.points.last().unwrap(), landmarks()[pair.pair.1.index()]);
+        }
+        // Going around the wall through the gap: at least the detour up to y = 17.6 and back down.
+        let across = planner.best_path(LandmarkIndex(0), LandmarkIndex(1), &space).unwrap();
+        assert!(across.length > 2.0 * 16.0, "seed {seed}: length {}", across.length);
+        let back = planner.best_path(LandmarkIndex(1), LandmarkIndex(0), &space).unwrap();
+        assert_eq!(back.points.first(), across.points.last(), "reversed on request");
+    }
+}
+
+#[test]
+fn improvements_stream_matches_the_costs() {
+    let space = map();
+    let fast = space.fast();
+    let mut planner = MultiTree::new(Config::for_space(&fast), &landmarks(), &fast).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let mut last: Vec<Real> = vec![Real::INFINITY; 6];
+    let mut events = 0;
+    for _ in 0..60 {
+        planner.run_iterations(100, &fast, &mut rng);
+        let drained = planner.drain_improvements();
+        let costs = planner.best_costs();
+        for imp in &drained {
+            let k = costs.iter().position(|c| c.pair == imp.pair).unwrap();
+            assert_eq!(imp.old.to_bits(), last[k].to_bits(), "old is the last reported value");
+            assert!(imp.new < imp.old);
+            assert_eq!(Some(imp.new), costs[k].cost);
+            last[k] = imp.new;
+            events += 1;
+        }
+        assert!(
+            planner.drain_improvements().is_empty(),
+            "a second drain has nothing new"
+        );
+    }
+    assert!(events >= 6, "every pair connected at least once: {events}");
+    assert!(last.iter().all(|c| c.is_finite()));
+}
+
+#[test]
+fn setup_errors_are_reported() {
+    let space = map();
+    let blocked = vec![point(2.0, 2.0), point(15.0, 5.0)];
+    let e = MultiTree::new(Config::for_space(&space), &blocked, &space).unwrap_err();
+    assert!(matches!(e, ConfigError::RootNotFree { index: 1, .. }), "{e}");
+    assert!(e.to_string().starts_with("root 1 at [15, 5] is not free"));
+    let mut bad = Config::for_space(&space);
+    bad.step_size = -1.0;
+    assert!(matches!(
+        MultiTree::new(bad, &landmarks(), &space),
+        Err(ConfigError::OutOfRange { field: "step_size", .. })
+    ));
+    assert!(BiTrrtStar::new(bad, point(2.0, 2.0), point(28.0, 2.0), &space).is_err());
+    assert!(TrrtStar::new(Config::for_space(&space), point(2.0, 2.0), point(15.0, 5.0), &space).is_err());
+}
+
+#[test]
+fn trivial_forests() {
+    let space = map();
+    let mut none = MultiTree::new(Config::for_space(&space), &[], &space).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    none.run_iterations(10, &space, &mut rng);
+    assert!(none.is_connected() && none.best_paths(&space).is_empty());
+    let mut one = MultiTree::new(Config::for_space(&space), &[point(2.0, 2.0)], &space).unwrap();
+    one.run_iterations(50, &space, &mut rng);
+    assert!(one.is_connected() && one.vertex_count() > 1);
+    // Two landmarks at one point: joined at once, at cost 0.
+    let mut twin = MultiTree::new(Config::for_space(&space), &[point(2.0, 2.0), point(2.0, 2.0)], &space).unwrap();
+    assert!(twin.is_connected());
+    assert_eq!(twin.pair_cost(LandmarkIndex(0), LandmarkIndex(1)), Some(0.0));
+    let p = twin.best_path(LandmarkIndex(0), LandmarkIndex(1), &space).unwrap();
+    assert_eq!(p.cost, 0.0);
+}
+
+#[test]
+fn landmarks_added_later_join_the_graph() {
+    let (space, mut planner) = grown(2, 2000);
+    let fast = space.fast();
+    assert!(planner.is_connected());
+    let k = planner.add_landmark(point(20.0, 10.0), &fast).unwrap();
+    assert_eq!(k, LandmarkIndex(4));
+    assert_eq!(planner.best_costs().len(), 10);
+    planner.run_iterations(2000, &fast, &mut ChaCha8Rng::seed_from_u64(9));
+    assert!(planner.is_connected());
+    planner.validate(&fast).unwrap();
+    assert!(planner.best_path(k, LandmarkIndex(0), &space).is_some());
+}
+
+#[test]
+fn bidirectional_and_single_tree_find_the_gap() {
+    let space = map();
+    let fast = space.fast();
+    let (s, g) = (point(2.0, 2.0), point(28.0, 2.0));
+    let mut bi = BiTrrtStar::new(Config::for_space(&fast), s, g, &fast).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(4);
+    bi.run_iterations(1500, &fast, &mut rng);
+    assert!(bi.is_solved());
+    let first = bi.best_cost().unwrap();
+    bi.run_iterations(1500, &fast, &mut rng);
+    assert!(bi.best_cost().unwrap() <= first);
+    bi.validate(&fast).unwrap();
+    let path = bi.best_path(&space).unwrap();
+    assert_eq!((path.points[0], *path.points.last().unwrap()), (s, g));
+    assert!(space.score_path(&path.points).valid);
+
+    let mut one = TrrtStar::new(Config::for_space(&fast), s, g, &fast).unwrap();
+    one.run_iterations(4000, &fast, &mut rng);
+    one.validate(&fast).unwrap();
+    let c = one.best_cost().expect("4000 iterations reach the goal through the gap");
+    let p = one.best_path(&space).unwrap();
+    assert!(p.cost <= space.score_path(&p.points).cost * (1.0 + 1e-12));
+    assert!(c.is_finite() && p.length > 32.0);
+}
+
+#[test]
+fn a_new_obstacle_raises_costs_after_repair() {
+    let (mut space, mut planner) = grown(1, 3000);
+    let before = planner.best_path(LandmarkIndex(2), LandmarkIndex(3), &space).unwrap();
+    // Close the gap: the two sides are now apart.
+    space.add_obstacle(&Shape::Rect {
+        min: point(14.0, 17.0),
+        max: point(16.0, 20.0),
+    });
+    for i in 0..planner.landmark_count() {
+        let i = LandmarkIndex::from_index(i);
+        // The simplest repair: drop vertices that are no longer free and block edges that cross the obstacle.
+        let ids: Vec<_> = planner.tree(i).ids().collect();
+        for v in ids {
+            let tree = planner.tree(i);
+            if v == tree.root() || !tree.is_valid(v) {
+                continue;
+            }
+            if !space.is_free(tree.point(v)) {
+                planner.tree_mut(i).invalidate(v).unwrap();
+            } else if let Some(p) = tree.parent(v) {
+                let c = space.fast().motion_cost(tree.point(p), tree.point(v));
+                if c != tree.edge_cost(v) {
+                    planner.tree_mut(i).set_edge_cost(v, c).unwrap();
+                }
+            }
+        }
+    }
+    planner.space_changed(&space.fast(), &space);
+    planner.validate(&space.fast()).unwrap();
+    assert!(!planner.is_connected());
+    assert_eq!(planner.pair_cost(LandmarkIndex(0), LandmarkIndex(1)), None);
+    assert!(planner.best_path(LandmarkIndex(0), LandmarkIndex(1), &space).is_none());
+    // A pair on one side keeps a valid path.
+    let after = planner.best_path(LandmarkIndex(2), LandmarkIndex(0), &space);
+    assert!(after.is_some_and(|p| space.score_path(&p.points).valid));
+    assert!(before.cost.is_finite());
+}

@@ -1,0 +1,157 @@
+//! `cargo xtask bench`: the paper's evaluation (section V-A) with the isolated-TP and UP2TA baselines, plus the
+//! anytime (Fig. 4) and dynamic (Fig. 5) figures.
+//!
+//! Worlds come from the `tpp-geom` generators (sizes x kinds x seeds). Every planner's plan is scored by the same
+//! exact eq. (1) code ([`score::score_mission`]); an invalid plan is a failure in the tables, never a score.
+//!
+//! Budgets, and why they are fair:
+//! - DA-TPP gets a work budget of multi-tree iterations that grows with the map (see `da_tpp_iterations`);
+//!   it also keeps iterating until the landmark graph is connected, as the base planner does.
+//! - Isolated TP gets, for each move it chose, a bidirectional T-RRT* of the same work per landmark pair that
+//!   DA-TPP spends on average (its total divided by the number of pairs), and more until a path is found. So
+//!   each path has the same sampling effort; isolated TP just needs fewer paths.
+//! - UP2TA's grid searches are complete and run to the end; they have no budget to set.
+//!
+//! Budgets are counted in iterations, not seconds, so the costs are the same whatever `--jobs` is and whatever
+//! else the machine is doing; only the measured planning times vary.
+
+pub mod mission;
+pub mod plots;
+pub mod report;
+pub mod score;
+pub mod figures;
+pub mod run;
+
+use std::path::PathBuf;
+
+use anyhow::{bail, Context, Result};
+use clap::Args;
+
+use mission::TaskPlannerChoice;
+use run::{fresh_dir, run_suite, Suite, WorldSpec, PLANNERS};
+
+/// Arguments of `cargo xtask bench`.
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// World sizes in metres (S x S).
+    #[arg(long, value_delimiter = ',', default_value = "50,100,300")]
+    pub sizes: Vec<u32>,
+    /// World kinds: cluttered, structured.
+    #[arg(long, value_delimiter = ',', default_value = "cluttered,structured")]
+    pub kinds: Vec<String>,
+    /// Seeds per size and kind (seeds 1..=N).
+    #[arg(long, default_value_t = 10)]
+    pub seeds: u64,
+    /// Landmarks per world, the base included.
+    #[arg(long, default_value_t = 8)]
+    pub landmarks: usize,
+    /// Worlds run at once (default: the number of cores).
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    /// A smoke run of at most two minutes: 50 and 100 m, two seeds, half budgets, small figures.
+    #[arg(long)]
+    pub quick: bool,
+    /// The task planner of every planner: native, or lpg (the paper's configuration).
+    #[arg(long, value_enum, default_value_t = TaskPlannerChoice::Native)]
+    pub task_planner: TaskPlannerChoice,
+    /// DA-TPP's path-planning budget in nominal seconds per 50 m of map side.
+    #[arg(long, default_value_t = 1.0)]
+    pub budget: f64,
+    /// Output root (a fresh folder is made inside it).
+    #[arg(long, default_value = "target/bench")]
+    pub out: PathBuf,
+}
+
+/// Runs `cargo xtask bench`.
+pub fn run(args: &BenchArgs) -> Result<()> {
+    for k in &args.kinds {
+        if k != "cluttered" && k != "structured" {
+            bail!("--kinds takes cluttered and structured, not {k:?}");
+        }
+    }
+    if args.landmarks < 2 || !(args.budget.is_finite() && args.budget > 0.0) {
+        bail!("--landmarks must be at least 2 and --budget a positive number of seconds");
+    }
+    let (sizes, seeds, scale) = if args.quick { (vec![50, 100], 2, args.budget * 0.5) } else { (args.sizes.clone(), args.seeds, args.budget) };
+    let mut worlds = Vec::new();
+    for &size in &sizes {
+        for kind in &args.kinds {
+            for seed in 1..=seeds {
+                worlds.push(WorldSpec { size, kind: kind.clone(), seed });
+            }
+        }
+    }
+    let suite = Suite { worlds, landmarks: args.landmarks, task_planner: args.task_planner, budget_scale: scale };
+    let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let dir = fresh_dir(&args.out)?;
+    eprintln!("cargo xtask bench: {} worlds x {} planners on {jobs} threads", suite.worlds.len(), PLANNERS.len());
+    let t0 = std::time::Instant::now();
+    let trials = run_suite(&suite, jobs)?;
+    let suite_time = t0.elapsed().as_secs_f64();
+
+    let planners: Vec<String> = PLANNERS.iter().map(|p| (*p).to_owned()).collect();
+    let write = |name: &str, text: &str| -> Result<()> {
+        std::fs::write(dir.join(name), text).with_context(|| format!("writing {name}"))
+    };
+    write("trials.csv", &report::to_csv(&trials))?;
+    write("trials.json", &serde_json::to_string_pretty(&trials)?)?;
+    let (fig3a, fig3b) = figures::fig3(&trials);
+    write("fig3a-time.svg", &fig3a)?;
+    write("fig3b-cost.svg", &fig3b)?;
+
+    // Fig. 4: the anytime planner on the first 100 m cluttered world of the suite.
+    let anytime_spec = WorldSpec { size: 100, kind: "cluttered".into(), seed: 1 };
+    let anytime_world = anytime_spec.world(args.landmarks)?;
+    let nominal = tpp_supervisor::defaults::NOMINAL_ITERATIONS_PER_SECOND;
+    let (steps, chunk) = if args.quick { (10, nominal / 4) } else { (40, nominal / 4) };
+    let samples = figures::anytime_run(&anytime_world, 1, run::da_tpp_iterations(100, scale), chunk, steps, 0.03)?;
+    write("fig4-anytime.svg", &figures::fig4(&samples))?;
+    let anytime_csv: String = std::iter::once("t_s,iterations,cost,order_changed\n".to_owned())
+        .chain(samples.iter().map(|s| format!("{},{},{},{}\n", s.t, s.iterations, s.cost, s.order_changed)))
+        .collect();
+    write("fig4-anytime.csv", &anytime_csv)?;
+
+    // Fig. 5: a dynamic run of the warehouse demo (unknown obstacles, eta_d 0.05, a 30 m laser).
+    let warehouse = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../fixtures/warehouse.toml");
+    let world = tpp_geom::load_world(&warehouse).with_context(|| format!("loading {}", warehouse.display()))?;
+    let (fig5, fig5_summary) = figures::fig5(&world, 1, nominal)?;
+    write("fig5-dynamic.svg", &fig5)?;
+
+    let header = format!(
+        "Run of `cargo xtask bench{}`: sizes {:?}, kinds {:?}, {} seeds, {} landmarks, task planner {:?}, DA-TPP budget \
+         {:.2} nominal s per 50 m ({} iterations per nominal s), {jobs} jobs, suite wall time {:.1} s; git {}; host: {}.\n\n\
+         Fig. 5 run (warehouse.toml, seed 1): {fig5_summary}.",
+        if args.quick { " --quick" } else { "" },
+        sizes,
+        args.kinds,
+        seeds,
+        args.landmarks,
+        args.task_planner,
+        scale,
+        nominal,
+        suite_time,
+        git_revision(),
+        host()
+    );
+    write("REPORT.md", &report::to_markdown(&trials, &planners, &header))?;
+    println!("{}", dir.display());
+    Ok(())
+}
+
+fn git_revision() -> String {
+    std::process::Command::new("git")
+        .args(["rev-parse", "--short", "HEAD"])
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map_or_else(|| "unknown".to_owned(), |o| String::from_utf8_lossy(&o.stdout).trim().to_owned())
+}
+
+fn host() -> String {
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|s| s.lines().find(|l| l.starts_with("model name")).map(|l| l.split(':').nth(1).unwrap_or("").trim().to_owned()))
+        .unwrap_or_else(|| "unknown CPU".to_owned());
+    let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
+    format!("{cpu}, {cores} cores")
+}
