@@ -193,7 +193,7 @@ impl Ord for Ordered {
 }
 
 /// The grid optimum between every pair of `landmarks`: `costs[a][b]` (`None` where the grid finds no path,
-/// `Some(0)` on the diagonal). One search per landmark.
+/// `Some(0)` on the diagonal; symmetric). One search per landmark.
 pub fn grid_optimum(grid: &CostGrid, space: &Space, landmarks: &[Point]) -> Vec<Vec<Option<Real>>> {
     let attach: Vec<Vec<(usize, Real)>> = landmarks.iter().map(|&q| grid.attachments(space, q)).collect();
     let mut costs = vec![vec![None; landmarks.len()]; landmarks.len()];
@@ -209,6 +209,18 @@ pub fn grid_optimum(grid: &CostGrid, space: &Space, landmarks: &[Point]) -> Vec<
                 .map(|&(k, c)| dist[k] + c)
                 .fold(Real::INFINITY, Real::min);
             costs[a][b] = via_grid.is_finite().then_some(via_grid);
+        }
+    }
+    // The two searches of a pair sum the same edges in different orders: keep the smaller, symmetrically.
+    #[allow(clippy::needless_range_loop)] // Both [a][b] and [b][a] are read and written.
+    for a in 0..landmarks.len() {
+        for b in a + 1..landmarks.len() {
+            let best = match (costs[a][b], costs[b][a]) {
+                (Some(x), Some(y)) => Some(x.min(y)),
+                (x, y) => x.or(y),
+            };
+            costs[a][b] = best;
+            costs[b][a] = best;
         }
     }
     costs

@@ -8,6 +8,7 @@ use clap::{Parser, Subcommand};
 mod baselines;
 mod bench;
 mod grid_optimum;
+mod host;
 mod paths_bench;
 mod task_bench;
 

@@ -1,7 +1,9 @@
 //! `cargo xtask paths-bench [--fixture F] [--seeds N] [--checkpoints 0.5,2,10]`: the quality and speed of
 //! the path layer against a fine-grid optimum, and against one bidirectional T-RRT* per pair.
 //!
-//! For each seed, on one core and in wall-clock time that excludes everything but growth:
+//! Time is the CPU time of the planning thread (wall-clock time where the platform does not give it): the
+//! development machine is shared, and wall-clock time under contention says little about one core. For each
+//! seed, counting only growth:
 //!
 //! - the multi-tree T-RRT* grows from scratch; the harness records the time (and iterations) until the
 //!   landmark graph is connected, the iteration rate, and at each checkpoint the sum over all pairs of the
@@ -25,6 +27,41 @@ use tpp_trrt::{field_spacing, BiTrrtStar, ChaCha8Rng, Config, MultiTree};
 
 use crate::grid_optimum::{grid_optimum, CostGrid};
 
+/// Iterations between two looks at the clock.
+const CHUNK: usize = 16;
+
+/// The CPU time of the calling thread (`clock_gettime(CLOCK_THREAD_CPUTIME_ID)` through the `cpu-time`
+/// crate), or wall-clock time where the platform does not give it.
+struct ThreadClock {
+    wall: Instant,
+    cpu: Option<cpu_time::ThreadTime>,
+}
+
+impl ThreadClock {
+    fn new() -> Self {
+        Self {
+            wall: Instant::now(),
+            cpu: cpu_time::ThreadTime::try_now().ok(),
+        }
+    }
+
+    /// Time since the clock was made.
+    fn elapsed(&self) -> Duration {
+        match &self.cpu {
+            Some(t) => t.try_elapsed().unwrap_or_else(|_| self.wall.elapsed()),
+            None => self.wall.elapsed(),
+        }
+    }
+
+    fn name(&self) -> &'static str {
+        if self.cpu.is_some() {
+            "CPU time of the planning thread"
+        } else {
+            "wall-clock time"
+        }
+    }
+}
+
 /// Arguments of `cargo xtask paths-bench`.
 #[derive(Debug, Args)]
 pub struct PathsBenchArgs {
@@ -40,6 +77,12 @@ pub struct PathsBenchArgs {
     /// Grid cell side of the optimum, metres (at most 0.1 for the targets).
     #[arg(long, default_value_t = 0.1)]
     pub grid_cell: f64,
+    /// Clearance-field spacing, metres (default: `tpp_trrt::field_spacing` of the bounds).
+    #[arg(long)]
+    pub field_spacing: Option<f64>,
+    /// Initial temperature of the transition test, 1/m^2 (default: the crate's).
+    #[arg(long)]
+    pub init_temperature: Option<f64>,
     /// Skip the per-pair bidirectional baseline.
     #[arg(long)]
     pub no_baseline: bool,
@@ -75,6 +118,8 @@ struct Baseline {
     exact_sum: f64,
     missing: usize,
     ratio: f64,
+    /// The same over the search (tree) costs.
+    search_ratio: f64,
 }
 
 /// One seed.
@@ -120,15 +165,49 @@ fn ratio(costs: &[Option<Real>], optimum: &[Real]) -> (f64, usize, f64) {
     (sum, missing, if opt > 0.0 { sum / opt } else { f64::NAN })
 }
 
-fn multi_trial(world: &World, seed: u64, checkpoints: &[f64], optimum: &[Real]) -> anyhow::Result<Trial> {
+/// How the planners are set up, from the command line.
+struct Settings {
+    /// Clearance-field spacing, metres.
+    spacing: f64,
+    /// Initial temperature override.
+    init_temperature: Option<f64>,
+}
+
+impl Settings {
+    /// The exact space of `world` with its field built.
+    fn space(&self, world: &World) -> Space {
+        let mut space = Space::from_world(world, ObstacleSet::Known);
+        space.build_field(self.spacing);
+        space
+    }
+
+    /// The planner configuration for `space` with the overrides.
+    fn config(&self, space: &Space) -> Config {
+        let mut config = Config::for_space(space);
+        if let Some(t) = self.init_temperature {
+            config.transition.init_temperature = t;
+            config.transition.max_temperature = config.transition.max_temperature.max(t);
+        }
+        config
+    }
+}
+
+fn multi_trial(
+    world: &World,
+    settings: &Settings,
+    seed: u64,
+    checkpoints: &[f64],
+    optimum: &[Real],
+) -> anyhow::Result<Trial> {
     let t0 = Instant::now();
-    let mut space = Space::from_world(world, ObstacleSet::Known);
-    space.build_field(field_spacing(&world.bounds));
+    let space = settings.space(world);
     let landmarks: Vec<Point> = world.landmarks.iter().map(|l| l.at).collect();
-    let mut planner = MultiTree::new(Config::for_space(&space), &landmarks, &space.fast())?;
+    let mut planner = MultiTree::new(settings.config(&space), &landmarks, &space.fast())?;
     let setup_ms = t0.elapsed().as_secs_f64() * 1e3;
     let fast = space.fast();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let clock = ThreadClock::new();
+    let mut paused = Duration::ZERO;
     let mut grown = Duration::ZERO;
     let mut connected: Option<(Duration, u64)> = None;
     let mut rate_at_2s: Option<f64> = None;
@@ -136,18 +215,18 @@ fn multi_trial(world: &World, seed: u64, checkpoints: &[f64], optimum: &[Real]) 
     for &cp in checkpoints {
         let target = Duration::from_secs_f64(cp);
         while grown < target {
-            let chunk = Instant::now();
-            for _ in 0..8 {
+            for _ in 0..CHUNK {
                 planner.step(&fast, &mut rng);
                 if connected.is_none() && planner.is_connected() {
-                    connected = Some((grown + chunk.elapsed(), planner.iterations()));
+                    connected = Some((clock.elapsed() - paused, planner.iterations()));
                 }
             }
-            grown += chunk.elapsed();
+            grown = clock.elapsed() - paused;
             if rate_at_2s.is_none() && grown >= Duration::from_secs(2) {
                 rate_at_2s = Some(planner.iterations() as f64 / grown.as_secs_f64());
             }
         }
+        let pause = clock.elapsed();
         let search: Vec<Option<Real>> = planner.best_costs().iter().map(|c| c.cost).collect();
         let post = Instant::now();
         let exact: Vec<Option<Real>> = planner
@@ -156,6 +235,8 @@ fn multi_trial(world: &World, seed: u64, checkpoints: &[f64], optimum: &[Real]) 
             .map(|p| p.path.map(|p| p.cost))
             .collect();
         let post_ms = post.elapsed().as_secs_f64() * 1e3;
+        // Checkpoint work is not growth.
+        paused += clock.elapsed() - pause;
         let (exact_sum, missing, r) = ratio(&exact, optimum);
         let (_, _, search_ratio) = ratio(&search, optimum);
         out.push(Checkpoint {
@@ -182,26 +263,34 @@ fn multi_trial(world: &World, seed: u64, checkpoints: &[f64], optimum: &[Real]) 
     })
 }
 
-fn baseline(world: &World, seed: u64, total: f64, optimum: &[Real]) -> anyhow::Result<Baseline> {
-    let mut space = Space::from_world(world, ObstacleSet::Known);
-    space.build_field(field_spacing(&world.bounds));
+fn baseline(world: &World, settings: &Settings, seed: u64, total: f64, optimum: &[Real]) -> anyhow::Result<Baseline> {
+    let space = settings.space(world);
     let fast = space.fast();
-    let config = Config::for_space(&space);
+    let config = settings.config(&space);
     let pairs = pairs_of(world.landmarks.len());
     let share = Duration::from_secs_f64(total / pairs.len().max(1) as f64);
     let mut costs = Vec::with_capacity(pairs.len());
+    let mut search = Vec::with_capacity(pairs.len());
     for (k, &(i, j)) in pairs.iter().enumerate() {
         let mut planner = BiTrrtStar::new(config, world.landmarks[i].at, world.landmarks[j].at, &fast)?;
         let mut rng = ChaCha8Rng::seed_from_u64(seed.wrapping_mul(1_000_003).wrapping_add(k as u64));
-        planner.run_for(share, &fast, &mut rng);
+        let clock = ThreadClock::new();
+        while clock.elapsed() < share {
+            for _ in 0..CHUNK {
+                planner.step(&fast, &mut rng);
+            }
+        }
+        search.push(planner.best_cost());
         costs.push(planner.best_path(&space).map(|p| p.cost));
     }
     let (exact_sum, missing, r) = ratio(&costs, optimum);
+    let (_, _, search_ratio) = ratio(&search, optimum);
     Ok(Baseline {
         seconds: total,
         exact_sum,
         missing,
         ratio: r,
+        search_ratio,
     })
 }
 
@@ -212,7 +301,7 @@ fn median(mut v: Vec<f64>) -> Option<f64> {
     }
     v.sort_by(f64::total_cmp);
     let n = v.len();
-    Some(if n % 2 == 1 {
+    Some(if !n.is_multiple_of(2) {
         v[n / 2]
     } else {
         0.5 * (v[n / 2 - 1] + v[n / 2])
@@ -240,29 +329,21 @@ fn row(name: &str, target: &str, values: Vec<f64>, digits: usize) -> String {
 }
 
 fn host() -> String {
-    let cpu = std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|s| {
-            s.lines()
-                .find(|l| l.starts_with("model name"))
-                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
-        })
-        .unwrap_or_else(|| "unknown CPU".into());
-    let rev = std::process::Command::new("git")
-        .args(["rev-parse", "--short", "HEAD"])
-        .output()
-        .ok()
-        .filter(|o| o.status.success())
-        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
-        .unwrap_or_else(|| "unknown".into());
+    let cpu = crate::host::cpu_model();
+    let rev = crate::host::git_revision();
     let dirty = std::process::Command::new("git")
         .args(["status", "--porcelain"])
         .output()
         .ok()
         .is_some_and(|o| !o.stdout.is_empty());
+    let load = std::fs::read_to_string("/proc/loadavg")
+        .ok()
+        .and_then(|s| s.split_whitespace().next().map(str::to_string))
+        .unwrap_or_else(|| "unknown".into());
     format!(
-        "{cpu}, {} logical cores; git {rev}{}",
+        "{cpu}, {} logical cores, load average {load} at the end; clock: {}; git {rev}{}",
         std::thread::available_parallelism().map_or(0, |n| n.get()),
+        ThreadClock::new().name(),
         if dirty { " (uncommitted changes)" } else { "" }
     )
 }
@@ -282,14 +363,22 @@ pub fn run(args: &PathsBenchArgs) -> anyhow::Result<()> {
     let grid_s = t.elapsed().as_secs_f64();
     let pairs = pairs_of(landmarks.len());
     let optimum: Vec<Real> = pairs.iter().map(|&(i, j)| matrix[i][j].unwrap_or(f64::NAN)).collect();
+    let spacing = args.field_spacing.unwrap_or_else(|| field_spacing(&world.bounds));
+    if !(spacing.is_finite() && spacing > 0.0) {
+        bail!("--field-spacing must be a positive number of metres");
+    }
+    let settings = Settings {
+        spacing,
+        init_temperature: args.init_temperature,
+    };
     let mut checkpoints = args.checkpoints.clone();
     checkpoints.sort_by(f64::total_cmp);
     let mut trials = Vec::new();
     for seed in 1..=args.seeds {
-        let mut trial = multi_trial(&world, seed, &checkpoints, &optimum)?;
+        let mut trial = multi_trial(&world, &settings, seed, &checkpoints, &optimum)?;
         if !args.no_baseline {
             for &cp in &checkpoints {
-                trial.baseline.push(baseline(&world, seed, cp, &optimum)?);
+                trial.baseline.push(baseline(&world, &settings, seed, cp, &optimum)?);
             }
         }
         eprintln!(
@@ -305,7 +394,7 @@ pub fn run(args: &PathsBenchArgs) -> anyhow::Result<()> {
         trials.push(trial);
     }
     let mut md = format!(
-        "### paths-bench: {} ({} landmarks, {} obstacles), seeds 1..={}\n\nHost: {}.\nGrid optimum: {} x {} m cells, {} nodes, sum over {} pairs {:.2} ({:.1} s to build and search).\n\n",
+        "### paths-bench: {} ({} landmarks, {} obstacles), seeds 1..={}\n\nHost: {}.\nClearance field: {spacing} m. Grid optimum: {} x {} m cells, {} nodes, sum over {} pairs {:.2} ({:.1} s to build and search).\n\n",
         path.display(),
         landmarks.len(),
         world.obstacles.len(),
@@ -320,7 +409,7 @@ pub fn run(args: &PathsBenchArgs) -> anyhow::Result<()> {
     );
     md.push_str("| metric | target | median | min | max |\n|---|---|---|---|---|\n");
     md.push_str(&row(
-        "setup (space, field, trees), ms",
+        "setup (space, field, trees), ms wall-clock",
         "",
         trials.iter().map(|t| t.setup_ms).collect(),
         1,
@@ -377,6 +466,12 @@ pub fn run(args: &PathsBenchArgs) -> anyhow::Result<()> {
                 &format!("bidirectional per pair sum / grid optimum at {cp} s"),
                 "> multi-tree",
                 trials.iter().map(|t| t.baseline[k].ratio).collect(),
+                4,
+            ));
+            md.push_str(&row(
+                &format!("bidirectional per pair search sum / grid optimum at {cp} s"),
+                "",
+                trials.iter().map(|t| t.baseline[k].search_ratio).collect(),
                 4,
             ));
             md.push_str(&row(

@@ -186,9 +186,9 @@ fn report(trials: &[Trial], args: &TaskBenchArgs) -> String {
     let _ = writeln!(
         s,
         "Host: {} cores, {}; git {}.",
-        host_cores(),
-        cpu_model(),
-        git_revision()
+        crate::host::cores(),
+        crate::host::cpu_model(),
+        crate::host::git_revision()
     );
     let _ = writeln!(
         s,
@@ -227,10 +227,19 @@ fn report(trials: &[Trial], args: &TaskBenchArgs) -> String {
                 ratios.iter().sum::<f64>() / ratios.len() as f64
             };
             let worst = ratios.iter().copied().fold(f64::NAN, f64::max);
+            let ratio = |r: f64| {
+                if r.is_finite() {
+                    format!("{r:.4}")
+                } else {
+                    "-".to_string()
+                }
+            };
             let _ = writeln!(
                 s,
-                "| {size} | {solver} | {} | {mean:.4} | {worst:.4} | {failed} |",
-                fmt_time(time)
+                "| {size} | {solver} | {} | {} | {} | {failed} |",
+                fmt_time(time),
+                ratio(mean),
+                ratio(worst)
             );
         }
     }
@@ -294,29 +303,4 @@ fn fmt_time(t: f64) -> String {
     } else {
         format!("{t:.2} s")
     }
-}
-
-fn host_cores() -> usize {
-    std::thread::available_parallelism().map_or(1, |n| n.get())
-}
-
-fn cpu_model() -> String {
-    std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|t| {
-            t.lines()
-                .find(|l| l.starts_with("model name"))
-                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
-        })
-        .unwrap_or_else(|| "unknown CPU".to_string())
-}
-
-fn git_revision() -> String {
-    std::process::Command::new("git")
-        .args(["rev-parse", "--short", "HEAD"])
-        .output()
-        .ok()
-        .filter(|o| o.status.success())
-        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
-        .unwrap_or_else(|| "unknown".to_string())
 }

@@ -6,7 +6,14 @@
 use std::process::Command;
 
 /// Rungs of the ladder, bottom first. `tpp-task` sits above the path crates but must not use them.
-const LADDER: [&str; 6] = ["tpp-geom", "tpp-trrt", "tpp-dynamic", "tpp-task", "tpp-supervisor", "xtask"];
+const LADDER: [&str; 6] = [
+    "tpp-geom",
+    "tpp-trrt",
+    "tpp-dynamic",
+    "tpp-task",
+    "tpp-supervisor",
+    "xtask",
+];
 const GEOMETRY: [&str; 3] = ["tpp-geom", "tpp-trrt", "tpp-dynamic"];
 
 fn metadata() -> serde_json::Value {
@@ -16,7 +23,11 @@ fn metadata() -> serde_json::Value {
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .expect("cargo metadata runs");
-    assert!(out.status.success(), "cargo metadata failed: {}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "cargo metadata failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     serde_json::from_slice(&out.stdout).expect("cargo metadata prints JSON")
 }
 
@@ -36,11 +47,15 @@ fn ladder_violations(meta: &serde_json::Value) -> Vec<String> {
             }
             if let Some(theirs) = rank(dep_name) {
                 if theirs >= own {
-                    problems.push(format!("{name} depends on {dep_name}, which is not below it on the ladder"));
+                    problems.push(format!(
+                        "{name} depends on {dep_name}, which is not below it on the ladder"
+                    ));
                 }
             }
             if name == "tpp-task" && GEOMETRY.contains(&dep_name) {
-                problems.push(format!("tpp-task depends on {dep_name}: the task layer must stay free of geometry"));
+                problems.push(format!(
+                    "tpp-task depends on {dep_name}: the task layer must stay free of geometry"
+                ));
             }
         }
     }
@@ -50,7 +65,11 @@ fn ladder_violations(meta: &serde_json::Value) -> Vec<String> {
 #[test]
 fn crates_respect_the_ladder() {
     let problems = ladder_violations(&metadata());
-    assert!(problems.is_empty(), "the crate ladder is broken:\n{}", problems.join("\n"));
+    assert!(
+        problems.is_empty(),
+        "the crate ladder is broken:\n{}",
+        problems.join("\n")
+    );
 }
 
 #[test]
@@ -77,7 +96,11 @@ fn one_version_of_each_math_crate() {
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .expect("cargo tree runs");
-    assert!(out.status.success(), "cargo tree failed: {}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "cargo tree failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let text = String::from_utf8_lossy(&out.stdout);
     for name in ["nalgebra", "parry2d-f64", "rstar", "simba"] {
         let dups: Vec<&str> = text.lines().filter(|l| l.starts_with(&format!("{name} v"))).collect();

@@ -3,8 +3,8 @@
 //! median time a fresh T-RRT* (tpp-trrt, three seeds) needs in the space with the obstacle to reach the
 //! repaired root-to-goal cost, capped at `TPP_SCRATCH_CAP_S` seconds (default 60). Prints a Markdown table.
 //!
-//! `TPP_BENCH_SIZES` (comma-separated vertex counts, default `5000,20000,100000`) and `TPP_BENCH_OBSTACLES`
-//! (metres, default `1,5,20`) select the cases. Run with `cargo bench -p tpp-dynamic --bench from_scratch`.
+//! `TPP_BENCH_SIZES` (comma-separated vertex counts, default `5000,20000,100000`), `TPP_BENCH_OBSTACLES`
+//! (metres, default `1,5,20`) and `TPP_REPAIR_RUNS` (default 15) select the cases. Run with `cargo bench -p tpp-dynamic --bench from_scratch`.
 
 #[path = "setup/mod.rs"]
 mod setup;
@@ -53,10 +53,12 @@ fn main() {
             let mut times = Vec::new();
             let mut repaired = Real::NAN;
             let mut stats = Default::default();
-            for _ in 0..15 {
+            for _ in 0..list("TPP_REPAIR_RUNS", &[15usize])[0] {
                 let (mut tree, mut rrtx) = (s.tree.clone(), s.rrtx.clone());
                 let t0 = Instant::now();
-                stats = rrtx.apply(&mut tree, &fast, std::slice::from_ref(&change)).expect("in sync");
+                stats = rrtx
+                    .apply(&mut tree, &fast, std::slice::from_ref(&change))
+                    .expect("in sync");
                 times.push(t0.elapsed().as_secs_f64());
                 repaired = tree.cost(s.goal_vertex);
             }

@@ -6,6 +6,9 @@
 //!
 //! Each iteration asserts the answer: the goal's repaired cost is finite, never below the old one.
 
+// `criterion_group!` defines a public function that cannot carry a doc comment.
+#![allow(missing_docs)]
+
 #[path = "setup/mod.rs"]
 mod setup;
 
@@ -16,7 +19,10 @@ use setup::{obstacle_across, scenario, with_obstacle, OBSTACLES, SIZES};
 
 fn repair(c: &mut Criterion) {
     let mut group = c.benchmark_group("repair");
-    group.sampling_mode(SamplingMode::Flat).sample_size(20).warm_up_time(Duration::from_secs(1));
+    group
+        .sampling_mode(SamplingMode::Flat)
+        .sample_size(20)
+        .warm_up_time(Duration::from_secs(1));
     for n in SIZES {
         let s = scenario(n);
         let before = s.tree.cost(s.goal_vertex);
@@ -34,18 +40,27 @@ fn repair(c: &mut Criterion) {
             let (space, change) = with_obstacle(&s, &shape);
             let fast = space.fast();
             group.measurement_time(Duration::from_secs(if n >= 100_000 { 20 } else { 6 }));
-            group.bench_with_input(BenchmarkId::new(format!("{}k", n / 1000), format!("{size}m")), &size, |b, _| {
-                b.iter_batched(
-                    || (s.tree.clone(), s.rrtx.clone()),
-                    |(mut tree, mut rrtx)| {
-                        let stats = rrtx.apply(&mut tree, &fast, std::slice::from_ref(&change)).expect("in sync");
-                        let after = tree.cost(s.goal_vertex);
-                        assert!(after >= before, "a new obstacle never lowers a cost");
-                        (tree, rrtx, stats)
-                    },
-                    BatchSize::PerIteration,
-                )
-            });
+            group.bench_with_input(
+                BenchmarkId::new(format!("{}k", n / 1000), format!("{size}m")),
+                &size,
+                |b, _| {
+                    b.iter_batched(
+                        || (s.tree.clone(), s.rrtx.clone()),
+                        |(mut tree, mut rrtx)| {
+                            let stats = rrtx
+                                .apply(&mut tree, &fast, std::slice::from_ref(&change))
+                                .expect("in sync");
+                            let after = tree.cost(s.goal_vertex);
+                            assert!(
+                                after.is_finite() && after >= before,
+                                "a new obstacle never lowers a cost"
+                            );
+                            (tree, rrtx, stats)
+                        },
+                        BatchSize::PerIteration,
+                    )
+                },
+            );
         }
     }
     group.finish();

@@ -15,14 +15,19 @@ pub struct RrtxConfig {
     pub radius: Real,
     /// Change threshold `epsilon`, cost units (finite, >= 0). Default [`defaults::EPSILON`] (exact).
     pub epsilon: Real,
+    /// Evaluate every neighbour edge's cost when it joins the graph (RRT^X's way: a repair then evaluates
+    /// only the edges an obstacle changed), instead of on first use (cheaper to build, slower to repair).
+    /// Default [`defaults::EAGER_COSTS`].
+    pub eager_costs: bool,
 }
 
 impl RrtxConfig {
-    /// A configuration with neighbour radius `radius` and the default threshold.
+    /// A configuration with neighbour radius `radius` and the other fields at their defaults.
     pub fn new(radius: Real) -> Self {
         Self {
             radius,
             epsilon: defaults::EPSILON,
+            eager_costs: defaults::EAGER_COSTS,
         }
     }
 
@@ -66,17 +71,14 @@ mod tests {
             "config field `radius` is 0: it must be a finite number > 0"
         );
         let c = RrtxConfig {
-            radius: 1.0,
             epsilon: -1.0,
+            ..RrtxConfig::new(1.0)
         };
         assert!(matches!(
             c.validate(),
             Err(DynamicError::Config { field: "epsilon", .. })
         ));
-        let c = RrtxConfig {
-            radius: Real::NAN,
-            epsilon: 0.0,
-        };
+        let c = RrtxConfig::new(Real::NAN);
         assert!(c.validate().is_err());
     }
 }

@@ -13,3 +13,7 @@ pub const MIN_SEPARATION: Real = 1e-9;
 
 /// Relative tolerance of every cost comparison in the invariant checkers (`ALGORITHMS.md` section 9).
 pub const COST_TOLERANCE: Real = 1e-9;
+
+/// Neighbour edges are costed when they join the graph, as RRT^X does, so repairs evaluate only the edges
+/// an obstacle changed.
+pub const EAGER_COSTS: bool = true;

@@ -78,7 +78,11 @@ impl GlobalReplanner {
     /// [`RrtxConfig::for_tree`]; change threshold `epsilon`), which makes every tree consistent over its
     /// neighbour graph (costs only drop). The trees must be consistent with `space`.
     pub fn new(multi: &mut MultiTree, epsilon: Real, space: &impl CostSpace) -> Result<Self, DynamicError> {
-        RrtxConfig { radius: 1.0, epsilon }.validate()?;
+        RrtxConfig {
+            epsilon,
+            ..RrtxConfig::new(1.0)
+        }
+        .validate()?;
         let mut planner = Self {
             epsilon,
             states: Vec::new(),

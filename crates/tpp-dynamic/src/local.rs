@@ -17,6 +17,12 @@
 //!
 //! Comparing the corrected cost with `(1 + eta_d) c_p'` (eq. 3) is the supervisor's job;
 //! [`crate::remaining_cost`] gives `c_p'`.
+//!
+//! # Cost
+//! Assembly is one radius query per vertex and one Dijkstra over the graph. With
+//! [`RrtxConfig::eager_costs`] (the default) every neighbour edge is costed then, so later repairs are fast
+//! (`docs/PERFORMANCE.md`: building the state of a 20k-vertex tree takes about 0.3 s); with it off, assembly
+//! evaluates only the edges Dijkstra needs and repairs evaluate the rest on first use.
 
 use tpp_geom::{CostSpace, Point, Real};
 use tpp_trrt::{LandmarkIndex, MultiTree, Tree, VertexId};
@@ -52,6 +58,11 @@ pub struct Correction {
 }
 
 impl Correction {
+    /// True when there is a path (the outcome is not [`CorrectionOutcome::NoPath`]).
+    pub fn feasible(&self) -> bool {
+        self.outcome != CorrectionOutcome::NoPath
+    }
+
     fn no_path() -> Self {
         Self {
             outcome: CorrectionOutcome::NoPath,

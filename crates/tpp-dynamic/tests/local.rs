@@ -70,8 +70,9 @@ fn check_tree(lc: &LocalCorrector, n0: &BTreeSet<(u32, u32)>, space: &impl CostS
 
 fn check_path(c: &Correction, q: Point, goal: Point, space: &Space) {
     match c.outcome {
-        CorrectionOutcome::NoPath => assert!(c.path.is_empty() && c.cost == Real::INFINITY),
+        CorrectionOutcome::NoPath => assert!(!c.feasible() && c.path.is_empty() && c.cost == Real::INFINITY),
         _ => {
+            assert!(c.feasible());
             assert_eq!(c.path.first(), Some(&q), "the path starts at the robot");
             assert_eq!(c.path.last(), Some(&goal), "the path ends at the goal");
             assert!(space.score_path(&c.path).valid, "the path is valid");
@@ -90,7 +91,11 @@ fn scenario(seed: u64, ops: &[Op]) {
     let space = world(seed, 2, &[l0, l1, l2]);
     let multi = grown_forest(&space, &[l0, l1, l2], 900, seed);
     let (a, b) = (LandmarkIndex(0), LandmarkIndex(1));
-    let mut lc = LocalCorrector::new(&multi, a, b, RrtxConfig::new(1.5), &space).unwrap();
+    let config = RrtxConfig {
+        eager_costs: seed % 2 == 0,
+        ..RrtxConfig::new(1.5)
+    };
+    let mut lc = LocalCorrector::new(&multi, a, b, config, &space).unwrap();
     let n0 = n0_of(&multi, a, b, lc.tree());
     check_tree(&lc, &n0, &space);
     assert_eq!(lc.tree().point(lc.start_vertex()), l0);

@@ -53,8 +53,9 @@ fn check_all(rrtx: &Rrtx, tree: &Tree, n0: &BTreeSet<(u32, u32)>, space: &impl C
     }
 }
 
-/// Runs `ops` on a fresh tree; `fast` searches in the clearance field instead of the exact space.
-fn scenario(seed: u64, radius: Real, ops: &[Op], fast: bool) {
+/// Runs `ops` on a fresh tree; `fast` searches in the clearance field instead of the exact space, `eager`
+/// costs every neighbour edge up front (otherwise on first use).
+fn scenario(seed: u64, radius: Real, ops: &[Op], fast: bool, eager: bool) {
     let (start, goal) = (point(START.0, START.1), point(GOAL.0, GOAL.1));
     let mut space = world(seed, 3, &[start, goal]);
     if fast {
@@ -66,10 +67,14 @@ fn scenario(seed: u64, radius: Real, ops: &[Op], fast: bool) {
         grown_tree(&space, start, goal, 350, seed)
     };
     let n0 = parent_edges(&tree);
+    let config = RrtxConfig {
+        eager_costs: eager,
+        ..RrtxConfig::new(radius)
+    };
     let mut rrtx = if fast {
-        Rrtx::new(&mut tree, RrtxConfig::new(radius), &space.fast()).unwrap()
+        Rrtx::new(&mut tree, config, &space.fast()).unwrap()
     } else {
-        Rrtx::new(&mut tree, RrtxConfig::new(radius), &space).unwrap()
+        Rrtx::new(&mut tree, config, &space).unwrap()
     };
     let mut added: Vec<ObstacleId> = Vec::new();
     for op in ops {
@@ -106,13 +111,13 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 16, ..ProptestConfig::default() })]
 
     #[test]
-    fn repairs_equal_dijkstra_exact_space(seed in 0u64..10_000, radius in 1.0..2.5f64, ops in prop::collection::vec(op(), 1..6)) {
-        scenario(seed, radius, &ops, false);
+    fn repairs_equal_dijkstra_exact_space(seed in 0u64..10_000, radius in 1.0..2.5f64, ops in prop::collection::vec(op(), 1..6), eager in any::<bool>()) {
+        scenario(seed, radius, &ops, false, eager);
     }
 
     #[test]
-    fn repairs_equal_dijkstra_in_the_clearance_field(seed in 0u64..10_000, ops in prop::collection::vec(op(), 1..5)) {
-        scenario(seed, 1.5, &ops, true);
+    fn repairs_equal_dijkstra_in_the_clearance_field(seed in 0u64..10_000, ops in prop::collection::vec(op(), 1..5), eager in any::<bool>()) {
+        scenario(seed, 1.5, &ops, true, eager);
     }
 
     #[test]
@@ -141,7 +146,7 @@ proptest! {
         let mut space = world(seed, 2, &[start, goal]);
         let mut tree = grown_tree(&space, start, goal, 300, seed);
         let n0 = parent_edges(&tree);
-        let config = RrtxConfig { radius: 1.5, epsilon: 0.05 };
+        let config = RrtxConfig { epsilon: 0.05, ..RrtxConfig::new(1.5) };
         let mut rrtx = Rrtx::new(&mut tree, config, &space).unwrap();
         for spec in &specs {
             let goal_v = tree.nearest(goal).expect("a vertex").id;

@@ -80,7 +80,10 @@ fn bench_geometry(c: &mut Criterion) {
         })
     });
     let valid = segs.iter().filter(|(a, b)| space.segment_valid(*a, *b)).count();
-    assert!(valid > 0 && valid < segs.len(), "the segment set mixes valid and invalid segments");
+    assert!(
+        valid > 0 && valid < segs.len(),
+        "the segment set mixes valid and invalid segments"
+    );
     c.bench_function("segment_valid_10m", |b| {
         b.iter(|| {
             i = (i + 1) & 1023;
@@ -102,7 +105,10 @@ fn bench_geometry(c: &mut Criterion) {
             space.segment_cost(black_box(p), black_box(q))
         })
     });
-    let box_at = |q: Point| Shape::Rect { min: point(q.x - 1.0, q.y - 1.0), max: point(q.x + 1.0, q.y + 1.0) };
+    let box_at = |q: Point| Shape::Rect {
+        min: point(q.x - 1.0, q.y - 1.0),
+        max: point(q.x + 1.0, q.y + 1.0),
+    };
     c.bench_function("add_obstacle_2m_with_field", |b| {
         b.iter_batched(
             || {

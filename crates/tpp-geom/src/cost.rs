@@ -63,7 +63,9 @@ pub fn segment_cost_with(a: Point, b: Point, params: &CostParams, mut clearance:
 
 /// Eq. (1) cost of a polyline: the sum of its segments' costs.
 pub fn path_cost_with(path: &[Point], params: &CostParams, mut clearance: impl FnMut(Point) -> Real) -> Real {
-    path.windows(2).map(|w| segment_cost_with(w[0], w[1], params, &mut clearance)).sum()
+    path.windows(2)
+        .map(|w| segment_cost_with(w[0], w[1], params, &mut clearance))
+        .sum()
 }
 
 #[cfg(test)]
@@ -84,7 +86,11 @@ mod tests {
     #[test]
     fn constant_clearance_closed_form() {
         // delta = 2 everywhere: c = 1/4, cost = l * (w_a / 4 + w_b).
-        let params = CostParams { w_a: 2.0, w_b: 0.5, resolution: 0.5 };
+        let params = CostParams {
+            w_a: 2.0,
+            w_b: 0.5,
+            resolution: 0.5,
+        };
         let c = segment_cost_with(point(0.0, 0.0), point(3.0, 4.0), &params, |_| 2.0);
         assert!((c - 5.0 * (2.0 * 0.25 + 0.5)).abs() < 1e-12);
     }
@@ -95,13 +101,22 @@ mod tests {
         let f = |q: Point| 1.0 + (q.x * 0.37).sin().abs() + q.y * 0.01;
         let a = point(0.3, 7.1);
         let b = point(9.7, -2.2);
-        assert_eq!(segment_cost_with(a, b, &params, f).to_bits(), segment_cost_with(b, a, &params, f).to_bits());
+        assert_eq!(
+            segment_cost_with(a, b, &params, f).to_bits(),
+            segment_cost_with(b, a, &params, f).to_bits()
+        );
     }
 
     #[test]
     fn blocked_sample_is_infinite() {
         let params = CostParams::default();
-        let c = segment_cost_with(point(0.0, 0.0), point(2.0, 0.0), &params, |q| if q.x > 1.0 { -1.0 } else { 1.0 });
+        let c = segment_cost_with(point(0.0, 0.0), point(2.0, 0.0), &params, |q| {
+            if q.x > 1.0 {
+                -1.0
+            } else {
+                1.0
+            }
+        });
         assert_eq!(c, Real::INFINITY);
     }
 }

@@ -100,7 +100,10 @@ impl ClearanceField {
     fn node(&self, i: usize, j: usize) -> Point {
         // The last row and column may lie past the far walls; clearance there is `-radius`, and since the
         // clearance (with the outside solid) is 1-Lipschitz everywhere the error bound still holds.
-        point(self.origin.x + i as Real * self.spacing, self.origin.y + j as Real * self.spacing)
+        point(
+            self.origin.x + i as Real * self.spacing,
+            self.origin.y + j as Real * self.spacing,
+        )
     }
 
     /// The exact clearance stored at node (i, j).
@@ -135,8 +138,10 @@ impl ClearanceField {
         let aabb = shape.aabb();
         let lo_i = (((aabb.mins.x - self.origin.x) * self.inv_spacing).floor() - 1.0).max(0.0) as usize;
         let lo_j = (((aabb.mins.y - self.origin.y) * self.inv_spacing).floor() - 1.0).max(0.0) as usize;
-        let hi_i = ((((aabb.maxs.x - self.origin.x) * self.inv_spacing).ceil() + 1.0).max(0.0) as usize).min(self.nx - 1);
-        let hi_j = ((((aabb.maxs.y - self.origin.y) * self.inv_spacing).ceil() + 1.0).max(0.0) as usize).min(self.ny - 1);
+        let hi_i =
+            ((((aabb.maxs.x - self.origin.x) * self.inv_spacing).ceil() + 1.0).max(0.0) as usize).min(self.nx - 1);
+        let hi_j =
+            ((((aabb.maxs.y - self.origin.y) * self.inv_spacing).ceil() + 1.0).max(0.0) as usize).min(self.ny - 1);
         let mut out = Vec::new();
         if lo_i > hi_i || lo_j > hi_j {
             return out;
@@ -171,12 +176,7 @@ impl ClearanceField {
             if !go_on {
                 continue;
             }
-            let neighbours = [
-                (i.wrapping_sub(1), j),
-                (i + 1, j),
-                (i, j.wrapping_sub(1)),
-                (i, j + 1),
-            ];
+            let neighbours = [(i.wrapping_sub(1), j), (i + 1, j), (i, j.wrapping_sub(1)), (i, j + 1)];
             for (ni, nj) in neighbours {
                 if ni < self.nx && nj < self.ny && self.stamp[nj * self.nx + ni] != epoch {
                     self.stamp[nj * self.nx + ni] = epoch;
@@ -222,9 +222,19 @@ mod tests {
     use crate::world::CostParams;
 
     fn sample_space() -> Space {
-        let mut s = Space::new(Bounds::new(point(0.0, 0.0), point(20.0, 12.0)), 0.4, CostParams::default());
-        s.add_obstacle(&Shape::Rect { min: point(3.0, 3.0), max: point(6.0, 5.0) });
-        s.add_obstacle(&Shape::Circle { center: point(12.0, 7.0), radius: 2.0 });
+        let mut s = Space::new(
+            Bounds::new(point(0.0, 0.0), point(20.0, 12.0)),
+            0.4,
+            CostParams::default(),
+        );
+        s.add_obstacle(&Shape::Rect {
+            min: point(3.0, 3.0),
+            max: point(6.0, 5.0),
+        });
+        s.add_obstacle(&Shape::Circle {
+            center: point(12.0, 7.0),
+            radius: 2.0,
+        });
         s.add_obstacle(&Shape::Polygon {
             points: vec![point(15.0, 1.0), point(19.0, 2.0), point(17.0, 5.0), point(16.5, 2.5)],
         });
@@ -247,7 +257,10 @@ mod tests {
         let mut space = sample_space();
         space.build_field(0.25);
         assert_nodes_exact(&space);
-        let id = space.add_obstacle(&Shape::Rect { min: point(8.0, 1.0), max: point(9.0, 11.0) });
+        let id = space.add_obstacle(&Shape::Rect {
+            min: point(8.0, 1.0),
+            max: point(9.0, 11.0),
+        });
         assert_nodes_exact(&space);
         assert!(space.remove_obstacle(id));
         assert_nodes_exact(&space);
@@ -264,9 +277,13 @@ mod tests {
         let mut worst: Real = 0.0;
         let mut state = 99u64;
         for _ in 0..20_000 {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             let x = (state >> 11) as Real / (1u64 << 53) as Real * 20.0;
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             let y = (state >> 11) as Real / (1u64 << 53) as Real * 12.0;
             let q = point(x, y);
             let err = (f.clearance(q) - space.clearance(q)).abs();

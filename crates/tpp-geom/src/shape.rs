@@ -69,9 +69,17 @@ impl Shape {
     /// Moves the shape by `offset`.
     pub fn translated(&self, offset: Vector) -> Shape {
         match self {
-            Shape::Rect { min, max } => Shape::Rect { min: min + offset, max: max + offset },
-            Shape::Circle { center, radius } => Shape::Circle { center: center + offset, radius: *radius },
-            Shape::Polygon { points } => Shape::Polygon { points: points.iter().map(|p| p + offset).collect() },
+            Shape::Rect { min, max } => Shape::Rect {
+                min: min + offset,
+                max: max + offset,
+            },
+            Shape::Circle { center, radius } => Shape::Circle {
+                center: center + offset,
+                radius: *radius,
+            },
+            Shape::Polygon { points } => Shape::Polygon {
+                points: points.iter().map(|p| p + offset).collect(),
+            },
         }
     }
 }
@@ -305,10 +313,18 @@ fn is_convex(points: &[Point]) -> bool {
 /// The fast closed-form representation of a shape, used by the hot queries.
 #[derive(Clone, Debug)]
 enum Primitive {
-    Box { lo: Point, hi: Point },
-    Disc { center: Point, radius: Real },
+    Box {
+        lo: Point,
+        hi: Point,
+    },
+    Disc {
+        center: Point,
+        radius: Real,
+    },
     /// Polygon vertices (counter-clockwise) for the edge loop; queries go through parry.
-    Polygon { points: Vec<Point> },
+    Polygon {
+        points: Vec<Point>,
+    },
 }
 
 /// A [`Shape`] placed in the world frame as a parry shape, with exact distance queries.
@@ -344,7 +360,10 @@ impl PlacedShape {
             Shape::Circle { center, radius } => (
                 SharedShape::ball(*radius),
                 Isometry::translation(center.x, center.y),
-                Primitive::Disc { center: *center, radius: *radius },
+                Primitive::Disc {
+                    center: *center,
+                    radius: *radius,
+                },
             ),
             Shape::Polygon { points } => {
                 let mut ccw = points.clone();
@@ -367,7 +386,13 @@ impl PlacedShape {
             }
         };
         let aabb = parry.compute_aabb(&position);
-        Self { shape: shape.clone(), parry, position, primitive, aabb }
+        Self {
+            shape: shape.clone(),
+            parry,
+            position,
+            primitive,
+            aabb,
+        }
     }
 
     /// The shape as given.
@@ -396,7 +421,9 @@ impl PlacedShape {
                     return 0.0;
                 }
                 let n = points.len();
-                (0..n).map(|i| point_segment_distance(p, points[i], points[(i + 1) % n])).fold(Real::INFINITY, Real::min)
+                (0..n)
+                    .map(|i| point_segment_distance(p, points[i], points[(i + 1) % n]))
+                    .fold(Real::INFINITY, Real::min)
             }
         }
     }
@@ -434,8 +461,7 @@ impl PlacedShape {
     /// Segment distance through parry's generic query, used to test the closed forms.
     pub fn distance_to_segment_parry(&self, a: Point, b: Point) -> Real {
         let seg = Segment::new(a, b);
-        parry2d_f64::query::distance(&Isometry::identity(), &seg, &self.position, &*self.parry)
-            .unwrap_or(Real::NAN)
+        parry2d_f64::query::distance(&Isometry::identity(), &seg, &self.position, &*self.parry).unwrap_or(Real::NAN)
     }
 }
 
@@ -449,7 +475,10 @@ mod tests {
         assert_eq!(check_polygon(&tri), Ok(()));
         assert_eq!(check_polygon(&tri[..2]), Err(PolygonDefect::TooFewPoints));
         let bowtie = vec![point(0.0, 0.0), point(1.0, 1.0), point(1.0, 0.0), point(0.0, 1.0)];
-        assert!(matches!(check_polygon(&bowtie), Err(PolygonDefect::SelfIntersecting(..))));
+        assert!(matches!(
+            check_polygon(&bowtie),
+            Err(PolygonDefect::SelfIntersecting(..))
+        ));
         let flat = vec![point(0.0, 0.0), point(1.0, 0.0), point(2.0, 0.0)];
         assert_eq!(check_polygon(&flat), Err(PolygonDefect::ZeroArea));
         let rep = vec![point(0.0, 0.0), point(0.0, 0.0), point(2.0, 0.0), point(1.0, 1.0)];
@@ -486,13 +515,23 @@ mod tests {
     #[test]
     fn closed_forms_agree_with_parry() {
         let shapes = [
-            Shape::Rect { min: point(1.0, 1.0), max: point(3.0, 2.0) },
-            Shape::Circle { center: point(5.0, 5.0), radius: 1.5 },
-            Shape::Polygon { points: vec![point(0.0, 5.0), point(2.0, 4.0), point(3.0, 7.0), point(1.0, 6.0)] },
+            Shape::Rect {
+                min: point(1.0, 1.0),
+                max: point(3.0, 2.0),
+            },
+            Shape::Circle {
+                center: point(5.0, 5.0),
+                radius: 1.5,
+            },
+            Shape::Polygon {
+                points: vec![point(0.0, 5.0), point(2.0, 4.0), point(3.0, 7.0), point(1.0, 6.0)],
+            },
         ];
         let mut state = 12345u64;
         let mut next = || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             ((state >> 11) as f64 / (1u64 << 53) as f64) * 10.0 - 1.0
         };
         for shape in &shapes {
@@ -513,7 +552,10 @@ mod tests {
 
     #[test]
     fn ray_cast_hits_box_face() {
-        let s = PlacedShape::new(&Shape::Rect { min: point(5.0, -1.0), max: point(6.0, 1.0) });
+        let s = PlacedShape::new(&Shape::Rect {
+            min: point(5.0, -1.0),
+            max: point(6.0, 1.0),
+        });
         let hit = s.cast_ray(point(0.0, 0.0), Vector::new(1.0, 0.0), 30.0);
         assert!((hit.unwrap() - 5.0).abs() < 1e-12);
         assert_eq!(s.cast_ray(point(0.0, 0.0), Vector::new(-1.0, 0.0), 30.0), None);

@@ -112,7 +112,14 @@ pub struct Space {
 impl Space {
     /// An empty space: walls only.
     pub fn new(bounds: Bounds, robot_radius: Real, params: CostParams) -> Self {
-        Self { bounds, radius: robot_radius, params, shapes: Vec::new(), index: RTree::new(), field: None }
+        Self {
+            bounds,
+            radius: robot_radius,
+            params,
+            shapes: Vec::new(),
+            index: RTree::new(),
+            field: None,
+        }
     }
 
     /// The space of `world` with the obstacles `which` selects, loaded in one bulk R-tree build.
@@ -127,7 +134,12 @@ impl Space {
         let entries = shapes
             .iter()
             .enumerate()
-            .filter_map(|(i, s)| s.as_ref().map(|s| Entry { id: ObstacleId::from_index(i), shape: s.clone() }))
+            .filter_map(|(i, s)| {
+                s.as_ref().map(|s| Entry {
+                    id: ObstacleId::from_index(i),
+                    shape: s.clone(),
+                })
+            })
             .collect();
         Self {
             bounds: world.bounds,
@@ -166,7 +178,10 @@ impl Space {
 
     /// Every obstacle present, in id order.
     pub fn obstacles(&self) -> impl Iterator<Item = (ObstacleId, &PlacedShape)> + '_ {
-        self.shapes.iter().enumerate().filter_map(|(i, s)| s.as_ref().map(|s| (ObstacleId::from_index(i), s)))
+        self.shapes
+            .iter()
+            .enumerate()
+            .filter_map(|(i, s)| s.as_ref().map(|s| (ObstacleId::from_index(i), s)))
     }
 
     /// Adds an obstacle; the R-tree and the field (if built) are updated locally.
@@ -174,7 +189,10 @@ impl Space {
         let id = ObstacleId::from_index(self.shapes.len());
         let placed = PlacedShape::new(shape);
         self.shapes.push(Some(placed.clone()));
-        self.index.insert(Entry { id, shape: placed.clone() });
+        self.index.insert(Entry {
+            id,
+            shape: placed.clone(),
+        });
         if let Some(mut field) = self.field.take() {
             field.insert_obstacle(&placed, self.radius);
             self.field = Some(field);
@@ -188,7 +206,10 @@ impl Space {
         let Some(placed) = self.shapes.get_mut(id.index()).and_then(Option::take) else {
             return false;
         };
-        self.index.remove(&Entry { id, shape: placed.clone() });
+        self.index.remove(&Entry {
+            id,
+            shape: placed.clone(),
+        });
         if let Some(mut field) = self.field.take() {
             field.remove_obstacle(&placed, self.radius, |q| self.clearance(q));
             self.field = Some(field);
@@ -212,7 +233,12 @@ impl Space {
         let field_h = self.field.as_ref().map_or(0.0, ClearanceField::spacing);
         let nx = (b.width() / h).ceil() as i64 + 1;
         let ny = (b.height() / h).ceil() as i64 + 1;
-        let cell = |p: Point| (((p.x - b.min.x) / h).floor() as i64, ((p.y - b.min.y) / h).floor() as i64);
+        let cell = |p: Point| {
+            (
+                ((p.x - b.min.x) / h).floor() as i64,
+                ((p.y - b.min.y) / h).floor() as i64,
+            )
+        };
         let node = |i: i64, j: i64| point(b.min.x + i as Real * h, b.min.y + j as Real * h);
         let (ci0, cj0) = cell(lo);
         let (ci1, cj1) = cell(hi);
@@ -267,7 +293,9 @@ impl Space {
             return false;
         }
         let env = AABB::from_corners([q.x - r, q.y - r], [q.x + r, q.y + r]);
-        self.index.locate_in_envelope_intersecting(&env).all(|e| e.shape.distance_to_point(q) > r)
+        self.index
+            .locate_in_envelope_intersecting(&env)
+            .all(|e| e.shape.distance_to_point(q) > r)
     }
 
     /// Exact, continuous validity of the segment `a`-`b`: every point of it is free.
@@ -277,8 +305,13 @@ impl Space {
         if self.bounds.wall_distance(a) <= r || self.bounds.wall_distance(b) <= r {
             return false;
         }
-        let env = AABB::from_corners([a.x.min(b.x) - r, a.y.min(b.y) - r], [a.x.max(b.x) + r, a.y.max(b.y) + r]);
-        self.index.locate_in_envelope_intersecting(&env).all(|e| e.shape.distance_to_segment(a, b) > r)
+        let env = AABB::from_corners(
+            [a.x.min(b.x) - r, a.y.min(b.y) - r],
+            [a.x.max(b.x) + r, a.y.max(b.y) + r],
+        );
+        self.index
+            .locate_in_envelope_intersecting(&env)
+            .all(|e| e.shape.distance_to_segment(a, b) > r)
     }
 
     /// The obstacles whose shape comes within `margin` of the segment `a`-`b`, in id order.
@@ -329,12 +362,20 @@ impl Space {
         let min_clearance = match path {
             [] => Real::NAN,
             [p] => self.clearance(*p),
-            _ => path.windows(2).map(|w| self.segment_min_clearance(w[0], w[1])).fold(Real::INFINITY, Real::min),
+            _ => path
+                .windows(2)
+                .map(|w| self.segment_min_clearance(w[0], w[1]))
+                .fold(Real::INFINITY, Real::min),
         };
         let valid = !path.is_empty() && path.windows(2).all(|w| self.segment_valid(w[0], w[1])) && {
             path.len() > 1 || self.is_free(path[0])
         };
-        PathScore { valid, cost, length, min_clearance }
+        PathScore {
+            valid,
+            cost,
+            length,
+            min_clearance,
+        }
     }
 
     /// The first obstacle hit by the ray from `origin` along the unit vector `dir` within `max_range`, as
@@ -440,13 +481,29 @@ mod tests {
 
     #[test]
     fn influence_region_holds_every_changed_point() {
-        let mut space = Space::new(Bounds::new(point(0.0, 0.0), point(40.0, 30.0)), 0.5, CostParams::default());
-        space.add_obstacle(&Shape::Rect { min: point(5.0, 5.0), max: point(9.0, 8.0) });
-        space.add_obstacle(&Shape::Circle { center: point(30.0, 20.0), radius: 3.0 });
-        space.add_obstacle(&Shape::Rect { min: point(18.0, 0.0), max: point(19.0, 12.0) });
+        let mut space = Space::new(
+            Bounds::new(point(0.0, 0.0), point(40.0, 30.0)),
+            0.5,
+            CostParams::default(),
+        );
+        space.add_obstacle(&Shape::Rect {
+            min: point(5.0, 5.0),
+            max: point(9.0, 8.0),
+        });
+        space.add_obstacle(&Shape::Circle {
+            center: point(30.0, 20.0),
+            radius: 3.0,
+        });
+        space.add_obstacle(&Shape::Rect {
+            min: point(18.0, 0.0),
+            max: point(19.0, 12.0),
+        });
         space.build_field(0.25);
         let before = space.clone();
-        let new = Shape::Circle { center: point(12.0, 20.0), radius: 1.0 };
+        let new = Shape::Circle {
+            center: point(12.0, 20.0),
+            radius: 1.0,
+        };
         let (lo, hi) = space.influence_region(&new);
         space.add_obstacle(&new);
         let mut changed = 0;
@@ -457,7 +514,10 @@ mod tests {
                 let field_changed = before.fast_clearance(p) != space.fast_clearance(p);
                 if exact_changed || field_changed {
                     changed += 1;
-                    assert!(p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y, "{p} outside {lo} {hi}");
+                    assert!(
+                        p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y,
+                        "{p} outside {lo} {hi}"
+                    );
                 }
             }
         }
@@ -467,8 +527,15 @@ mod tests {
 
     #[test]
     fn min_clearance_and_validity_agree() {
-        let mut space = Space::new(Bounds::new(point(0.0, 0.0), point(20.0, 20.0)), 0.5, CostParams::default());
-        space.add_obstacle(&Shape::Rect { min: point(8.0, 8.0), max: point(12.0, 12.0) });
+        let mut space = Space::new(
+            Bounds::new(point(0.0, 0.0), point(20.0, 20.0)),
+            0.5,
+            CostParams::default(),
+        );
+        space.add_obstacle(&Shape::Rect {
+            min: point(8.0, 8.0),
+            max: point(12.0, 12.0),
+        });
         // A segment parallel to the box's top at 1.5 m: clearance 1.0 along it.
         let (a, b) = (point(2.0, 13.5), point(18.0, 13.5));
         assert!((space.segment_min_clearance(a, b) - 1.0).abs() < 1e-12);

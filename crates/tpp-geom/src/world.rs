@@ -79,7 +79,12 @@ pub struct Robot {
 
 impl Default for Robot {
     fn default() -> Self {
-        Self { radius: 0.5, speed: 1.0, sensor_range: 30.0, sensor_rays: 360 }
+        Self {
+            radius: 0.5,
+            speed: 1.0,
+            sensor_range: 30.0,
+            sensor_rays: 360,
+        }
     }
 }
 
@@ -96,7 +101,11 @@ pub struct CostParams {
 
 impl Default for CostParams {
     fn default() -> Self {
-        Self { w_a: 1.0, w_b: 1.0, resolution: 0.5 }
+        Self {
+            w_a: 1.0,
+            w_b: 1.0,
+            resolution: 0.5,
+        }
     }
 }
 
@@ -113,7 +122,11 @@ pub struct PlannerParams {
 
 impl Default for PlannerParams {
     fn default() -> Self {
-        Self { seed: 1, eta_a: 0.03, eta_d: 0.05 }
+        Self {
+            seed: 1,
+            eta_a: 0.03,
+            eta_d: 0.05,
+        }
     }
 }
 
@@ -191,7 +204,10 @@ impl World {
 
     /// The id of the landmark named `name`.
     pub fn landmark_id(&self, name: &str) -> Option<LandmarkId> {
-        self.landmarks.iter().position(|l| l.name == name).map(LandmarkId::from_index)
+        self.landmarks
+            .iter()
+            .position(|l| l.name == name)
+            .map(LandmarkId::from_index)
     }
 
     /// Iterates over the ids of all landmarks, in file order.

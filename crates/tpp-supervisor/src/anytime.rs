@@ -51,7 +51,12 @@ impl AnytimeMonitor {
     /// `layer`, threshold `eta_a`.
     pub fn new(pairs: &PairPaths, layer: &mut PathLayer, eta_a: Real) -> Self {
         let n = pairs.len();
-        let mut m = Self { n, eta_a, reference: vec![Real::INFINITY; n * n], search_reference: vec![Real::INFINITY; n * n] };
+        let mut m = Self {
+            n,
+            eta_a,
+            reference: vec![Real::INFINITY; n * n],
+            search_reference: vec![Real::INFINITY; n * n],
+        };
         m.reset(pairs, layer);
         m
     }
@@ -116,7 +121,13 @@ impl AnytimeMonitor {
             let cost = path.cost;
             pairs.set(a, b, Some(path));
             if self.triggers(a, b, cost) {
-                triggers.push(Trigger { a, b, reference: self.reference(a, b), bound: self.bound(a, b), cost });
+                triggers.push(Trigger {
+                    a,
+                    b,
+                    reference: self.reference(a, b),
+                    bound: self.bound(a, b),
+                    cost,
+                });
             }
         }
         triggers
@@ -131,9 +142,17 @@ mod tests {
 
     #[test]
     fn eq2_bound_and_first_connections() {
-        let space = Space::new(Bounds::new(point(0.0, 0.0), point(20.0, 20.0)), 0.5, CostParams::default());
+        let space = Space::new(
+            Bounds::new(point(0.0, 0.0), point(20.0, 20.0)),
+            0.5,
+            CostParams::default(),
+        );
         let mut pairs = PairPaths::new(3);
-        pairs.set(0, 1, PlannedPath::score(vec![point(2.0, 2.0), point(12.0, 2.0)], &space));
+        pairs.set(
+            0,
+            1,
+            PlannedPath::score(vec![point(2.0, 2.0), point(12.0, 2.0)], &space),
+        );
         let world = tpp_geom::parse_world(
             "[bounds]\nmin = [0.0, 0.0]\nmax = [20.0, 20.0]\n[[landmarks]]\nname = \"a\"\nat = [2.0, 2.0]\n\
              [[landmarks]]\nname = \"b\"\nat = [12.0, 2.0]\n[[landmarks]]\nname = \"c\"\nat = [2.0, 12.0]\n\

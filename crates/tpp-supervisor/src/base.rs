@@ -109,13 +109,24 @@ impl PathLayer {
         space.build_field(field_spacing(&world.bounds));
         let points: Vec<Point> = world.landmarks.iter().map(|l| l.at).collect();
         let planner = MultiTree::new(Config::for_space(&space), &points, &space.fast())?;
-        let mut required: Vec<usize> =
-            world.landmarks.iter().enumerate().filter(|(_, l)| !l.tasks.is_empty()).map(|(i, _)| i).collect();
+        let mut required: Vec<usize> = world
+            .landmarks
+            .iter()
+            .enumerate()
+            .filter(|(_, l)| !l.tasks.is_empty())
+            .map(|(i, _)| i)
+            .collect();
         required.push(world.mission.start.index());
         required.extend(world.mission.goal.map(LandmarkId::index));
         required.sort_unstable();
         required.dedup();
-        Ok(Self { planner, space, rng: ChaCha8Rng::seed_from_u64(seed), landmarks: world.landmarks.len(), required })
+        Ok(Self {
+            planner,
+            space,
+            rng: ChaCha8Rng::seed_from_u64(seed),
+            landmarks: world.landmarks.len(),
+            required,
+        })
     }
 
     /// Number of world landmarks (the first trees).
@@ -145,7 +156,10 @@ impl PathLayer {
         }
         for pc in self.planner.best_costs() {
             if pc.cost.is_some() {
-                let (a, b) = (root(&mut parent, pc.pair.0.index()), root(&mut parent, pc.pair.1.index()));
+                let (a, b) = (
+                    root(&mut parent, pc.pair.0.index()),
+                    root(&mut parent, pc.pair.1.index()),
+                );
                 parent[a.max(b)] = a.min(b);
             }
         }
@@ -153,7 +167,11 @@ impl PathLayer {
             return true;
         };
         let r = root(&mut parent, first);
-        self.required.clone().into_iter().filter(|&i| i < n).all(|i| root(&mut parent, i) == r)
+        self.required
+            .clone()
+            .into_iter()
+            .filter(|&i| i < n)
+            .all(|i| root(&mut parent, i) == r)
     }
 
     /// Grows the trees for `budget`, then on until the needed landmarks are connected, but at most
@@ -179,7 +197,10 @@ impl PathLayer {
                 }
             }
         }
-        Growth { iterations: self.planner.iterations() - before, connected: self.required_connected() }
+        Growth {
+            iterations: self.planner.iterations() - before,
+            connected: self.required_connected(),
+        }
     }
 
     /// The best path of every pair of world landmarks, post-processed and scored exactly in [`PathLayer::space`].
@@ -200,7 +221,8 @@ impl PathLayer {
         if a == b {
             return None;
         }
-        self.planner.best_path(LandmarkIndex::from_index(a), LandmarkIndex::from_index(b), &self.space)
+        self.planner
+            .best_path(LandmarkIndex::from_index(a), LandmarkIndex::from_index(b), &self.space)
     }
 }
 
@@ -243,7 +265,11 @@ pub fn plan(world: &World, config: &BaseConfig, solver: &TaskSolver) -> Result<B
     let book = TaskBook::new(world);
     let at = RobotAt::Landmark(world.mission.start);
     let problem = task_problem(world, &pairs, &book, &at)?;
-    let Solved { plan: task_plan, planner, note } = solver.solve(&problem, None)?;
+    let Solved {
+        plan: task_plan,
+        planner,
+        note,
+    } = solver.solve(&problem, None)?;
     let sequence = expand(world, &task_plan, &pairs, &book, &at, &layer.space)?;
     let meta = PlanMeta {
         seed: config.seed,
@@ -253,7 +279,14 @@ pub fn plan(world: &World, config: &BaseConfig, solver: &TaskSolver) -> Result<B
         iterations: growth.iterations,
         vertices: layer.planner.vertex_count(),
     };
-    Ok(BasePlan { sequence, problem, task_plan, pairs, layer, meta })
+    Ok(BasePlan {
+        sequence,
+        problem,
+        task_plan,
+        pairs,
+        layer,
+        meta,
+    })
 }
 
 #[cfg(test)]
@@ -289,15 +322,24 @@ mod tests {
 
     #[test]
     fn budgets_from_seconds() {
-        assert_eq!(PlanBudget::from_secs(0.5, false), PlanBudget::Iterations(NOMINAL_ITERATIONS_PER_SECOND / 2));
+        assert_eq!(
+            PlanBudget::from_secs(0.5, false),
+            PlanBudget::Iterations(NOMINAL_ITERATIONS_PER_SECOND / 2)
+        );
         assert_eq!(PlanBudget::from_secs(f64::NAN, false), PlanBudget::Iterations(0));
-        assert_eq!(PlanBudget::from_secs(2.0, true), PlanBudget::WallClock(Duration::from_secs(2)));
+        assert_eq!(
+            PlanBudget::from_secs(2.0, true),
+            PlanBudget::WallClock(Duration::from_secs(2))
+        );
     }
 
     #[test]
     fn plans_round_a_wall_with_exact_costs() {
         let world = tpp_geom::parse_world(WORLD, std::path::Path::new("wall.toml")).unwrap();
-        let config = BaseConfig { budget: PlanBudget::Iterations(3000), seed: 1 };
+        let config = BaseConfig {
+            budget: PlanBudget::Iterations(3000),
+            seed: 1,
+        };
         let out = plan(&world, &config, &TaskSolver::new(TaskPlannerKind::Native, 1)).unwrap();
         assert!(out.sequence.is_feasible());
         let exact = Space::from_world(&world, ObstacleSet::Known);

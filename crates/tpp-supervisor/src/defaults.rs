@@ -12,8 +12,9 @@
 use tpp_geom::Real;
 
 /// Multi-tree iterations one second of `--time` buys: the throughput of the multi-tree T-RRT* measured on
-/// `fixtures/cluttered-100.toml` over its first 20 000 iterations (release build, see `docs/PERFORMANCE.md`).
-pub const NOMINAL_ITERATIONS_PER_SECOND: u64 = 60_000;
+/// `fixtures/cluttered-100.toml` (`da-tpp plan fixtures/cluttered-100.toml --wall-clock --time 1`, median
+/// over seeds 1 to 5, release build; see `docs/PERFORMANCE.md`).
+pub const NOMINAL_ITERATIONS_PER_SECOND: u64 = 110_000;
 
 /// Default path-planning budget of `da-tpp plan` and `da-tpp simulate`, in seconds of `--time`.
 pub const DEFAULT_TIME_S: Real = 1.0;
@@ -24,7 +25,7 @@ pub const CONNECT_CAP_FACTOR: u64 = 20;
 
 /// The budget behind the cap is at least this many iterations, so `--time 0` ("stop as soon as connected")
 /// still has a cap.
-pub const MIN_CAP_BASE_ITERATIONS: u64 = 2_000;
+pub const MIN_CAP_BASE_ITERATIONS: u64 = 5_000;
 
 /// Iterations run between two looks at connectivity while the base planner waits for it.
 pub const CONNECT_CHUNK_ITERATIONS: u64 = 64;
@@ -45,6 +46,10 @@ pub const SIM_MAX_TICK_DISTANCE: Real = 0.25;
 
 /// The anytime loop looks at the improvements of the path layer once every this many simulated seconds.
 pub const ANYTIME_PERIOD_S: Real = 2.0;
+
+/// While the robot waits for a way forward, the mission is re-planned from its position once every this many
+/// simulated seconds.
+pub const SIM_RETRY_PERIOD_S: Real = 2.0;
 
 /// When the robot has no valid way forward it waits, letting the trees grow, for at most this many
 /// simulated seconds before it gives up (the trace then says `completed: false`).

@@ -58,14 +58,24 @@ impl LocalRepair {
         let config = RrtxConfig::for_tree(multi.config(), vertices);
         let fast = layer.space.fast();
         let corrector = LocalCorrector::new(multi, from_index, to_index, config, &fast).ok()?;
-        Some(Self { corrector, temp: layer.space.clone(), applied: Vec::new() })
+        Some(Self {
+            corrector,
+            temp: layer.space.clone(),
+            applied: Vec::new(),
+        })
     }
 
     /// Adds the obstacles `obstacles` (world indices; those already applied are skipped) to the temporary map
     /// and asks `T_new` for a path from `q_rob` to the goal, post-processed in the temporary map (exact costs,
     /// as every path that leaves the planner). Returns the corrected path, valid in the temporary map, or
     /// `None` when none exists.
-    pub fn correct(&mut self, world: &World, obstacles: &[usize], q_rob: Point, layer: &PathLayer) -> Option<Vec<Point>> {
+    pub fn correct(
+        &mut self,
+        world: &World,
+        obstacles: &[usize],
+        q_rob: Point,
+        layer: &PathLayer,
+    ) -> Option<Vec<Point>> {
         let mut changes: Vec<ObstacleChange> = Vec::new();
         for &k in obstacles {
             if self.applied.contains(&k) {
@@ -97,7 +107,11 @@ pub fn needs_global_replan(c_corr: Real, c_prime: Real, eta_d: Real) -> bool {
 impl Sim<'_> {
     /// The obstacles on the robot's map that the trees do not hold yet (world indices, in the order found).
     pub(crate) fn temporary_obstacles(&self) -> Vec<usize> {
-        self.discovered.iter().copied().filter(|&k| !self.permanent[k]).collect()
+        self.discovered
+            .iter()
+            .copied()
+            .filter(|&k| !self.permanent[k])
+            .collect()
     }
 
     /// The path ahead is blocked in the robot's map: corrects it locally, then applies eq. (3).
@@ -118,7 +132,10 @@ impl Sim<'_> {
             active.repair = LocalRepair::new(&self.layer, from, active.mv.to.index());
         }
         let layer = &self.layer;
-        let corrected = active.repair.as_mut().and_then(|r| r.correct(self.world, &temporary, q, layer).map(|p| (p, r)));
+        let corrected = active
+            .repair
+            .as_mut()
+            .and_then(|r| r.correct(self.world, &temporary, q, layer).map(|p| (p, r)));
         let (path, c_corr) = match corrected {
             Some((path, repair)) => {
                 let cost = repair.space().score_path(&path).cost;
@@ -190,7 +207,17 @@ impl Sim<'_> {
         let plan = task_problem(self.world, &self.pairs, &self.book, &at)
             .ok()
             .and_then(|problem| self.solver.solve(&problem, None).ok())
-            .and_then(|solved| expand(self.world, &solved.plan, &self.pairs, &self.book, &at, &self.layer.space).ok());
+            .and_then(|solved| {
+                expand(
+                    self.world,
+                    &solved.plan,
+                    &self.pairs,
+                    &self.book,
+                    &at,
+                    &self.layer.space,
+                )
+                .ok()
+            });
         let solve = solve_start.elapsed().as_secs_f64();
         self.monitor.reset(&self.pairs, &mut self.layer);
         let after = plan.as_ref().map_or(Real::INFINITY, |p| p.total_cost());
@@ -204,7 +231,7 @@ impl Sim<'_> {
         self.current = None;
         self.record(self.now(), q);
         let Some(plan) = plan else {
-            self.waiting_since.get_or_insert(self.now());
+            self.start_waiting();
             return;
         };
         let mut e = Event::new(self.now(), EventKind::TaskReplan)
@@ -219,16 +246,26 @@ impl Sim<'_> {
         self.adopt(plan);
         if lost {
             // Something the mission needs has no path yet: wait while the trees grow (see `wait_tick`).
-            self.waiting_since.get_or_insert(self.now());
+            self.start_waiting();
         } else {
             self.waiting_since = None;
             self.start_next_action();
         }
     }
 
+    /// Starts waiting (or goes on waiting): the next re-plan is one period away.
+    fn start_waiting(&mut self) {
+        if self.waiting_since.is_none() {
+            self.waiting_since = Some(self.now());
+            self.next_retry = self.now() + crate::defaults::SIM_RETRY_PERIOD_S;
+        }
+    }
+
     /// True when `unreachable` holds a landmark with tasks still to do, or the goal.
     fn loses_work(&self, unreachable: &[LandmarkId]) -> bool {
-        unreachable.iter().any(|&id| !self.book.pending_at(id).is_empty() || Some(id) == self.world.mission.goal)
+        unreachable
+            .iter()
+            .any(|&id| !self.book.pending_at(id).is_empty() || Some(id) == self.world.mission.goal)
     }
 
     /// Adds the obstacles `obstacles` (world indices) to the trees' map, repairs every tree and re-links the

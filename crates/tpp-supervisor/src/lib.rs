@@ -1,6 +1,69 @@
 //! # tpp-supervisor
 //!
 //! DA-TPP itself, as Fig. 1 and Fig. 2 of Wong et al. draw it, and the `da-tpp` command line.
+//!
+//! - [`base`]: the base planner (Fig. 1): the multi-tree T-RRT* of `tpp-trrt` until the landmarks are
+//!   connected and the budget is spent, the matrix of exact pair costs, the task planner of `tpp-task`
+//!   ([`solver`]: native by default, or LPG-td / ENHSP / Metric-FF with a native fallback), and the
+//!   action-motion sequence with the real paths ([`mission`], [`plan`]: the JSON of `da-tpp plan`).
+//! - [`anytime`]: eq. (2): the trees keep growing while the robot drives; the tasks are re-planned from the
+//!   state after the current action when a path gets cheaper than `(1 - eta_a)` of what the plan assumed.
+//! - [`dynamic_loop`]: eq. (3): local correction of the current path (`tpp-dynamic`'s `T_new`), and global
+//!   re-planning from a temporary landmark at the robot when the correction costs more than
+//!   `(1 + eta_d)` of the rest of the original path.
+//! - [`sim`]: the simulator: a disc robot in simulated time with the laser of [`sensor`], collision
+//!   accounting against the true world, and the trace JSON of `da-tpp simulate`; [`svg`] draws worlds, plans
+//!   and runs.
+//! - [`defaults`]: every constant, among them the work-based budget that makes runs reproducible.
+//!
+//! # Example
+//! ```
+//! use tpp_supervisor::base::{plan, BaseConfig, PlanBudget};
+//! use tpp_supervisor::sim::{simulate, trace::EventKind, SimConfig};
+//! use tpp_supervisor::solver::{TaskPlannerKind, TaskSolver};
+//!
+//! // A 2 m box the map does not show sits on the straight way from "base" to "a".
+//! let world = tpp_geom::parse_world(r#"
+//!     [bounds]
+//!     min = [0.0, 0.0]
+//!     max = [40.0, 12.0]
+//!     [[obstacles]]
+//!     shape = "rect"
+//!     min = [19.0, 5.0]
+//!     max = [21.0, 7.0]
+//!     known = false
+//!     [[landmarks]]
+//!     name = "base"
+//!     at = [3.0, 6.0]
+//!     [[landmarks]]
+//!     name = "a"
+//!     at = [37.0, 6.0]
+//!     tasks = ["inspect"]
+//!     [mission]
+//!     start = "base"
+//!     goal = "base"
+//! "#, std::path::Path::new("example.toml"))?;
+//! let solver = TaskSolver::new(TaskPlannerKind::Native, 1);
+//! let config = BaseConfig { budget: PlanBudget::Iterations(2000), seed: 1 };
+//!
+//! // The base planner: out to "a", inspect, back home, every cost exact.
+//! let planned = plan(&world, &config, &solver)?;
+//! assert!(planned.sequence.is_feasible());
+//! assert_eq!(planned.sequence.moves().count(), 2);
+//!
+//! // The full DA-TPP: the laser finds the box and the robot drives round it, without a collision.
+//! let sim = SimConfig { iterations_per_second: 100, ..SimConfig::new(config) };
+//! let run = simulate(&world, &sim, &solver)?;
+//! assert!(run.trace.completed);
+//! assert_eq!(run.trace.collisions, 0);
+//! assert_eq!(run.trace.discovered, vec![0]);
+//! assert!(run.trace.events_of(EventKind::LocalCorrection).count() >= 1);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! References: C. Wong, E. Yang, X.-T. Yan and D. Gu, "Dynamic, Anytime Task and Path Planning for Mobile
+//! Robots" (the paper); M. Otte and E. Frazzoli, "RRT^X", IJRR 2016 (the repair behind the dynamic loop);
+//! D. Ferguson and A. Stentz, "Anytime RRTs", IROS 2006 (the bound of eq. 2).
 
 pub mod anytime;
 pub mod base;

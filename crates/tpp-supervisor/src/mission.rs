@@ -31,7 +31,10 @@ fn slot(i: usize, j: usize) -> usize {
 impl PairPaths {
     /// No path between any of `n` landmarks.
     pub fn new(n: usize) -> Self {
-        Self { n, paths: vec![None; n * n.saturating_sub(1) / 2] }
+        Self {
+            n,
+            paths: vec![None; n * n.saturating_sub(1) / 2],
+        }
     }
 
     /// Number of landmarks.
@@ -107,7 +110,10 @@ impl RobotAt {
     pub fn place(&self) -> Place {
         match self {
             RobotAt::Landmark(id) => Place::Landmark(*id),
-            RobotAt::Temporary { name, at, .. } => Place::Temporary { name: name.clone(), at: *at },
+            RobotAt::Temporary { name, at, .. } => Place::Temporary {
+                name: name.clone(),
+                at: *at,
+            },
         }
     }
 }
@@ -143,7 +149,10 @@ impl TaskBook {
 
     /// The number of the task `index` of landmark `at`.
     pub fn id(&self, at: LandmarkId, index: usize) -> Option<TaskId> {
-        self.tasks.iter().position(|&t| t == (at, index)).map(|k| TaskId(k as u32))
+        self.tasks
+            .iter()
+            .position(|&t| t == (at, index))
+            .map(|k| TaskId(k as u32))
     }
 
     /// Marks the task done.
@@ -155,7 +164,10 @@ impl TaskBook {
 
     /// True when the task is done.
     pub fn is_done(&self, at: LandmarkId, index: usize) -> bool {
-        self.tasks.iter().position(|&t| t == (at, index)).is_some_and(|k| self.done[k])
+        self.tasks
+            .iter()
+            .position(|&t| t == (at, index))
+            .is_some_and(|k| self.done[k])
     }
 
     /// Tasks done so far.
@@ -165,11 +177,19 @@ impl TaskBook {
 
     /// The tasks still to do at `at`, by index among its tasks.
     pub fn pending_at(&self, at: LandmarkId) -> Vec<usize> {
-        self.tasks.iter().zip(&self.done).filter(|((l, _), d)| *l == at && !**d).map(|((_, k), _)| *k).collect()
+        self.tasks
+            .iter()
+            .zip(&self.done)
+            .filter(|((l, _), d)| *l == at && !**d)
+            .map(|((_, k), _)| *k)
+            .collect()
     }
 
     fn done_ids(&self) -> Vec<TaskId> {
-        (0..self.tasks.len()).filter(|&k| self.done[k]).map(|k| TaskId(k as u32)).collect()
+        (0..self.tasks.len())
+            .filter(|&k| self.done[k])
+            .map(|k| TaskId(k as u32))
+            .collect()
     }
 
     fn task(&self, id: TaskId) -> Option<(LandmarkId, usize)> {
@@ -183,7 +203,12 @@ impl TaskBook {
 /// # Errors
 /// A [`ProblemError`] when the world and the costs do not make a well-formed problem (a temporary name that
 /// clashes with a landmark's, a path table of the wrong size).
-pub fn task_problem(world: &World, pairs: &PairPaths, book: &TaskBook, at: &RobotAt) -> Result<TaskProblem, ProblemError> {
+pub fn task_problem(
+    world: &World,
+    pairs: &PairPaths,
+    book: &TaskBook,
+    at: &RobotAt,
+) -> Result<TaskProblem, ProblemError> {
     let n = world.landmarks.len();
     let names: Vec<String> = world.landmarks.iter().map(|l| l.name.clone()).collect();
     let costs = CostMatrix::from_fn(n, |i, j| pairs.cost(i, j))?;
@@ -196,13 +221,22 @@ pub fn task_problem(world: &World, pairs: &PairPaths, book: &TaskBook, at: &Robo
     let position = match at {
         RobotAt::Landmark(id) => Position::Landmark(Node(id.0)),
         RobotAt::Temporary { name, paths, .. } => {
-            let to: Vec<Real> = (0..n).map(|i| paths.get(i).and_then(|p| p.as_ref()).map_or(Real::INFINITY, |p| p.cost)).collect();
+            let to: Vec<Real> = (0..n)
+                .map(|i| paths.get(i).and_then(|p| p.as_ref()).map_or(Real::INFINITY, |p| p.cost))
+                .collect();
             // Routes only leave the temporary landmark: no move leads back to it.
             let from = vec![Real::INFINITY; n];
-            Position::Temporary(TemporaryLandmark { name: name.clone(), to, from })
+            Position::Temporary(TemporaryLandmark {
+                name: name.clone(),
+                to,
+                from,
+            })
         }
     };
-    problem.set_progress(Progress { done: book.done_ids(), at: Some(position) })?;
+    problem.set_progress(Progress {
+        done: book.done_ids(),
+        at: Some(position),
+    })?;
     Ok(problem)
 }
 
@@ -212,7 +246,10 @@ pub fn temporary_name(world: &World, base: &str) -> String {
     if !taken(base) {
         return base.to_string();
     }
-    (2u64..).map(|k| format!("{base}-{k}")).find(|name| !taken(name)).unwrap_or_else(|| base.to_string())
+    (2u64..)
+        .map(|k| format!("{base}-{k}"))
+        .find(|name| !taken(name))
+        .unwrap_or_else(|| base.to_string())
 }
 
 /// Why a task plan could not be turned into moves.
@@ -263,7 +300,11 @@ pub fn expand(
         while let Some(v) = visits.next_if(|v| v.index <= index) {
             for &t in &v.tasks {
                 if let Some((lm, k)) = book.task(t) {
-                    steps.push(Action::Task(TaskAction { name: world.landmark(lm).tasks[k].clone(), at: lm, index: k }));
+                    steps.push(Action::Task(TaskAction {
+                        name: world.landmark(lm).tasks[k].clone(),
+                        at: lm,
+                        index: k,
+                    }));
                 }
             }
         }
@@ -277,7 +318,10 @@ pub fn expand(
                 (Place::Landmark(from), pairs.points(from.index(), to.index()))
             }
             (false, RobotAt::Temporary { name, at, paths }) => (
-                Place::Temporary { name: name.clone(), at: *at },
+                Place::Temporary {
+                    name: name.clone(),
+                    at: *at,
+                },
                 paths.get(to.index()).and_then(|p| p.as_ref()).map(|p| p.points.clone()),
             ),
             (false, RobotAt::Landmark(_)) => return Err(ExpandError::UnknownNode { node: pair[0].0 }),
@@ -291,9 +335,19 @@ pub fn expand(
         steps.push(Action::Move(Move::scored(from, to, points, exact)));
         push_tasks(k + 1, &mut steps);
     }
-    let mut unreachable: Vec<LandmarkId> = plan.unreachable.iter().filter(|u| u.index() < n).map(|u| LandmarkId(u.0)).collect();
+    let mut unreachable: Vec<LandmarkId> = plan
+        .unreachable
+        .iter()
+        .filter(|u| u.index() < n)
+        .map(|u| LandmarkId(u.0))
+        .collect();
     unreachable.sort_unstable();
-    Ok(ActionSequence { steps, unreachable, solver: plan.solver.clone(), optimal: plan.optimal })
+    Ok(ActionSequence {
+        steps,
+        unreachable,
+        solver: plan.solver.clone(),
+        optimal: plan.optimal,
+    })
 }
 
 #[cfg(test)]
@@ -315,8 +369,15 @@ mod tests {
             cost: CostParams::default(),
             planner: PlannerParams::default(),
             obstacles: vec![],
-            landmarks: vec![lm("base", 5.0, &["charge"]), lm("a", 15.0, &["pick"]), lm("b", 25.0, &["drop", "scan"])],
-            mission: Mission { start: LandmarkId(0), goal: Some(LandmarkId(0)) },
+            landmarks: vec![
+                lm("base", 5.0, &["charge"]),
+                lm("a", 15.0, &["pick"]),
+                lm("b", 25.0, &["drop", "scan"]),
+            ],
+            mission: Mission {
+                start: LandmarkId(0),
+                goal: Some(LandmarkId(0)),
+            },
         }
     }
 
@@ -357,7 +418,10 @@ mod tests {
                 Action::Task(t) => t.name.clone(),
             })
             .collect();
-        assert_eq!(names, ["charge", "base>a", "pick", "a>b", "drop", "scan", "b>a", "a>base"]);
+        assert_eq!(
+            names,
+            ["charge", "base>a", "pick", "a>b", "drop", "scan", "b>a", "a>base"]
+        );
         for m in seq.moves() {
             assert_eq!(m.path[0], m.from.point(&w));
             assert_eq!(*m.path.last().unwrap(), w.landmark(m.to).at);
@@ -378,13 +442,25 @@ mod tests {
         book.mark_done(LandmarkId(1), 0);
         assert_eq!(book.done_count(), 2);
         let q = point(20.0, 5.0);
-        let paths = (0..3).map(|i| PlannedPath::score(vec![q, w.landmarks[i].at], &space)).collect();
-        let at = RobotAt::Temporary { name: temporary_name(&w, "robot"), at: q, paths };
+        let paths = (0..3)
+            .map(|i| PlannedPath::score(vec![q, w.landmarks[i].at], &space))
+            .collect();
+        let at = RobotAt::Temporary {
+            name: temporary_name(&w, "robot"),
+            at: q,
+            paths,
+        };
         let problem = task_problem(&w, &pairs, &book, &at).unwrap();
         let plan = Auto::default().solve(&problem, &Budget::unlimited()).unwrap();
         let seq = expand(&w, &plan, &pairs, &book, &at, &space).unwrap();
         let first = seq.moves().next().unwrap();
-        assert_eq!(first.from, Place::Temporary { name: "robot".into(), at: q });
+        assert_eq!(
+            first.from,
+            Place::Temporary {
+                name: "robot".into(),
+                at: q
+            }
+        );
         assert_eq!(first.to, LandmarkId(2));
         let tasks: Vec<&str> = seq
             .steps

@@ -61,7 +61,13 @@ impl Move {
     /// A move along `points`, scored exactly in `exact`.
     pub fn scored(from: Place, to: LandmarkId, points: Vec<Point>, exact: &Space) -> Self {
         let score = exact.score_path(&points);
-        Self { from, to, path: points, cost: score.cost, length: score.length }
+        Self {
+            from,
+            to,
+            path: points,
+            cost: score.cost,
+            length: score.length,
+        }
     }
 }
 
@@ -101,12 +107,13 @@ pub struct ActionSequence {
 impl ActionSequence {
     /// The sum of the moves' costs.
     pub fn total_cost(&self) -> Real {
-        self.moves().map(|m| m.cost).sum()
+        // `+ 0.0` turns the -0.0 of an empty sum into 0.0.
+        self.moves().map(|m| m.cost).sum::<Real>() + 0.0
     }
 
     /// The sum of the moves' lengths.
     pub fn total_length(&self) -> Real {
-        self.moves().map(|m| m.length).sum()
+        self.moves().map(|m| m.length).sum::<Real>() + 0.0
     }
 
     /// The moves, in order.
@@ -211,7 +218,13 @@ pub enum StepJson {
 impl Serialize for StepJson {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         match self {
-            StepJson::Move { from, to, cost, length, path } => {
+            StepJson::Move {
+                from,
+                to,
+                cost,
+                length,
+                path,
+            } => {
                 let mut map = serializer.serialize_map(Some(6))?;
                 map.serialize_entry("action", "move")?;
                 map.serialize_entry("from", from)?;
@@ -244,7 +257,10 @@ pub fn steps_json(sequence: &ActionSequence, world: &World) -> Vec<StepJson> {
                 length: m.length,
                 path: m.path.iter().map(|p| [p.x, p.y]).collect(),
             },
-            Action::Task(t) => StepJson::Task { action: t.name.clone(), at: world.landmark(t.at).name.clone() },
+            Action::Task(t) => StepJson::Task {
+                action: t.name.clone(),
+                at: world.landmark(t.at).name.clone(),
+            },
         })
         .collect()
 }
@@ -301,7 +317,10 @@ mod tests {
             text,
             r#"{"action":"move","from":"base","to":"a","cost":2.5,"length":2.0,"path":[[0.0,0.0],[2.0,0.0]]}"#
         );
-        let task = StepJson::Task { action: "pick".into(), at: "a".into() };
+        let task = StepJson::Task {
+            action: "pick".into(),
+            at: "a".into(),
+        };
         assert_eq!(serde_json::to_string(&task).unwrap(), r#"{"action":"pick","at":"a"}"#);
     }
 
@@ -316,7 +335,11 @@ mod tests {
                 length: l,
             })
         };
-        let task = Action::Task(TaskAction { name: "pick".into(), at: LandmarkId(1), index: 0 });
+        let task = Action::Task(TaskAction {
+            name: "pick".into(),
+            at: LandmarkId(1),
+            index: 0,
+        });
         let seq = ActionSequence {
             steps: vec![m(2.0, 1.0), task, m(3.5, 2.0)],
             unreachable: vec![],

@@ -38,7 +38,11 @@ impl Laser {
             let angle = std::f64::consts::TAU * k as Real / rays as Real;
             let dir = Vector::new(angle.cos(), angle.sin());
             if let Some((distance, obstacle)) = truth.cast_ray(origin, dir, self.range) {
-                hits.push(Hit { angle, distance, obstacle });
+                hits.push(Hit {
+                    angle,
+                    distance,
+                    obstacle,
+                });
             }
         }
         hits
@@ -60,15 +64,35 @@ mod tests {
 
     #[test]
     fn sees_what_is_in_range_and_not_what_is_hidden() {
-        let mut truth = Space::new(Bounds::new(point(0.0, 0.0), point(100.0, 100.0)), 0.5, CostParams::default());
-        let near = truth.add_obstacle(&Shape::Rect { min: point(20.0, 8.0), max: point(22.0, 12.0) });
-        let hidden = truth.add_obstacle(&Shape::Circle { center: point(30.0, 10.0), radius: 1.0 });
-        let far = truth.add_obstacle(&Shape::Circle { center: point(10.0, 80.0), radius: 2.0 });
+        let mut truth = Space::new(
+            Bounds::new(point(0.0, 0.0), point(100.0, 100.0)),
+            0.5,
+            CostParams::default(),
+        );
+        let near = truth.add_obstacle(&Shape::Rect {
+            min: point(20.0, 8.0),
+            max: point(22.0, 12.0),
+        });
+        let hidden = truth.add_obstacle(&Shape::Circle {
+            center: point(30.0, 10.0),
+            radius: 1.0,
+        });
+        let far = truth.add_obstacle(&Shape::Circle {
+            center: point(10.0, 80.0),
+            radius: 2.0,
+        });
         let laser = Laser { rays: 360, range: 30.0 };
         let seen = laser.seen_obstacles(&truth, point(10.0, 10.0));
-        assert_eq!(seen, vec![near], "the circle behind the box and the far one are not seen");
+        assert_eq!(
+            seen,
+            vec![near],
+            "the circle behind the box and the far one are not seen"
+        );
         let hits = laser.scan(&truth, point(10.0, 10.0));
-        let straight = hits.iter().find(|h| h.angle == 0.0).expect("the beam along +x hits the box");
+        let straight = hits
+            .iter()
+            .find(|h| h.angle == 0.0)
+            .expect("the beam along +x hits the box");
         assert!((straight.distance - 10.0).abs() < 1e-9);
         assert!(!seen.contains(&hidden) && !seen.contains(&far));
     }

@@ -6,8 +6,8 @@ use std::time::Duration;
 
 use tpp_task::pddl::{PddlOptions, PddlTask, PddlWriter};
 use tpp_task::{
-    Auto, Budget, Enhsp, EnhspConfig, HeuristicConfig, Lpg, LpgConfig, MetricFf, MetricFfConfig, Node,
-    PreparedProblem, TaskError, TaskPlan, TaskPlanner, TaskProblem,
+    Auto, Budget, Enhsp, EnhspConfig, HeuristicConfig, Lpg, LpgConfig, MetricFf, MetricFfConfig, Node, PreparedProblem,
+    TaskError, TaskPlan, TaskPlanner, TaskProblem,
 };
 
 use crate::defaults::EXTERNAL_PLANNER_TIME_LIMIT_S;
@@ -20,7 +20,7 @@ pub enum TaskPlannerKind {
     Native,
     /// LPG-td, the paper's planner (`up-lpg`).
     Lpg,
-    /// ENHSP (`up-enhsp`).
+    /// ENHSP (`up-enhsp`), in its anytime mode.
     Enhsp,
     /// Metric-FF (`TPP_METRIC_FF`).
     MetricFf,
@@ -39,7 +39,9 @@ impl TaskPlannerKind {
 
     /// The kind named `name` on the command line.
     pub fn from_name(name: &str) -> Option<Self> {
-        [Self::Native, Self::Lpg, Self::Enhsp, Self::MetricFf].into_iter().find(|k| k.name() == name)
+        [Self::Native, Self::Lpg, Self::Enhsp, Self::MetricFf]
+            .into_iter()
+            .find(|k| k.name() == name)
     }
 }
 
@@ -70,18 +72,32 @@ impl TaskSolver {
     /// The planner `kind`, with `seed` for the heuristic's kicks and LPG-td's `-seed`.
     pub fn new(kind: TaskPlannerKind, seed: u64) -> Self {
         let limit = Duration::from_secs_f64(EXTERNAL_PLANNER_TIME_LIMIT_S);
-        let native = Auto { heuristic: HeuristicConfig { seed, ..HeuristicConfig::default() }, ..Auto::default() };
+        let native = Auto {
+            heuristic: HeuristicConfig {
+                seed,
+                ..HeuristicConfig::default()
+            },
+            ..Auto::default()
+        };
         let external: Option<Box<dyn ExternalPlanner>> = match kind {
             TaskPlannerKind::Native => None,
-            TaskPlannerKind::Lpg => {
-                Some(Box::new(Lpg::new(LpgConfig { seed, time_limit: limit, ..LpgConfig::default() })))
-            }
-            TaskPlannerKind::Enhsp => {
-                Some(Box::new(Enhsp::new(EnhspConfig { time_limit: limit, ..EnhspConfig::default() })))
-            }
-            TaskPlannerKind::MetricFf => {
-                Some(Box::new(MetricFf::new(MetricFfConfig { time_limit: limit, ..MetricFfConfig::default() })))
-            }
+            TaskPlannerKind::Lpg => Some(Box::new(Lpg::new(LpgConfig {
+                seed,
+                time_limit: limit,
+                ..LpgConfig::default()
+            }))),
+            // Anytime mode: ENHSP's default greedy search stops at its first plan, often far from the best
+            // (498 against 266 on the warehouse); anytime keeps improving until it proves the last plan
+            // optimal or its own time flag (90% of the limit) runs out.
+            TaskPlannerKind::Enhsp => Some(Box::new(Enhsp::new(EnhspConfig {
+                anytime: true,
+                time_limit: limit,
+                ..EnhspConfig::default()
+            }))),
+            TaskPlannerKind::MetricFf => Some(Box::new(MetricFf::new(MetricFfConfig {
+                time_limit: limit,
+                ..MetricFfConfig::default()
+            }))),
         };
         Self { kind, native, external }
     }
@@ -100,13 +116,23 @@ impl TaskSolver {
         let mut note = None;
         if let Some(external) = &self.external {
             match external.solve_warm(problem, &Budget::unlimited(), warm) {
-                Ok(plan) => return Ok(Solved { plan, planner: self.kind.name(), note: None }),
+                Ok(plan) => {
+                    return Ok(Solved {
+                        plan,
+                        planner: self.kind.name(),
+                        note: None,
+                    })
+                }
                 Err(e) => note = Some(format!("{} failed: {e}", self.kind.name())),
             }
         }
         // The native solvers stop on their own iteration budgets, so no time limit keeps them reproducible.
         let plan = self.native.solve_warm(problem, &Budget::unlimited(), warm)?;
-        Ok(Solved { plan, planner: TaskPlannerKind::Native.name(), note })
+        Ok(Solved {
+            plan,
+            planner: TaskPlannerKind::Native.name(),
+            note,
+        })
     }
 
     /// The PDDL domain and problem this planner is given for `problem` (what `--pddl DIR` writes).
@@ -121,7 +147,12 @@ mod tests {
 
     #[test]
     fn names_round_trip() {
-        for kind in [TaskPlannerKind::Native, TaskPlannerKind::Lpg, TaskPlannerKind::Enhsp, TaskPlannerKind::MetricFf] {
+        for kind in [
+            TaskPlannerKind::Native,
+            TaskPlannerKind::Lpg,
+            TaskPlannerKind::Enhsp,
+            TaskPlannerKind::MetricFf,
+        ] {
             assert_eq!(TaskPlannerKind::from_name(kind.name()), Some(kind));
         }
         assert_eq!(TaskPlannerKind::from_name("ff"), None);

@@ -37,7 +37,11 @@ fn run_cost(dir: &Path, paths: &str) -> (i32, serde_json::Value, String) {
         .expect("da-tpp runs");
     let code = out.status.code().expect("exits normally");
     let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
-    let json = if code == 0 { serde_json::from_slice(&out.stdout).expect("stdout is JSON") } else { serde_json::Value::Null };
+    let json = if code == 0 {
+        serde_json::from_slice(&out.stdout).expect("stdout is JSON")
+    } else {
+        serde_json::Value::Null
+    };
     (code, json, stderr)
 }
 

@@ -10,7 +10,12 @@ fn check_fixture(name: &str, time: &str) {
     let path = fixture(name);
     let world = load(&path);
     let out = da_tpp(&["plan", path.to_str().unwrap(), "--time", time, "--json"]);
-    assert_eq!(out.status.code(), Some(0), "{name}: stderr {}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{name}: stderr {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let plan = stdout_json(&out);
     validate_plan(&world, &plan).unwrap_or_else(|e| panic!("{name}: {e}"));
     assert_eq!(plan["feasible"], true, "{name}");
@@ -83,7 +88,12 @@ fn walled_in_task_landmark_is_unreachable_and_exits_3() {
     std::fs::write(&path, WALLED_IN).unwrap();
     let world = load(&path);
     let out = da_tpp(&["plan", path.to_str().unwrap(), "--time", "0.01", "--json"]);
-    assert_eq!(out.status.code(), Some(3), "stderr {}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(
+        out.status.code(),
+        Some(3),
+        "stderr {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let plan = stdout_json(&out);
     validate_plan(&world, &plan).unwrap();
     assert_eq!(plan["feasible"], false);
@@ -110,7 +120,12 @@ fn summary_svg_and_pddl_outputs() {
         "--pddl",
         pddl.to_str().unwrap(),
     ]);
-    assert_eq!(out.status.code(), Some(0), "stderr {}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "stderr {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(text.starts_with("plan for \"small-obstacle\""), "{text}");
     assert!(text.contains("inspect at target"), "{text}");
@@ -120,6 +135,38 @@ fn summary_svg_and_pddl_outputs() {
     let problem = std::fs::read_to_string(pddl.join("problem.pddl")).unwrap();
     assert!(domain.contains("(define (domain"));
     assert!(problem.contains("(:metric minimize (total-cost))"));
+}
+
+#[test]
+fn render_draws_a_plan_json_over_its_world() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = fixture("warehouse.toml");
+    let out = da_tpp(&["plan", path.to_str().unwrap(), "--time", "0.05", "--json"]);
+    assert_eq!(out.status.code(), Some(0));
+    let plan = dir.path().join("plan.json");
+    std::fs::write(&plan, &out.stdout).unwrap();
+    let svg = dir.path().join("plan.svg");
+    let out = da_tpp(&[
+        "render",
+        path.to_str().unwrap(),
+        plan.to_str().unwrap(),
+        "-o",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "stderr {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let drawing = std::fs::read_to_string(&svg).unwrap();
+    let moves = stdout_json(&da_tpp(&["plan", path.to_str().unwrap(), "--time", "0.05", "--json"]))["steps"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|s| s["action"] == "move")
+        .count();
+    assert_eq!(drawing.matches("class=\"move\"").count(), moves);
 }
 
 #[test]
@@ -139,15 +186,31 @@ fn failing_external_planner_falls_back_to_native_with_a_note() {
     // Metric-FF is found only through TPP_METRIC_FF; pointing it at a missing file makes it fail.
     let path = fixture("small-obstacle.toml");
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_da-tpp"))
-        .args(["plan", path.to_str().unwrap(), "--time", "0.05", "--json", "--task-planner", "metric-ff"])
+        .args([
+            "plan",
+            path.to_str().unwrap(),
+            "--time",
+            "0.05",
+            "--json",
+            "--task-planner",
+            "metric-ff",
+        ])
         .env("TPP_METRIC_FF", "/nonexistent/ff")
         .env("PATH", "/nonexistent")
         .output()
         .unwrap();
-    assert_eq!(out.status.code(), Some(0), "stderr {}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "stderr {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let plan = stdout_json(&out);
     assert_eq!(plan["task_planner"], "native");
-    assert!(plan["task_planner_note"].as_str().unwrap().starts_with("metric-ff failed"));
+    assert!(plan["task_planner_note"]
+        .as_str()
+        .unwrap()
+        .starts_with("metric-ff failed"));
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(stderr.lines().count(), 1, "{stderr}");
     validate_plan(&load(&path), &plan).unwrap();

@@ -59,6 +59,7 @@ impl Closure {
         if let Ok((dist_map, prev_matrix)) = floyd_warshall_path(&graph, |e| *e.weight()) {
             for i in 0..n {
                 for j in 0..n {
+                    // `prev_matrix` is n x n and `dist_map` holds every ordered pair, so neither index fails.
                     if let Some(p) = prev_matrix[i][j] {
                         prev[i * n + j] = p as u32;
                         dist[i * n + j] = if i == j { 0.0 } else { dist_map[&(nodes[i], nodes[j])] };

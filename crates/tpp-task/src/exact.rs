@@ -16,8 +16,9 @@
 //! The table sums costs from the end backwards; [`Route::cost`] is then recomputed left to right, as
 //! [`PathInstance::route_cost`] does, which may differ from the table's sum in the last bits.
 //!
-//! Complexity: `O(m^2 2^m)` time, `8 m 2^m` bytes (about 38 MB at `m = 18`, 168 MB at 20, 738 MB at 22). The
-//! memory is estimated, and checked against [`ExactConfig::memory_limit_bytes`], before anything is allocated.
+//! Complexity: `O(m^2 2^m)` time, `8 m' 2^m` bytes with `m'` the row length `m` padded to the lane width (about
+//! 42 MB at `m = 18`, 168 MB at 20, 805 MB at 22). The memory is estimated, and checked against
+//! [`ExactConfig::memory_limit_bytes`], before anything is allocated.
 
 use thiserror::Error;
 

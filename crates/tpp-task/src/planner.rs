@@ -83,6 +83,26 @@ pub trait TaskPlanner {
     }
 }
 
+impl<T: TaskPlanner + ?Sized> TaskPlanner for Box<T> {
+    fn name(&self) -> &str {
+        (**self).name()
+    }
+
+    fn solve_warm(&self, problem: &TaskProblem, budget: &Budget, warm: Option<&[Node]>) -> Result<TaskPlan, TaskError> {
+        (**self).solve_warm(problem, budget, warm)
+    }
+}
+
+impl<T: TaskPlanner + ?Sized> TaskPlanner for &T {
+    fn name(&self) -> &str {
+        (**self).name()
+    }
+
+    fn solve_warm(&self, problem: &TaskProblem, budget: &Budget, warm: Option<&[Node]>) -> Result<TaskPlan, TaskError> {
+        (**self).solve_warm(problem, budget, warm)
+    }
+}
+
 /// The proven optimal planner: Held-Karp over the task landmarks (see [`crate::exact`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Exact {
@@ -172,7 +192,7 @@ pub struct Auto {
     pub exact: ExactConfig,
     /// Settings of the heuristic solver.
     pub heuristic: HeuristicConfig,
-    /// The most task landmarks to solve exactly. Default [`DEFAULT_MAX_EXACT`] (18: about 50 ms and 38 MB on the
+    /// The most task landmarks to solve exactly. Default [`DEFAULT_MAX_EXACT`] (18: about 50 ms and 42 MB on the
     /// 2-core reference machine; beyond, the heuristic is as good on the benchmarks and far faster).
     pub max_exact: usize,
 }

@@ -283,7 +283,7 @@ impl Config {
     }
 }
 
-/// The recommended clearance-field spacing for `bounds`: `max_extent / 800`, at least 5 cm (0.125 m on a
+/// The recommended clearance-field spacing for `bounds`: `max_extent / 400`, at least 5 cm (0.25 m on a
 /// 100 m map; the field's error bound is `spacing / sqrt(2)`).
 pub fn field_spacing(bounds: &Bounds) -> Real {
     (bounds.max_extent() / defaults::FIELD_CELLS_PER_SIDE).max(defaults::FIELD_MIN_SPACING)

@@ -3,7 +3,7 @@
 //! Choose-parent, rewiring, links and path local searches only need a segment's cost when it is below a bound
 //! (the best found so far). [`segment_cost_below`] sums the cost samples in the same order and with the same
 //! arithmetic as [`tpp_geom::cost::segment_cost_with`], so when it returns a value that value is bit-identical
-//! to [`CostSpace::segment_cost`] (a unit test holds it to that); it stops sampling as soon as the partial sum
+//! to [`tpp_geom::CostSpace::segment_cost`] (a unit test holds it to that); it stops sampling as soon as the partial sum
 //! proves the cost is at least the bound. Sample costs are never negative, so the partial sum only grows.
 
 use tpp_geom::cost::{sample_count, state_cost_from_clearance};

@@ -60,8 +60,9 @@ pub const RELAX_INITIAL_STEP_FRACTION: Real = 0.25;
 pub const RELAX_MIN_STEP: Real = 0.01;
 
 /// The clearance field is sampled with spacing `max_extent / FIELD_CELLS_PER_SIDE`, at least
-/// [`FIELD_MIN_SPACING`] metres.
-pub const FIELD_CELLS_PER_SIDE: Real = 800.0;
+/// [`FIELD_MIN_SPACING`] metres: 0.25 m on a 100 m map. Measured there (`docs/PERFORMANCE.md`): 0.125 m
+/// builds in about 100 ms against 27 ms and gives the same reported costs within 0.3%.
+pub const FIELD_CELLS_PER_SIDE: Real = 400.0;
 
 /// Smallest recommended clearance-field spacing, metres.
 pub const FIELD_MIN_SPACING: Real = 0.05;

@@ -2,7 +2,7 @@
 //!
 //! The path layer of DA-TPP (Wong, Yang, Yan and Gu, "Dynamic, Anytime Task and Path Planning for Mobile
 //! Robots"): T-RRT* in the eq. (1) cost space of `tpp-geom`, a bidirectional T-RRT* between two points, and
-//! the multi-tree T-RRT* of the paper's reference [7] that finds good paths between every pair of landmarks
+//! the multi-tree T-RRT* of the paper's reference \[7\] that finds good paths between every pair of landmarks
 //! at once and keeps improving them (anytime).
 //!
 //! Use it when you need paths that trade length against clearance (`c(q) = 1/delta^2`) for a 2-D disc

@@ -11,7 +11,7 @@ use rand::SeedableRng;
 use tpp_geom::cost::path_cost_with;
 use tpp_geom::{point, Bounds, CostParams, CostSpace, Point, Real, Shape, Space};
 use tpp_trrt::path::{optimize_path, shortcut};
-use tpp_trrt::{ChaCha8Rng, Config, LandmarkIndex, MultiTree, Tree};
+use tpp_trrt::{ChaCha8Rng, Config, LandmarkIndex, MultiTree, NeighbourRule, Tree};
 
 #[derive(Clone, Debug)]
 struct Scenario {
@@ -20,6 +20,7 @@ struct Scenario {
     seed: u64,
     steps: usize,
     field: bool,
+    k_nearest: bool,
 }
 
 fn shape() -> impl Strategy<Value = Shape> {
@@ -42,13 +43,15 @@ fn scenario() -> impl Strategy<Value = Scenario> {
         any::<u64>(),
         40usize..160,
         any::<bool>(),
+        any::<bool>(),
     )
-        .prop_map(|(obstacles, pts, seed, steps, field)| Scenario {
+        .prop_map(|(obstacles, pts, seed, steps, field, k_nearest)| Scenario {
             obstacles,
             landmarks: pts.into_iter().map(|(x, y)| point(x, y)).collect(),
             seed,
             steps,
             field,
+            k_nearest,
         })
 }
 
@@ -91,6 +94,9 @@ fn run(s: &Scenario, search: &impl CostSpace, exact: &Space) -> Result<(), TestC
     prop_assume!(landmarks.len() >= 2);
     let mut config = Config::for_space(search);
     config.step_size = 2.0;
+    if s.k_nearest {
+        config.neighbours = NeighbourRule::KNearest;
+    }
     let mut planner = MultiTree::new(config, &landmarks, search).expect("free landmarks");
     let mut rng = ChaCha8Rng::seed_from_u64(s.seed);
     let mut previous: Vec<Option<Real>> = planner.best_costs().iter().map(|c| c.cost).collect();

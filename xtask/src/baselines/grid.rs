@@ -30,7 +30,13 @@ impl BlockedGrid {
                 blocked.push(square_blocked(space, lo, hi));
             }
         }
-        Self { origin: b.min, cell, nx, ny, blocked }
+        Self {
+            origin: b.min,
+            cell,
+            nx,
+            ny,
+            blocked,
+        }
     }
 
     /// Cell size in metres.
@@ -55,7 +61,10 @@ impl BlockedGrid {
     /// Position of corner node (i, j).
     #[inline]
     pub fn node_point(&self, i: usize, j: usize) -> Point {
-        point(self.origin.x + i as Real * self.cell, self.origin.y + j as Real * self.cell)
+        point(
+            self.origin.x + i as Real * self.cell,
+            self.origin.y + j as Real * self.cell,
+        )
     }
 
     /// The corner node nearest to `p` (clamped into the grid).
@@ -68,7 +77,10 @@ impl BlockedGrid {
     /// A corner node is usable when at least one of its four cells is free.
     pub fn node_usable(&self, i: usize, j: usize) -> bool {
         let (i, j) = (i as isize, j as isize);
-        !(self.is_blocked(i - 1, j - 1) && self.is_blocked(i, j - 1) && self.is_blocked(i - 1, j) && self.is_blocked(i, j))
+        !(self.is_blocked(i - 1, j - 1)
+            && self.is_blocked(i, j - 1)
+            && self.is_blocked(i - 1, j)
+            && self.is_blocked(i, j))
     }
 
     /// Line of sight between corner nodes (after Nash et al.'s Theta* routine, as UP2TA's `LineOfSightB` ports it):
@@ -147,12 +159,15 @@ fn square_blocked(space: &Space, lo: Point, hi: Point) -> bool {
     // An obstacle wholly inside the square touches none of its edges.
     let centre = point(0.5 * (lo.x + hi.x), 0.5 * (lo.y + hi.y));
     let half_diagonal = 0.5 * (hi - lo).norm();
-    space.obstacles_near_segment(centre, centre, half_diagonal).into_iter().any(|id| {
-        space.obstacle(id).is_some_and(|s| {
-            let (a, b) = s.shape().bounding_box();
-            a.x >= lo.x && a.y >= lo.y && b.x <= hi.x && b.y <= hi.y
+    space
+        .obstacles_near_segment(centre, centre, half_diagonal)
+        .into_iter()
+        .any(|id| {
+            space.obstacle(id).is_some_and(|s| {
+                let (a, b) = s.shape().bounding_box();
+                a.x >= lo.x && a.y >= lo.y && b.x <= hi.x && b.y <= hi.y
+            })
         })
-    })
 }
 
 #[cfg(test)]
@@ -161,8 +176,15 @@ mod tests {
     use tpp_geom::{Bounds, CostParams, Shape};
 
     fn space_with_wall() -> Space {
-        let mut s = Space::new(Bounds::new(point(0.0, 0.0), point(10.0, 10.0)), 0.25, CostParams::default());
-        s.add_obstacle(&Shape::Rect { min: point(4.2, 0.0), max: point(4.8, 7.0) });
+        let mut s = Space::new(
+            Bounds::new(point(0.0, 0.0), point(10.0, 10.0)),
+            0.25,
+            CostParams::default(),
+        );
+        s.add_obstacle(&Shape::Rect {
+            min: point(4.2, 0.0),
+            max: point(4.8, 7.0),
+        });
         s
     }
 
@@ -170,7 +192,10 @@ mod tests {
     fn cells_near_obstacles_and_walls_are_blocked() {
         let g = BlockedGrid::new(&space_with_wall(), 1.0);
         assert!(g.is_blocked(4, 3), "the wall's own cell");
-        assert!(g.is_blocked(3, 3), "the inflation reaches into x = 3..4 (wall at 4.2, radius 0.25)");
+        assert!(
+            g.is_blocked(3, 3),
+            "the inflation reaches into x = 3..4 (wall at 4.2, radius 0.25)"
+        );
         assert!(!g.is_blocked(2, 3));
         assert!(g.is_blocked(0, 5), "touches the left wall within the radius");
         assert!(!g.is_blocked(4, 8), "above the wall");

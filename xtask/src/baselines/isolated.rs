@@ -8,7 +8,7 @@ use tpp_trrt::{BiTrrtStar, ChaCha8Rng, Config};
 
 use tpp_supervisor::solver::TaskSolver;
 
-use crate::bench::mission::task_problem;
+use crate::bench::mission::solve_order;
 use crate::bench::score::PlannedMove;
 
 /// Plans `world` the isolated way. Each move's planner runs `iterations_per_move` iterations, and on past that
@@ -22,19 +22,13 @@ pub fn plan(
     seed: u64,
 ) -> Result<Vec<PlannedMove>, String> {
     let dist = |i: usize, j: usize| (world.landmarks[i].at - world.landmarks[j].at).norm();
-    let problem = task_problem(world, dist).map_err(|e| format!("{e:#}"))?;
-    let solved = solver.solve(&problem, None).map_err(|e| e.to_string())?;
-    if !solved.plan.unreachable.is_empty() {
-        return Err(format!("{} task landmark(s) unreachable", solved.plan.unreachable.len()));
-    }
-    let order: Vec<(LandmarkId, LandmarkId)> =
-        solved.plan.order.windows(2).map(|w| (LandmarkId(w[0].0), LandmarkId(w[1].0))).collect();
+    let order = solve_order(world, dist, solver)?;
     let fast = space.fast();
     let config = Config::for_space(&fast);
     let mut moves = Vec::with_capacity(order.len());
     for (k, (from, to)) in order.into_iter().enumerate() {
         let (a, b) = (world.landmark(from).at, world.landmark(to).at);
-        let mut planner = BiTrrtStar::new(config.clone(), a, b, &fast).map_err(|e| e.to_string())?;
+        let mut planner = BiTrrtStar::new(config, a, b, &fast).map_err(|e| e.to_string())?;
         let mut rng = ChaCha8Rng::seed_from_u64(seed.wrapping_mul(1_000_003).wrapping_add(k as u64));
         planner.run_iterations(iterations_per_move, &fast, &mut rng);
         let mut spent = iterations_per_move;
@@ -42,10 +36,18 @@ pub fn plan(
             planner.run_iterations(iterations_per_move, &fast, &mut rng);
             spent += iterations_per_move;
         }
-        let path = planner
-            .best_path(space)
-            .ok_or_else(|| format!("no path for move {} -> {}", world.landmark(from).name, world.landmark(to).name))?;
-        moves.push(PlannedMove { from, to, path: path.points });
+        let path = planner.best_path(space).ok_or_else(|| {
+            format!(
+                "no path for move {} -> {}",
+                world.landmark(from).name,
+                world.landmark(to).name
+            )
+        })?;
+        moves.push(PlannedMove {
+            from,
+            to,
+            path: path.points,
+        });
     }
     Ok(moves)
 }
@@ -55,5 +57,14 @@ pub fn moves_from_paths(
     order: &[(LandmarkId, LandmarkId)],
     path: impl Fn(LandmarkId, LandmarkId) -> Option<Vec<tpp_geom::Point>>,
 ) -> Option<Vec<PlannedMove>> {
-    order.iter().map(|&(from, to)| Some(PlannedMove { from, to, path: path(from, to)? })).collect()
+    order
+        .iter()
+        .map(|&(from, to)| {
+            Some(PlannedMove {
+                from,
+                to,
+                path: path(from, to)?,
+            })
+        })
+        .collect()
 }

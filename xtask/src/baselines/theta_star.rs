@@ -21,7 +21,11 @@ impl Eq for Open {}
 impl Ord for Open {
     fn cmp(&self, other: &Self) -> Ordering {
         // Smallest f first; ties toward larger g (deeper nodes), then by id for determinism.
-        other.f.total_cmp(&self.f).then(self.g.total_cmp(&other.g)).then(other.node.cmp(&self.node))
+        other
+            .f
+            .total_cmp(&self.f)
+            .then(self.g.total_cmp(&other.g))
+            .then(other.node.cmp(&self.node))
     }
 }
 
@@ -57,7 +61,14 @@ impl<'g> ThetaStar<'g> {
     pub fn new(grid: &'g BlockedGrid) -> Self {
         let (w, h) = grid.node_dims();
         let n = w * h;
-        Self { grid, g: vec![0.0; n], parent: vec![0; n], closed: vec![0; n], stamp: vec![0; n], epoch: 0 }
+        Self {
+            grid,
+            g: vec![0.0; n],
+            parent: vec![0; n],
+            closed: vec![0; n],
+            stamp: vec![0; n],
+            epoch: 0,
+        }
     }
 
     fn id(&self, i: usize, j: usize) -> u32 {
@@ -95,7 +106,11 @@ impl<'g> ThetaStar<'g> {
         self.g[s as usize] = 0.0;
         self.parent[s as usize] = s;
         let mut open = BinaryHeap::new();
-        open.push(Open { f: self.dist(s, t), g: 0.0, node: s });
+        open.push(Open {
+            f: self.dist(s, t),
+            g: 0.0,
+            node: s,
+        });
         let mut expanded = 0;
         while let Some(Open { g, node, .. }) = open.pop() {
             if self.closed[node as usize] == epoch || g > self.g_of(node) {
@@ -128,7 +143,11 @@ impl<'g> ThetaStar<'g> {
                     self.stamp[next as usize] = epoch;
                     self.g[next as usize] = g_new;
                     self.parent[next as usize] = base;
-                    open.push(Open { f: g_new + self.dist(next, t), g: g_new, node: next });
+                    open.push(Open {
+                        f: g_new + self.dist(next, t),
+                        g: g_new,
+                        node: next,
+                    });
                 }
             }
         }
@@ -150,7 +169,11 @@ impl<'g> ThetaStar<'g> {
                 self.grid.node_point(i, j)
             })
             .collect();
-        GridPath { points, length: self.g[t as usize], expanded }
+        GridPath {
+            points,
+            length: self.g[t as usize],
+            expanded,
+        }
     }
 }
 
@@ -161,7 +184,11 @@ mod tests {
 
     #[test]
     fn open_grid_gives_the_straight_line() {
-        let space = Space::new(Bounds::new(point(0.0, 0.0), point(20.0, 20.0)), 0.25, CostParams::default());
+        let space = Space::new(
+            Bounds::new(point(0.0, 0.0), point(20.0, 20.0)),
+            0.25,
+            CostParams::default(),
+        );
         let grid = BlockedGrid::new(&space, 1.0);
         let mut search = ThetaStar::new(&grid);
         let path = search.search((2, 3), (17, 11)).expect("open grid");
@@ -171,17 +198,30 @@ mod tests {
 
     #[test]
     fn goes_around_a_wall_and_fails_when_sealed() {
-        let mut space = Space::new(Bounds::new(point(0.0, 0.0), point(20.0, 20.0)), 0.25, CostParams::default());
-        let wall = space.add_obstacle(&Shape::Rect { min: point(9.5, 0.0), max: point(10.5, 15.0) });
+        let mut space = Space::new(
+            Bounds::new(point(0.0, 0.0), point(20.0, 20.0)),
+            0.25,
+            CostParams::default(),
+        );
+        let wall = space.add_obstacle(&Shape::Rect {
+            min: point(9.5, 0.0),
+            max: point(10.5, 15.0),
+        });
         let grid = BlockedGrid::new(&space, 1.0);
         let mut search = ThetaStar::new(&grid);
         let path = search.search((3, 3), (17, 3)).expect("around the wall's top");
         assert!(path.points.iter().any(|p| p.y >= 15.0));
         for w in path.points.windows(2) {
-            assert!(space.segment_valid(w[0], w[1]) || w[0].y >= 15.0, "segments avoid the wall");
+            assert!(
+                space.segment_valid(w[0], w[1]) || w[0].y >= 15.0,
+                "segments avoid the wall"
+            );
         }
         space.remove_obstacle(wall);
-        space.add_obstacle(&Shape::Rect { min: point(9.5, 0.0), max: point(10.5, 20.0) });
+        space.add_obstacle(&Shape::Rect {
+            min: point(9.5, 0.0),
+            max: point(10.5, 20.0),
+        });
         let sealed = BlockedGrid::new(&space, 1.0);
         assert!(ThetaStar::new(&sealed).search((3, 3), (17, 3)).is_none());
     }

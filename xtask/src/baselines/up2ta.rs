@@ -12,7 +12,9 @@ use super::theta_star::ThetaStar;
 /// Settings of the baseline.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Up2taConfig {
-    /// Grid cell in metres. The paper's maps used unit cells; 0.5 m keeps 2 m doorways open for a 0.5 m robot.
+    /// Grid cell in metres. The paper's maps used unit cells; the default is half the default robot radius
+    /// (0.25 m), the resolution at which the generators guarantee every landmark reachable, so the grid keeps
+    /// open every passage the worlds have (at 1 m, doorways of structured worlds close).
     pub cell: Real,
     /// How many cells around a landmark to look for a corner it can reach in a straight line.
     pub attach_radius_cells: usize,
@@ -20,7 +22,10 @@ pub struct Up2taConfig {
 
 impl Default for Up2taConfig {
     fn default() -> Self {
-        Self { cell: 0.5, attach_radius_cells: 4 }
+        Self {
+            cell: 0.25,
+            attach_radius_cells: 8,
+        }
     }
 }
 
@@ -62,17 +67,28 @@ fn attach(grid: &BlockedGrid, space: &Space, at: Point, radius: usize) -> Option
 pub fn search_all_pairs(world: &World, space: &Space, config: &Up2taConfig) -> Up2taSearch {
     let grid = BlockedGrid::new(space, config.cell);
     let n = world.landmarks.len();
-    let nodes: Vec<Option<(usize, usize)>> =
-        world.landmarks.iter().map(|l| attach(&grid, space, l.at, config.attach_radius_cells)).collect();
+    let nodes: Vec<Option<(usize, usize)>> = world
+        .landmarks
+        .iter()
+        .map(|l| attach(&grid, space, l.at, config.attach_radius_cells))
+        .collect();
     let mut search = ThetaStar::new(&grid);
     let mut paths = vec![vec![None; n]; n];
     for i in 0..n {
         for j in (i + 1)..n {
-            let (Some(a), Some(b)) = (nodes[i], nodes[j]) else { continue };
+            let (Some(a), Some(b)) = (nodes[i], nodes[j]) else {
+                continue;
+            };
             let Some(found) = search.search(a, b) else { continue };
             let mut path = Vec::with_capacity(found.points.len() + 2);
             path.push(world.landmarks[i].at);
-            path.extend(found.points.iter().copied().filter(|p| *p != world.landmarks[i].at && *p != world.landmarks[j].at));
+            path.extend(
+                found
+                    .points
+                    .iter()
+                    .copied()
+                    .filter(|p| *p != world.landmarks[i].at && *p != world.landmarks[j].at),
+            );
             path.push(world.landmarks[j].at);
             let mut back = path.clone();
             back.reverse();
@@ -90,8 +106,15 @@ mod tests {
 
     #[test]
     fn pairs_are_found_around_a_wall_and_are_symmetric() {
-        let mut space = Space::new(Bounds::new(point(0.0, 0.0), point(30.0, 20.0)), 0.5, CostParams::default());
-        space.add_obstacle(&Shape::Rect { min: point(14.0, 0.0), max: point(16.0, 14.0) });
+        let mut space = Space::new(
+            Bounds::new(point(0.0, 0.0), point(30.0, 20.0)),
+            0.5,
+            CostParams::default(),
+        );
+        space.add_obstacle(&Shape::Rect {
+            min: point(14.0, 0.0),
+            max: point(16.0, 14.0),
+        });
         let world = World {
             name: "w".into(),
             bounds: space.bounds(),
@@ -100,10 +123,21 @@ mod tests {
             planner: Default::default(),
             obstacles: vec![],
             landmarks: vec![
-                Landmark { name: "base".into(), at: point(4.3, 4.7), tasks: vec![] },
-                Landmark { name: "a".into(), at: point(25.2, 5.1), tasks: vec!["x".into()] },
+                Landmark {
+                    name: "base".into(),
+                    at: point(4.3, 4.7),
+                    tasks: vec![],
+                },
+                Landmark {
+                    name: "a".into(),
+                    at: point(25.2, 5.1),
+                    tasks: vec!["x".into()],
+                },
             ],
-            mission: Mission { start: LandmarkId(0), goal: None },
+            mission: Mission {
+                start: LandmarkId(0),
+                goal: None,
+            },
         };
         let s = search_all_pairs(&world, &space, &Up2taConfig::default());
         let p = s.paths[0][1].as_ref().expect("a way around the wall");
@@ -111,6 +145,9 @@ mod tests {
         assert_eq!(p.last(), Some(&point(25.2, 5.1)));
         assert!(p.iter().any(|q| q.y >= 14.0), "over the top of the wall");
         assert!((s.cost(0, 1) - s.cost(1, 0)).abs() < 1e-9);
-        assert!(space.score_path(p).valid, "the grid path is valid as a continuous polyline here");
+        assert!(
+            space.score_path(p).valid,
+            "the grid path is valid as a continuous polyline here"
+        );
     }
 }

@@ -29,8 +29,11 @@ pub fn fig3(trials: &[Trial]) -> (String, String) {
                 let bars = sizes
                     .iter()
                     .map(|s| {
-                        let v: Vec<f64> =
-                            trials.iter().filter(|t| t.size == *s && t.planner == *p).filter_map(value).collect();
+                        let v: Vec<f64> = trials
+                            .iter()
+                            .filter(|t| t.size == *s && t.planner == *p)
+                            .filter_map(value)
+                            .collect();
                         median_iqr(&v)
                     })
                     .collect();
@@ -71,10 +74,24 @@ pub struct AnytimeSample {
 /// Fig. 4: the base planner until its first plan, then the trees keep growing in `steps` chunks of `chunk`
 /// iterations; every chunk the current plan's cost is re-read with the improved paths, and eq. (2) with
 /// `eta_a` decides whether the task planner runs again.
-pub fn anytime_run(world: &World, seed: u64, budget: u64, chunk: u64, steps: usize, eta_a: f64) -> Result<Vec<AnytimeSample>> {
+pub fn anytime_run(
+    world: &World,
+    seed: u64,
+    budget: u64,
+    chunk: u64,
+    steps: usize,
+    eta_a: f64,
+) -> Result<Vec<AnytimeSample>> {
     let t0 = Instant::now();
     let solver = TaskSolver::new(TaskPlannerKind::Native, seed);
-    let mut plan = base::plan(world, &BaseConfig { budget: PlanBudget::Iterations(budget), seed }, &solver)?;
+    let mut plan = base::plan(
+        world,
+        &BaseConfig {
+            budget: PlanBudget::Iterations(budget),
+            seed,
+        },
+        &solver,
+    )?;
     let at = RobotAt::Landmark(world.mission.start);
     let book = TaskBook::new(world);
     let mut order = plan.task_plan.order.clone();
@@ -116,14 +133,23 @@ pub fn anytime_run(world: &World, seed: u64, budget: u64, chunk: u64, steps: usi
 pub fn fig4(samples: &[AnytimeSample]) -> String {
     let points: Vec<(f64, f64)> = samples.iter().map(|s| (s.t, s.cost)).collect();
     let marks: Vec<f64> = samples.iter().filter(|s| s.order_changed).map(|s| s.t).collect();
-    step_line("Fig. 4: anytime planning (eta_a = 0.03)", "planning time, s", "total plan cost", &points, &marks)
+    step_line(
+        "Fig. 4: anytime planning (eta_a = 0.03)",
+        "planning time, s",
+        "total plan cost",
+        &points,
+        &marks,
+    )
 }
 
 /// Fig. 5: a full DA-TPP simulation of `world` (eta_d and the laser as the world file sets them), drawn as
 /// the supervisor's run SVG. Returns the SVG and a one-line summary.
 pub fn fig5(world: &World, seed: u64, budget: u64) -> Result<(String, String)> {
     let solver = TaskSolver::new(TaskPlannerKind::Native, seed);
-    let config = SimConfig::new(BaseConfig { budget: PlanBudget::Iterations(budget), seed });
+    let config = SimConfig::new(BaseConfig {
+        budget: PlanBudget::Iterations(budget),
+        seed,
+    });
     let out = simulate(world, &config, &solver).map_err(|e| anyhow!("{e}"))?;
     let svg = tpp_supervisor::cli::simulate::run_svg(world, &out);
     let t = &out.trace;

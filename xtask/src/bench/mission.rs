@@ -3,7 +3,8 @@
 //! elsewhere (Euclidean distances, grid search) and their paths afterwards.
 
 use anyhow::Result;
-use tpp_geom::World;
+use tpp_geom::{LandmarkId, World};
+use tpp_supervisor::solver::TaskSolver;
 use tpp_task::{CostMatrix, TaskProblem};
 
 /// Which task planner the suite uses.
@@ -28,4 +29,27 @@ pub fn task_problem(world: &World, cost: impl Fn(usize, usize) -> f64) -> Result
         }
     }
     Ok(problem)
+}
+
+/// Orders the visits of `world` with move costs `cost(i, j)`: the task problem solved by `solver`, as the
+/// direct moves in order. Fails (with the reason) when a task landmark is unreachable at those costs.
+pub fn solve_order(
+    world: &World,
+    cost: impl Fn(usize, usize) -> f64,
+    solver: &TaskSolver,
+) -> Result<Vec<(LandmarkId, LandmarkId)>, String> {
+    let problem = task_problem(world, cost).map_err(|e| format!("{e:#}"))?;
+    let solved = solver.solve(&problem, None).map_err(|e| e.to_string())?;
+    if !solved.plan.unreachable.is_empty() {
+        return Err(format!(
+            "{} task landmark(s) unreachable",
+            solved.plan.unreachable.len()
+        ));
+    }
+    Ok(solved
+        .plan
+        .order
+        .windows(2)
+        .map(|w| (LandmarkId(w[0].0), LandmarkId(w[1].0)))
+        .collect())
 }

@@ -5,8 +5,9 @@
 //! exact eq. (1) code ([`score::score_mission`]); an invalid plan is a failure in the tables, never a score.
 //!
 //! Budgets, and why they are fair:
-//! - DA-TPP gets a work budget of multi-tree iterations that grows with the map (see `da_tpp_iterations`);
-//!   it also keeps iterating until the landmark graph is connected, as the base planner does.
+//! - DA-TPP gets a work budget of multi-tree iterations, `--budget * sqrt(size / 50)` nominal seconds (see
+//!   `run::da_tpp_iterations`); it also keeps iterating until the landmark graph is connected, as the base
+//!   planner does.
 //! - Isolated TP gets, for each move it chose, a bidirectional T-RRT* of the same work per landmark pair that
 //!   DA-TPP spends on average (its total divided by the number of pairs), and more until a path is found. So
 //!   each path has the same sampling effort; isolated TP just needs fewer paths.
@@ -15,12 +16,12 @@
 //! Budgets are counted in iterations, not seconds, so the costs are the same whatever `--jobs` is and whatever
 //! else the machine is doing; only the measured planning times vary.
 
+pub mod figures;
 pub mod mission;
 pub mod plots;
 pub mod report;
-pub mod score;
-pub mod figures;
 pub mod run;
+pub mod score;
 
 use std::path::PathBuf;
 
@@ -54,7 +55,7 @@ pub struct BenchArgs {
     /// The task planner of every planner: native, or lpg (the paper's configuration).
     #[arg(long, value_enum, default_value_t = TaskPlannerChoice::Native)]
     pub task_planner: TaskPlannerChoice,
-    /// DA-TPP's path-planning budget in nominal seconds per 50 m of map side.
+    /// DA-TPP's path-planning budget: nominal seconds on a 50 m map, times sqrt(size / 50) on larger ones.
     #[arg(long, default_value_t = 1.0)]
     pub budget: f64,
     /// Output root (a fresh folder is made inside it).
@@ -72,19 +73,38 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     if args.landmarks < 2 || !(args.budget.is_finite() && args.budget > 0.0) {
         bail!("--landmarks must be at least 2 and --budget a positive number of seconds");
     }
-    let (sizes, seeds, scale) = if args.quick { (vec![50, 100], 2, args.budget * 0.5) } else { (args.sizes.clone(), args.seeds, args.budget) };
+    let (sizes, seeds, scale) = if args.quick {
+        (vec![50, 100], 2, args.budget * 0.5)
+    } else {
+        (args.sizes.clone(), args.seeds, args.budget)
+    };
     let mut worlds = Vec::new();
     for &size in &sizes {
         for kind in &args.kinds {
             for seed in 1..=seeds {
-                worlds.push(WorldSpec { size, kind: kind.clone(), seed });
+                worlds.push(WorldSpec {
+                    size,
+                    kind: kind.clone(),
+                    seed,
+                });
             }
         }
     }
-    let suite = Suite { worlds, landmarks: args.landmarks, task_planner: args.task_planner, budget_scale: scale };
-    let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let suite = Suite {
+        worlds,
+        landmarks: args.landmarks,
+        task_planner: args.task_planner,
+        budget_scale: scale,
+    };
+    let jobs = args
+        .jobs
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let dir = fresh_dir(&args.out)?;
-    eprintln!("cargo xtask bench: {} worlds x {} planners on {jobs} threads", suite.worlds.len(), PLANNERS.len());
+    eprintln!(
+        "cargo xtask bench: {} worlds x {} planners on {jobs} threads",
+        suite.worlds.len(),
+        PLANNERS.len()
+    );
     let t0 = std::time::Instant::now();
     let trials = run_suite(&suite, jobs)?;
     let suite_time = t0.elapsed().as_secs_f64();
@@ -99,15 +119,30 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     write("fig3a-time.svg", &fig3a)?;
     write("fig3b-cost.svg", &fig3b)?;
 
-    // Fig. 4: the anytime planner on the first 100 m cluttered world of the suite.
-    let anytime_spec = WorldSpec { size: 100, kind: "cluttered".into(), seed: 1 };
+    // Fig. 4: the anytime planner on the first 100 m cluttered world of the suite, from its first solution
+    // (the base planner stops as soon as the landmark graph is connected), as the paper's section V-B runs it.
+    let anytime_spec = WorldSpec {
+        size: 100,
+        kind: "cluttered".into(),
+        seed: 1,
+    };
     let anytime_world = anytime_spec.world(args.landmarks)?;
     let nominal = tpp_supervisor::defaults::NOMINAL_ITERATIONS_PER_SECOND;
-    let (steps, chunk) = if args.quick { (10, nominal / 4) } else { (40, nominal / 4) };
-    let samples = figures::anytime_run(&anytime_world, 1, run::da_tpp_iterations(100, scale), chunk, steps, 0.03)?;
+    // From the first solution: the base planner stops as soon as the landmark graph is connected (budget 0),
+    // as the paper's section V-B runs it, then grows in chunks.
+    let (steps, chunk) = if args.quick {
+        (12, nominal / 20)
+    } else {
+        (40, nominal / 10)
+    };
+    let samples = figures::anytime_run(&anytime_world, 1, 0, chunk, steps, 0.03)?;
     write("fig4-anytime.svg", &figures::fig4(&samples))?;
     let anytime_csv: String = std::iter::once("t_s,iterations,cost,order_changed\n".to_owned())
-        .chain(samples.iter().map(|s| format!("{},{},{},{}\n", s.t, s.iterations, s.cost, s.order_changed)))
+        .chain(
+            samples
+                .iter()
+                .map(|s| format!("{},{},{},{}\n", s.t, s.iterations, s.cost, s.order_changed)),
+        )
         .collect();
     write("fig4-anytime.csv", &anytime_csv)?;
 
@@ -119,7 +154,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
 
     let header = format!(
         "Run of `cargo xtask bench{}`: sizes {:?}, kinds {:?}, {} seeds, {} landmarks, task planner {:?}, DA-TPP budget \
-         {:.2} nominal s per 50 m ({} iterations per nominal s), {jobs} jobs, suite wall time {:.1} s; git {}; host: {}.\n\n\
+         {:.2} nominal s x sqrt(size / 50) ({} iterations per nominal s), {jobs} jobs, suite wall time {:.1} s; git {}; host: {}, {} cores.\n\n\
          Fig. 5 run (warehouse.toml, seed 1): {fig5_summary}.",
         if args.quick { " --quick" } else { "" },
         sizes,
@@ -130,28 +165,11 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         scale,
         nominal,
         suite_time,
-        git_revision(),
-        host()
+        crate::host::git_revision(),
+        crate::host::cpu_model(),
+        crate::host::cores()
     );
     write("REPORT.md", &report::to_markdown(&trials, &planners, &header))?;
     println!("{}", dir.display());
     Ok(())
-}
-
-fn git_revision() -> String {
-    std::process::Command::new("git")
-        .args(["rev-parse", "--short", "HEAD"])
-        .output()
-        .ok()
-        .filter(|o| o.status.success())
-        .map_or_else(|| "unknown".to_owned(), |o| String::from_utf8_lossy(&o.stdout).trim().to_owned())
-}
-
-fn host() -> String {
-    let cpu = std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|s| s.lines().find(|l| l.starts_with("model name")).map(|l| l.split(':').nth(1).unwrap_or("").trim().to_owned()))
-        .unwrap_or_else(|| "unknown CPU".to_owned());
-    let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
-    format!("{cpu}, {cores} cores")
 }

@@ -12,7 +12,10 @@ const BOTTOM: f64 = 60.0;
 const COLOURS: [&str; 4] = ["#1b9e77", "#d95f02", "#7570b3", "#e7298a"];
 
 fn escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 /// A value axis: linear or log10, mapped to the plot's pixel rows.
@@ -44,7 +47,11 @@ impl Axis {
     }
 
     fn y(&self, v: f64) -> f64 {
-        let t = if self.log { (v.log10() - self.lo.log10()) / (self.hi.log10() - self.lo.log10()) } else { (v - self.lo) / (self.hi - self.lo) };
+        let t = if self.log {
+            (v.log10() - self.lo.log10()) / (self.hi.log10() - self.lo.log10())
+        } else {
+            (v - self.lo) / (self.hi - self.lo)
+        };
         TOP + (1.0 - t.clamp(0.0, 1.0)) * (H - TOP - BOTTOM)
     }
 
@@ -53,7 +60,9 @@ impl Axis {
             let (a, b) = (self.lo.log10().round() as i32, self.hi.log10().round() as i32);
             (a..=b).map(|e| 10f64.powi(e)).collect()
         } else {
-            (0..=5).map(|k| self.lo + (self.hi - self.lo) * k as f64 / 5.0).collect()
+            (0..=5)
+                .map(|k| self.lo + (self.hi - self.lo) * k as f64 / 5.0)
+                .collect()
         }
     }
 }
@@ -64,7 +73,12 @@ fn frame(out: &mut String, title: &str, y_label: &str, axis: &Axis) {
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" viewBox="0 0 {W} {H}" font-family="sans-serif" font-size="12">"#
     );
     let _ = write!(out, r##"<rect width="{W}" height="{H}" fill="#ffffff"/>"##);
-    let _ = write!(out, r#"<text x="{}" y="22" text-anchor="middle" font-size="15">{}</text>"#, W / 2.0, escape(title));
+    let _ = write!(
+        out,
+        r#"<text x="{}" y="22" text-anchor="middle" font-size="15">{}</text>"#,
+        W / 2.0,
+        escape(title)
+    );
     let _ = write!(
         out,
         r#"<text transform="translate(16,{}) rotate(-90)" text-anchor="middle">{}</text>"#,
@@ -73,20 +87,55 @@ fn frame(out: &mut String, title: &str, y_label: &str, axis: &Axis) {
     );
     for t in axis.ticks() {
         let y = axis.y(t);
-        let _ = write!(out, r##"<line x1="{LEFT}" x2="{}" y1="{y:.1}" y2="{y:.1}" stroke="#dddddd"/>"##, W - RIGHT);
-        let label = if t.abs() >= 1000.0 || (t != 0.0 && t.abs() < 0.01) { format!("{t:.0e}") } else { format!("{t:.3}").trim_end_matches('0').trim_end_matches('.').to_owned() };
-        let _ = write!(out, r#"<text x="{}" y="{:.1}" text-anchor="end">{}</text>"#, LEFT - 6.0, y + 4.0, label);
+        let _ = write!(
+            out,
+            r##"<line x1="{LEFT}" x2="{}" y1="{y:.1}" y2="{y:.1}" stroke="#dddddd"/>"##,
+            W - RIGHT
+        );
+        let label = if t.abs() >= 1000.0 || (t != 0.0 && t.abs() < 0.01) {
+            format!("{t:.0e}")
+        } else {
+            format!("{t:.3}").trim_end_matches('0').trim_end_matches('.').to_owned()
+        };
+        let _ = write!(
+            out,
+            r#"<text x="{}" y="{:.1}" text-anchor="end">{}</text>"#,
+            LEFT - 6.0,
+            y + 4.0,
+            label
+        );
     }
-    let _ = write!(out, r##"<line x1="{LEFT}" x2="{LEFT}" y1="{TOP}" y2="{}" stroke="#333333"/>"##, H - BOTTOM);
-    let _ = write!(out, r##"<line x1="{LEFT}" x2="{}" y1="{}" y2="{}" stroke="#333333"/>"##, W - RIGHT, H - BOTTOM, H - BOTTOM);
+    let _ = write!(
+        out,
+        r##"<line x1="{LEFT}" x2="{LEFT}" y1="{TOP}" y2="{}" stroke="#333333"/>"##,
+        H - BOTTOM
+    );
+    let _ = write!(
+        out,
+        r##"<line x1="{LEFT}" x2="{}" y1="{}" y2="{}" stroke="#333333"/>"##,
+        W - RIGHT,
+        H - BOTTOM,
+        H - BOTTOM
+    );
 }
 
 /// One bar: median with IQR whiskers, or `None` when the group has no value for this series.
 pub type Bar = Option<(f64, f64, f64)>;
 
 /// Grouped bar chart: one group per label on the x axis, one bar per series in each group.
-pub fn grouped_bars(title: &str, y_label: &str, groups: &[String], series: &[(String, Vec<Bar>)], log_y: bool) -> String {
-    let axis = Axis::new(series.iter().flat_map(|(_, bars)| bars.iter().flatten().flat_map(|(m, a, b)| [*m, *a, *b])), log_y);
+pub fn grouped_bars(
+    title: &str,
+    y_label: &str,
+    groups: &[String],
+    series: &[(String, Vec<Bar>)],
+    log_y: bool,
+) -> String {
+    let axis = Axis::new(
+        series
+            .iter()
+            .flat_map(|(_, bars)| bars.iter().flatten().flat_map(|(m, a, b)| [*m, *a, *b])),
+        log_y,
+    );
     let mut out = String::new();
     frame(&mut out, title, y_label, &axis);
     let plot_w = W - LEFT - RIGHT;
@@ -95,15 +144,31 @@ pub fn grouped_bars(title: &str, y_label: &str, groups: &[String], series: &[(St
     let base = if log_y { axis.lo } else { axis.lo.max(0.0) };
     for (g, label) in groups.iter().enumerate() {
         let gx = LEFT + g as f64 * group_w;
-        let _ = write!(out, r#"<text x="{:.1}" y="{}" text-anchor="middle">{}</text>"#, gx + group_w / 2.0, H - BOTTOM + 18.0, escape(label));
+        let _ = write!(
+            out,
+            r#"<text x="{:.1}" y="{}" text-anchor="middle">{}</text>"#,
+            gx + group_w / 2.0,
+            H - BOTTOM + 18.0,
+            escape(label)
+        );
         for (s, (_, bars)) in series.iter().enumerate() {
             let Some(Some((m, a, b))) = bars.get(g) else { continue };
             let x = gx + group_w * 0.1 + s as f64 * bar_w;
             let colour = COLOURS[s % COLOURS.len()];
             let (y0, ym) = (axis.y(base), axis.y(*m));
-            let _ = write!(out, r#"<rect x="{x:.1}" y="{ym:.1}" width="{:.1}" height="{:.1}" fill="{colour}" opacity="0.85"/>"#, bar_w * 0.9, (y0 - ym).max(0.0));
+            let _ = write!(
+                out,
+                r#"<rect x="{x:.1}" y="{ym:.1}" width="{:.1}" height="{:.1}" fill="{colour}" opacity="0.85"/>"#,
+                bar_w * 0.9,
+                (y0 - ym).max(0.0)
+            );
             let cx = x + bar_w * 0.45;
-            let _ = write!(out, r##"<line x1="{cx:.1}" x2="{cx:.1}" y1="{:.1}" y2="{:.1}" stroke="#000000"/>"##, axis.y(*a), axis.y(*b));
+            let _ = write!(
+                out,
+                r##"<line x1="{cx:.1}" x2="{cx:.1}" y1="{:.1}" y2="{:.1}" stroke="#000000"/>"##,
+                axis.y(*a),
+                axis.y(*b)
+            );
         }
     }
     legend(&mut out, series.iter().map(|(n, _)| n.as_str()));
@@ -115,7 +180,12 @@ fn legend<'a>(out: &mut String, names: impl Iterator<Item = &'a str>) {
     for (s, name) in names.enumerate() {
         let x = LEFT + 10.0 + s as f64 * 150.0;
         let y = H - 18.0;
-        let _ = write!(out, r#"<rect x="{x}" y="{}" width="12" height="12" fill="{}"/>"#, y - 10.0, COLOURS[s % COLOURS.len()]);
+        let _ = write!(
+            out,
+            r#"<rect x="{x}" y="{}" width="12" height="12" fill="{}"/>"#,
+            y - 10.0,
+            COLOURS[s % COLOURS.len()]
+        );
         let _ = write!(out, r#"<text x="{}" y="{y}">{}</text>"#, x + 16.0, escape(name));
     }
 }
@@ -129,11 +199,29 @@ pub fn step_line(title: &str, x_label: &str, y_label: &str, points: &[(f64, f64)
     let x = |t: f64| LEFT + t / t_max * (W - LEFT - RIGHT);
     for k in 0..=5 {
         let t = t_max * k as f64 / 5.0;
-        let _ = write!(out, r#"<text x="{:.1}" y="{}" text-anchor="middle">{:.2}</text>"#, x(t), H - BOTTOM + 18.0, t);
+        let _ = write!(
+            out,
+            r#"<text x="{:.1}" y="{}" text-anchor="middle">{:.2}</text>"#,
+            x(t),
+            H - BOTTOM + 18.0,
+            t
+        );
     }
-    let _ = write!(out, r#"<text x="{}" y="{}" text-anchor="middle">{}</text>"#, (LEFT + W - RIGHT) / 2.0, H - BOTTOM + 36.0, escape(x_label));
+    let _ = write!(
+        out,
+        r#"<text x="{}" y="{}" text-anchor="middle">{}</text>"#,
+        (LEFT + W - RIGHT) / 2.0,
+        H - BOTTOM + 36.0,
+        escape(x_label)
+    );
     for m in marks {
-        let _ = write!(out, r##"<line x1="{:.1}" x2="{:.1}" y1="{TOP}" y2="{}" stroke="#d95f02" stroke-dasharray="4 3"/>"##, x(*m), x(*m), H - BOTTOM);
+        let _ = write!(
+            out,
+            r##"<line x1="{:.1}" x2="{:.1}" y1="{TOP}" y2="{}" stroke="#d95f02" stroke-dasharray="4 3"/>"##,
+            x(*m),
+            x(*m),
+            H - BOTTOM
+        );
     }
     let mut d = String::new();
     for (k, (t, c)) in points.iter().enumerate() {
@@ -143,9 +231,17 @@ pub fn step_line(title: &str, x_label: &str, y_label: &str, points: &[(f64, f64)
             let _ = write!(d, " H{:.1} V{:.1}", x(*t), axis.y(*c));
         }
     }
-    let _ = write!(out, r##"<path d="{d}" fill="none" stroke="#1b9e77" stroke-width="2"/>"##);
+    let _ = write!(
+        out,
+        r##"<path d="{d}" fill="none" stroke="#1b9e77" stroke-width="2"/>"##
+    );
     legend(&mut out, ["total plan cost"].into_iter());
-    let _ = write!(out, r##"<text x="{}" y="{}" fill="#d95f02">dashed: task order changed</text>"##, LEFT + 200.0, H - 8.0);
+    let _ = write!(
+        out,
+        r##"<text x="{}" y="{}" fill="#d95f02">dashed: task order changed</text>"##,
+        LEFT + 200.0,
+        H - 8.0
+    );
     out.push_str("</svg>\n");
     out
 }
@@ -160,12 +256,19 @@ mod tests {
             "time",
             "s",
             &["50".into(), "100".into()],
-            &[("a".into(), vec![Some((1.0, 0.5, 2.0)), None]), ("b<c".into(), vec![Some((0.1, 0.05, 0.2)), Some((3.0, 2.0, 4.0))])],
+            &[
+                ("a".into(), vec![Some((1.0, 0.5, 2.0)), None]),
+                ("b<c".into(), vec![Some((0.1, 0.05, 0.2)), Some((3.0, 2.0, 4.0))]),
+            ],
             true,
         );
         assert!(bars.starts_with("<svg") && bars.trim_end().ends_with("</svg>"));
         assert!(bars.contains("b&lt;c"));
-        assert_eq!(bars.matches("<rect").count(), 1 + 3 + 2, "background, three bars, two legend boxes");
+        assert_eq!(
+            bars.matches("<rect").count(),
+            1 + 3 + 2,
+            "background, three bars, two legend boxes"
+        );
         let line = step_line("anytime", "t", "cost", &[(0.0, 10.0), (1.0, 9.0), (2.0, 7.5)], &[2.0]);
         assert!(line.contains("stroke-dasharray") && line.contains(" H"));
     }

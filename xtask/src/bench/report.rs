@@ -81,7 +81,9 @@ fn groups(trials: &[Trial]) -> BTreeMap<Group, Vec<&Trial>> {
 fn winners<'a>(trials: &'a [Trial], planners: &[String]) -> BTreeMap<(u32, String, u64), &'a str> {
     let mut best: BTreeMap<(u32, String, u64), (f64, usize, &str)> = BTreeMap::new();
     for t in trials {
-        let (Some(cost), true) = (t.cost, t.valid) else { continue };
+        let (Some(cost), true) = (t.cost, t.valid) else {
+            continue;
+        };
         let rank = planners.iter().position(|p| *p == t.planner).unwrap_or(usize::MAX);
         let key = (t.size, t.kind.clone(), t.seed);
         let entry = best.entry(key).or_insert((cost, rank, t.planner.as_str()));
@@ -115,7 +117,9 @@ pub fn summarise(trials: &[Trial], planners: &[String]) -> Summary {
     worlds.dedup();
     let lowest = worlds.iter().filter(|w| win.get(*w).copied() == Some("da-tpp")).count();
     let find = |w: &(u32, String, u64), p: &str| {
-        trials.iter().find(|t| t.size == w.0 && t.kind == w.1 && t.seed == w.2 && t.planner == p)
+        trials
+            .iter()
+            .find(|t| t.size == w.0 && t.kind == w.1 && t.seed == w.2 && t.planner == p)
     };
     let mut cost_ratio = BTreeMap::new();
     for p in planners.iter().filter(|p| p.as_str() != "da-tpp") {
@@ -135,12 +139,20 @@ pub fn summarise(trials: &[Trial], planners: &[String]) -> Summary {
     let median_time = planners
         .iter()
         .filter_map(|p| {
-            let times: Vec<f64> = trials.iter().filter(|t| &t.planner == p).map(|t| t.planning_time_s).collect();
+            let times: Vec<f64> = trials
+                .iter()
+                .filter(|t| &t.planner == p)
+                .map(|t| t.planning_time_s)
+                .collect();
             Some((p.clone(), median_iqr(&times)?.0))
         })
         .collect();
     Summary {
-        da_tpp_lowest: if worlds.is_empty() { 0.0 } else { lowest as f64 / worlds.len() as f64 },
+        da_tpp_lowest: if worlds.is_empty() {
+            0.0
+        } else {
+            lowest as f64 / worlds.len() as f64
+        },
         da_tpp_faster_than_up2ta_300: (!faster.is_empty())
             .then(|| faster.iter().filter(|f| **f).count() as f64 / faster.len() as f64),
         cost_ratio,
@@ -183,7 +195,10 @@ pub fn to_markdown(trials: &[Trial], planners: &[String], header: &str) -> Strin
         }
     }
     let win = winners(trials, planners);
-    let _ = writeln!(out, "\n## Lowest cost\n\nWorlds on which each planner's valid plan was the cheapest.\n");
+    let _ = writeln!(
+        out,
+        "\n## Lowest cost\n\nWorlds on which each planner's valid plan was the cheapest.\n"
+    );
     let _ = writeln!(out, "| planner | worlds won |");
     let _ = writeln!(out, "| --- | ---: |");
     let total = win.len();
@@ -198,7 +213,12 @@ pub fn to_markdown(trials: &[Trial], planners: &[String], header: &str) -> Strin
     for (p, r) in &s.cost_ratio {
         let _ = writeln!(out, "| {p} | {r:.4} |");
     }
-    let _ = writeln!(out, "\n- DA-TPP lowest cost: {:.1}% of {} worlds", 100.0 * s.da_tpp_lowest, s.worlds);
+    let _ = writeln!(
+        out,
+        "\n- DA-TPP lowest cost: {:.1}% of {} worlds",
+        100.0 * s.da_tpp_lowest,
+        s.worlds
+    );
     if let Some(f) = s.da_tpp_faster_than_up2ta_300 {
         let _ = writeln!(out, "- DA-TPP faster than UP2TA at 300 m: {:.1}% of worlds", 100.0 * f);
     }
@@ -260,7 +280,10 @@ mod tests {
         assert_eq!(s.worlds, 2);
         assert_eq!(s.da_tpp_lowest, 0.5);
         assert_eq!(s.da_tpp_faster_than_up2ta_300, Some(0.5));
-        assert!((s.cost_ratio["up2ta"] - 100.0 / 150.0).abs() < 1e-12, "failed plans have no ratio");
+        assert!(
+            (s.cost_ratio["up2ta"] - 100.0 / 150.0).abs() < 1e-12,
+            "failed plans have no ratio"
+        );
         let md = to_markdown(&trials, &planners, "test");
         assert!(md.contains("| da-tpp | 1 / 2 |") && md.contains("## Failures"));
         let csv = to_csv(&trials);

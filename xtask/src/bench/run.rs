@@ -7,13 +7,13 @@ use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use tpp_geom::generate::{generate, GeneratorConfig, Layout, WorldKind};
-use tpp_geom::{LandmarkId, World};
+use tpp_geom::World;
 use tpp_supervisor::base::{self, BaseConfig, PlanBudget};
 use tpp_supervisor::defaults::NOMINAL_ITERATIONS_PER_SECOND;
 use tpp_supervisor::solver::{TaskPlannerKind, TaskSolver};
 use tpp_trrt::field_spacing;
 
-use super::mission::{task_problem, TaskPlannerChoice};
+use super::mission::{solve_order, TaskPlannerChoice};
 use super::report::Trial;
 use super::score::{score_mission, scoring_space, PlannedMove, Score};
 use crate::baselines::{isolated, up2ta};
@@ -37,7 +37,11 @@ impl WorldSpec {
     pub fn world(&self, landmarks: usize) -> Result<World> {
         let kind = match self.kind.as_str() {
             "cluttered" => WorldKind::Cluttered,
-            _ => WorldKind::Structured(if self.seed % 2 == 0 { Layout::Rooms } else { Layout::Blocks }),
+            _ => WorldKind::Structured(if self.seed.is_multiple_of(2) {
+                Layout::Rooms
+            } else {
+                Layout::Blocks
+            }),
         };
         let mut config = GeneratorConfig::for_size(kind, f64::from(self.size));
         config.landmarks = landmarks;
@@ -59,10 +63,12 @@ pub struct Suite {
     pub budget_scale: f64,
 }
 
-/// DA-TPP's path-layer budget on an `size` metre world, in multi-tree iterations: 1 nominal second per 50 m of
-/// side, times `scale` (the nominal rate is the supervisor's `NOMINAL_ITERATIONS_PER_SECOND`).
+/// DA-TPP's path-layer budget on an `size` metre world, in multi-tree iterations: `scale * sqrt(size / 50)`
+/// nominal seconds (1, 1.41 and 2.45 s at 50, 100 and 300 m for `scale` 1), at the supervisor's
+/// `NOMINAL_ITERATIONS_PER_SECOND`. The square root keeps the budget growing with the map while the paper's
+/// point, a multi-tree that stays fast as the map grows, is tested rather than bought with more time.
 pub fn da_tpp_iterations(size: u32, scale: f64) -> u64 {
-    let secs = (f64::from(size) / 50.0) * scale;
+    let secs = (f64::from(size) / 50.0).sqrt() * scale;
     (secs * NOMINAL_ITERATIONS_PER_SECOND as f64).round() as u64
 }
 
@@ -97,7 +103,10 @@ fn trial(spec: &WorldSpec, planner: &str, time: f64, world: &World, moves: Resul
 }
 
 fn run_da_tpp(world: &World, suite: &Suite, spec: &WorldSpec) -> Result<Vec<PlannedMove>, String> {
-    let config = BaseConfig { budget: PlanBudget::Iterations(da_tpp_iterations(spec.size, suite.budget_scale)), seed: spec.seed };
+    let config = BaseConfig {
+        budget: PlanBudget::Iterations(da_tpp_iterations(spec.size, suite.budget_scale)),
+        seed: spec.seed,
+    };
     let solver = TaskSolver::new(kind_of(suite.task_planner), spec.seed);
     let plan = base::plan(world, &config, &solver).map_err(|e| e.to_string())?;
     if !plan.sequence.unreachable.is_empty() {
@@ -106,8 +115,14 @@ fn run_da_tpp(world: &World, suite: &Suite, spec: &WorldSpec) -> Result<Vec<Plan
     plan.sequence
         .moves()
         .map(|m| match m.from {
-            tpp_supervisor::plan::Place::Landmark(from) => Ok(PlannedMove { from, to: m.to, path: m.path.clone() }),
-            tpp_supervisor::plan::Place::Temporary { .. } => Err("a base plan starts from a temporary landmark".to_owned()),
+            tpp_supervisor::plan::Place::Landmark(from) => Ok(PlannedMove {
+                from,
+                to: m.to,
+                path: m.path.clone(),
+            }),
+            tpp_supervisor::plan::Place::Temporary { .. } => {
+                Err("a base plan starts from a temporary landmark".to_owned())
+            }
         })
         .collect()
 }
@@ -125,13 +140,8 @@ fn run_isolated(world: &World, suite: &Suite, spec: &WorldSpec) -> Result<Vec<Pl
 fn run_up2ta(world: &World, suite: &Suite, spec: &WorldSpec) -> Result<Vec<PlannedMove>, String> {
     let space = scoring_space(world);
     let search = up2ta::search_all_pairs(world, &space, &up2ta::Up2taConfig::default());
-    let problem = task_problem(world, |i, j| search.cost(i, j)).map_err(|e| format!("{e:#}"))?;
-    let solved = TaskSolver::new(kind_of(suite.task_planner), spec.seed).solve(&problem, None).map_err(|e| e.to_string())?;
-    if !solved.plan.unreachable.is_empty() {
-        return Err(format!("{} landmark(s) unreachable on the grid", solved.plan.unreachable.len()));
-    }
-    let order: Vec<(LandmarkId, LandmarkId)> =
-        solved.plan.order.windows(2).map(|w| (LandmarkId(w[0].0), LandmarkId(w[1].0))).collect();
+    let solver = TaskSolver::new(kind_of(suite.task_planner), spec.seed);
+    let order = solve_order(world, |i, j| search.cost(i, j), &solver).map_err(|e| format!("{e} on the grid"))?;
     isolated::moves_from_paths(&order, |a, b| search.paths[a.index()][b.index()].clone())
         .ok_or_else(|| "the task order uses a move the grid search did not find".to_owned())
 }
@@ -158,7 +168,11 @@ fn run_world(spec: &WorldSpec, suite: &Suite) -> Vec<Trial> {
         }
     };
     type Runner = fn(&World, &Suite, &WorldSpec) -> Result<Vec<PlannedMove>, String>;
-    let runners: [(&str, Runner); 3] = [("da-tpp", run_da_tpp), ("isolated-tp", run_isolated), ("up2ta", run_up2ta)];
+    let runners: [(&str, Runner); 3] = [
+        ("da-tpp", run_da_tpp),
+        ("isolated-tp", run_isolated),
+        ("up2ta", run_up2ta),
+    ];
     runners
         .iter()
         .map(|(name, run)| {
@@ -192,13 +206,17 @@ pub fn run_suite(suite: &Suite, jobs: usize) -> Result<Vec<Trial>> {
     });
     bar.finish_and_clear();
     let rank = |p: &str| PLANNERS.iter().position(|q| *q == p).unwrap_or(usize::MAX);
-    trials.sort_by(|a, b| (a.size, &a.kind, a.seed, rank(&a.planner)).cmp(&(b.size, &b.kind, b.seed, rank(&b.planner))));
+    trials
+        .sort_by(|a, b| (a.size, &a.kind, a.seed, rank(&a.planner)).cmp(&(b.size, &b.kind, b.seed, rank(&b.planner))));
     Ok(trials)
 }
 
 /// A fresh output folder under `target/bench/`.
 pub fn fresh_dir(root: &Path) -> Result<PathBuf> {
-    let stamp = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0);
+    let stamp = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_secs())
+        .unwrap_or(0);
     for k in 0.. {
         let dir = root.join(format!("run-{stamp}-{k}"));
         if !dir.exists() {

@@ -48,7 +48,10 @@ pub fn score_mission(world: &World, space: &Space, moves: &[PlannedMove]) -> Sco
         }
         let s = space.score_path(&m.path);
         if !s.valid || !s.cost.is_finite() {
-            return Score::Invalid(format!("move {k} ({} -> {}) is not valid against the known obstacles", m.from, m.to));
+            return Score::Invalid(format!(
+                "move {k} ({} -> {}) is not valid against the known obstacles",
+                m.from, m.to
+            ));
         }
         cost += s.cost;
         length += s.length;
@@ -86,15 +89,29 @@ mod tests {
             cost: Default::default(),
             planner: Default::default(),
             obstacles: vec![Obstacle {
-                shape: Shape::Rect { min: point(9.0, 0.0), max: point(11.0, 12.0) },
+                shape: Shape::Rect {
+                    min: point(9.0, 0.0),
+                    max: point(11.0, 12.0),
+                },
                 known: true,
                 source: ObstacleSource::Generated,
             }],
             landmarks: vec![
-                Landmark { name: "base".into(), at: point(3.0, 3.0), tasks: vec![] },
-                Landmark { name: "a".into(), at: point(17.0, 3.0), tasks: vec!["pick".into()] },
+                Landmark {
+                    name: "base".into(),
+                    at: point(3.0, 3.0),
+                    tasks: vec![],
+                },
+                Landmark {
+                    name: "a".into(),
+                    at: point(17.0, 3.0),
+                    tasks: vec!["pick".into()],
+                },
             ],
-            mission: Mission { start: LandmarkId(0), goal: Some(LandmarkId(0)) },
+            mission: Mission {
+                start: LandmarkId(0),
+                goal: Some(LandmarkId(0)),
+            },
         }
     }
 
@@ -106,18 +123,36 @@ mod tests {
         let mut back = around.clone();
         back.reverse();
         let moves = vec![
-            PlannedMove { from: LandmarkId(0), to: LandmarkId(1), path: around.clone() },
-            PlannedMove { from: LandmarkId(1), to: LandmarkId(0), path: back },
+            PlannedMove {
+                from: LandmarkId(0),
+                to: LandmarkId(1),
+                path: around.clone(),
+            },
+            PlannedMove {
+                from: LandmarkId(1),
+                to: LandmarkId(0),
+                path: back,
+            },
         ];
-        let Score::Valid { cost, length } = score_mission(&w, &space, &moves) else { panic!("valid plan") };
+        let Score::Valid { cost, length } = score_mission(&w, &space, &moves) else {
+            panic!("valid plan")
+        };
         let one = space.score_path(&around);
         assert!((cost - 2.0 * one.cost).abs() < 1e-9 * cost);
         assert!((length - 2.0 * one.length).abs() < 1e-9);
 
         let through = vec![point(3.0, 3.0), point(17.0, 3.0)];
         let bad = vec![
-            PlannedMove { from: LandmarkId(0), to: LandmarkId(1), path: through.clone() },
-            PlannedMove { from: LandmarkId(1), to: LandmarkId(0), path: through.into_iter().rev().collect() },
+            PlannedMove {
+                from: LandmarkId(0),
+                to: LandmarkId(1),
+                path: through.clone(),
+            },
+            PlannedMove {
+                from: LandmarkId(1),
+                to: LandmarkId(0),
+                path: through.into_iter().rev().collect(),
+            },
         ];
         assert!(matches!(score_mission(&w, &space, &bad), Score::Invalid(_)));
         assert!(matches!(score_mission(&w, &space, &moves[..1]), Score::Invalid(r) if r.contains("goal")));

@@ -87,7 +87,17 @@ pub fn scenario(n: usize) -> Scenario {
     let build_time = t0.elapsed();
     let goal_vertex = tree.nearest(goal).expect("the goal is a vertex").id;
     assert!(tree.cost(goal_vertex).is_finite());
-    Scenario { space, start, goal, tree, rrtx, goal_vertex, iterations, grow_time, build_time }
+    Scenario {
+        space,
+        start,
+        goal,
+        tree,
+        rrtx,
+        goal_vertex,
+        iterations,
+        grow_time,
+        build_time,
+    }
 }
 
 /// The root-to-goal path of the scenario's tree (goal first).
@@ -112,7 +122,10 @@ pub fn obstacle_across(s: &Scenario, size: Real) -> Shape {
         left -= l;
     }
     let h = 0.5 * size;
-    Shape::Rect { min: point(centre.x - h, centre.y - h), max: point(centre.x + h, centre.y + h) }
+    Shape::Rect {
+        min: point(centre.x - h, centre.y - h),
+        max: point(centre.x + h, centre.y + h),
+    }
 }
 
 /// The scenario's space with `shape` added, and the change to hand to the repair.

@@ -9,9 +9,12 @@
 //! region padded by the longest neighbour edge); then, per edge:
 //!
 //! - a **tree edge** is recomputed at once (its cost is part of the tree's costs). Blocked: the child is an
-//!   orphan root (`propagateDescendants`). Raised: the new cost is set and the child queued (its cost is now
-//!   above `g`, so `update_lmc` looks for a better parent; its children follow through the queue). Lowered
-//!   (a removal): the child is queued to rewire its neighbours (`removeObstacle`);
+//!   orphan root (`propagateDescendants`). Raised (LPA*'s underconsistent case): the new cost is set, and
+//!   every vertex of the child's subtree, whose cost rose with it, commits the rise (`g = lmc`) and is queued
+//!   for `update_lmc` (a better parent may exist now); committing means any later fall is propagated by
+//!   `rewire_neighbors`. This is cheaper than RRT^X's "treat it as blocked" (orphaning the subtree), which
+//!   throws away paths that are still valid. Lowered (a removal): the child is queued to rewire its
+//!   neighbours (`removeObstacle`);
 //! - any **other edge** only has its cached cost marked stale (or blocked, when the new shape meets it;
 //!   exact continuous test against that shape alone) and is recomputed if a later step looks at it. After an
 //!   addition costs only rise, so non-tree edges cannot break consistency. After a removal they may fall:
@@ -114,7 +117,8 @@ fn join((a_lo, a_hi): (Point, Point), (b_lo, b_hi): (Point, Point)) -> (Point, P
 impl Rrtx {
     /// Applies obstacle events to the tree: RRT^X `updateObstacles` (see the module docs), after which the
     /// tree is consistent over the neighbour graph in `space` (the space *with* the changes made). Fails only
-    /// when the tree grew since the last [`Rrtx::sync`].
+    /// when the tree grew since the last [`Rrtx::sync`]. The root is never invalidated: a change that covers
+    /// it leaves every other vertex unreachable (infinite costs), which is what the space says.
     ///
     /// Complexity: one radius query per change, a scan of the edges of the vertices near each change, and
     /// `reduce_inconsistency` over the vertices whose cost moved (each scans its neighbour list once or
@@ -227,10 +231,9 @@ impl Rrtx {
             for &w in &freed {
                 let done = tree.revalidate(w);
                 debug_assert!(done.is_ok(), "an invalid vertex of the tree can be revalidated");
-                for k in 0..self.graph.neighbours(w.0).len() {
-                    let n = self.graph.neighbours(w.0)[k];
-                    self.graph.set_cost(n.edge, UNKNOWN);
-                    touched.push(n.vertex);
+                for k in self.graph.entries(w.0) {
+                    self.graph.set_cost(self.graph.entry_edge(k), UNKNOWN);
+                    touched.push(self.graph.id(k));
                 }
                 touched.push(w.0);
             }
@@ -251,12 +254,12 @@ impl Rrtx {
         Ok(self.stats)
     }
 
-    /// Commits the cost rises below the raised tree edges `roots`: every vertex whose cost rose by more than
-    /// `epsilon` gets `g = lmc` and is queued to look for a better parent (`update_lmc`). A rise may be
-    /// committed without telling the neighbours (what they rely on, `cost(u) <= cost(v) + d(v, u)`, only
-    /// gets weaker), and committing it means any later fall below the new `g` is propagated by
-    /// `rewire_neighbors`, even a fall to a value still above the old one that a neighbour had already
-    /// compared against. Rises only grow down a tree path, so the walk stops where one is below `epsilon`.
+    /// Commits the cost rises below the raised tree edges `roots`: every vertex of their subtrees whose cost
+    /// rose gets `g = lmc`, and is queued to look for a better parent (`update_lmc`) when the rise exceeds
+    /// `epsilon`. A rise may be committed without telling the neighbours (what they rely on,
+    /// `cost(u) <= cost(v) + d(v, u)`, only gets weaker), and committing it means any later fall below the
+    /// new `g` is propagated by `rewire_neighbors`, even a fall to a value still above the old one that a
+    /// neighbour had already compared against.
     fn commit_raises(&mut self, tree: &Tree, mut stack: Vec<VertexId>) {
         let eps = self.config.epsilon;
         self.marks.clear();
@@ -264,12 +267,16 @@ impl Rrtx {
             let i = x.index();
             let lmc = tree.cost(x);
             // Costs are never NaN: an infinite cost over an infinite `g` is no rise.
-            if !self.marks.insert(x.0) || lmc <= self.g[i] + eps {
+            if !self.marks.insert(x.0) || lmc <= self.g[i] {
                 continue;
             }
-            self.g[i] = lmc;
-            self.flags[i] |= UPDATE;
-            self.push(tree, x.0);
+            if lmc > self.g[i] + eps {
+                self.flags[i] |= UPDATE;
+                self.g[i] = lmc;
+                self.push(tree, x.0);
+            } else {
+                self.g[i] = lmc;
+            }
             stack.extend(tree.children(x));
         }
     }
@@ -318,9 +325,8 @@ impl Rrtx {
             let vid = VertexId(v);
             let pv = tree.point(vid);
             let parent_v = tree.parent(vid);
-            for k in 0..self.graph.neighbours(v).len() {
-                let n = self.graph.neighbours(v)[k];
-                let (u, e) = (VertexId(n.vertex), n.edge);
+            for k in self.graph.entries(v) {
+                let (u, e) = (VertexId(self.graph.id(k)), self.graph.entry_edge(k));
                 if u.0 < v && self.marks.contains(u.0) {
                     continue;
                 }
@@ -346,7 +352,7 @@ impl Rrtx {
                 } else {
                     None
                 };
-                let old = self.graph.cost(e);
+                let old = self.graph.entry_cost(k);
                 if let Some(c) = child {
                     let new = if tighten {
                         if near_added && blocked_by_new() {

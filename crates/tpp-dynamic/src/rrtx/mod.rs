@@ -2,16 +2,18 @@
 //!
 //! # What it holds
 //! Per vertex, indexed by [`VertexId`]: `g` (the cost last propagated to the neighbours), a flag byte, the
-//! queue handle (a version in [`crate::queue`]), and the parent last seen by [`Rrtx::sync`]; per edge, the
-//! [`crate::graph`] cost cache. The tree's own cost-to-root plays RRT^X's `lmc`: `tpp-trrt` keeps it exact
-//! (`cost(v) = cost(parent) + edge_cost(v)`, re-propagated on every re-parenting), so `lmc` is always the
+//! queue handle (a version in the lazy heap of `queue.rs`), and the parent last seen by [`Rrtx::sync`];
+//! per edge, the cost cache of the neighbour graph (`graph.rs`). The tree's own cost-to-root plays RRT^X's
+//! `lmc`: `tpp-trrt` keeps it exact (`cost(v) = cost(parent) + edge_cost(v)`, re-propagated on every
+//! re-parenting), so `lmc` is always the
 //! true cost of the current tree path and never optimistic (I7). Nothing is added to the tree's vertices:
 //! growth in `tpp-trrt` pays nothing for the repair layer.
 //!
 //! # The neighbour graph
 //! All pairs of vertices within `radius` of each other, plus every tree edge and link the state was given
 //! (RRT^X's `N0`: tree edges longer than the radius, made when the tree was small, stay usable). Edges are
-//! costed by the search space's `motion_cost` (`+inf` when blocked), lazily, on first use.
+//! costed by the search space's `motion_cost` (`+inf` when blocked) when they join the graph (RRT^X's way,
+//! [`RrtxConfig::eager_costs`]) or on first use.
 //!
 //! # Procedures (Otte and Frazzoli 2016, numbered as `ALGORITHMS.md` section 4c)
 //! - [`Rrtx::update_lmc`]: the best parent among the neighbours;
@@ -19,8 +21,9 @@
 //! - [`Rrtx::propagate_descendants`]: orphan whole subtrees (all generations), detach them, and queue their
 //!   non-orphan neighbours;
 //! - [`Rrtx::reduce_inconsistency`]: pop the queue by key `(min(g, lmc), g)`; run `update_lmc` when the
-//!   vertex's cost rose above `g`, `rewire_neighbors` when it fell below, queue the children whose cost
-//!   moved, commit `g = lmc`; until the queue is empty (DA-TPP's "until no further improvements").
+//!   vertex's cost rose (a raise is committed to `g` at once and flagged), `rewire_neighbors` when it fell
+//!   below `g`, queue the children whose cost moved, commit `g = lmc`; until the queue is empty (DA-TPP's
+//!   "until no further improvements", not RRT^X's early stop at the robot's vertex).
 //!
 //! With `epsilon = 0` the result of every repair is exact: each vertex's cost is its Dijkstra distance from
 //! the root over the neighbour graph (proved by the Bellman argument in the crate docs, checked by
@@ -33,6 +36,7 @@ pub use events::{add_obstacle, remove_obstacle, ChangeKind, ObstacleChange};
 pub use validate::RrtxDefect;
 
 use tpp_geom::{CostSpace, Point, Real};
+use tpp_trrt::tree::Children;
 use tpp_trrt::{Neighbour, Tree, VertexId};
 
 use crate::config::RrtxConfig;
@@ -152,13 +156,14 @@ impl Rrtx {
             near: Vec::new(),
             stats: RepairStats::default(),
         };
-        state.extend_graph(tree);
+        state.extend_graph(tree, space);
         for &(a, b, cost) in extra {
             if a != b && tree.contains(a) && tree.contains(b) {
                 state.set_known_edge(tree, a.0, b.0, cost);
             }
         }
         state.sync_parents(tree);
+        state.graph.rebuild(tree.len());
         // Every attached vertex, the root too, rewires once (its `g` is +inf): each edge is then checked from
         // both ends.
         for v in tree.ids() {
@@ -177,9 +182,9 @@ impl Rrtx {
     pub fn sync(&mut self, tree: &mut Tree, space: &impl CostSpace) -> RepairStats {
         self.stats = RepairStats::default();
         let old = self.g.len();
-        self.extend_graph(tree);
+        self.extend_graph(tree, space);
         self.sync_parents(tree);
-        let eps = self.config.epsilon;
+        self.graph.rebuild(tree.len());
         for v in tree.ids() {
             let i = v.index();
             if !tree.is_valid(v) {
@@ -189,7 +194,7 @@ impl Rrtx {
             if i >= old {
                 self.flags[i] |= UPDATE;
                 self.push(tree, v.0);
-            } else if self.g[i] > l + eps || l > self.g[i] + eps {
+            } else if self.g[i] != l {
                 self.push(tree, v.0);
             }
         }
@@ -199,7 +204,7 @@ impl Rrtx {
 
     /// Covers the tree's new vertices: side tables, and radius edges to every older vertex (valid ones
     /// through the tree's index, invalid ones from the invalid list, since the index omits them).
-    fn extend_graph(&mut self, tree: &Tree) {
+    fn extend_graph(&mut self, tree: &Tree, space: &impl CostSpace) {
         let old = self.g.len();
         let n = tree.len();
         if n <= old {
@@ -211,8 +216,9 @@ impl Rrtx {
         self.synced_parent.resize(n, NO_PARENT);
         self.queue.grow_to(n);
         self.marks.grow_to(n);
-        self.graph.grow_to(n);
         let r = self.config.radius;
+        let eager = self.config.eager_costs;
+        let cost = |a: Point, b: Point| if eager { space.motion_cost(a, b) } else { UNKNOWN };
         let mut near = std::mem::take(&mut self.near);
         for i in old..n {
             let v = VertexId(i as u32);
@@ -224,21 +230,24 @@ impl Rrtx {
             tree.within(p, r, &mut near);
             for nb in &near {
                 if nb.id.0 < v.0 {
-                    self.graph.add_edge(v.0, nb.id.0, nb.distance, UNKNOWN);
+                    self.graph
+                        .add_edge(v.0, nb.id.0, nb.distance, cost(p, tree.point(nb.id)));
                 }
             }
             for k in 0..self.invalid.len() {
                 let w = self.invalid[k];
                 let d = (tree.point(w) - p).norm();
                 if w.0 < v.0 && d <= r {
-                    self.graph.add_edge(v.0, w.0, d, UNKNOWN);
+                    self.graph.add_edge(v.0, w.0, d, cost(p, tree.point(w)));
                 }
             }
         }
         self.near = near;
+        self.graph.rebuild(n);
     }
 
-    /// Puts every parent edge that changed since the last look into the graph, with the tree's cost.
+    /// Puts every parent edge that changed since the last look into the graph, with the tree's cost (the
+    /// caller rebuilds the graph's rows afterwards).
     fn sync_parents(&mut self, tree: &Tree) {
         for v in tree.ids() {
             let p = tree.parent(v).map_or(NO_PARENT, |p| p.0);
@@ -251,16 +260,16 @@ impl Rrtx {
         }
     }
 
-    /// Adds the edge `a`-`b` if missing and records `cost` as its known cost.
+    /// Records `cost` as the known cost of edge `a`-`b`, queueing the edge for the next rebuild of the rows
+    /// when it is missing.
     fn set_known_edge(&mut self, tree: &Tree, a: u32, b: u32, cost: Real) {
-        let e = match self.graph.find_edge(a, b) {
-            Some(e) => e,
+        match self.graph.find_edge(a, b) {
+            Some(e) => self.graph.set_cost(e, cost),
             None => {
                 let length = (tree.point(VertexId(a)) - tree.point(VertexId(b))).norm();
-                self.graph.add_edge(a, b, length, cost)
+                self.graph.add_edge(a, b, length, cost);
             }
-        };
-        self.graph.set_cost(e, cost);
+        }
     }
 
     /// The configuration.
@@ -295,7 +304,7 @@ impl Rrtx {
 
     /// The neighbours of `v` in the graph. Panics when `v` is not covered.
     pub fn neighbours(&self, v: VertexId) -> impl Iterator<Item = VertexId> + '_ {
-        self.graph.neighbours(v.0).iter().map(|n| VertexId(n.vertex))
+        self.graph.neighbour_ids(v.0).iter().map(|&u| VertexId(u))
     }
 
     /// RRT^X's `g` of `v`: the cost last propagated to its neighbours (equal to the tree's cost after every
@@ -365,7 +374,7 @@ impl Rrtx {
     /// `cost(parent) + d < cost(v)`, so `parent` cannot descend from `v` (descendants cost at least as much
     /// as `v`, edge costs being positive) and the tree accepts the change.
     fn reparent(&mut self, tree: &mut Tree, v: u32, parent: VertexId, d: Real) {
-        let done = tree.reparent(VertexId(v), parent, d);
+        let done = tree.reparent_improving(VertexId(v), parent, d);
         debug_assert!(done.is_ok(), "a strict improvement is a valid re-parenting: {done:?}");
         if done.is_ok() {
             self.stats.rewired += 1;
@@ -383,15 +392,14 @@ impl Rrtx {
         let pv = tree.point(v);
         let mut best = tree.cost(v);
         let mut choice = None;
-        for k in 0..self.graph.neighbours(v.0).len() {
-            let n = self.graph.neighbours(v.0)[k];
-            let u = VertexId(n.vertex);
+        for k in self.graph.entries(v.0) {
+            let u = VertexId(self.graph.id(k));
             // Invalid and orphaned vertices have an infinite cost and fail this test (costs are never NaN).
             let lu = tree.cost(u);
             if lu >= best {
                 continue;
             }
-            let c = self.graph.cost(n.edge);
+            let c = self.graph.entry_cost(k);
             let d = if is_known(c) {
                 c
             } else {
@@ -399,7 +407,7 @@ impl Rrtx {
                 if lu + w_b * (pu - pv).norm() >= best {
                     continue;
                 }
-                self.edge_cost(n.edge, pu, pv, space)
+                self.edge_cost(self.graph.entry_edge(k), pu, pv, space)
             };
             if lu + d < best {
                 best = lu + d;
@@ -421,17 +429,14 @@ impl Rrtx {
         let w_b = space.cost_params().w_b;
         let pv = tree.point(v);
         let parent = tree.parent(v);
-        for k in 0..self.graph.neighbours(v.0).len() {
-            let n = self.graph.neighbours(v.0)[k];
-            let u = VertexId(n.vertex);
-            if u == VertexId::ROOT || Some(u) == parent || !tree.is_valid(u) {
-                continue;
-            }
+        for k in self.graph.entries(v.0) {
+            let u = VertexId(self.graph.id(k));
+            // The cost test first: it rejects most neighbours with one read (the root costs 0).
             let lu = tree.cost(u);
-            if lv >= lu {
+            if lv >= lu || Some(u) == parent || !tree.is_valid(u) {
                 continue;
             }
-            let c = self.graph.cost(n.edge);
+            let c = self.graph.entry_cost(k);
             let d = if is_known(c) {
                 c
             } else {
@@ -439,7 +444,7 @@ impl Rrtx {
                 if lv + w_b * (pu - pv).norm() >= lu {
                     continue;
                 }
-                self.edge_cost(n.edge, pv, pu, space)
+                self.edge_cost(self.graph.entry_edge(k), pv, pu, space)
             };
             if lv + d < lu {
                 self.reparent(tree, u.0, v, d);
@@ -453,36 +458,46 @@ impl Rrtx {
     /// `g = lmc = +inf`; (3) queues every valid, attached neighbour of an orphan for rewiring. Returns the
     /// orphans found.
     pub fn propagate_descendants(&mut self, tree: &mut Tree, roots: &[VertexId]) -> usize {
+        // (1) Every generation, in post-order with siblings in list order: detaching in that order takes
+        // each vertex off the front of its parent's children list once its own children are gone, so the
+        // whole pass is linear in the orphans.
         self.marks.clear();
         let mut orphans: Vec<u32> = Vec::new();
+        let t: &Tree = tree;
+        let mut stack: Vec<(VertexId, Children<'_>)> = Vec::new();
         for &r in roots {
-            if r != VertexId::ROOT && tree.contains(r) && self.marks.insert(r.0) {
-                orphans.push(r.0);
+            if r == VertexId::ROOT || !t.contains(r) || !self.marks.insert(r.0) {
+                continue;
             }
-        }
-        let mut i = 0;
-        while i < orphans.len() {
-            let v = VertexId(orphans[i]);
-            for c in tree.children(v) {
-                if self.marks.insert(c.0) {
-                    orphans.push(c.0);
+            stack.push((r, t.children(r)));
+            while let Some(top) = stack.last_mut() {
+                let v = top.0;
+                match top.1.next() {
+                    Some(c) => {
+                        if self.marks.insert(c.0) {
+                            stack.push((c, t.children(c)));
+                        }
+                    }
+                    None => {
+                        orphans.push(v.0);
+                        stack.pop();
+                    }
                 }
             }
-            i += 1;
         }
-        // Leaves first: each detach then moves a single vertex, so the whole pass is linear.
-        for &o in orphans.iter().rev() {
+        // (2) Detach, out of the queue, g = lmc = +inf.
+        for &o in &orphans {
             self.queue.remove(o);
             let detached = tree.detach(VertexId(o));
             debug_assert!(detached.is_ok(), "orphans are non-root vertices of the tree");
             self.g[o as usize] = Real::INFINITY;
             self.flags[o as usize] = 0;
         }
+        // (3) The attached neighbours of orphans (orphans are detached now, so never among them) rewire.
         for &o in &orphans {
-            for k in 0..self.graph.neighbours(o).len() {
-                let u = self.graph.neighbours(o)[k].vertex;
-                let uid = VertexId(u);
-                if tree.is_valid(uid) && tree.is_attached(uid) && !self.marks.contains(u) {
+            for k in self.graph.entries(o) {
+                let u = self.graph.id(k);
+                if tree.is_attached(VertexId(u)) && self.flags[u as usize] & REWIRE == 0 {
                     self.flags[u as usize] |= REWIRE;
                     self.push(tree, u);
                 }
@@ -500,8 +515,9 @@ impl Rrtx {
         self.queue.compact();
     }
 
-    /// One popped vertex: `update_lmc` if its cost rose above `g` (or it was flagged), `rewire_neighbors` if
-    /// it fell below (or it was flagged), children whose cost moved are queued, then `g = lmc`.
+    /// One popped vertex: `update_lmc` if its cost rose above `g + epsilon` (or it was flagged),
+    /// `rewire_neighbors` if it fell below `g - epsilon` (or it was flagged), children whose cost moved are
+    /// queued, then `g = lmc`.
     fn process(&mut self, tree: &mut Tree, v: VertexId, space: &impl CostSpace) {
         let i = v.index();
         let flags = std::mem::take(&mut self.flags[i]);
@@ -517,10 +533,11 @@ impl Rrtx {
         if flags & REWIRE != 0 || self.g[i] > lmc + eps {
             self.rewire_neighbors(tree, v, space);
         }
+        // Every child whose cost moved is popped too (it commits its new cost and, past `epsilon`, rewires),
+        // so no vertex is left with `g != lmc` once the queue is empty.
         let t: &Tree = tree;
         for child in t.children(v) {
-            let (g, l) = (self.g[child.index()], t.cost(child));
-            if g > l + eps || l > g + eps {
+            if self.g[child.index()] != t.cost(child) {
                 self.push(t, child.0);
             }
         }

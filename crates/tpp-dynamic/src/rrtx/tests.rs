@@ -113,3 +113,21 @@ fn config_errors_are_reported() {
     let mut tree = chain(&space);
     assert!(Rrtx::new(&mut tree, RrtxConfig::new(-1.0), &space).is_err());
 }
+
+#[test]
+fn improving_reparent_falls_back_to_the_checked_one() {
+    // tpp-trrt's `reparent_improving`, which the repair relies on: a strict improvement skips the walk, and
+    // anything else is refused exactly as `reparent` refuses it.
+    let space = open_space();
+    let mut tree = chain(&space);
+    let (a, far) = (VertexId(1), VertexId(8));
+    assert_eq!(
+        tree.reparent_improving(a, far, 1.0),
+        Err(tpp_trrt::TreeError::Cycle { vertex: a, parent: far })
+    );
+    let detached = VertexId(9);
+    let c = space.motion_cost(tree.point(VertexId::ROOT), tree.point(detached));
+    tree.reparent_improving(detached, VertexId::ROOT, c).unwrap();
+    assert_eq!(tree.cost(detached), c);
+    tree.validate(&space).unwrap();
+}

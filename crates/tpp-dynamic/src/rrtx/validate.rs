@@ -7,8 +7,9 @@
 //! - I12: the neighbour lists are symmetric and free of duplicates, every parent edge is in the graph with
 //!   the tree's cost, and every known cached cost equals the space's `motion_cost` (`+inf` iff blocked);
 //! - I13: the queue is empty, with no live entry and no flag left;
-//! - I7/I8: `|g - lmc| <= epsilon` everywhere, and with `epsilon = 0` Bellman's equation over the graph: no
-//!   neighbour offers a cheaper path than the tree's (`cost(v) <= cost(u) + d(u, v)` within tolerance).
+//! - I7/I8: `g = lmc` everywhere (every vertex whose cost moved was popped and committed), and with
+//!   `epsilon = 0` Bellman's equation over the graph: no neighbour offers a cheaper path than the tree's
+//!   (`cost(v) <= cost(u) + d(u, v)` within tolerance).
 //!
 //! It evaluates every edge of the graph in the space: meant for tests, `O(E)` motion costs.
 
@@ -53,7 +54,7 @@ pub enum RrtxDefect {
     /// The queue is not empty or inconsistent with its flags.
     #[error("queue: {0}")]
     Queue(String),
-    /// `g` and the tree's cost differ by more than `epsilon`.
+    /// `g` and the tree's cost differ after a complete operation.
     #[error("vertex {vertex}: g = {g} but the tree's cost is {lmc}")]
     Inconsistent {
         /// The vertex.
@@ -166,7 +167,6 @@ impl Rrtx {
                 if !self
                     .graph
                     .neighbours(n.vertex)
-                    .iter()
                     .any(|m| m.vertex == v.0 && m.edge == n.edge)
                 {
                     return Err(bad(format!("{} does not list {v} back", n.vertex)));
@@ -190,18 +190,25 @@ impl Rrtx {
                 }
             }
         }
-        for e in edges {
+        for (k, e) in edges.iter().enumerate() {
+            if !self.graph.entries_agree(k as u32) {
+                return Err(RrtxDefect::Graph {
+                    vertex: VertexId(e.a),
+                    why: format!("the two entries of edge {k} disagree"),
+                });
+            }
             let (a, b) = (tree.point(VertexId(e.a)), tree.point(VertexId(e.b)));
             let actual = space.motion_cost(a, b);
-            let ok = if is_known(e.cost) {
-                agree(e.cost, actual)
-            } else if e.cost.is_nan() {
+            let cost = self.graph.cost(k as u32);
+            let ok = if is_known(cost) {
+                agree(cost, actual)
+            } else if cost.is_nan() {
                 space.segment_valid(a, b)
             } else {
                 true
             };
             if !ok {
-                let why = format!("edge to {} cached at {}, the space gives {actual}", e.b, e.cost);
+                let why = format!("edge to {} cached at {cost}, the space gives {actual}", e.b);
                 return Err(RrtxDefect::Graph {
                     vertex: VertexId(e.a),
                     why,
@@ -215,7 +222,7 @@ impl Rrtx {
         let eps = self.config.epsilon;
         for v in tree.ids() {
             let (g, lmc) = (self.g[v.index()], tree.cost(v));
-            if tree.is_valid(v) && (g > lmc + eps || lmc > g + eps) && !agree(g, lmc) {
+            if tree.is_valid(v) && !agree(g, lmc) {
                 return Err(RrtxDefect::Inconsistent { vertex: v, g, lmc });
             }
         }

@@ -35,23 +35,27 @@ struct Scored {
 /// Parses the paths file: a list of lists of `[x, y]` with finite coordinates.
 fn parse_paths(text: &str, file: &Path) -> Result<Vec<Vec<Point>>, CliError> {
     let shown = file.display();
-    let value: serde_json::Value = serde_json::from_str(text).map_err(|e| {
-        CliError::bad_input(format!("{shown}:{}:{}: not valid JSON: {e}", e.line(), e.column()))
-    })?;
+    let value: serde_json::Value = serde_json::from_str(text)
+        .map_err(|e| CliError::bad_input(format!("{shown}:{}:{}: not valid JSON: {e}", e.line(), e.column())))?;
     let list = value
         .as_array()
         .ok_or_else(|| CliError::bad_input(format!("{shown}: expected a JSON list of paths at the top level")))?;
     let mut paths = Vec::with_capacity(list.len());
     for (i, path) in list.iter().enumerate() {
-        let points = path.as_array().ok_or_else(|| {
-            CliError::bad_input(format!("{shown}: paths[{i}] is not a list of [x, y] points"))
-        })?;
+        let points = path
+            .as_array()
+            .ok_or_else(|| CliError::bad_input(format!("{shown}: paths[{i}] is not a list of [x, y] points")))?;
         if points.is_empty() {
-            return Err(CliError::bad_input(format!("{shown}: paths[{i}] is empty; a path needs at least one point")));
+            return Err(CliError::bad_input(format!(
+                "{shown}: paths[{i}] is empty; a path needs at least one point"
+            )));
         }
         let mut out = Vec::with_capacity(points.len());
         for (k, p) in points.iter().enumerate() {
-            let xy = p.as_array().filter(|a| a.len() == 2).and_then(|a| Some((a[0].as_f64()?, a[1].as_f64()?)));
+            let xy = p
+                .as_array()
+                .filter(|a| a.len() == 2)
+                .and_then(|a| Some((a[0].as_f64()?, a[1].as_f64()?)));
             match xy {
                 Some((x, y)) if x.is_finite() && y.is_finite() => out.push(point(x, y)),
                 _ => {
@@ -81,10 +85,16 @@ pub fn run(args: CostArgs) -> CliResult {
         .iter()
         .map(|p| {
             let s = space.score_path(p);
-            Scored { valid: s.valid, cost: finite(s.cost), length: s.length, min_clearance: finite(s.min_clearance) }
+            Scored {
+                valid: s.valid,
+                cost: finite(s.cost),
+                length: s.length,
+                min_clearance: finite(s.min_clearance),
+            }
         })
         .collect();
-    let json = serde_json::to_string_pretty(&scored).map_err(|e| CliError::failure(format!("cannot print JSON: {e}")))?;
+    let json =
+        serde_json::to_string_pretty(&scored).map_err(|e| CliError::failure(format!("cannot print JSON: {e}")))?;
     println!("{json}");
     Ok(EXIT_OK)
 }

@@ -35,12 +35,18 @@ pub struct CliError {
 impl CliError {
     /// Bad input (exit 2).
     pub fn bad_input(message: impl Into<String>) -> Self {
-        Self { code: EXIT_BAD_INPUT, message: message.into() }
+        Self {
+            code: EXIT_BAD_INPUT,
+            message: message.into(),
+        }
     }
 
     /// Any other failure (exit 1).
     pub fn failure(message: impl Into<String>) -> Self {
-        Self { code: EXIT_FAILURE, message: message.into() }
+        Self {
+            code: EXIT_FAILURE,
+            message: message.into(),
+        }
     }
 }
 

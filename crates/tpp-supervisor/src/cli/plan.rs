@@ -57,9 +57,17 @@ pub fn run(args: &PlanArgs) -> CliResult {
         write_output(file, &plan_svg(&world, &out.sequence), "SVG")?;
     }
     let json = PlanJson::new(&world, &out.sequence, &out.meta);
-    let text = if args.json { json.to_json_string() } else { summary(&world, &out, &json) };
+    let text = if args.json {
+        json.to_json_string()
+    } else {
+        summary(&world, &out, &json)
+    };
     print_stdout(&text)?;
-    Ok(if out.sequence.is_feasible() { EXIT_OK } else { EXIT_NO_PLAN })
+    Ok(if out.sequence.is_feasible() {
+        EXIT_OK
+    } else {
+        EXIT_NO_PLAN
+    })
 }
 
 fn write_pddl(dir: &std::path::Path, solver: &TaskSolver, out: &BasePlan) -> Result<(), CliError> {
@@ -75,7 +83,11 @@ pub fn plan_svg(world: &World, sequence: &ActionSequence) -> String {
     let mut scene = render_world(world, &RenderOptions::default());
     let moves: Vec<MovePath> = sequence
         .moves()
-        .map(|m| MovePath { from: m.from.name(world).to_string(), to: world.landmark(m.to).name.clone(), path: m.path.clone() })
+        .map(|m| MovePath {
+            from: m.from.name(world).to_string(),
+            to: world.landmark(m.to).name.clone(),
+            path: m.path.clone(),
+        })
         .collect();
     draw_moves(&mut scene, &moves, "plan", Some("planned move (badge = order)"));
     scene.to_string()

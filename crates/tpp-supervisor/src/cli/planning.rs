@@ -68,7 +68,10 @@ impl PlanningArgs {
             )));
         }
         let seed = self.seed.unwrap_or(world.planner.seed);
-        Ok(BaseConfig { budget: PlanBudget::from_secs(self.time, self.wall_clock), seed })
+        Ok(BaseConfig {
+            budget: PlanBudget::from_secs(self.time, self.wall_clock),
+            seed,
+        })
     }
 }
 
@@ -83,7 +86,8 @@ pub fn write_output(path: &Path, text: &str, what: &str) -> Result<(), CliError>
             .write_all(text.as_bytes())
             .map_err(|e| CliError::failure(format!("cannot write the {what} to stdout: {e}")));
     }
-    std::fs::write(path, text).map_err(|e| CliError::failure(format!("cannot write the {what} to {}: {e}", path.display())))
+    std::fs::write(path, text)
+        .map_err(|e| CliError::failure(format!("cannot write the {what} to {}: {e}", path.display())))
 }
 
 /// Prints `text` on stdout.

@@ -18,7 +18,7 @@ use tpp_geom::World;
 use super::common::load_world_arg;
 use super::planning::{print_stdout, write_output, PlanningArgs};
 use super::{CliError, CliResult, EXIT_NO_PLAN, EXIT_OK};
-use crate::defaults::SIM_ITERATIONS_PER_SECOND;
+use crate::defaults::{ANYTIME_PERIOD_S, SIM_ITERATIONS_PER_SECOND};
 use crate::sim::trace::EventKind;
 use crate::sim::{simulate, SimConfig, SimOutcome};
 use crate::solver::TaskSolver;
@@ -47,6 +47,9 @@ pub struct SimulateArgs {
     /// Multi-tree iterations granted per simulated second (the anytime loop's work rate).
     #[arg(long, value_name = "N", default_value_t = SIM_ITERATIONS_PER_SECOND)]
     pub iterations_per_second: u64,
+    /// Simulated seconds between two looks of the anytime loop at the path layer's improvements.
+    #[arg(long, value_name = "SECS", default_value_t = ANYTIME_PERIOD_S)]
+    pub anytime_period: f64,
 }
 
 /// Runs `da-tpp simulate`.
@@ -59,9 +62,23 @@ pub fn run(args: &SimulateArgs) -> CliResult {
             args.iterations_per_second
         )));
     }
+    if !(args.anytime_period.is_finite() && (0.01..=3600.0).contains(&args.anytime_period)) {
+        return Err(CliError::bad_input(format!(
+            "--anytime-period {} is out of range: allowed 0.01 to 3600 seconds",
+            args.anytime_period
+        )));
+    }
     let solver = TaskSolver::new(args.planning.task_planner.into(), base.seed);
-    let config = SimConfig { iterations_per_second: args.iterations_per_second, realtime: args.realtime, ..SimConfig::new(base) };
+    let config = SimConfig {
+        iterations_per_second: args.iterations_per_second,
+        anytime_period_s: args.anytime_period,
+        realtime: args.realtime,
+        ..SimConfig::new(base)
+    };
     let out = simulate(&world, &config, &solver).map_err(|e| CliError::failure(e.to_string()))?;
+    if let Some(note) = &out.trace.task_planner_note {
+        eprintln!("da-tpp: {note}; the native solver planned the tasks instead");
+    }
     let json = out.trace.to_json_string();
     if let Some(file) = &args.svg {
         write_output(file, &run_svg(&world, &out), "SVG")?;
@@ -88,7 +105,11 @@ pub fn run_svg(world: &World, out: &SimOutcome) -> String {
     let planned: Vec<MovePath> = out
         .initial
         .moves()
-        .map(|m| MovePath { from: m.from.name(world).to_string(), to: world.landmark(m.to).name.clone(), path: m.path.clone() })
+        .map(|m| MovePath {
+            from: m.from.name(world).to_string(),
+            to: world.landmark(m.to).name.clone(),
+            path: m.path.clone(),
+        })
         .collect();
     let overlay = RunOverlay {
         planned: &planned,
@@ -127,7 +148,11 @@ fn summary(out: &SimOutcome) -> String {
         count(EventKind::AnytimeImprovement),
         count(EventKind::TaskReplan)
     );
-    let _ = writeln!(s, "path layer: {} iterations; wall time {:.2} s", t.iterations, t.wall_time_s);
+    let _ = writeln!(
+        s,
+        "path layer: {} iterations; wall time {:.2} s",
+        t.iterations, t.wall_time_s
+    );
     if !t.unreachable.is_empty() {
         let _ = writeln!(s, "unreachable: {}", t.unreachable.join(", "));
     }

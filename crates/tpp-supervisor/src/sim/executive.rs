@@ -49,7 +49,12 @@ impl Sim<'_> {
             }
         }
         let follower = Follower::new(mv.path.clone());
-        self.current = Some(Active { mv, follower, repair: None, started_at: self.executed.len().saturating_sub(1) });
+        self.current = Some(Active {
+            mv,
+            follower,
+            repair: None,
+            started_at: self.executed.len().saturating_sub(1),
+        });
         self.check_path();
     }
 
@@ -59,6 +64,11 @@ impl Sim<'_> {
         let Some(active) = self.current.take() else {
             return;
         };
+        // Every path of a move ends on its landmark; snap away any rounding of a repaired path's end.
+        let target = self.world.landmark(active.mv.to).at;
+        if (self.position - target).norm() <= 1e-9 {
+            self.position = target;
+        }
         let driven: Vec<Point> = self.executed[active.started_at..].iter().map(|&(_, p)| p).collect();
         let mut e = Event::new(self.now(), EventKind::ActionDone)
             .between(active.mv.from.name(self.world), &self.world.landmark(active.mv.to).name)
@@ -70,19 +80,6 @@ impl Sim<'_> {
             self.adopt(plan);
         }
         self.start_next_action();
-    }
-
-    /// Takes every pair's current best path into `pairs` where it is cheaper.
-    pub(crate) fn refresh_pairs(&mut self) {
-        let fresh = self.layer.pair_paths();
-        let n = self.world.landmarks.len();
-        for a in 0..n {
-            for b in a + 1..n {
-                if fresh.cost(a, b) < self.pairs.cost(a, b) {
-                    self.pairs.set(a, b, fresh.stored(a, b).cloned());
-                }
-            }
-        }
     }
 
     /// Makes `plan` the plan to follow from now on.
@@ -99,7 +96,10 @@ impl Sim<'_> {
         let goal = self.world.mission.goal;
         let at_goal = goal.is_none_or(|g| self.position == self.world.landmark(g).at);
         let excused = &self.initially_unreachable;
-        let tasks_done = self.world.landmark_ids().all(|id| excused.contains(&id) || self.book.pending_at(id).is_empty());
+        let tasks_done = self
+            .world
+            .landmark_ids()
+            .all(|id| excused.contains(&id) || self.book.pending_at(id).is_empty());
         self.completed = at_goal && tasks_done;
         if self.completed {
             let first = self.events.first().and_then(|e| e.cost_after);
@@ -117,11 +117,19 @@ impl Sim<'_> {
     pub(crate) fn sense(&mut self) -> Vec<usize> {
         let started = Instant::now();
         let seen = self.laser.seen_obstacles(&self.truth, self.position);
-        let new: Vec<usize> = seen.into_iter().map(|id| id.index()).filter(|&k| !self.in_memory[k]).collect();
+        let new: Vec<usize> = seen
+            .into_iter()
+            .map(|id| id.index())
+            .filter(|&k| !self.in_memory[k])
+            .collect();
         if new.is_empty() {
             return new;
         }
-        let ahead = self.current.as_ref().map(|a| a.follower.remaining()).unwrap_or_default();
+        let ahead = self
+            .current
+            .as_ref()
+            .map(|a| a.follower.remaining())
+            .unwrap_or_default();
         let radius = self.world.robot.radius;
         for &k in &new {
             let shape = &self.world.obstacles[k].shape;
@@ -129,7 +137,9 @@ impl Sim<'_> {
             self.in_memory[k] = true;
             self.discovered.push(k);
             let placed = PlacedShape::new(shape);
-            let blocks = ahead.windows(2).any(|w| placed.distance_to_segment(w[0], w[1]) <= radius);
+            let blocks = ahead
+                .windows(2)
+                .any(|w| placed.distance_to_segment(w[0], w[1]) <= radius);
             let mut e = Event::new(self.now(), EventKind::ObstacleDetected)
                 .at_position(self.position)
                 .latency(started.elapsed().as_secs_f64());
@@ -174,8 +184,6 @@ impl Sim<'_> {
             self.events.push(e);
         }
         let started = Instant::now();
-        // The new plan gets the freshest exact cost of every pair, not only of those that triggered.
-        self.refresh_pairs();
         let at = RobotAt::Landmark(target);
         let Ok(problem) = task_problem(self.world, &self.pairs, &self.book, &at) else {
             return;
@@ -183,11 +191,22 @@ impl Sim<'_> {
         let Ok(solved) = self.solver.solve(&problem, None) else {
             return;
         };
-        let Ok(plan) = expand(self.world, &solved.plan, &self.pairs, &self.book, &at, &self.layer.space) else {
+        let Ok(plan) = expand(
+            self.world,
+            &solved.plan,
+            &self.pairs,
+            &self.book,
+            &at,
+            &self.layer.space,
+        ) else {
             return;
         };
         self.monitor.reset(&self.pairs, &mut self.layer);
-        let before: Real = self.steps.iter().map(|s| if let Action::Move(m) = s { m.cost } else { 0.0 }).sum();
+        let before: Real = self
+            .steps
+            .iter()
+            .map(|s| if let Action::Move(m) = s { m.cost } else { 0.0 })
+            .sum();
         let mut e = Event::new(self.now(), EventKind::TaskReplan)
             .at_position(self.position)
             .costs(Some(before), Some(plan.total_cost()))

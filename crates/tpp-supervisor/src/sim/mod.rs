@@ -11,7 +11,7 @@
 //! 2. when the path ahead is no longer valid in the robot's map, the dynamic loop runs
 //!    ([`crate::dynamic_loop`]: local correction, and global re-planning by eq. 3);
 //! 3. the path layer grows by a fixed number of iterations ([`SIM_ITERATIONS_PER_SECOND`] per simulated
-//!    second), and every [`ANYTIME_PERIOD_S`] the anytime loop looks at the improvements
+//!    second), and every [`SimConfig::anytime_period_s`] the anytime loop looks at the improvements
 //!    ([`crate::anytime`]);
 //! 4. the robot drives along its path; every straight piece of motion is checked against the true world
 //!    ([`tpp_geom::Space::segment_valid`] on all obstacles) and each invalid piece counts as a collision.
@@ -21,14 +21,21 @@
 //! simulated second lasts a wall second and the path layer grows for whatever wall time each tick leaves
 //! (not reproducible).
 //!
-//! Tasks take no time. A move ends when the robot stands on its target landmark; the next action starts on
-//! the next tick. When the robot has no valid way forward it waits (the trees keep growing and the mission is
-//! re-planned from its position every [`ANYTIME_PERIOD_S`]) for at most [`SIM_WAIT_LIMIT_S`], then the run
-//! ends with `completed: false`. It never drives through an obstacle of its map.
+//! Tasks take no time. A move ends when the robot stands on its target landmark (events carry the exact
+//! moment of arrival within the tick); the next action starts at once, the next move's driving on the next
+//! tick. At the start of a move from a landmark the robot takes the pair's current best path when the
+//! anytime loop has found a cheaper one than the plan's (path quality improves without a task re-plan).
+//!
+//! When the robot has no valid way forward, or a global re-plan leaves a landmark with tasks (or the goal)
+//! without a path, it waits: the trees keep growing and the mission is re-planned from its position every
+//! [`SIM_RETRY_PERIOD_S`]; after [`SIM_WAIT_LIMIT_S`] it follows what the last plan can still do, and the run
+//! ends with `completed: false` when that leaves tasks undone. It never drives through an obstacle of its
+//! map. `completed` is true when every task is done, except those at landmarks the initial plan could not
+//! reach, and the robot stands at the goal.
 
+mod executive;
 pub mod robot;
 pub mod trace;
-mod executive;
 
 use std::collections::VecDeque;
 use std::time::Instant;
@@ -38,8 +45,8 @@ use tpp_geom::{LandmarkId, ObstacleSet, Point, Real, Space, World};
 use crate::anytime::AnytimeMonitor;
 use crate::base::{plan, BaseConfig, BaseError, PathLayer};
 use crate::defaults::{
-    ANYTIME_PERIOD_S, SIM_ITERATIONS_PER_SECOND, SIM_MAX_TICK_DISTANCE, SIM_TICK_S, SIM_TIME_LIMIT_PER_METRE,
-    SIM_WAIT_LIMIT_S,
+    ANYTIME_PERIOD_S, SIM_ITERATIONS_PER_SECOND, SIM_MAX_TICK_DISTANCE, SIM_RETRY_PERIOD_S, SIM_TICK_S,
+    SIM_TIME_LIMIT_PER_METRE, SIM_WAIT_LIMIT_S,
 };
 use crate::dynamic_loop::LocalRepair;
 use crate::mission::{PairPaths, TaskBook};
@@ -56,6 +63,8 @@ pub struct SimConfig {
     pub base: BaseConfig,
     /// Multi-tree iterations granted per simulated second. Default [`SIM_ITERATIONS_PER_SECOND`].
     pub iterations_per_second: u64,
+    /// Simulated seconds between two looks of the anytime loop. Default [`ANYTIME_PERIOD_S`].
+    pub anytime_period_s: Real,
     /// Pace simulated time to the wall clock, the path layer growing for the wall time each tick leaves.
     pub realtime: bool,
 }
@@ -63,7 +72,12 @@ pub struct SimConfig {
 impl SimConfig {
     /// The defaults around a base-planner configuration.
     pub fn new(base: BaseConfig) -> Self {
-        Self { base, iterations_per_second: SIM_ITERATIONS_PER_SECOND, realtime: false }
+        Self {
+            base,
+            iterations_per_second: SIM_ITERATIONS_PER_SECOND,
+            anytime_period_s: ANYTIME_PERIOD_S,
+            realtime: false,
+        }
     }
 }
 
@@ -134,6 +148,8 @@ pub(crate) struct Sim<'w> {
     pub laser: Laser,
     pub tick: Real,
     pub ticks: u64,
+    /// The exact moment of the arrival being handled (within the current tick).
+    pub arrival: Option<Real>,
     pub waiting_since: Option<Real>,
     pub next_anytime: Real,
     pub next_retry: Real,
@@ -142,7 +158,8 @@ pub(crate) struct Sim<'w> {
     pub collisions: u64,
     pub executed: Vec<(Real, Point)>,
     pub events: Vec<Event>,
-    pub wall_start: Instant,
+    /// When execution began (after the initial plan): simulated time 0 on the wall clock, for `realtime`.
+    pub exec_start: Instant,
 }
 
 /// Runs the full DA-TPP on `world`: the base planner, then execution in simulation (see the module docs).
@@ -155,6 +172,8 @@ pub fn simulate(world: &World, config: &SimConfig, solver: &TaskSolver) -> Resul
     let truth = Space::from_world(world, ObstacleSet::All);
     let memory = Space::from_world(world, ObstacleSet::Known);
     let start = world.landmark(world.mission.start).at;
+    let base_planner = base.meta.task_planner.clone();
+    let base_note = base.meta.task_planner_note.clone();
     let mut layer = base.layer;
     let monitor = AnytimeMonitor::new(&base.pairs, &mut layer, world.planner.eta_a);
     let tick = SIM_TICK_S.min(SIM_MAX_TICK_DISTANCE / world.robot.speed);
@@ -179,24 +198,31 @@ pub fn simulate(world: &World, config: &SimConfig, solver: &TaskSolver) -> Resul
         unreachable: base.sequence.unreachable.clone(),
         initially_unreachable: base.sequence.unreachable.clone(),
         position: start,
-        laser: Laser { rays: world.robot.sensor_rays, range: world.robot.sensor_range },
+        laser: Laser {
+            rays: world.robot.sensor_rays,
+            range: world.robot.sensor_range,
+        },
         tick,
         ticks: 0,
+        arrival: None,
         waiting_since: None,
-        next_anytime: ANYTIME_PERIOD_S,
+        next_anytime: config.anytime_period_s,
         next_retry: 0.0,
         finished: false,
         completed: false,
         collisions: 0,
         executed: vec![(0.0, start)],
         events: Vec::new(),
-        wall_start,
+        exec_start: Instant::now(),
     };
     let mut first = Event::new(0.0, EventKind::InitialPlan)
         .at_position(start)
         .costs(None, Some(base.sequence.total_cost()))
         .latency(base.meta.planning_time_s);
-    first.order = Some(base.sequence.order_names(world, &crate::plan::Place::Landmark(world.mission.start)));
+    first.order = Some(
+        base.sequence
+            .order_names(world, &crate::plan::Place::Landmark(world.mission.start)),
+    );
     first.unreachable = Some(names(world, &base.sequence.unreachable));
     first.iterations = Some(base.meta.iterations);
     sim.events.push(first);
@@ -206,7 +232,8 @@ pub fn simulate(world: &World, config: &SimConfig, solver: &TaskSolver) -> Resul
     let trace = Trace {
         world: world.name.clone(),
         seed: config.base.seed,
-        task_planner: solver.kind().name().to_string(),
+        task_planner: base_planner,
+        task_planner_note: base_note,
         completed: sim.completed,
         collisions: sim.collisions,
         // `+ 0.0` turns the -0.0 of an empty sum into 0.0.
@@ -222,7 +249,11 @@ pub fn simulate(world: &World, config: &SimConfig, solver: &TaskSolver) -> Resul
         executed_path: sim.executed.iter().map(|&(t, p)| [t, p.x, p.y]).collect(),
         events: std::mem::take(&mut sim.events),
     };
-    Ok(SimOutcome { trace, initial: base.sequence, executed })
+    Ok(SimOutcome {
+        trace,
+        initial: base.sequence,
+        executed,
+    })
 }
 
 /// Names of landmarks.
@@ -231,9 +262,10 @@ pub(crate) fn names(world: &World, ids: &[LandmarkId]) -> Vec<String> {
 }
 
 impl Sim<'_> {
-    /// Simulated time now.
+    /// Simulated time now: the start of the current tick, or the moment of an arrival within it while the
+    /// arrival is handled.
     pub fn now(&self) -> Real {
-        self.ticks as Real * self.tick
+        self.arrival.unwrap_or(self.ticks as Real * self.tick)
     }
 
     fn time_limit(&self) -> Real {
@@ -270,7 +302,7 @@ impl Sim<'_> {
     fn plan_work(&mut self) {
         if self.config.realtime {
             let deadline = (self.now() + self.tick).max(0.0);
-            let left = deadline - self.wall_start.elapsed().as_secs_f64();
+            let left = deadline - self.exec_start.elapsed().as_secs_f64();
             if left > 0.0 {
                 let fast = self.layer.space.fast();
                 let d = std::time::Duration::from_secs_f64(left * 0.8);
@@ -284,7 +316,7 @@ impl Sim<'_> {
 
     /// Sleeps until the wall clock catches up with simulated time.
     fn pace(&self) {
-        let left = self.now() - self.wall_start.elapsed().as_secs_f64();
+        let left = self.now() - self.exec_start.elapsed().as_secs_f64();
         if left > 0.0 {
             std::thread::sleep(std::time::Duration::from_secs_f64(left));
         }
@@ -295,7 +327,7 @@ impl Sim<'_> {
         if self.now() + 1e-9 < self.next_anytime || self.waiting_since.is_some() {
             return;
         }
-        self.next_anytime = self.now() + ANYTIME_PERIOD_S;
+        self.next_anytime = self.now() + self.config.anytime_period_s;
         self.anytime_look();
     }
 
@@ -312,7 +344,7 @@ impl Sim<'_> {
             return;
         }
         if self.now() + 1e-9 >= self.next_retry {
-            self.next_retry = self.now() + ANYTIME_PERIOD_S;
+            self.next_retry = self.now() + SIM_RETRY_PERIOD_S;
             self.global_replan(Real::INFINITY, None);
         }
     }
@@ -334,6 +366,7 @@ impl Sim<'_> {
         let mut from = active.follower.position();
         let waypoints = active.follower.advance(speed * self.tick);
         let done = active.follower.is_done();
+        let arrival = t0 + waypoints.last().map_or(0.0, |w| w.driven) / speed;
         let mut points = Vec::with_capacity(waypoints.len());
         for w in waypoints {
             if !self.truth.segment_valid(from, w.at) {
@@ -349,7 +382,9 @@ impl Sim<'_> {
         }
         self.position = from;
         if done {
+            self.arrival = Some(arrival);
             self.arrive();
+            self.arrival = None;
         }
     }
 }

@@ -75,13 +75,21 @@ impl Follower {
                 driven += gap;
                 self.pos = next;
                 self.seg += 1;
-                out.push(Waypoint { at: next, driven, vertex: true });
+                out.push(Waypoint {
+                    at: next,
+                    driven,
+                    vertex: true,
+                });
                 continue;
             }
             if left > 0.0 {
                 self.pos += (next - self.pos) * (left / gap);
                 driven += left;
-                out.push(Waypoint { at: self.pos, driven, vertex: false });
+                out.push(Waypoint {
+                    at: self.pos,
+                    driven,
+                    vertex: false,
+                });
             }
             break;
         }
@@ -99,7 +107,11 @@ pub fn project(path: &[Point], q: Point) -> Option<(usize, Point)> {
     for (i, w) in path.windows(2).enumerate() {
         let ab = w[1] - w[0];
         let len2 = ab.norm_squared();
-        let t = if len2 > 0.0 { ((q - w[0]).dot(&ab) / len2).clamp(0.0, 1.0) } else { 0.0 };
+        let t = if len2 > 0.0 {
+            ((q - w[0]).dot(&ab) / len2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
         let p = w[0] + ab * t;
         let d = (q - p).norm();
         if best.is_none_or(|(bd, _, _)| d < bd) {
@@ -133,15 +145,36 @@ mod tests {
     fn advances_across_vertices() {
         let mut f = Follower::new(vec![point(0.0, 0.0), point(1.0, 0.0), point(1.0, 2.0)]);
         let w = f.advance(0.5);
-        assert_eq!(w, vec![Waypoint { at: point(0.5, 0.0), driven: 0.5, vertex: false }]);
+        assert_eq!(
+            w,
+            vec![Waypoint {
+                at: point(0.5, 0.0),
+                driven: 0.5,
+                vertex: false
+            }]
+        );
         let w = f.advance(1.0);
         assert_eq!(w.len(), 2);
-        assert_eq!(w[0], Waypoint { at: point(1.0, 0.0), driven: 0.5, vertex: true });
+        assert_eq!(
+            w[0],
+            Waypoint {
+                at: point(1.0, 0.0),
+                driven: 0.5,
+                vertex: true
+            }
+        );
         assert_eq!(w[1].at, point(1.0, 0.5));
         assert_eq!(f.remaining(), vec![point(1.0, 0.5), point(1.0, 2.0)]);
         assert_eq!(f.remaining_length(), 1.5);
         let w = f.advance(10.0);
-        assert_eq!(w, vec![Waypoint { at: point(1.0, 2.0), driven: 1.5, vertex: true }]);
+        assert_eq!(
+            w,
+            vec![Waypoint {
+                at: point(1.0, 2.0),
+                driven: 1.5,
+                vertex: true
+            }]
+        );
         assert!(f.is_done());
         assert!(f.advance(1.0).is_empty());
     }
@@ -150,9 +183,18 @@ mod tests {
     fn projection_and_remainder() {
         let path = [point(0.0, 0.0), point(10.0, 0.0), point(10.0, 10.0)];
         assert_eq!(project(&path, point(4.0, 3.0)), Some((0, point(4.0, 0.0))));
-        assert_eq!(remainder_from(&path, point(4.0, 3.0)), vec![point(4.0, 0.0), point(10.0, 0.0), point(10.0, 10.0)]);
-        assert_eq!(remainder_from(&path, point(12.0, 5.0)), vec![point(10.0, 5.0), point(10.0, 10.0)]);
-        assert_eq!(remainder_from(&path, point(10.0, 0.0)), vec![point(10.0, 0.0), point(10.0, 10.0)]);
+        assert_eq!(
+            remainder_from(&path, point(4.0, 3.0)),
+            vec![point(4.0, 0.0), point(10.0, 0.0), point(10.0, 10.0)]
+        );
+        assert_eq!(
+            remainder_from(&path, point(12.0, 5.0)),
+            vec![point(10.0, 5.0), point(10.0, 10.0)]
+        );
+        assert_eq!(
+            remainder_from(&path, point(10.0, 0.0)),
+            vec![point(10.0, 0.0), point(10.0, 10.0)]
+        );
         assert_eq!(project(&[], point(0.0, 0.0)), None);
     }
 }

@@ -149,9 +149,13 @@ pub struct Trace {
     pub world: String,
     /// Seed used.
     pub seed: u64,
-    /// The task planner requested.
+    /// The task planner that produced the initial plan (`native`, `lpg`, `enhsp`, `metric-ff`).
     pub task_planner: String,
-    /// True when every reachable task was done and the goal reached.
+    /// Present when the requested task planner failed and the native solver planned instead: why.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub task_planner_note: Option<String>,
+    /// True when every reachable task was done and the goal reached ("reachable": every task but those at
+    /// landmarks the initial plan listed as unreachable).
     pub completed: bool,
     /// Moments the true robot disc overlapped a true obstacle (pieces of motion that were not valid in the
     /// true world). Must be 0.

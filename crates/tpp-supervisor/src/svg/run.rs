@@ -69,31 +69,39 @@ pub fn draw_run(scene: &mut SvgScene, world: &World, run: &RunOverlay<'_>) {
     if run.executed.len() >= 2 {
         scene.layer("executed", z::PATHS + 1).polyline(run.executed, &executed);
     }
-    let (mut locals, mut globals, mut detections) = (0, 0, 0);
     let local = event_marker(LOCAL_COLOR, 5.0, "event local-correction");
     let global = event_marker(GLOBAL_COLOR, 6.5, "event global-replan");
     let detected = event_marker(DETECTED_COLOR, 3.0, "event obstacle-detected");
-    for e in run.events {
-        let Some([x, y]) = e.position else {
-            continue;
+    let marked = |kind: EventKind| {
+        run.events
+            .iter()
+            .filter(move |e| e.kind == kind)
+            .filter_map(|e| e.position.map(|[x, y]| tpp_geom::point(x, y)))
+    };
+    let globals: Vec<Point> = marked(EventKind::GlobalReplan).collect();
+    let locals: Vec<Point> = marked(EventKind::LocalCorrection).collect();
+    let detections: Vec<Point> = marked(EventKind::ObstacleDetected).collect();
+    // Global re-plans first, so the smaller local-correction dots stay visible on top of them; a local
+    // correction that led to a global re-plan at the same spot is named in the re-plan's label.
+    let layer = scene.layer("events", z::ANNOTATIONS);
+    for (k, &at) in globals.iter().enumerate() {
+        let label = match locals.iter().rposition(|&l| l == at) {
+            Some(i) => format!("L{}+G{}", i + 1, k + 1),
+            None => format!("G{}", k + 1),
         };
-        let at = tpp_geom::point(x, y);
-        let layer = scene.layer("events", z::ANNOTATIONS);
-        match e.kind {
-            EventKind::LocalCorrection => {
-                locals += 1;
-                layer.marker(at, Some(&format!("L{locals}")), &local);
-            }
-            EventKind::GlobalReplan => {
-                globals += 1;
-                layer.marker(at, Some(&format!("G{globals}")), &global);
-            }
-            EventKind::ObstacleDetected => {
-                detections += 1;
-                layer.marker(at, None, &detected);
-            }
-            _ => {}
-        }
+        layer.marker(at, Some(&label), &global);
+    }
+    for (i, &at) in locals.iter().enumerate() {
+        let label = format!("L{}", i + 1);
+        let shown = if globals.contains(&at) {
+            None
+        } else {
+            Some(label.as_str())
+        };
+        layer.marker(at, shown, &local);
+    }
+    for &at in &detections {
+        layer.marker(at, None, &detected);
     }
     if !run.planned.is_empty() {
         scene.add_legend(Swatch::Line(planned), "initial plan");
@@ -104,13 +112,13 @@ pub fn draw_run(scene: &mut SvgScene, world: &World, run: &RunOverlay<'_>) {
     if !run.discovered.is_empty() {
         scene.add_legend(Swatch::Area(outline), "unknown obstacle, discovered");
     }
-    if detections > 0 {
+    if !detections.is_empty() {
         scene.add_legend(Swatch::Dot(detected), "obstacle detected (robot position)");
     }
-    if locals > 0 {
+    if !locals.is_empty() {
         scene.add_legend(Swatch::Dot(local), "local correction (L)");
     }
-    if globals > 0 {
+    if !globals.is_empty() {
         scene.add_legend(Swatch::Dot(global), "global re-plan (G)");
     }
 }
@@ -167,7 +175,7 @@ mod tests {
         );
         let svg = scene.to_string();
         assert!(svg.contains("class=\"planned\"") && svg.contains("class=\"executed\""));
-        assert!(svg.contains(">L1<") && svg.contains(">G1<"));
+        assert!(svg.contains(">L1+G1<") || (svg.contains(">L1<") && svg.contains(">G1<")));
         assert!(svg.contains("obstacle-discovered"));
         assert!(svg.contains("obstacle-unknown"));
     }

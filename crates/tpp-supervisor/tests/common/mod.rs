@@ -23,14 +23,20 @@ pub fn load(path: &Path) -> World {
 
 /// Runs `da-tpp` with `args`.
 pub fn da_tpp(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_da-tpp")).args(args).output().expect("the da-tpp binary runs")
+    Command::new(env!("CARGO_BIN_EXE_da-tpp"))
+        .args(args)
+        .output()
+        .expect("the da-tpp binary runs")
 }
 
 /// The JSON on stdout of a run.
 pub fn stdout_json(out: &Output) -> Value {
     let text = String::from_utf8_lossy(&out.stdout);
     serde_json::from_str(&text).unwrap_or_else(|e| {
-        panic!("stdout is not JSON ({e}): {text}\nstderr: {}", String::from_utf8_lossy(&out.stderr))
+        panic!(
+            "stdout is not JSON ({e}): {text}\nstderr: {}",
+            String::from_utf8_lossy(&out.stderr)
+        )
     })
 }
 
@@ -67,7 +73,10 @@ pub fn points(v: &Value, what: &str) -> Result<Vec<Point>, String> {
         .iter()
         .enumerate()
         .map(|(i, p)| {
-            let xy = p.as_array().filter(|a| a.len() == 2).ok_or_else(|| format!("{what}[{i}] is not [x, y]"))?;
+            let xy = p
+                .as_array()
+                .filter(|a| a.len() == 2)
+                .ok_or_else(|| format!("{what}[{i}] is not [x, y]"))?;
             Ok(point(num(&xy[0], what)?, num(&xy[1], what)?))
         })
         .collect()
@@ -78,7 +87,10 @@ pub fn points(v: &Value, what: &str) -> Result<Vec<Point>, String> {
 pub fn validate_plan(world: &World, plan: &Value) -> Result<(), String> {
     let exact = Space::from_world(world, ObstacleSet::Known);
     if text(&plan["world"], "world")? != world.name {
-        return Err(format!("world is {} but the world is named {}", plan["world"], world.name));
+        return Err(format!(
+            "world is {} but the world is named {}",
+            plan["world"], world.name
+        ));
     }
     plan["seed"].as_u64().ok_or("seed is not a whole number")?;
     text(&plan["task_planner"], "task_planner")?;
@@ -94,7 +106,9 @@ pub fn validate_plan(world: &World, plan: &Value) -> Result<(), String> {
         return Err(format!("feasible is {feasible} but unreachable is {unreachable:?}"));
     }
     for u in &unreachable {
-        world.landmark_id(u).ok_or_else(|| format!("unreachable names {u}, which is not a landmark"))?;
+        world
+            .landmark_id(u)
+            .ok_or_else(|| format!("unreachable names {u}, which is not a landmark"))?;
     }
     let steps = plan["steps"].as_array().ok_or("steps is not a list")?;
     let start = world.landmark(world.mission.start);
@@ -111,15 +125,23 @@ pub fn validate_plan(world: &World, plan: &Value) -> Result<(), String> {
             if from != here {
                 return Err(format!("steps[{i}] moves from {from} but the robot is at {here}"));
             }
-            let from_lm = world.landmark(world.landmark_id(from).ok_or_else(|| format!("steps[{i}].from {from}?"))?);
+            let from_lm = world.landmark(
+                world
+                    .landmark_id(from)
+                    .ok_or_else(|| format!("steps[{i}].from {from}?"))?,
+            );
             let to_lm = world.landmark(world.landmark_id(to).ok_or_else(|| format!("steps[{i}].to {to}?"))?);
             let path = points(&step["path"], &format!("steps[{i}].path"))?;
             if path.len() < 2 || path[0] != from_lm.at || *path.last().unwrap() != to_lm.at {
-                return Err(format!("steps[{i}].path does not run from {from}'s point to {to}'s point exactly"));
+                return Err(format!(
+                    "steps[{i}].path does not run from {from}'s point to {to}'s point exactly"
+                ));
             }
             let score = exact.score_path(&path);
             if !score.valid {
-                return Err(format!("steps[{i}].path ({from} -> {to}) is not valid against the known obstacles"));
+                return Err(format!(
+                    "steps[{i}].path ({from} -> {to}) is not valid against the known obstacles"
+                ));
             }
             let cost = num(&step["cost"], &format!("steps[{i}].cost"))?;
             let length = num(&step["length"], &format!("steps[{i}].length"))?;
@@ -127,7 +149,10 @@ pub fn validate_plan(world: &World, plan: &Value) -> Result<(), String> {
                 return Err(format!("steps[{i}].cost is {cost} but the path costs {}", score.cost));
             }
             if !close(length, polyline_length(&path)) {
-                return Err(format!("steps[{i}].length is {length} but the path is {} long", polyline_length(&path)));
+                return Err(format!(
+                    "steps[{i}].length is {length} but the path is {} long",
+                    polyline_length(&path)
+                ));
             }
             total_cost += cost;
             total_length += length;
@@ -154,7 +179,10 @@ pub fn validate_plan(world: &World, plan: &Value) -> Result<(), String> {
             let listed = done.contains(&key);
             let lost = unreachable.contains(&lm.name.as_str());
             if listed == lost {
-                return Err(format!("task {task} at {} listed: {listed}, its landmark unreachable: {lost}", lm.name));
+                return Err(format!(
+                    "task {task} at {} listed: {listed}, its landmark unreachable: {lost}",
+                    lm.name
+                ));
             }
         }
     }
@@ -194,7 +222,10 @@ pub fn validate_trace(world: &World, trace: &Value) -> Result<(), String> {
     let mut path = Vec::new();
     let mut last_t = Real::NEG_INFINITY;
     for (i, row) in rows.iter().enumerate() {
-        let r = row.as_array().filter(|r| r.len() == 3).ok_or_else(|| format!("executed_path[{i}] is not [t, x, y]"))?;
+        let r = row
+            .as_array()
+            .filter(|r| r.len() == 3)
+            .ok_or_else(|| format!("executed_path[{i}] is not [t, x, y]"))?;
         let t = num(&r[0], "t")?;
         if t < last_t {
             return Err(format!("executed_path[{i}] goes back in time"));
@@ -235,7 +266,9 @@ pub fn validate_trace(world: &World, trace: &Value) -> Result<(), String> {
         }
         last_t = t;
         if kind == "obstacle_detected" {
-            let k = e["obstacle"].as_u64().ok_or("obstacle_detected without an obstacle index")? as usize;
+            let k = e["obstacle"]
+                .as_u64()
+                .ok_or("obstacle_detected without an obstacle index")? as usize;
             let o = world.obstacles.get(k).ok_or("obstacle index out of range")?;
             if o.known {
                 return Err(format!("events[{i}] detects obstacle {k}, which was known"));
@@ -261,7 +294,10 @@ pub fn validate_trace(world: &World, trace: &Value) -> Result<(), String> {
     let cost = num(&trace["executed_cost"], "executed_cost")?;
     let length = num(&trace["executed_length"], "executed_length")?;
     if !close(length, score.length) {
-        return Err(format!("executed_length {length} but the path is {} long", score.length));
+        return Err(format!(
+            "executed_length {length} but the path is {} long",
+            score.length
+        ));
     }
     if !close(cost, score.cost) {
         return Err(format!("executed_cost {cost} but the path costs {}", score.cost));

@@ -72,7 +72,10 @@ pub enum ExternalError {
         limit_s: f64,
     },
     /// The planner failed without printing a plan.
-    #[error("{planner} crashed ({status}) without printing a plan; end of its stderr: {stderr_tail:?}")]
+    #[error(
+        "{planner} crashed ({status}) without printing a plan; {}",
+        last_words(stderr_tail, stdout_tail)
+    )]
     Crashed {
         /// The planner.
         planner: &'static str,
@@ -80,6 +83,8 @@ pub enum ExternalError {
         status: String,
         /// The last lines of its standard error.
         stderr_tail: String,
+        /// The last lines of its standard output (LPG-td reports its own limits there).
+        stdout_tail: String,
     },
     /// The planner's output could not be read.
     #[error("{planner} printed output that is not a plan: {reason}")]
@@ -103,6 +108,15 @@ pub enum ExternalError {
         /// The planner.
         planner: &'static str,
     },
+}
+
+/// The end of stderr, or of stdout when stderr is empty, for [`ExternalError::Crashed`].
+fn last_words(stderr_tail: &str, stdout_tail: &str) -> String {
+    if stderr_tail.is_empty() {
+        format!("stderr is empty; end of its stdout: {stdout_tail:?}")
+    } else {
+        format!("end of its stderr: {stderr_tail:?}")
+    }
 }
 
 /// One external solve: who, with what, and how to read the result.
@@ -181,6 +195,7 @@ pub(crate) fn solve_external(job: &Job<'_>, problem: &TaskProblem, budget: &Budg
                 planner: job.planner,
                 status: status.map_or_else(|| "killed".to_string(), |s| s.to_string()),
                 stderr_tail: tail(&out.stderr, 10, 1000),
+                stdout_tail: tail(&out.stdout, 5, 500),
             }
             .into()),
         },

@@ -63,7 +63,7 @@ pub(crate) fn or_opt(inst: &PathInstance, route: &mut Vec<u32>) -> bool {
     let mut eps = tolerance(inst.route_cost(route));
     let len = route.len();
     let n = inst.len();
-    let (mut edges, mut into_f, mut into_l) = (Vec::new(), Vec::new(), Vec::new());
+    let mut edges = Vec::new();
     edge_costs(inst, route, &mut edges);
     for seg in 1..=3usize {
         let mut i = 1;
@@ -76,20 +76,19 @@ pub(crate) fn or_opt(inst: &PathInstance, route: &mut Vec<u32>) -> bool {
             }
             let removed = edges[i - 1] + edges[i + seg - 1];
             let bridged = d(inst, p, q);
-            costs_into(inst, route, f, &mut into_f);
-            if seg > 1 {
-                costs_into(inst, route, l, &mut into_l);
-            }
-            let (row_l, row_f) = (&inst.matrix()[l as usize * n..][..n], &inst.matrix()[f as usize * n..][..n]);
+            let (row_l, row_f) = (
+                &inst.matrix()[l as usize * n..][..n],
+                &inst.matrix()[f as usize * n..][..n],
+            );
             let mut found = None;
             for j in (0..len - 1).filter(|&j| j + 1 < i || j >= i + seg) {
-                let b = route[j + 1] as usize;
+                let (a, b) = (route[j], route[j + 1] as usize);
                 let old = removed + edges[j];
-                if bridged + into_f[j] + row_l[b] < old - eps {
+                if bridged + d(inst, a, f) + row_l[b] < old - eps {
                     found = Some((j, false));
                     break;
                 }
-                if seg > 1 && bridged + into_l[j] + row_f[b] + inner_rev < old + inner_fwd - eps {
+                if seg > 1 && bridged + d(inst, a, l) + row_f[b] + inner_rev < old + inner_fwd - eps {
                     found = Some((j, true));
                     break;
                 }

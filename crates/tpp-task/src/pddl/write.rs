@@ -5,7 +5,10 @@
 //! Facts the encoding relies on (measured with LPG-td 1.4 and ENHSP, see `INTEROP.md` section 3):
 //! - A missing move cannot simply leave `path-cost` undefined: LPG-td reads an undefined fluent as 0 and
 //!   plans through walls at no cost, while ENHSP leaves such a move unused. So `move` is guarded by a static
-//!   `(connected ?from ?to)` that is listed only for finite costs; every planner accepts that.
+//!   `(connected ?from ?to)` that is listed only for finite costs; every planner accepts that. When every
+//!   move between the objects exists (the usual case with the closure) the guard is left out: LPG-td keeps
+//!   initial facts in a fixed table of 10000 (`MAX_INITIAL`), which the guard alone overflows at 100
+//!   landmarks.
 //! - ENHSP's optimal modes blow up when every task is its own goal; the default groups a landmark's tasks
 //!   ([`TaskGrouping::PerLandmark`]: one `do-tasks` action and one goal per landmark). [`TaskGrouping::PerTask`]
 //!   gives one `do-task` action and one goal per task instead.
@@ -136,7 +139,12 @@ impl PddlWriter {
             }
         }
         let task_costs = goal_tasks.iter().any(|t| problem.tasks()[t.index()].cost > 0.0);
-        let domain = domain_text(self.options.tasks, task_costs);
+        let guarded = objects.iter().any(|&a| {
+            objects
+                .iter()
+                .any(|&b| a != b && !move_cost(prepared, self.options.moves, a, b).is_finite())
+        });
+        let domain = domain_text(self.options.tasks, task_costs, guarded);
         let mut task = PddlTask {
             domain,
             problem: String::new(),
@@ -145,12 +153,20 @@ impl PddlWriter {
             tasks,
             goal_tasks,
         };
-        task.problem = problem_text(prepared, &task, &objects, &served, task_costs);
+        task.problem = problem_text(prepared, &task, &objects, &served, task_costs, guarded);
         task
     }
 }
 
-fn domain_text(grouping: TaskGrouping, task_costs: bool) -> String {
+/// The cost the encoding offers for the move `a -> b`.
+fn move_cost(prepared: &PreparedProblem<'_>, moves: MoveGraph, a: Node, b: Node) -> f64 {
+    match moves {
+        MoveGraph::Closure => prepared.closure().cost(a, b),
+        MoveGraph::Direct => prepared.problem().cost(a, b),
+    }
+}
+
+fn domain_text(grouping: TaskGrouping, task_costs: bool, guarded: bool) -> String {
     let (types, task_preds, task_fn, action) = match grouping {
         TaskGrouping::PerLandmark => (
             "landmark",
@@ -181,11 +197,19 @@ fn domain_text(grouping: TaskGrouping, task_costs: bool) -> String {
             String::new()
         },
     );
+    let (connected, precondition) = if guarded {
+        (
+            "(connected ?from ?to - landmark) ",
+            "(and (at ?from) (connected ?from ?to))",
+        )
+    } else {
+        ("", "(at ?from)")
+    };
     format!(
         "(define (domain da-tpp)\n (:requirements :typing :fluents)\n (:types {types})\n \
-         (:predicates (at ?l - landmark) (connected ?from ?to - landmark) {task_preds})\n \
+         (:predicates (at ?l - landmark) {connected}{task_preds})\n \
          (:functions (path-cost ?from ?to - landmark) {}(total-cost))\n \
-         (:action move\n  :parameters (?from ?to - landmark)\n  :precondition (and (at ?from) (connected ?from ?to))\n  \
+         (:action move\n  :parameters (?from ?to - landmark)\n  :precondition {precondition}\n  \
          :effect (and (not (at ?from)) (at ?to) (increase (total-cost) (path-cost ?from ?to))))\n{action})\n",
         if task_costs { task_fn } else { "" },
     )
@@ -197,6 +221,7 @@ fn problem_text(
     objects: &[Node],
     served: &[Node],
     task_costs: bool,
+    guarded: bool,
 ) -> String {
     let problem = prepared.problem();
     let name = |n: Node| task.landmarks.pddl(n).unwrap_or("?");
@@ -242,18 +267,13 @@ fn problem_text(
     }
     for &a in objects {
         for &b in objects {
-            let c = match task.options.moves {
-                MoveGraph::Closure => prepared.closure().cost(a, b),
-                MoveGraph::Direct => problem.cost(a, b),
-            };
+            let c = move_cost(prepared, task.options.moves, a, b);
             if a != b && c.is_finite() {
-                let _ = writeln!(
-                    s,
-                    "  (connected {0} {1}) (= (path-cost {0} {1}) {2})",
-                    name(a),
-                    name(b),
-                    num(c)
-                );
+                let (na, nb) = (name(a), name(b));
+                if guarded {
+                    let _ = write!(s, "  (connected {na} {nb})");
+                }
+                let _ = writeln!(s, "  (= (path-cost {na} {nb}) {})", num(c));
             }
         }
     }
@@ -304,9 +324,9 @@ mod tests {
         let p = problem();
         let t = PddlWriter::default().write(&PreparedProblem::new(&p));
         assert!(t.problem.contains("(:objects l-base l-a - landmark)"), "{}", t.problem);
-        assert!(t
-            .problem
-            .contains("(connected l-base l-a) (= (path-cost l-base l-a) 3)"));
+        // Every closed move exists, so there is no `connected` guard.
+        assert!(t.problem.contains("  (= (path-cost l-base l-a) 3)\n"), "{}", t.problem);
+        assert!(!t.problem.contains("connected") && !t.domain.contains("connected"));
         assert!(t.problem.contains("(= (task-cost l-a) 1.5)"));
         assert!(t.problem.contains("(:goal (and (served l-a) (at l-base)))"));
         assert!(t.domain.contains("(increase (total-cost) (task-cost ?l))"));
@@ -328,6 +348,12 @@ mod tests {
             t.problem
         );
         assert!(!t.problem.contains("(connected l-base l-a-2)"));
+        assert!(t
+            .problem
+            .contains("(connected l-base l-a)  (= (path-cost l-base l-a) 1)"));
+        assert!(t
+            .domain
+            .contains(":precondition (and (at ?from) (connected ?from ?to))"));
         assert!(t.problem.contains("(task-at t-a-pick l-a-2)"));
         assert!(t
             .problem
@@ -349,11 +375,25 @@ mod tests {
         .unwrap();
         let t = PddlWriter::default().write(&PreparedProblem::new(&p));
         assert!(t.problem.contains("(at l-robot)"));
-        assert!(t
-            .problem
-            .contains("(connected l-robot l-a) (= (path-cost l-robot l-a) 1)"));
+        assert!(t.problem.contains("(= (path-cost l-robot l-a) 1)"));
         // Only the pending task, which costs nothing, so no task-cost fluent at all.
         assert!(!t.domain.contains("task-cost"));
         assert_eq!(t.goal_tasks, vec![TaskId(0)]);
+    }
+
+    #[test]
+    fn one_way_closure_keeps_the_guard() {
+        let inf = f64::INFINITY;
+        let rows = vec![vec![0.0, 1.0], vec![inf, 0.0]];
+        let names = ["base", "a"].map(String::from).to_vec();
+        let mut p = TaskProblem::new(names, CostMatrix::from_rows(rows).unwrap(), "base").unwrap();
+        p.add_task("a", "pick", 0.0).unwrap();
+        let t = PddlWriter::default().write(&PreparedProblem::new(&p));
+        assert!(t
+            .problem
+            .contains("(connected l-base l-a)  (= (path-cost l-base l-a) 1)"));
+        assert!(!t.problem.contains("(connected l-a l-base)"));
+        assert!(t.domain.contains("(connected ?from ?to)"));
+        assert!(t.problem.contains("(:goal (and (served l-a)))"));
     }
 }

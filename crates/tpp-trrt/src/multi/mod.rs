@@ -1,4 +1,4 @@
-//! [`MultiTree`]: the multi-tree T-RRT* of Wong et al. (DA-TPP's reference [7]): one tree per landmark,
+//! [`MultiTree`]: the multi-tree T-RRT* of Wong et al. (DA-TPP's reference \[7\]): one tree per landmark,
 //! grown together, tracking for every landmark pair the best connection found so far.
 //!
 //! # Algorithm
@@ -47,7 +47,7 @@ use crate::config::{Config, ConfigError, NeighbourRule};
 use crate::cost::segment_cost_below;
 use crate::extend::{sample_uniform, Extender, Extension, GrowingTree};
 use crate::tree::{Tree, VertexId};
-use pairs::{slot, Components, Pair};
+use pairs::{link_value, slot, Components, Pair};
 
 /// Iterations between two pruning refreshes of the pair table inside [`MultiTree::step`].
 const REFRESH_PERIOD: u64 = 256;
@@ -297,19 +297,20 @@ impl MultiTree {
             if limit <= 0.0 || w_b * (p - self.trees[j].tree.point(VertexId::ROOT)).norm() >= limit {
                 continue;
             }
-            let Some((u, c, value)) = self.best_connection(j, p, w_b, limit, space) else {
+            let Some((u, c, _)) = self.best_connection(j, p, w_b, limit, space) else {
                 continue;
             };
-            let link = if i < j {
-                Link { u: v, v: u, cost: c }
+            // The pair cost through the link, summed as every later recomputation sums it.
+            let g_u = self.trees[j].tree.cost(u);
+            let (link, total) = if i < j {
+                (Link { u: v, v: u, cost: c }, link_value(g_v, c, g_u))
             } else {
-                Link { u, v, cost: c }
+                (Link { u, v, cost: c }, link_value(g_u, c, g_v))
             };
             let pair = &mut self.pairs[s];
             let was_connected = pair.best.is_finite();
             pair.links.push(link);
             made += 1;
-            let total = g_v + value;
             if total < pair.best {
                 pair.best = total;
                 pair.best_link = Some(pair.links.len() - 1);
@@ -455,5 +456,58 @@ impl MultiTree {
             }
         }
         dropped
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+    use tpp_geom::{point, Bounds, CostParams, Shape, Space};
+
+    /// Regression: a link's pair cost was summed `g_v + (g_u + c)` when made and `(g_lo + c) + g_hi` when
+    /// recomputed, so a refresh could raise a pair's cost by one ulp. Both now sum in one order.
+    #[test]
+    fn link_costs_are_summed_as_recomputation_sums_them() {
+        let mut space = Space::new(
+            Bounds::new(point(0.0, 0.0), point(20.0, 20.0)),
+            0.3,
+            CostParams::default(),
+        );
+        space.add_obstacle(&Shape::Circle {
+            center: point(10.0, 10.0),
+            radius: 3.0,
+        });
+        let landmarks = [
+            point(2.0, 2.0),
+            point(18.0, 18.0),
+            point(2.0, 18.0),
+            point(18.0, 2.0),
+            point(10.0, 1.0),
+        ];
+        let mut checked = 0;
+        for seed in 0..12 {
+            let mut planner = MultiTree::new(Config::for_space(&space), &landmarks, &space).unwrap();
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            for _ in 0..800 {
+                planner.step(&space, &mut rng);
+                for pair in &planner.pairs {
+                    if pair.best_link.is_none() {
+                        continue;
+                    }
+                    let (lo, hi) = (&planner.trees[pair.lo].tree, &planner.trees[pair.hi].tree);
+                    let mut fresh = pair.clone();
+                    fresh.recompute(|x| lo.cost(x), |x| hi.cost(x), 1.0e9, usize::MAX, false);
+                    if pair.epochs == (lo.cost_epoch(), hi.cost_epoch()) {
+                        // No rewiring since the cached value was made: it must be the recomputed one exactly.
+                        assert_eq!(fresh.best.to_bits(), pair.best.to_bits());
+                        checked += 1;
+                    } else {
+                        assert!(fresh.best <= pair.best);
+                    }
+                }
+            }
+        }
+        assert!(checked > 10, "{checked}");
     }
 }

@@ -86,6 +86,13 @@ pub struct PairPath {
     pub path: Option<PlannedPath>,
 }
 
+/// The cost of a path through a link: `g_lo(u) + c + g_hi(v)`, always summed in this order so that a cost
+/// computed when the link is made equals, bit for bit, the one recomputed later from the same values.
+#[inline]
+pub(crate) fn link_value(g_lo: Real, c: Real, g_hi: Real) -> Real {
+    g_lo + c + g_hi
+}
+
 /// The slot of pair `(i, j)`, `i < j`, in a triangular table that grows by appending when a tree is added.
 #[inline]
 pub(crate) fn slot(i: usize, j: usize) -> usize {
@@ -143,7 +150,7 @@ impl Pair {
         max_links: usize,
         prune: bool,
     ) {
-        let value = |l: &Link| cost_lo(l.u) + l.cost + cost_hi(l.v);
+        let value = |l: &Link| link_value(cost_lo(l.u), l.cost, cost_hi(l.v));
         let best = self.links.iter().map(value).fold(Real::INFINITY, Real::min);
         if prune && best.is_finite() {
             let limit = keep_factor * best;

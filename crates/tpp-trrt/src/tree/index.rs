@@ -177,8 +177,10 @@ impl PointIndex {
         out.truncate(k);
     }
 
-    /// Bytes held by the R-tree nodes: every node allocates `MAX_SIZE + 1` slots (rstar's policy), counted by
-    /// walking the tree. Excludes allocator headers.
+    /// Bytes held by the R-tree nodes, counted by walking the tree at `MAX_SIZE + 1` slots per node: a lower
+    /// bound, since rstar allocates new nodes that way but nodes made by a split start from `Vec::split_off`
+    /// and grow by doubling (the counting allocator of `benches/growth.rs` measures the truth, about 10 bytes
+    /// per vertex more). Excludes allocator headers.
     pub(crate) fn memory_bytes(&self) -> usize {
         fn nodes(children: &[RTreeNode<Entry>]) -> usize {
             children

@@ -23,6 +23,7 @@
 //! [`Tree::validate`] checks every structural and cost invariant (after parry's `assert_well_formed`).
 
 mod index;
+mod queries;
 pub(crate) mod validate;
 
 pub use validate::TreeDefect;
@@ -368,6 +369,25 @@ impl Tree {
         Ok(())
     }
 
+    /// [`Tree::reparent`] for a strict improvement, `cost(parent) + edge_cost < cost(v)`, as RRT^X repair in
+    /// `tpp-dynamic` makes them: then `parent` cannot descend from `v` (every descendant costs at least as
+    /// much as `v`, edge costs being positive, and floating-point addition of a positive number never
+    /// decreases), so no walk up the tree is needed. Anything else goes through [`Tree::reparent`].
+    pub fn reparent_improving(&mut self, v: VertexId, parent: VertexId, edge_cost: Real) -> Result<(), TreeError> {
+        let improving = self.contains(v)
+            && self.contains(parent)
+            && v != VertexId::ROOT
+            && self.is_valid(v)
+            && self.is_valid(parent)
+            && edge_cost > 0.0
+            && self.costs[parent.index()] + edge_cost < self.costs[v.index()];
+        if !improving {
+            return self.reparent(v, parent, edge_cost);
+        }
+        self.reparent_unchecked(v, parent, edge_cost);
+        Ok(())
+    }
+
     /// [`Tree::reparent`] for growth, where `parent` is known not to descend from `v` (RRT* rewiring to a new
     /// vertex whose cost is below `v`'s).
     pub(crate) fn reparent_unchecked(&mut self, v: VertexId, parent: VertexId, edge_cost: Real) {
@@ -489,66 +509,8 @@ impl Tree {
         }
     }
 
-    /// The valid vertex nearest to `q` (exact distance, ties by id).
-    pub fn nearest(&self, q: Point) -> Option<Neighbour> {
-        let pts = &self.points;
-        self.index.nearest(q, |i| pts[i as usize]).map(|(i, d)| Neighbour {
-            id: VertexId(i),
-            distance: d,
-        })
-    }
-
-    /// A valid vertex nearest to `q` up to the index's single-precision rounding (deterministic; for
-    /// steering, where a micrometre does not matter).
-    pub(crate) fn nearest_approx(&self, q: Point) -> Option<VertexId> {
-        self.index.nearest_approx(q).map(VertexId)
-    }
-
-    /// The valid vertices within distance `radius` of `q` (closed ball), sorted by distance then id, into `out`
-    /// (cleared first).
-    pub fn within(&self, q: Point, radius: Real, out: &mut Vec<Neighbour>) {
-        let mut raw = Vec::new();
-        let pts = &self.points;
-        self.index.within(q, radius, |i| pts[i as usize], &mut raw);
-        raw.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        out.clear();
-        out.extend(raw.into_iter().map(|(d, i)| Neighbour {
-            id: VertexId(i),
-            distance: d,
-        }));
-    }
-
-    /// The ball query of growth: (distance, id) of valid vertices within exact distance `radius` of `q`,
-    /// appended in index order; the distances are single-precision ones, within [`Tree::query_slack`] of the
-    /// exact ones, and vertices within that slack of the sphere may be left out.
-    pub(crate) fn within_approx(&self, q: Point, radius: Real, out: &mut Vec<(Real, u32)>) {
-        self.index.within_approx(q, radius, out);
-    }
-
-    /// A bound on `|approximate - exact|` for the approximate queries around `q` up to distance `d`.
-    pub(crate) fn query_slack(&self, q: Point, d: Real) -> Real {
-        self.index.slack(q, d)
-    }
-
-    /// The `k` valid vertices nearest to `q`, sorted by distance then id, into `out` (cleared first).
-    pub fn k_nearest(&self, q: Point, k: usize, out: &mut Vec<Neighbour>) {
-        let mut raw = Vec::new();
-        self.k_nearest_raw(q, k, &mut raw);
-        out.clear();
-        out.extend(raw.into_iter().map(|(d, i)| Neighbour {
-            id: VertexId(i),
-            distance: d,
-        }));
-    }
-
-    /// [`Tree::k_nearest`] as (distance, id) pairs.
-    pub(crate) fn k_nearest_raw(&self, q: Point, k: usize, out: &mut Vec<(Real, u32)>) {
-        let pts = &self.points;
-        self.index.k_nearest(q, k, |i| pts[i as usize], out);
-    }
-
-    /// Bytes held by the tree: the arena's capacity, the validity bits, the R-tree nodes (counted by walking
-    /// them; `docs/PERFORMANCE.md` checks the total against an allocation counter) and scratch space.
+    /// Bytes held by the tree, estimated: the arena's capacity, the validity bits, the R-tree nodes (a lower
+    /// bound, see `docs/PERFORMANCE.md` for the figure of an allocation counter) and scratch space.
     pub fn memory_bytes(&self) -> usize {
         self.points.capacity() * std::mem::size_of::<Point>()
             + (self.costs.capacity() + self.edge_costs.capacity()) * std::mem::size_of::<Real>()
