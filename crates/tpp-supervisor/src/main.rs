@@ -12,9 +12,18 @@ fn main() -> ExitCode {
         Ok(cli) => cli,
         Err(e) => {
             // Help and version requests are successes; everything else clap rejects is bad input.
-            let code = if e.use_stderr() { 2 } else { 0 };
-            let _ = e.print();
-            return ExitCode::from(code);
+            if !e.use_stderr() {
+                let _ = e.print();
+                return ExitCode::SUCCESS;
+            }
+            // One sentence on stderr, as for every other error: clap's first line, without its usage block.
+            let text = e.render().to_string();
+            let first = text.lines().next().unwrap_or("bad command line");
+            eprintln!(
+                "da-tpp: {}; see da-tpp --help",
+                first.trim_start_matches("error: ").trim_end_matches('.')
+            );
+            return ExitCode::from(2);
         }
     };
     match tpp_supervisor::cli::run(cli) {
