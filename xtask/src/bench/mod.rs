@@ -61,10 +61,48 @@ pub struct BenchArgs {
     /// Output root (a fresh folder is made inside it).
     #[arg(long, default_value = "target/bench")]
     pub out: PathBuf,
+    /// Redraw Fig. 3 and Fig. 4 of an earlier run's folder from its `trials.json` and `fig4-anytime.csv`,
+    /// running nothing.
+    #[arg(long, value_name = "DIR")]
+    pub replot: Option<PathBuf>,
+}
+
+/// Redraws the figures of the run in `dir` from its recorded trials and anytime samples.
+fn replot(dir: &std::path::Path) -> Result<()> {
+    let read = |name: &str| std::fs::read_to_string(dir.join(name)).with_context(|| format!("reading {name}"));
+    let trials: Vec<report::Trial> = serde_json::from_str(&read("trials.json")?).context("parsing trials.json")?;
+    let (fig3a, fig3b) = figures::fig3(&trials);
+    std::fs::write(dir.join("fig3a-time.svg"), fig3a)?;
+    std::fs::write(dir.join("fig3b-cost.svg"), fig3b)?;
+    let mut samples = Vec::new();
+    for (k, line) in read("fig4-anytime.csv")?.lines().enumerate().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        let bad = || {
+            anyhow::anyhow!(
+                "fig4-anytime.csv line {}: expected t_s,iterations,cost,order_changed",
+                k + 1
+            )
+        };
+        if f.len() != 4 {
+            return Err(bad());
+        }
+        samples.push(figures::AnytimeSample {
+            t: f[0].parse().map_err(|_| bad())?,
+            iterations: f[1].parse().map_err(|_| bad())?,
+            cost: f[2].parse().map_err(|_| bad())?,
+            order_changed: f[3].parse().map_err(|_| bad())?,
+        });
+    }
+    std::fs::write(dir.join("fig4-anytime.svg"), figures::fig4(&samples))?;
+    println!("{}", dir.display());
+    Ok(())
 }
 
 /// Runs `cargo xtask bench`.
 pub fn run(args: &BenchArgs) -> Result<()> {
+    if let Some(dir) = &args.replot {
+        return replot(dir);
+    }
     for k in &args.kinds {
         if k != "cluttered" && k != "structured" {
             bail!("--kinds takes cluttered and structured, not {k:?}");

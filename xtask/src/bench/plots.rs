@@ -60,10 +60,40 @@ impl Axis {
             let (a, b) = (self.lo.log10().round() as i32, self.hi.log10().round() as i32);
             (a..=b).map(|e| 10f64.powi(e)).collect()
         } else {
-            (0..=5)
-                .map(|k| self.lo + (self.hi - self.lo) * k as f64 / 5.0)
-                .collect()
+            let step = nice_step((self.hi - self.lo) / 5.0);
+            let first = (self.lo / step).ceil() as i64;
+            let last = (self.hi / step).floor() as i64;
+            (first..=last).map(|k| k as f64 * step).collect()
         }
+    }
+}
+
+/// The 1, 2 or 5 times a power of ten nearest to `raw` (a tick step that reads well).
+fn nice_step(raw: f64) -> f64 {
+    if !(raw.is_finite() && raw > 0.0) {
+        return 1.0;
+    }
+    let p = 10f64.powf(raw.log10().floor());
+    let m = raw / p;
+    p * if m <= 1.5 {
+        1.0
+    } else if m <= 3.0 {
+        2.0
+    } else if m <= 7.0 {
+        5.0
+    } else {
+        10.0
+    }
+}
+
+/// A tick label: whole numbers without decimals, small ones with the few decimals they need.
+fn tick_label(t: f64) -> String {
+    if t != 0.0 && (t.abs() >= 1e6 || t.abs() < 1e-3) {
+        format!("{t:.0e}")
+    } else if t.fract() == 0.0 {
+        format!("{t:.0}")
+    } else {
+        format!("{t:.3}").trim_end_matches('0').trim_end_matches('.').to_owned()
     }
 }
 
@@ -92,11 +122,7 @@ fn frame(out: &mut String, title: &str, y_label: &str, axis: &Axis) {
             r##"<line x1="{LEFT}" x2="{}" y1="{y:.1}" y2="{y:.1}" stroke="#dddddd"/>"##,
             W - RIGHT
         );
-        let label = if t.abs() >= 1000.0 || (t != 0.0 && t.abs() < 0.01) {
-            format!("{t:.0e}")
-        } else {
-            format!("{t:.3}").trim_end_matches('0').trim_end_matches('.').to_owned()
-        };
+        let label = tick_label(t);
         let _ = write!(
             out,
             r#"<text x="{}" y="{:.1}" text-anchor="end">{}</text>"#,
@@ -249,6 +275,22 @@ pub fn step_line(title: &str, x_label: &str, y_label: &str, points: &[(f64, f64)
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn ticks_are_round_numbers() {
+        assert_eq!(nice_step(0.37), 0.5);
+        assert_eq!(nice_step(1700.0), 2000.0);
+        assert_eq!(nice_step(1.0), 1.0);
+        let axis = Axis {
+            lo: 364.1,
+            hi: 480.7,
+            log: false,
+        };
+        assert_eq!(axis.ticks(), vec![380.0, 400.0, 420.0, 440.0, 460.0, 480.0]);
+        assert_eq!(tick_label(12500.0), "12500");
+        assert_eq!(tick_label(0.25), "0.25");
+        assert_eq!(tick_label(0.0001), "1e-4");
+    }
 
     #[test]
     fn charts_are_well_formed_svg() {
