@@ -2,6 +2,9 @@
 //! median latency of one repair (as in `benches/repair.rs`, timed here with the clock over 15 runs) and the
 //! median time a fresh T-RRT* (tpp-trrt, three seeds) needs in the space with the obstacle to reach the
 //! repaired root-to-goal cost, capped at `TPP_SCRATCH_CAP_S` seconds (default 60). Prints a Markdown table.
+//! The early-stop column times `Rrtx::apply_toward` the same way, the robot on the current path 25% of its
+//! length from the goal (upstream of the obstacle), reconnecting within the repair radius; its ratio is
+//! against the same from-scratch time (the robot's cost it gives equals the exhaustive repair's).
 //!
 //! `TPP_BENCH_SIZES` (comma-separated vertex counts, default `5000,20000,100000`), `TPP_BENCH_OBSTACLES`
 //! (metres, default `1,5,20`) and `TPP_REPAIR_RUNS` (default 15) select the cases. Run with `cargo bench -p tpp-dynamic --bench from_scratch`.
@@ -12,7 +15,8 @@ mod setup;
 use std::time::{Duration, Instant};
 
 use rand::SeedableRng;
-use setup::{median, obstacle_across, scenario, trrt_config, with_obstacle, OBSTACLES, SIZES};
+use setup::{median, obstacle_across, robot_on_path, scenario, trrt_config, with_obstacle, OBSTACLES, SIZES};
+use tpp_dynamic::RobotTarget;
 use tpp_geom::Real;
 use tpp_trrt::{ChaCha8Rng, TrrtStar};
 
@@ -31,8 +35,8 @@ fn main() {
     let sizes: Vec<usize> = list("TPP_BENCH_SIZES", &SIZES);
     let obstacles: Vec<Real> = list("TPP_BENCH_OBSTACLES", &OBSTACLES);
     let cap = Duration::from_secs_f64(list("TPP_SCRATCH_CAP_S", &[60.0])[0]);
-    println!("| vertices | obstacle | repair median | orphans | popped | cost before | repaired cost | scratch median | scratch reached | ratio |");
-    println!("|---|---|---|---|---|---|---|---|---|---|");
+    println!("| vertices | obstacle | repair median | orphans | popped | cost before | repaired cost | scratch median | scratch reached | ratio | early-stop median | early popped | early ratio |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for &n in &sizes {
         let s = scenario(n);
         eprintln!(
@@ -63,6 +67,22 @@ fn main() {
                 repaired = tree.cost(s.goal_vertex);
             }
             let repair = median(&mut times);
+            let target = RobotTarget {
+                point: robot_on_path(&s, 0.25),
+                radius: s.rrtx.radius(),
+            };
+            let mut early_times = Vec::new();
+            let mut early_popped = 0;
+            for _ in 0..list("TPP_REPAIR_RUNS", &[15usize])[0] {
+                let (mut tree, mut rrtx) = (s.tree.clone(), s.rrtx.clone());
+                let t0 = Instant::now();
+                early_popped = rrtx
+                    .apply_toward(&mut tree, &fast, std::slice::from_ref(&change), &target)
+                    .expect("in sync")
+                    .popped;
+                early_times.push(t0.elapsed().as_secs_f64());
+            }
+            let early = median(&mut early_times);
             let config = trrt_config(&space);
             let mut scratch = Vec::new();
             let mut reached = 0;
@@ -84,7 +104,7 @@ fn main() {
             }
             let scratch_median = median(&mut scratch);
             println!(
-                "| {} | {size} m | {:.3} ms | {} | {} | {before:.2} | {repaired:.2} | {}{:.3} s | {reached}/3 | {}{:.0}x |",
+                "| {} | {size} m | {:.3} ms | {} | {} | {before:.2} | {repaired:.2} | {}{:.3} s | {reached}/3 | {}{:.0}x | {:.3} ms | {early_popped} | {}{:.0}x |",
                 s.tree.len(),
                 repair * 1e3,
                 stats.orphans,
@@ -92,7 +112,10 @@ fn main() {
                 if reached < 2 { ">= " } else { "" },
                 scratch_median,
                 if reached < 2 { ">= " } else { "" },
-                scratch_median / repair
+                scratch_median / repair,
+                early * 1e3,
+                if reached < 2 { ">= " } else { "" },
+                scratch_median / early
             );
         }
     }

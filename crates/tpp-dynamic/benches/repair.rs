@@ -5,6 +5,11 @@
 //! which patches the field, is the caller's cost, measured separately as `space_update`).
 //!
 //! Each iteration asserts the answer: the goal's repaired cost is finite, never below the old one.
+//!
+//! `repair_toward` times the same repairs with RRT^X's robot-targeted early stop (`Rrtx::apply_toward`), the
+//! robot on the current path 25% of its length from the goal (upstream of the obstacle, which sits at the
+//! middle), reconnecting within the repair radius. Before timing, one run checks that the robot's
+//! connection cost equals the exhaustive repair's (relative 1e-9).
 
 // `criterion_group!` defines a public function that cannot carry a doc comment.
 #![allow(missing_docs)]
@@ -15,7 +20,8 @@ mod setup;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BatchSize, BenchmarkId, Criterion, SamplingMode};
-use setup::{obstacle_across, scenario, with_obstacle, OBSTACLES, SIZES};
+use setup::{obstacle_across, robot_on_path, scenario, with_obstacle, OBSTACLES, SIZES};
+use tpp_dynamic::{connect_point, RobotTarget};
 
 fn repair(c: &mut Criterion) {
     let mut group = c.benchmark_group("repair");
@@ -55,6 +61,50 @@ fn repair(c: &mut Criterion) {
                                 after.is_finite() && after >= before,
                                 "a new obstacle never lowers a cost"
                             );
+                            (tree, rrtx, stats)
+                        },
+                        BatchSize::PerIteration,
+                    )
+                },
+            );
+            let target = RobotTarget {
+                point: robot_on_path(&s, 0.25),
+                radius: s.rrtx.radius(),
+            };
+            let (mut tree, mut rrtx) = (s.tree.clone(), s.rrtx.clone());
+            let full = rrtx
+                .apply(&mut tree, &fast, std::slice::from_ref(&change))
+                .expect("in sync");
+            let exhaustive = connect_point(&tree, target.point, target.radius, &fast).map(|c| c.cost);
+            let (mut tree, mut rrtx) = (s.tree.clone(), s.rrtx.clone());
+            let stats = rrtx
+                .apply_toward(&mut tree, &fast, std::slice::from_ref(&change), &target)
+                .expect("in sync");
+            let early = connect_point(&tree, target.point, target.radius, &fast).map(|c| c.cost);
+            assert!(
+                match (exhaustive, early) {
+                    (Some(a), Some(b)) => (a - b).abs() <= 1e-9 * a.abs().max(1.0),
+                    (a, b) => a == b,
+                },
+                "the early stop changed the robot's cost: {early:?} vs {exhaustive:?}"
+            );
+            eprintln!(
+                "{}k/{size}m: exhaustive popped {}; toward the robot popped {} (left queued {}), robot cost {early:?}",
+                n / 1000,
+                full.popped,
+                stats.popped,
+                rrtx.queued()
+            );
+            group.bench_with_input(
+                BenchmarkId::new(format!("toward/{}k", n / 1000), format!("{size}m")),
+                &size,
+                |b, _| {
+                    b.iter_batched(
+                        || (s.tree.clone(), s.rrtx.clone()),
+                        |(mut tree, mut rrtx)| {
+                            let stats = rrtx
+                                .apply_toward(&mut tree, &fast, std::slice::from_ref(&change), &target)
+                                .expect("in sync");
                             (tree, rrtx, stats)
                         },
                         BatchSize::PerIteration,

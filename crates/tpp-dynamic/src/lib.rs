@@ -9,7 +9,9 @@
 //!   `tpp-trrt` pays nothing for it). [`Rrtx::apply`] takes obstacle additions and removals
 //!   ([`ObstacleChange`]): finds the vertices and edges they touch (a region query of the tree's R-tree, then
 //!   exact segment tests), invalidates, orphans descendants (`propagate_descendants`), and runs the queue of
-//!   inconsistent vertices (`reduce_inconsistency`, `update_lmc`, `rewire_neighbors`) until it is empty.
+//!   inconsistent vertices (`reduce_inconsistency`, `update_lmc`, `rewire_neighbors`) until it is empty;
+//!   [`Rrtx::apply_toward`] stops once a robot's connection cost is final (RRT^X's early stop, what
+//!   [`LocalCorrector`] uses), leaving the rest queued for later.
 //!   Because `c = 1/delta^2`, an obstacle also raises the cost of edges it does not block: those are
 //!   re-costed from the space's influence region and repaired too.
 //! - [`LocalCorrector`]: the paper's local path correction (IV-A): `T_new` rooted at the goal of a move,
@@ -89,4 +91,4 @@ pub use local::{Correction, CorrectionOutcome, LocalCorrector};
 pub use reconnect::{
     connect_point, connection_path, polyline_cost, project_onto, remaining_cost, remaining_path, Connection,
 };
-pub use rrtx::{add_obstacle, remove_obstacle, ChangeKind, ObstacleChange, RepairStats, Rrtx, RrtxDefect};
+pub use rrtx::{add_obstacle, remove_obstacle, ChangeKind, ObstacleChange, RepairStats, RobotTarget, Rrtx, RrtxDefect};

@@ -15,6 +15,12 @@
 //! (invalidate, orphan, cascade: [`Rrtx::apply`]) and the robot is reconnected to its neighbouring vertices
 //! (R-doubling, [`crate::reconnect`]), giving the corrected path.
 //!
+//! By default the repair stops as soon as the robot's connection cost is final (RRT^X's early stop,
+//! [`Rrtx::apply_toward`]): the vertices the robot does not need stay queued, and the reduction goes on,
+//! again only as far as the robot needs, at the next repair or reconnection (the robot moved).
+//! [`LocalCorrector::finish`] empties the queue; [`LocalCorrector::set_early_stop`] turns the early stop
+//! off (every repair then runs the queue until it is empty).
+//!
 //! Comparing the corrected cost with `(1 + eta_d) c_p'` (eq. 3) is the supervisor's job;
 //! [`crate::remaining_cost`] gives `c_p'`.
 //!
@@ -31,7 +37,7 @@ use crate::config::RrtxConfig;
 use crate::defaults::MIN_SEPARATION;
 use crate::error::DynamicError;
 use crate::reconnect::{connect_point, connection_path, polyline_cost, remaining_path};
-use crate::rrtx::{ObstacleChange, Rrtx, RrtxDefect};
+use crate::rrtx::{ObstacleChange, RobotTarget, Rrtx, RrtxDefect};
 
 /// What a correction step did.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -84,6 +90,7 @@ pub struct LocalCorrector {
     pending: Vec<ObstacleChange>,
     path: Vec<Point>,
     target: Option<VertexId>,
+    early_stop: bool,
 }
 
 /// Copies the valid vertices of `source` into `tree` (merging points closer than [`MIN_SEPARATION`] to an
@@ -191,6 +198,7 @@ impl LocalCorrector {
             pending: Vec::new(),
             path: Vec::new(),
             target: None,
+            early_stop: true,
         })
     }
 
@@ -234,6 +242,23 @@ impl LocalCorrector {
         &self.path
     }
 
+    /// Whether repairs stop once the robot's connection cost is final (the default; see the module docs).
+    pub fn early_stop(&self) -> bool {
+        self.early_stop
+    }
+
+    /// Turns the early stop on or off; turning it off does not finish what an earlier repair left queued
+    /// ([`LocalCorrector::finish`] does).
+    pub fn set_early_stop(&mut self, on: bool) {
+        self.early_stop = on;
+    }
+
+    /// Runs the repair queue until it is empty: afterwards every vertex of `T_new` has its exact cost
+    /// (pending changes are not applied). `space` must be the one of the last repair.
+    pub fn finish(&mut self, space: &impl CostSpace) {
+        self.rrtx.reduce_inconsistency(&mut self.tree, space);
+    }
+
     /// The radius the robot's reconnection starts from: RRT^X's `max(r, d(q_rob, old target))`.
     fn start_radius(&self, q_rob: Point) -> Real {
         let to_target = self.target.map_or(0.0, |t| (self.tree.point(t) - q_rob).norm());
@@ -243,11 +268,24 @@ impl LocalCorrector {
     /// Connects the robot at `q_rob` to `T_new` and makes that the current path (at the start of the move
     /// `q_rob` is the start landmark, a vertex, so this is the tree path). Pending changes are not applied.
     pub fn current_path(&mut self, q_rob: Point, space: &impl CostSpace) -> Correction {
-        self.reconnect(q_rob, space, CorrectionOutcome::Unchanged)
+        self.reconnect(q_rob, space, CorrectionOutcome::Unchanged, true)
     }
 
-    fn reconnect(&mut self, q_rob: Point, space: &impl CostSpace, outcome: CorrectionOutcome) -> Correction {
-        match connect_point(&self.tree, q_rob, self.start_radius(q_rob), space) {
+    /// Connects the robot; `reduce` first runs what an early-stopped repair left, as far as `q_rob` needs.
+    fn reconnect(
+        &mut self,
+        q_rob: Point,
+        space: &impl CostSpace,
+        outcome: CorrectionOutcome,
+        reduce: bool,
+    ) -> Correction {
+        let radius = self.start_radius(q_rob);
+        if reduce && self.rrtx.queued() > 0 {
+            // What an early-stopped repair left, as far as this robot position needs it.
+            let target = RobotTarget { point: q_rob, radius };
+            self.rrtx.reduce_toward(&mut self.tree, space, &target);
+        }
+        match connect_point(&self.tree, q_rob, radius, space) {
             Some(c) => {
                 self.path = connection_path(&self.tree, q_rob, &c);
                 self.target = Some(c.vertex);
@@ -286,13 +324,22 @@ impl LocalCorrector {
                 cost,
             });
         }
-        self.rrtx.apply(&mut self.tree, space, &self.pending)?;
+        if self.early_stop {
+            let target = RobotTarget {
+                point: q_rob,
+                radius: self.start_radius(q_rob),
+            };
+            self.rrtx.apply_toward(&mut self.tree, space, &self.pending, &target)?;
+        } else {
+            self.rrtx.apply(&mut self.tree, space, &self.pending)?;
+        }
         self.pending.clear();
-        Ok(self.reconnect(q_rob, space, CorrectionOutcome::Repaired))
+        // The repair just reduced as far as this position needs.
+        Ok(self.reconnect(q_rob, space, CorrectionOutcome::Repaired, false))
     }
 
-    /// Checks `T_new` and its repair state against `space` ([`Rrtx::validate`]); valid only while no change
-    /// is pending.
+    /// Checks `T_new` and its repair state against `space` ([`Rrtx::validate`], which accepts what an early
+    /// stop leaves queued); valid only while no change is pending.
     pub fn validate(&self, space: &impl CostSpace) -> Result<(), RrtxDefect> {
         self.rrtx.validate(&self.tree, space)
     }

@@ -105,6 +105,28 @@ impl Queue {
         None
     }
 
+    /// The smallest key in the queue, dropping stale entries from the top; `None` when it is empty.
+    pub(crate) fn peek_key(&mut self) -> Option<Key> {
+        while let Some(e) = self.heap.peek() {
+            let i = e.id as usize;
+            if self.queued[i] && self.version[i] == e.version {
+                return Some(e.key);
+            }
+            self.heap.pop();
+        }
+        None
+    }
+
+    /// The key `id` is queued under, `None` when it is not queued.
+    pub(crate) fn key_of(&self, id: u32) -> Option<Key> {
+        self.queued[id as usize].then(|| self.key[id as usize])
+    }
+
+    /// True when `id` is queued.
+    pub(crate) fn contains(&self, id: u32) -> bool {
+        self.queued[id as usize]
+    }
+
     /// Takes `id` out of the queue if it is there.
     pub(crate) fn remove(&mut self, id: u32) {
         let i = id as usize;
@@ -113,12 +135,6 @@ impl Queue {
             self.version[i] = self.version[i].wrapping_add(1);
             self.live -= 1;
         }
-    }
-
-    /// True when `id` is queued.
-    #[cfg(test)]
-    pub(crate) fn contains(&self, id: u32) -> bool {
-        self.queued[id as usize]
     }
 
     /// Number of queued vertices.

@@ -60,7 +60,12 @@ fn n0_of(multi: &MultiTree, a: LandmarkIndex, b: LandmarkIndex, t_new: &Tree) ->
     out
 }
 
+/// `lc` validates as it is (maybe with an early stop's queue left), and once its queue is run to the end its
+/// costs are Dijkstra's.
 fn check_tree(lc: &LocalCorrector, n0: &BTreeSet<(u32, u32)>, space: &impl CostSpace) {
+    lc.validate(space).unwrap();
+    let mut lc = lc.clone();
+    lc.finish(space);
     lc.validate(space).unwrap();
     let edges = expected_edges(lc.tree(), lc.rrtx().radius(), n0);
     let mine: BTreeSet<(u32, u32)> = lc.rrtx().edges().map(|(a, b)| (a.0, b.0)).collect();

@@ -107,6 +107,22 @@ pub fn current_path(s: &Scenario) -> Vec<Point> {
     points
 }
 
+/// The point at fraction `t` of the arc length of the current path, from the goal (the root-far end): with
+/// `t < 0.5` upstream of [`obstacle_across`], so the robot's own path runs through the obstacle.
+pub fn robot_on_path(s: &Scenario, t: Real) -> Point {
+    let path = current_path(s);
+    let total: Real = path.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
+    let mut left = t * total;
+    for w in path.windows(2) {
+        let l = (w[1] - w[0]).norm();
+        if left <= l {
+            return w[0] + (w[1] - w[0]) * (left / l.max(1e-12));
+        }
+        left -= l;
+    }
+    path[path.len() - 1]
+}
+
 /// A square of side `size` centred at the arc-length midpoint of the current path.
 pub fn obstacle_across(s: &Scenario, size: Real) -> Shape {
     let path = current_path(s);

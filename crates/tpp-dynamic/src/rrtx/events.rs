@@ -22,7 +22,8 @@
 //!
 //! Vertices inside a new obstacle are invalidated (never parents again, out of the tree's index); those
 //! freed by a removal are revalidated and look for a parent. Then `reduce_inconsistency` runs until the
-//! queue is empty.
+//! queue is empty ([`Rrtx::apply`]), or until the robot's connection cost is final ([`Rrtx::apply_toward`],
+//! `target.rs`).
 //!
 //! Additions only lower clearance (the exact clearance is a minimum over obstacles, and the field is patched
 //! with the same minimum), removals only raise it; a batch mixing both is handled without relying on that.
@@ -30,7 +31,7 @@
 use tpp_geom::{CostSpace, ObstacleId, PlacedShape, Point, Real, Shape, Space};
 use tpp_trrt::{Tree, VertexId};
 
-use super::{RepairStats, Rrtx, UPDATE};
+use super::{RepairStats, RobotTarget, Rrtx, UPDATE};
 use crate::error::DynamicError;
 use crate::graph::{STALE, UNKNOWN};
 
@@ -101,6 +102,23 @@ struct Changed {
     region: (Point, Point),
 }
 
+/// The tree's cost of every vertex below the tree edges `updates` will raise (NaN elsewhere), by id.
+fn subtree_costs(tree: &Tree, updates: &[(VertexId, Real)]) -> Vec<Real> {
+    let mut out = vec![Real::NAN; tree.len()];
+    let mut stack: Vec<VertexId> = updates
+        .iter()
+        .filter(|&&(c, new)| tree.parent(c).is_some() && new > tree.edge_cost(c))
+        .map(|&(c, _)| c)
+        .collect();
+    while let Some(x) = stack.pop() {
+        if out[x.index()].is_nan() {
+            out[x.index()] = tree.cost(x);
+            stack.extend(tree.children(x));
+        }
+    }
+    out
+}
+
 /// True when the bounding box of segment `a`-`b` meets the box `(lo, hi)`.
 #[inline]
 fn segment_meets_box(a: Point, b: Point, (lo, hi): (Point, Point)) -> bool {
@@ -129,9 +147,41 @@ impl Rrtx {
         space: &impl CostSpace,
         changes: &[ObstacleChange],
     ) -> Result<RepairStats, DynamicError> {
+        self.apply_with(tree, space, changes, None)
+    }
+
+    /// [`Rrtx::apply`] with the robot-targeted early stop ([`Rrtx::reduce_toward`]): afterwards the robot's
+    /// connection cost within `target.radius` is the one [`Rrtx::apply`] gives, and vertices the robot does
+    /// not need may stay queued ([`Rrtx::queued`]) until a later reduction. With no change it still runs the
+    /// early-stopped reduction (finishing what a previous call left, as far as the robot needs).
+    pub fn apply_toward(
+        &mut self,
+        tree: &mut Tree,
+        space: &impl CostSpace,
+        changes: &[ObstacleChange],
+        target: &RobotTarget,
+    ) -> Result<RepairStats, DynamicError> {
+        self.apply_with(tree, space, changes, Some(target))
+    }
+
+    fn apply_with(
+        &mut self,
+        tree: &mut Tree,
+        space: &impl CostSpace,
+        changes: &[ObstacleChange],
+        target: Option<&RobotTarget>,
+    ) -> Result<RepairStats, DynamicError> {
         self.check_sync(tree)?;
         self.stats = RepairStats::default();
+        // The smallest key before the changes: every vertex whose cost is wrong now has a correct cost at
+        // least this (`target.rs`).
+        let k_old = self.queue.peek_key().map_or(Real::INFINITY, |k| k.0);
+        self.low_keys = target.is_some();
         if changes.is_empty() {
+            if let Some(t) = target {
+                self.reduce_toward(tree, space, t);
+            }
+            self.low_keys = false;
             return Ok(self.stats);
         }
         let rr = space.robot_radius();
@@ -210,6 +260,14 @@ impl Rrtx {
         }
         self.stats.invalidated = newly_invalid.len();
 
+        // With the early stop and additions only, raised vertices are queued under a lower bound of their
+        // final cost instead of looking for a parent at once: costs before the change, taken here.
+        let bound_keys = target.is_some() && tighten && self.config.epsilon == 0.0;
+        let old_costs = if bound_keys {
+            subtree_costs(tree, &updates)
+        } else {
+            Vec::new()
+        };
         let mut raised = Vec::new();
         for (c, new) in updates {
             let old = tree.edge_cost(c);
@@ -224,7 +282,24 @@ impl Rrtx {
                 }
             }
         }
-        self.commit_raises(tree, raised);
+        let raised = self.commit_raises(tree, raised);
+        if bound_keys {
+            // Final costs only rise with additions, and were at least `min(old cost, k_old)` before
+            // (`target.rs`): a key no higher than the vertex's final cost.
+            for v in raised {
+                let i = v.index();
+                let lower = old_costs[i].min(k_old);
+                debug_assert!(!old_costs[i].is_nan(), "every raised vertex is below a raised edge");
+                self.push_key(v.0, (lower.min(self.g[i]).min(tree.cost(v)), self.g[i]));
+            }
+        } else if target.is_some() {
+            // The early stop needs every queued key to bound what its vertex can reach (`target.rs`): a
+            // raised vertex looks for its best parent now instead of when popped.
+            for v in raised {
+                self.update_lmc(tree, v, space);
+                self.push(tree, v.0);
+            }
+        }
 
         if !freed.is_empty() {
             self.invalid.retain(|w| !freed.contains(w));
@@ -250,7 +325,11 @@ impl Rrtx {
             }
         }
 
-        self.reduce_inconsistency(tree, space);
+        match target {
+            Some(t) => self.reduce_toward(tree, space, t),
+            None => self.reduce_inconsistency(tree, space),
+        }
+        self.low_keys = false;
         Ok(self.stats)
     }
 
@@ -259,26 +338,38 @@ impl Rrtx {
     /// `epsilon`. A rise may be committed without telling the neighbours (what they rely on,
     /// `cost(u) <= cost(v) + d(v, u)`, only gets weaker), and committing it means any later fall below the
     /// new `g` is propagated by `rewire_neighbors`, even a fall to a value still above the old one that a
-    /// neighbour had already compared against.
-    fn commit_raises(&mut self, tree: &Tree, mut stack: Vec<VertexId>) {
+    /// neighbour had already compared against. Returns the vertices queued for `update_lmc`.
+    fn commit_raises(&mut self, tree: &Tree, mut stack: Vec<VertexId>) -> Vec<VertexId> {
         let eps = self.config.epsilon;
         self.marks.clear();
+        let mut queued = Vec::new();
         while let Some(x) = stack.pop() {
             let i = x.index();
             let lmc = tree.cost(x);
-            // Costs are never NaN: an infinite cost over an infinite `g` is no rise.
-            if !self.marks.insert(x.0) || lmc <= self.g[i] {
+            if !self.marks.insert(x.0) {
                 continue;
             }
             if lmc > self.g[i] + eps {
                 self.flags[i] |= UPDATE;
                 self.g[i] = lmc;
                 self.push(tree, x.0);
-            } else {
+                queued.push(x);
+            } else if lmc > self.g[i] {
                 self.g[i] = lmc;
+            } else if eps == 0.0 && lmc.is_finite() {
+                // Every vertex below a raised edge rose; this one still had a fall pending (`g > lmc`: an
+                // early stop left the ancestor that lowered it queued), so it rose from below `g` and must
+                // look for a better parent too. With `epsilon > 0` no early stop runs, and `g >= lmc` here
+                // is a fall within `epsilon`, left as it was.
+                self.flags[i] |= UPDATE;
+                self.push(tree, x.0);
+                queued.push(x);
+            } else {
+                continue;
             }
             stack.extend(tree.children(x));
         }
+        queued
     }
 
     /// The valid vertices whose edges may have a sample in some change's region (the region padded by the

@@ -23,16 +23,19 @@
 //! - [`Rrtx::reduce_inconsistency`]: pop the queue by key `(min(g, lmc), g)`; run `update_lmc` when the
 //!   vertex's cost rose (a raise is committed to `g` at once and flagged), `rewire_neighbors` when it fell
 //!   below `g`, queue the children whose cost moved, commit `g = lmc`; until the queue is empty (DA-TPP's
-//!   "until no further improvements", not RRT^X's early stop at the robot's vertex).
+//!   "until no further improvements"). [`Rrtx::reduce_toward`] and [`Rrtx::apply_toward`] add RRT^X's
+//!   early stop at the robot (`target.rs`), leaving the rest of the queue for a later reduction.
 //!
 //! With `epsilon = 0` the result of every repair is exact: each vertex's cost is its Dijkstra distance from
 //! the root over the neighbour graph (proved by the Bellman argument in the crate docs, checked by
 //! [`Rrtx::validate`] and the property tests).
 
 mod events;
+mod target;
 mod validate;
 
 pub use events::{add_obstacle, remove_obstacle, ChangeKind, ObstacleChange};
+pub use target::RobotTarget;
 pub use validate::RrtxDefect;
 
 use tpp_geom::{CostSpace, Point, Real};
@@ -124,6 +127,8 @@ pub struct Rrtx {
     marks: Marks,
     near: Vec<Neighbour>,
     stats: RepairStats,
+    /// While an early-stopped operation runs: re-queueing a queued vertex never raises its key (`target.rs`).
+    low_keys: bool,
 }
 
 impl Rrtx {
@@ -155,6 +160,7 @@ impl Rrtx {
             marks: Marks::default(),
             near: Vec::new(),
             stats: RepairStats::default(),
+            low_keys: false,
         };
         state.extend_graph(tree, space);
         for &(a, b, cost) in extra {
@@ -350,7 +356,16 @@ impl Rrtx {
     fn push(&mut self, tree: &Tree, v: u32) {
         let g = self.g[v as usize];
         let lmc = tree.cost(VertexId(v));
-        self.queue.push(v, (g.min(lmc), g));
+        self.push_key(v, (g.min(lmc), g));
+    }
+
+    /// Queues `v` under `key`, or under its current key if that is lower and an early-stopped operation runs.
+    fn push_key(&mut self, v: u32, key: (Real, Real)) {
+        let key = match self.queue.key_of(v) {
+            Some(old) if self.low_keys && old.0 < key.0 => old,
+            _ => key,
+        };
+        self.queue.push(v, key);
     }
 
     /// The search cost of edge `e` between the points `a` and `b`, evaluated and cached when not known.

@@ -6,10 +6,12 @@
 //! - I10: every valid vertex is free, every invalid one is not, and the invalid list matches the tree;
 //! - I12: the neighbour lists are symmetric and free of duplicates, every parent edge is in the graph with
 //!   the tree's cost, and every known cached cost equals the space's `motion_cost` (`+inf` iff blocked);
-//! - I13: the queue is empty, with no live entry and no flag left;
-//! - I7/I8: `g = lmc` everywhere (every vertex whose cost moved was popped and committed), and with
-//!   `epsilon = 0` Bellman's equation over the graph: no neighbour offers a cheaper path than the tree's
-//!   (`cost(v) <= cost(u) + d(u, v)` within tolerance).
+//! - I13: the queue's entries match its flags, and no vertex outside the queue carries a flag;
+//! - I7/I8: with an empty queue, `g = lmc` everywhere (every vertex whose cost moved was popped and
+//!   committed), and with `epsilon = 0` Bellman's equation over the graph: no neighbour offers a cheaper path
+//!   than the tree's (`cost(v) <= cost(u) + d(u, v)` within tolerance). With vertices still queued (an early
+//!   stop, [`Rrtx::reduce_toward`]), I7 only: a vertex outside the queue has `g - lmc <= epsilon`, or its
+//!   cost fell below `g` with a queued ancestor (the fall reaches it when that ancestor is popped).
 //!
 //! It evaluates every edge of the graph in the space: meant for tests, `O(E)` motion costs.
 
@@ -100,13 +102,7 @@ impl Rrtx {
         self.check_validity(tree, space)?;
         self.check_graph(tree, space)?;
         self.queue.validate().map_err(RrtxDefect::Queue)?;
-        if self.queue.len() != 0 {
-            return Err(RrtxDefect::Queue(format!(
-                "{} vertices are still queued",
-                self.queue.len()
-            )));
-        }
-        if let Some(i) = self.flags.iter().position(|&f| f != 0) {
+        if let Some(i) = (0..self.flags.len()).find(|&i| self.flags[i] != 0 && !self.queue.contains(i as u32)) {
             return Err(RrtxDefect::Queue(format!(
                 "vertex {i} still carries flags {}",
                 self.flags[i]
@@ -218,7 +214,32 @@ impl Rrtx {
         Ok(())
     }
 
+    /// I7 with vertices still queued; see the module docs.
+    fn check_partial(&self, tree: &Tree) -> Result<(), RrtxDefect> {
+        let eps = self.config.epsilon;
+        for v in tree.ids().filter(|&v| tree.is_valid(v) && !self.queue.contains(v.0)) {
+            let (g, lmc) = (self.g[v.index()], tree.cost(v));
+            if g - lmc <= eps || agree(g, lmc) {
+                continue;
+            }
+            let mut a = tree.parent(v);
+            while let Some(p) = a {
+                if self.queue.contains(p.0) {
+                    break;
+                }
+                a = tree.parent(p);
+            }
+            if a.is_none() {
+                return Err(RrtxDefect::Inconsistent { vertex: v, g, lmc });
+            }
+        }
+        Ok(())
+    }
+
     fn check_costs(&self, tree: &Tree, space: &impl CostSpace) -> Result<(), RrtxDefect> {
+        if self.queue.len() != 0 {
+            return self.check_partial(tree);
+        }
         let eps = self.config.epsilon;
         for v in tree.ids() {
             let (g, lmc) = (self.g[v.index()], tree.cost(v));
