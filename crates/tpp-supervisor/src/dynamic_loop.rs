@@ -31,7 +31,7 @@ use tpp_trrt::{LandmarkIndex, PlannedPath};
 
 use crate::base::PathLayer;
 use crate::defaults::TEMPORARY_LANDMARK_NAME;
-use crate::mission::{expand, task_problem, temporary_name, RobotAt};
+use crate::mission::{temporary_name, RobotAt};
 use crate::plan::Place;
 use crate::sim::robot::{remainder_from, Follower};
 use crate::sim::trace::{Event, EventKind};
@@ -204,20 +204,7 @@ impl Sim<'_> {
         };
         let repaired = started.elapsed().as_secs_f64();
         let solve_start = Instant::now();
-        let plan = task_problem(self.world, &self.pairs, &self.book, &at)
-            .ok()
-            .and_then(|problem| self.solver.solve(&problem, None).ok())
-            .and_then(|solved| {
-                expand(
-                    self.world,
-                    &solved.plan,
-                    &self.pairs,
-                    &self.book,
-                    &at,
-                    &self.layer.space,
-                )
-                .ok()
-            });
+        let plan = self.plan_from(&at);
         let solve = solve_start.elapsed().as_secs_f64();
         self.monitor.reset(&self.pairs, &mut self.layer);
         let after = plan.as_ref().map_or(Real::INFINITY, |p| p.total_cost());

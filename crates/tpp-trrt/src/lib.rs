@@ -53,6 +53,7 @@
 //! motion planning", IJRR 2011 (RRT*); Wong et al. 2018 (multi-tree T-RRT*, cost-based shortcutting).
 
 pub mod bidirectional;
+mod clock;
 pub mod config;
 pub mod cost;
 pub mod defaults;

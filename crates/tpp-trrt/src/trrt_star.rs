@@ -21,7 +21,7 @@
 //! assert!(cost > 8.0 * 2f64.sqrt());
 //! ```
 
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
@@ -110,13 +110,9 @@ impl TrrtStar {
 
     /// Runs iterations until `budget` of wall-clock time has passed (checked every 8); returns how many ran.
     pub fn run_for(&mut self, budget: Duration, space: &impl CostSpace, rng: &mut ChaCha8Rng) -> u64 {
-        let start = Instant::now();
-        let mut done = 0;
-        while start.elapsed() < budget {
-            self.run_iterations(8, space, rng);
-            done += 8;
-        }
-        done
+        crate::clock::run_for(budget, || {
+            self.step(space, rng);
+        })
     }
 
     /// Iterations run so far.

@@ -13,6 +13,14 @@ use crate::mission::{expand, task_problem, RobotAt};
 use crate::plan::{Action, ActionSequence, Move, Place};
 
 impl Sim<'_> {
+    /// A new action-motion sequence from `at` with the current pair paths and tasks done (the task problem,
+    /// the task planner, closure moves expanded); `None` when any step fails.
+    pub(crate) fn plan_from(&self, at: &RobotAt) -> Option<ActionSequence> {
+        let problem = task_problem(self.world, &self.pairs, &self.book, at).ok()?;
+        let solved = self.solver.solve(&problem, None).ok()?;
+        expand(self.world, &solved.plan, &self.pairs, &self.book, at, &self.layer.space).ok()
+    }
+
     /// Starts what comes after the current action: tasks are done at once, then the next move begins. When
     /// the plan is used up the run ends.
     pub(crate) fn start_next_action(&mut self) {
@@ -185,20 +193,7 @@ impl Sim<'_> {
         }
         let started = Instant::now();
         let at = RobotAt::Landmark(target);
-        let Ok(problem) = task_problem(self.world, &self.pairs, &self.book, &at) else {
-            return;
-        };
-        let Ok(solved) = self.solver.solve(&problem, None) else {
-            return;
-        };
-        let Ok(plan) = expand(
-            self.world,
-            &solved.plan,
-            &self.pairs,
-            &self.book,
-            &at,
-            &self.layer.space,
-        ) else {
+        let Some(plan) = self.plan_from(&at) else {
             return;
         };
         self.monitor.reset(&self.pairs, &mut self.layer);

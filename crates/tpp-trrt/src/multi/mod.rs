@@ -37,7 +37,7 @@ mod report;
 pub use pairs::{Improvement, LandmarkIndex, Link, PairCost, PairPath};
 pub use report::{ForestDefect, SearchPath};
 
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
@@ -247,17 +247,11 @@ impl MultiTree {
     }
 
     /// Runs iterations until `budget` of wall-clock time has passed (checked every 8 iterations); returns
-    /// how many ran. The only place in this crate that reads the clock.
+    /// how many ran (the clock is read in `crate::clock` only).
     pub fn run_for(&mut self, budget: Duration, space: &impl CostSpace, rng: &mut ChaCha8Rng) -> u64 {
-        let start = Instant::now();
-        let mut done = 0;
-        while start.elapsed() < budget {
-            for _ in 0..8 {
-                self.step(space, rng);
-            }
-            done += 8;
-        }
-        done
+        crate::clock::run_for(budget, || {
+            self.step(space, rng);
+        })
     }
 
     /// `q_rand` for tree `i`: another root with probability `landmark_bias`, else uniform.

@@ -1,0 +1,17 @@
+//! The one place in this crate that reads the clock: the wall-clock termination condition of the planners'
+//! `run_for`. Everything else stops on iteration counts.
+
+use std::time::{Duration, Instant};
+
+/// Calls `step` in batches of 8 until `budget` of wall-clock time has passed; returns how many steps ran.
+pub(crate) fn run_for(budget: Duration, mut step: impl FnMut()) -> u64 {
+    let start = Instant::now();
+    let mut done = 0;
+    while start.elapsed() < budget {
+        for _ in 0..8 {
+            step();
+        }
+        done += 8;
+    }
+    done
+}
