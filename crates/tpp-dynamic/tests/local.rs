@@ -120,8 +120,17 @@ fn scenario(seed: u64, ops: &[Op]) {
             Op::Advance(s) => {
                 if current.path.len() >= 2 {
                     q = along(&current.path, *s);
+                    // CONTRACTS section 1 samples each segment at the middles of its subdivisions, so
+                    // the rest of a segment may cost more than the whole segment (seed 8910: a 1.2 m
+                    // segment grazing a wall costs 71.6, its last 0.9 m 113.7): the rest is checked
+                    // against its own recomputation, never against the full path's cost.
                     let rest = remaining_cost(&current.path, q, &temp);
-                    assert!(rest <= current.cost + 1e-9 * current.cost.max(1.0));
+                    let tail = tpp_dynamic::remaining_path(&current.path, q);
+                    assert_eq!(tail.first(), Some(&q));
+                    assert_eq!(tail.last(), Some(&l1));
+                    let score = temp.score_path(&tail);
+                    assert!(score.valid, "the rest of a valid path is valid");
+                    assert!(close(rest, score.cost), "{rest} vs its recomputation {}", score.cost);
                 }
             }
             Op::Sense(spec) => {
@@ -209,4 +218,11 @@ fn unknown_landmarks_are_refused() {
     let multi = grown_forest(&space, &[point(2.0, 2.0), point(5.0, 5.0)], 50, 1);
     let e = LocalCorrector::new(&multi, LandmarkIndex(0), LandmarkIndex(7), RrtxConfig::new(1.0), &space).unwrap_err();
     assert_eq!(e.to_string(), "landmark 7 does not exist: the planner has 2 landmarks");
+}
+
+/// The rest of a path from a point inside a segment that grazes a wall costs more than the whole path's
+/// share of that segment under the midpoint rule; advancing there must not be taken for an error.
+#[test]
+fn advancing_into_a_grazing_segment() {
+    scenario(8910, &[Op::Advance(5.661186494552724)]);
 }
