@@ -31,7 +31,7 @@
 use tpp_geom::{CostSpace, ObstacleId, PlacedShape, Point, Real, Shape, Space};
 use tpp_trrt::{Tree, VertexId};
 
-use super::{RepairStats, RobotTarget, Rrtx, UPDATE};
+use super::{Focus, RepairStats, RobotTarget, Rrtx, UPDATE};
 use crate::error::DynamicError;
 use crate::graph::{STALE, UNKNOWN};
 
@@ -173,9 +173,11 @@ impl Rrtx {
     ) -> Result<RepairStats, DynamicError> {
         self.check_sync(tree)?;
         self.stats = RepairStats::default();
-        // The smallest key before the changes: every vertex whose cost is wrong now has a correct cost at
-        // least this (`target.rs`).
-        let k_old = self.queue.peek_key().map_or(Real::INFINITY, |k| k.0);
+        // The smallest key before the changes (over the whole queue: a focus may order it otherwise): every
+        // vertex whose cost is wrong now has a correct cost at least this (`target.rs`). Then the queue is
+        // ordered for this operation: toward the robot, or by key alone.
+        let k_old = self.queue.min_key();
+        self.set_focus(tree, target.map(|t| Focus::of(t, space)));
         self.low_keys = target.is_some();
         if changes.is_empty() {
             if let Some(t) = target {
@@ -290,7 +292,7 @@ impl Rrtx {
                 let i = v.index();
                 let lower = old_costs[i].min(k_old);
                 debug_assert!(!old_costs[i].is_nan(), "every raised vertex is below a raised edge");
-                self.push_key(v.0, (lower.min(self.g[i]).min(tree.cost(v)), self.g[i]));
+                self.push_key(tree, v.0, (lower.min(self.g[i]).min(tree.cost(v)), self.g[i]));
             }
         } else if target.is_some() {
             // The early stop needs every queued key to bound what its vertex can reach (`target.rs`): a

@@ -24,7 +24,8 @@
 //!   vertex's cost rose (a raise is committed to `g` at once and flagged), `rewire_neighbors` when it fell
 //!   below `g`, queue the children whose cost moved, commit `g = lmc`; until the queue is empty (DA-TPP's
 //!   "until no further improvements"). [`Rrtx::reduce_toward`] and [`Rrtx::apply_toward`] add RRT^X's
-//!   early stop at the robot (`target.rs`), leaving the rest of the queue for a later reduction.
+//!   early stop at the robot (`target.rs`), with the queue ordered A*-like toward the robot meanwhile,
+//!   leaving the rest of the queue for a later reduction.
 //!
 //! With `epsilon = 0` the result of every repair is exact: each vertex's cost is its Dijkstra distance from
 //! the root over the neighbour graph (proved by the Bellman argument in the crate docs, checked by
@@ -129,6 +130,24 @@ pub struct Rrtx {
     stats: RepairStats,
     /// While an early-stopped operation runs: re-queueing a queued vertex never raises its key (`target.rs`).
     low_keys: bool,
+    /// The robot the queue's order is focused on (`target.rs`), or none for RRT^X's own order.
+    focus: Option<Focus>,
+}
+
+/// A lower bound of the cost from any point on to the robot, `per_metre * |p - point|`, that orders the
+/// queue A*-like during an early-stopped reduction (`target.rs`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Focus {
+    pub(crate) point: Point,
+    pub(crate) per_metre: Real,
+}
+
+impl Focus {
+    /// The bound at `p`.
+    #[inline]
+    pub(crate) fn at(&self, p: Point) -> Real {
+        self.per_metre * (p - self.point).norm()
+    }
 }
 
 impl Rrtx {
@@ -161,6 +180,7 @@ impl Rrtx {
             near: Vec::new(),
             stats: RepairStats::default(),
             low_keys: false,
+            focus: None,
         };
         state.extend_graph(tree, space);
         for &(a, b, cost) in extra {
@@ -356,16 +376,35 @@ impl Rrtx {
     fn push(&mut self, tree: &Tree, v: u32) {
         let g = self.g[v as usize];
         let lmc = tree.cost(VertexId(v));
-        self.push_key(v, (g.min(lmc), g));
+        self.push_key(tree, v, (g.min(lmc), g));
     }
 
     /// Queues `v` under `key`, or under its current key if that is lower and an early-stopped operation runs.
-    fn push_key(&mut self, v: u32, key: (Real, Real)) {
+    fn push_key(&mut self, tree: &Tree, v: u32, key: (Real, Real)) {
         let key = match self.queue.key_of(v) {
             Some(old) if self.low_keys && old.0 < key.0 => old,
             _ => key,
         };
-        self.queue.push(v, key);
+        let priority = match self.focus {
+            Some(f) => key.0 + f.at(tree.point(VertexId(v))),
+            None => key.0,
+        };
+        self.queue.push(v, key, priority);
+    }
+
+    /// Orders the queue by `focus` from now on (none: by the key alone), re-ordering what is queued when it
+    /// changes.
+    fn set_focus(&mut self, tree: &Tree, focus: Option<Focus>) {
+        if self.focus == focus {
+            return;
+        }
+        self.focus = focus;
+        match focus {
+            Some(f) => self
+                .queue
+                .reprioritize(|id, key| key.0 + f.at(tree.point(VertexId(id)))),
+            None => self.queue.reprioritize(|_, key| key.0),
+        }
     }
 
     /// The search cost of edge `e` between the points `a` and `b`, evaluated and cached when not known.
@@ -524,6 +563,7 @@ impl Rrtx {
 
     /// RRT^X `reduceInconsistency`, run until the queue is empty; see the module docs.
     pub fn reduce_inconsistency(&mut self, tree: &mut Tree, space: &impl CostSpace) {
+        self.set_focus(tree, None);
         while let Some(v) = self.queue.pop() {
             self.process(tree, VertexId(v), space);
         }
