@@ -17,11 +17,23 @@
 //! - [`STALE`] (NaN): the segment is known to be valid but its cost must be recomputed (an obstacle changed
 //!   the clearance field nearby);
 //! - [`UNKNOWN`] (negative): neither is known; the first use evaluates `CostSpace::motion_cost`.
+//!
+//! # Lazy staleness after additions
+//! An added obstacle changes the cost of every edge whose bounding box meets its influence region: tens of
+//! thousands of edges for a 5 m box on a 20k-vertex tree, of which a repair reads a few thousand. So an
+//! addition is not written into the edges: it is logged ([`NeighbourGraph::log_additions`], the epoch
+//! goes up by one), and every entry carries the epoch its cost was last current at. Reading an entry
+//! whose stamp is older ([`NeighbourGraph::entry_cost_at`], [`NeighbourGraph::cost_at`]) resolves it
+//! against the logged boxes it meets, exactly as an eager pass would have (known -> [`STALE`], or
+//! [`UNKNOWN`] when it meets the shape's reach and may be blocked; blocked and unknown stay as they are:
+//! additions never free a segment), and stamps that entry current (its twin in the other row resolves to
+//! the same when it is read). Resolving is compositional (blocked and unknown stay; else any reach met
+//! since the stamp gives unknown, any region met gives stale), so resolving late, or in steps, gives the
+//! state an eager pass would have given, and the two entries of an edge always resolve alike.
 
-use std::collections::BTreeMap;
 use std::ops::Range;
 
-use tpp_geom::Real;
+use tpp_geom::{Point, Real};
 
 /// Cached cost of an edge whose segment is valid but whose cost is out of date.
 pub(crate) const STALE: Real = Real::NAN;
@@ -47,18 +59,43 @@ pub(crate) struct Edge {
     at_b: u32,
 }
 
+/// Axis-aligned box `(min, max)`.
+pub(crate) type Aabb = (Point, Point);
+
+/// True when the bounding box of segment `a`-`b` meets the box `(lo, hi)`.
+#[inline]
+pub(crate) fn segment_meets_box(a: Point, b: Point, (lo, hi): Aabb) -> bool {
+    a.x.min(b.x) <= hi.x && a.x.max(b.x) >= lo.x && a.y.min(b.y) <= hi.y && a.y.max(b.y) >= lo.y
+}
+
+/// One logged addition: the epoch it created, the box outside which no segment's cost changed, and the
+/// box outside which no segment's validity changed.
+#[derive(Clone, Copy, Debug)]
+struct Logged {
+    epoch: u32,
+    region: Aabb,
+    reach: Aabb,
+}
+
 /// The neighbour graph of one tree; see the module docs.
 #[derive(Clone, Debug)]
 pub(crate) struct NeighbourGraph {
     offsets: Vec<u32>,
     ids: Vec<u32>,
     costs: Vec<Real>,
+    /// Per entry: the epoch at which its cached cost was last current.
+    stamps: Vec<u32>,
     entry_edges: Vec<u32>,
     edges: Vec<Edge>,
-    /// Edges waiting for the next rebuild: `(a, b) -> (length, cost)`.
-    pending: BTreeMap<(u32, u32), (Real, Real)>,
+    /// Edges waiting for the next rebuild, `(a, b, length, cost)` with `a < b`, in the order they were
+    /// added (a later entry for the same pair wins). A flat list: building a graph adds millions.
+    pending: Vec<(u32, u32, Real, Real)>,
     /// The longest edge ever added, metres.
     max_length: Real,
+    /// The number of logged batches of additions.
+    epoch: u32,
+    /// The additions, oldest first.
+    log: Vec<Logged>,
 }
 
 impl Default for NeighbourGraph {
@@ -67,10 +104,13 @@ impl Default for NeighbourGraph {
             offsets: vec![0],
             ids: Vec::new(),
             costs: Vec::new(),
+            stamps: Vec::new(),
             entry_edges: Vec::new(),
             edges: Vec::new(),
-            pending: BTreeMap::new(),
+            pending: Vec::new(),
             max_length: 0.0,
+            epoch: 0,
+            log: Vec::new(),
         }
     }
 }
@@ -96,7 +136,7 @@ impl NeighbourGraph {
     /// same pair replaces the first.
     pub(crate) fn add_edge(&mut self, a: u32, b: u32, length: Real, cost: Real) {
         debug_assert!(a != b);
-        self.pending.insert((a.min(b), a.max(b)), (length, cost));
+        self.pending.push((a.min(b), a.max(b), length, cost));
     }
 
     /// Covers vertices `0..n` and puts the pending edges into the rows (one pass over every edge).
@@ -106,12 +146,20 @@ impl NeighbourGraph {
             return;
         }
         let mut costs: Vec<Real> = self.edges.iter().map(|e| self.costs[e.at_a as usize]).collect();
-        for (&(a, b), &(length, cost)) in &self.pending {
+        let mut stamps: Vec<u32> = self.edges.iter().map(|e| self.stamps[e.at_a as usize]).collect();
+        // By pair, the order of addition kept within a pair (a stable sort), so the last of a run wins.
+        let mut pending = std::mem::take(&mut self.pending);
+        pending.sort_by_key(|&(a, b, _, _)| (a, b));
+        for (i, &(a, b, length, cost)) in pending.iter().enumerate() {
+            if pending.get(i + 1).is_some_and(|next| (next.0, next.1) == (a, b)) {
+                continue;
+            }
             self.edges.push(Edge { a, b, at_a: 0, at_b: 0 });
             costs.push(cost);
+            stamps.push(self.epoch);
             self.max_length = self.max_length.max(length);
         }
-        self.pending.clear();
+        drop(pending);
         let mut degree = vec![0u32; n + 1];
         for e in &self.edges {
             degree[e.a as usize] += 1;
@@ -127,6 +175,7 @@ impl NeighbourGraph {
         let m = total as usize;
         self.ids = vec![0; m];
         self.costs = vec![0.0; m];
+        self.stamps = vec![0; m];
         self.entry_edges = vec![0; m];
         let mut fill: Vec<u32> = self.offsets[..n].to_vec();
         for (k, e) in self.edges.iter_mut().enumerate() {
@@ -138,6 +187,7 @@ impl NeighbourGraph {
             for (at, other) in [(at_a, e.b), (at_b, e.a)] {
                 self.ids[at as usize] = other;
                 self.costs[at as usize] = costs[k];
+                self.stamps[at as usize] = stamps[k];
                 self.entry_edges[at as usize] = k as u32;
             }
         }
@@ -160,10 +210,81 @@ impl NeighbourGraph {
         self.ids[k]
     }
 
-    /// The cached cost at entry `k` (see the module docs for its states).
-    #[inline]
+    /// The cached cost at entry `k` as stored, which a logged addition may have made out of date: see
+    /// [`NeighbourGraph::entry_cost_at`].
+    #[cfg(test)]
     pub(crate) fn entry_cost(&self, k: usize) -> Real {
         self.costs[k]
+    }
+
+    /// The cached cost at entry `k`, whose segment runs from `a` to `b`, brought up to date with the logged
+    /// additions (see the module docs for its states).
+    #[inline]
+    pub(crate) fn entry_cost_at(&mut self, k: usize, ends: impl FnOnce() -> (Point, Point)) -> Real {
+        let stamp = self.stamps[k];
+        if stamp == self.epoch {
+            return self.costs[k];
+        }
+        // Only this entry is brought up to date: its twin resolves to the same when it is read, and
+        // touching it would cost a cache miss in another row.
+        let (a, b) = ends();
+        let c = self.resolve(self.costs[k], stamp, a, b);
+        self.costs[k] = c;
+        self.stamps[k] = self.epoch;
+        c
+    }
+
+    /// The cached cost of edge `e`, whose segment runs between the two points `ends` gives, brought up to
+    /// date with the logged additions.
+    #[inline]
+    pub(crate) fn cost_at(&mut self, e: u32, ends: impl FnOnce() -> (Point, Point)) -> Real {
+        let at = self.edges[e as usize].at_a as usize;
+        if self.stamps[at] == self.epoch {
+            return self.costs[at];
+        }
+        self.refresh(e, ends)
+    }
+
+    /// Resolves edge `e` against the additions logged since its stamp and stamps it current.
+    fn refresh(&mut self, e: u32, ends: impl FnOnce() -> (Point, Point)) -> Real {
+        let (a, b) = ends();
+        let at = self.edges[e as usize].at_a as usize;
+        let c = self.resolve(self.costs[at], self.stamps[at], a, b);
+        self.set_cost(e, c);
+        c
+    }
+
+    /// What the cached cost `c`, current at epoch `stamp`, of the segment `a`-`b` is now.
+    pub(crate) fn resolve(&self, c: Real, stamp: u32, a: Point, b: Point) -> Real {
+        if stamp == self.epoch || c == Real::INFINITY || c < 0.0 {
+            // Current, or blocked or unknown: additions change neither.
+            return c;
+        }
+        let mut out = c;
+        for l in self.log.iter().rev().take_while(|l| l.epoch > stamp) {
+            if segment_meets_box(a, b, l.region) {
+                if segment_meets_box(a, b, l.reach) {
+                    return UNKNOWN;
+                }
+                out = STALE;
+            }
+        }
+        out
+    }
+
+    /// Logs one batch of additions, each as `(region, reach)`: the box outside which no segment's cost
+    /// changed and the one outside which no segment became blocked. Entries are resolved when read.
+    pub(crate) fn log_additions(&mut self, boxes: impl IntoIterator<Item = (Aabb, Aabb)>) {
+        self.epoch += 1;
+        let epoch = self.epoch;
+        self.log
+            .extend(boxes.into_iter().map(|(region, reach)| Logged { epoch, region, reach }));
+    }
+
+    /// The cached cost of edge `e` as stored, with the epoch it was current at.
+    pub(crate) fn stored(&self, e: u32) -> (Real, u32) {
+        let at = self.edges[e as usize].at_a as usize;
+        (self.costs[at], self.stamps[at])
     }
 
     /// The edge of entry `k`.
@@ -186,23 +307,25 @@ impl NeighbourGraph {
         &self.ids[self.entries(v)]
     }
 
-    /// The cached cost of edge `e`.
-    #[inline]
+    /// The cached cost of edge `e` as stored (see [`NeighbourGraph::cost_at`]).
+    #[cfg(test)]
     pub(crate) fn cost(&self, e: u32) -> Real {
         self.costs[self.edges[e as usize].at_a as usize]
     }
 
-    /// Sets the cached cost of edge `e` (in both of its entries).
+    /// Sets the cached cost of edge `e` (in both of its entries), current now.
     #[inline]
     pub(crate) fn set_cost(&mut self, e: u32, cost: Real) {
         let r = self.edges[e as usize];
         self.costs[r.at_a as usize] = cost;
         self.costs[r.at_b as usize] = cost;
+        self.stamps[r.at_a as usize] = self.epoch;
+        self.stamps[r.at_b as usize] = self.epoch;
     }
 
     /// True when the two entries of edge `e` sit in the rows of its ends, name each other, and carry the
-    /// same cost.
-    pub(crate) fn entries_agree(&self, e: u32) -> bool {
+    /// same cost once brought up to date (`ends`: the points of its ends `a` and `b`).
+    pub(crate) fn entries_agree(&self, e: u32, ends: (Point, Point)) -> bool {
         let r = self.edges[e as usize];
         let (x, y) = (r.at_a as usize, r.at_b as usize);
         self.entries(r.a).contains(&x)
@@ -211,7 +334,12 @@ impl NeighbourGraph {
             && self.ids[y] == r.a
             && self.entry_edges[x] == e
             && self.entry_edges[y] == e
-            && self.costs[x].to_bits() == self.costs[y].to_bits()
+            && {
+                let (pa, pb) = ends;
+                let cx = self.resolve(self.costs[x], self.stamps[x], pa, pb);
+                let cy = self.resolve(self.costs[y], self.stamps[y], pa, pb);
+                cx.to_bits() == cy.to_bits()
+            }
     }
 
     /// Every edge record, in insertion order.
@@ -224,7 +352,9 @@ impl NeighbourGraph {
         self.offsets.capacity() * 4
             + self.ids.capacity() * 4
             + self.costs.capacity() * 8
+            + self.stamps.capacity() * 4
             + self.entry_edges.capacity() * 4
+            + self.log.capacity() * std::mem::size_of::<Logged>()
             + self.edges.capacity() * std::mem::size_of::<Edge>()
     }
 }
@@ -261,10 +391,61 @@ mod tests {
         assert_eq!(g.cost(e), 2.0);
         assert_eq!(g.find_edge(2, 0), Some(e));
         assert_eq!(g.cost(g.find_edge(0, 3).unwrap()), 4.0);
-        assert!((0..g.edge_count() as u32).all(|k| g.entries_agree(k)));
+        let o = tpp_geom::point(0.0, 0.0);
+        assert!((0..g.edge_count() as u32).all(|k| g.entries_agree(k, (o, o))));
         assert_eq!(g.edge_count(), 3);
         assert!(g.memory_bytes() > 0);
         let k = g.entries(1).start;
         assert_eq!((g.id(k), g.entry_cost(k), g.entry_edge(k)), (2, 3.0, 1));
+    }
+
+    #[test]
+    fn logged_additions_are_resolved_when_read() {
+        use tpp_geom::point;
+        let p = [point(0.0, 0.0), point(1.0, 0.0), point(5.0, 0.0), point(6.0, 0.0)];
+        let ends = |a: usize, b: usize| move || (p[a], p[b]);
+        let mut g = NeighbourGraph::default();
+        g.add_edge(0, 1, 1.0, 1.0); // near the box's reach: may be blocked
+        g.add_edge(1, 2, 4.0, 4.0); // in its region only: stale
+        g.add_edge(2, 3, 1.0, Real::INFINITY); // blocked stays blocked
+        g.add_edge(0, 3, 6.0, UNKNOWN);
+        g.rebuild(4);
+        let e = |a, b| g.find_edge(a, b).unwrap();
+        let (e01, e12, e23, e03) = (e(0, 1), e(1, 2), e(2, 3), e(0, 3));
+        let region = (point(-1.0, -1.0), point(3.0, 1.0));
+        let reach = (point(-1.0, -1.0), point(0.5, 1.0));
+        g.log_additions([(region, reach)]);
+        // Stored values are untouched until read.
+        assert_eq!(g.cost(e01), 1.0);
+        assert!(g.cost_at(e01, ends(0, 1)) < 0.0);
+        assert!(g.cost_at(e12, ends(1, 2)).is_nan());
+        assert_eq!(g.cost_at(e23, ends(2, 3)), Real::INFINITY);
+        assert!(g.cost_at(e03, ends(0, 3)) < 0.0);
+        for (k, (a, b)) in [(e01, (0, 1)), (e12, (1, 2)), (e23, (2, 3)), (e03, (0, 3))] {
+            assert!(g.entries_agree(k, (p[a], p[b])));
+        }
+        // Current now: a known cost set after the log stays.
+        g.set_cost(e12, 4.5);
+        let k = g.entries(1).find(|&k| g.id(k) == 2).unwrap();
+        assert_eq!(
+            g.entry_cost_at(k, || unreachable!("current entries are not resolved")),
+            4.5
+        );
+        // One entry resolved alone: its twin still agrees.
+        g.log_additions([(region, region)]);
+        let k = g.entries(0).find(|&k| g.id(k) == 1).unwrap();
+        assert!(g.entry_cost_at(k, ends(0, 1)) < 0.0);
+        assert!(g.entries_agree(e12, (p[1], p[2])));
+        let k = g.entries(2).find(|&k| g.id(k) == 1).unwrap();
+        assert!(g.entry_cost_at(k, ends(1, 2)) < 0.0);
+        assert!(g.entries_agree(e12, (p[1], p[2])));
+        g.set_cost(e12, 4.5);
+        // An edge far from a second addition keeps its cost.
+        g.log_additions([(
+            (point(10.0, 10.0), point(11.0, 11.0)),
+            (point(10.0, 10.0), point(11.0, 11.0)),
+        )]);
+        assert_eq!(g.cost_at(e12, ends(1, 2)), 4.5);
+        assert_eq!(g.stored(e12), (4.5, 3));
     }
 }

@@ -16,9 +16,12 @@
 //!   throws away paths that are still valid. Lowered (a removal): the child is queued to rewire its
 //!   neighbours (`removeObstacle`);
 //! - any **other edge** only has its cached cost marked stale (or blocked, when the new shape meets it;
-//!   exact continuous test against that shape alone) and is recomputed if a later step looks at it. After an
-//!   addition costs only rise, so non-tree edges cannot break consistency. After a removal they may fall:
-//!   both ends run `update_lmc` (RRT^X `removeObstacle`: "updateLMC(v); if lmc(v) != g(v), verrifyQueue").
+//!   exact continuous test against that shape alone) and is recomputed if a later step looks at it. For a
+//!   batch of additions even the marking is deferred: the batch is logged in the graph and each entry is
+//!   resolved against the log when it is next read (`graph.rs`), so a repair pays only for the edges it
+//!   reads. After an addition costs only rise, so non-tree edges cannot break consistency. After a removal
+//!   they may fall: both ends run `update_lmc` (RRT^X `removeObstacle`: "updateLMC(v); if lmc(v) != g(v),
+//!   verrifyQueue"); a batch with a removal marks every edge at once.
 //!
 //! Vertices inside a new obstacle are invalidated (never parents again, out of the tree's index); those
 //! freed by a removal are revalidated and look for a parent. Then `reduce_inconsistency` runs until the
@@ -33,7 +36,7 @@ use tpp_trrt::{Tree, VertexId};
 
 use super::{Focus, RepairStats, RobotTarget, Rrtx, UPDATE};
 use crate::error::DynamicError;
-use crate::graph::{STALE, UNKNOWN};
+use crate::graph::{segment_meets_box, STALE, UNKNOWN};
 
 /// Whether an obstacle appeared or went away.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -119,12 +122,6 @@ fn subtree_costs(tree: &Tree, updates: &[(VertexId, Real)]) -> Vec<Real> {
     out
 }
 
-/// True when the bounding box of segment `a`-`b` meets the box `(lo, hi)`.
-#[inline]
-fn segment_meets_box(a: Point, b: Point, (lo, hi): (Point, Point)) -> bool {
-    a.x.min(b.x) <= hi.x && a.x.max(b.x) >= lo.x && a.y.min(b.y) <= hi.y && a.y.max(b.y) >= lo.y
-}
-
 fn join((a_lo, a_hi): (Point, Point), (b_lo, b_hi): (Point, Point)) -> (Point, Point) {
     (
         tpp_geom::point(a_lo.x.min(b_lo.x), a_lo.y.min(b_lo.y)),
@@ -204,7 +201,9 @@ impl Rrtx {
             })
             .collect();
         let tighten = changed.iter().all(|c| c.kind == ChangeKind::Added);
-        let region = self.region_vertices(tree, &changed);
+        let mut region = self.region_vertices(tree, &changed);
+        // In id order, the order of the rows and side tables in memory: the scans below stream.
+        region.sort_unstable();
         self.stats.region_vertices = region.len();
 
         // Vertices inside a new obstacle, and invalid vertices a removal freed.
@@ -240,15 +239,21 @@ impl Rrtx {
         let mut orphan_roots: Vec<VertexId> = newly_invalid.iter().copied().filter(|&v| tree.is_attached(v)).collect();
         let mut updates: Vec<(VertexId, Real)> = Vec::new();
         let mut touched: Vec<u32> = Vec::new();
-        self.scan_edges(
-            tree,
-            space,
-            &changed,
-            &region,
-            &mut orphan_roots,
-            &mut updates,
-            &mut touched,
-        );
+        if tighten {
+            // Other edges learn of the additions when they are next read (`graph.rs`).
+            self.graph.log_additions(changed.iter().map(|c| (c.region, c.reach)));
+            self.scan_tree_edges(tree, space, &changed, &region, &mut orphan_roots, &mut updates);
+        } else {
+            self.scan_edges(
+                tree,
+                space,
+                &changed,
+                &region,
+                &mut orphan_roots,
+                &mut updates,
+                &mut touched,
+            );
+        }
 
         // Orphans first (so no edge update below walks a subtree about to be detached), then invalidation.
         self.propagate_descendants(tree, &orphan_roots);
@@ -400,7 +405,50 @@ impl Rrtx {
         out
     }
 
-    /// The per-edge pass of the module docs over the edges of `region` (each edge once).
+    /// The tree edges of the per-edge pass, for a batch of additions (whose other edges are resolved
+    /// lazily): each region vertex's parent edge, which covers every tree edge meeting a change's region
+    /// (both ends of such an edge are region vertices, the region being padded by the longest edge).
+    fn scan_tree_edges(
+        &mut self,
+        tree: &Tree,
+        space: &impl CostSpace,
+        changed: &[Changed],
+        region: &[u32],
+        orphan_roots: &mut Vec<VertexId>,
+        updates: &mut Vec<(VertexId, Real)>,
+    ) {
+        let rr = space.robot_radius();
+        for &v in region {
+            let vid = VertexId(v);
+            let Some(p) = tree.parent(vid) else { continue };
+            let (pv, pp) = (tree.point(vid), tree.point(p));
+            if !changed.iter().any(|c| segment_meets_box(pv, pp, c.region)) {
+                continue;
+            }
+            let blocked = changed
+                .iter()
+                .any(|c| segment_meets_box(pv, pp, c.reach) && c.placed.distance_to_segment(pv, pp) <= rr);
+            let new = if blocked {
+                Real::INFINITY
+            } else {
+                space.segment_cost(pv, pp)
+            };
+            let e = self.graph.find_edge(v, p.0);
+            debug_assert!(e.is_some(), "every parent edge is in the graph");
+            if let Some(e) = e {
+                self.graph.set_cost(e, new);
+            }
+            self.stats.edges_evaluated += 1;
+            if !new.is_finite() {
+                orphan_roots.push(vid);
+            } else if new != tree.edge_cost(vid) {
+                updates.push((vid, new));
+            }
+        }
+    }
+
+    /// The per-edge pass of the module docs over the edges of `region` (each edge once), for a batch with a
+    /// removal: every edge is updated at once.
     #[allow(clippy::too_many_arguments)]
     fn scan_edges(
         &mut self,
@@ -445,7 +493,7 @@ impl Rrtx {
                 } else {
                     None
                 };
-                let old = self.graph.entry_cost(k);
+                let old = self.graph.entry_cost_at(k, || (pv, pu));
                 if let Some(c) = child {
                     let new = if tighten {
                         if near_added && blocked_by_new() {

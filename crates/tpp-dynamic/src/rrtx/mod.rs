@@ -409,7 +409,7 @@ impl Rrtx {
 
     /// The search cost of edge `e` between the points `a` and `b`, evaluated and cached when not known.
     fn edge_cost(&mut self, e: u32, a: Point, b: Point, space: &impl CostSpace) -> Real {
-        let c = self.graph.cost(e);
+        let c = self.graph.cost_at(e, || (a, b));
         if is_known(c) {
             return c;
         }
@@ -453,7 +453,7 @@ impl Rrtx {
             if lu >= best {
                 continue;
             }
-            let c = self.graph.entry_cost(k);
+            let c = self.graph.entry_cost_at(k, || (tree.point(u), pv));
             let d = if is_known(c) {
                 c
             } else {
@@ -490,7 +490,7 @@ impl Rrtx {
             if lv >= lu || Some(u) == parent || !tree.is_valid(u) {
                 continue;
             }
-            let c = self.graph.entry_cost(k);
+            let c = self.graph.entry_cost_at(k, || (tree.point(u), pv));
             let d = if is_known(c) {
                 c
             } else {
@@ -547,7 +547,11 @@ impl Rrtx {
             self.g[o as usize] = Real::INFINITY;
             self.flags[o as usize] = 0;
         }
-        // (3) The attached neighbours of orphans (orphans are detached now, so never among them) rewire.
+        // (3) The attached neighbours of orphans (orphans are detached now, so never among them) rewire. The
+        // rows are read in id order, which is their order in memory: the scan streams instead of missing
+        // the cache once per row.
+        let count = orphans.len();
+        orphans.sort_unstable();
         for &o in &orphans {
             for k in self.graph.entries(o) {
                 let u = self.graph.id(k);
@@ -557,8 +561,8 @@ impl Rrtx {
                 }
             }
         }
-        self.stats.orphans += orphans.len();
-        orphans.len()
+        self.stats.orphans += count;
+        count
     }
 
     /// RRT^X `reduceInconsistency`, run until the queue is empty; see the module docs.

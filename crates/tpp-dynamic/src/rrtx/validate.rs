@@ -177,7 +177,8 @@ impl Rrtx {
                 let Some(e) = self.graph.find_edge(v.0, p.0) else {
                     return Err(bad(format!("the parent edge to {p} is not in the graph")));
                 };
-                let c = self.graph.cost(e);
+                let (c, stamp) = self.graph.stored(e);
+                let c = self.graph.resolve(c, stamp, tree.point(v), tree.point(p));
                 if !agree(c, tree.edge_cost(v)) {
                     return Err(bad(format!(
                         "parent edge cached at {c}, the tree says {}",
@@ -187,7 +188,8 @@ impl Rrtx {
             }
         }
         for (k, e) in edges.iter().enumerate() {
-            if !self.graph.entries_agree(k as u32) {
+            let ends = (tree.point(VertexId(e.a)), tree.point(VertexId(e.b)));
+            if !self.graph.entries_agree(k as u32, ends) {
                 return Err(RrtxDefect::Graph {
                     vertex: VertexId(e.a),
                     why: format!("the two entries of edge {k} disagree"),
@@ -195,7 +197,8 @@ impl Rrtx {
             }
             let (a, b) = (tree.point(VertexId(e.a)), tree.point(VertexId(e.b)));
             let actual = space.motion_cost(a, b);
-            let cost = self.graph.cost(k as u32);
+            let (stored, stamp) = self.graph.stored(k as u32);
+            let cost = self.graph.resolve(stored, stamp, a, b);
             let ok = if is_known(cost) {
                 agree(cost, actual)
             } else if cost.is_nan() {
