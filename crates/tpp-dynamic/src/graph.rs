@@ -68,6 +68,38 @@ pub(crate) fn segment_meets_box(a: Point, b: Point, (lo, hi): Aabb) -> bool {
     a.x.min(b.x) <= hi.x && a.x.max(b.x) >= lo.x && a.y.min(b.y) <= hi.y && a.y.max(b.y) >= lo.y
 }
 
+/// Every pair of points `(v, u)` of `points` (id, position) with `u < v`, `v >= first`, and `|p_u - p_v| <=
+/// r`, as `found(v, u, |p_u - p_v|)`: the pairs a radius query per new point would give, found by bucketing
+/// the points into square cells a little wider than `r` (a pair within `r` lies in adjacent cells), sorted
+/// by cell. `O(n log n)` with no spatial index; for building a graph over many points at once.
+pub(crate) fn radius_pairs(points: &[(u32, Point)], first: u32, r: Real, mut found: impl FnMut(u32, u32, Real)) {
+    // Slightly wider cells, so rounding in the division never puts a pair within `r` two cells apart.
+    let side = r * (1.0 + 1e-9);
+    let cell = |p: Point| ((p.x / side).floor() as i64, (p.y / side).floor() as i64);
+    let mut sorted: Vec<((i64, i64), u32, Point)> = points.iter().map(|&(id, p)| (cell(p), id, p)).collect();
+    sorted.sort_unstable_by_key(|&(c, id, _)| (c, id));
+    for &((cx, cy), v, pv) in &sorted {
+        if v < first {
+            continue;
+        }
+        for x in cx - 1..=cx + 1 {
+            // The cells (x, cy - 1..=cy + 1) are one run of the sorted list.
+            let lo = sorted.partition_point(|&(c, _, _)| c < (x, cy - 1));
+            for &(c, u, pu) in &sorted[lo..] {
+                if c > (x, cy + 1) {
+                    break;
+                }
+                if u < v {
+                    let d = (pu - pv).norm();
+                    if d <= r {
+                        found(v, u, d);
+                    }
+                }
+            }
+        }
+    }
+}
+
 /// One logged addition: the epoch it created, the box outside which no segment's cost changed, and the
 /// box outside which no segment's validity changed.
 #[derive(Clone, Copy, Debug)]
@@ -193,8 +225,12 @@ impl NeighbourGraph {
         }
     }
 
-    /// The edge `a`-`b`, if present in the rows (a scan of `a`'s ids).
+    /// The edge `a`-`b`, if present in the rows (a scan of `a`'s ids; `None` for a vertex the rows do not
+    /// cover yet).
     pub(crate) fn find_edge(&self, a: u32, b: u32) -> Option<u32> {
+        if a as usize >= self.len() {
+            return None;
+        }
         self.entries(a).find(|&k| self.ids[k] == b).map(|k| self.entry_edges[k])
     }
 
@@ -397,6 +433,41 @@ mod tests {
         assert!(g.memory_bytes() > 0);
         let k = g.entries(1).start;
         assert_eq!((g.id(k), g.entry_cost(k), g.entry_edge(k)), (2, 3.0, 1));
+    }
+
+    #[test]
+    fn radius_pairs_are_the_pairs_within_the_radius() {
+        use tpp_geom::point;
+        // A deterministic scatter with points on cell borders and at exactly the radius.
+        let mut pts: Vec<(u32, Point)> = (0..300u32)
+            .map(|i| {
+                let t = i as Real;
+                (
+                    i,
+                    point((t * 0.618_034).fract() * 7.0 - 3.0, (t * 0.414_214).fract() * 5.0 - 2.0),
+                )
+            })
+            .collect();
+        pts.push((300, point(0.0, 0.0)));
+        pts.push((301, point(0.75, 0.0)));
+        pts.push((302, point(-0.75, 0.0)));
+        let r = 0.75;
+        for first in [0u32, 150, 302] {
+            let mut got = Vec::new();
+            radius_pairs(&pts, first, r, |v, u, d| got.push((v, u, d)));
+            got.sort_by(|a, b| (a.0, a.1).cmp(&(b.0, b.1)));
+            let mut want = Vec::new();
+            for &(v, pv) in &pts {
+                for &(u, pu) in &pts {
+                    let d = (pu - pv).norm();
+                    if u < v && v >= first && d <= r {
+                        want.push((v, u, d));
+                    }
+                }
+            }
+            want.sort_by(|a, b| (a.0, a.1).cmp(&(b.0, b.1)));
+            assert_eq!(got, want);
+        }
     }
 
     #[test]

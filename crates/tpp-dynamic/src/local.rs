@@ -93,28 +93,36 @@ pub struct LocalCorrector {
     early_stop: bool,
 }
 
-/// Copies the valid vertices of `source` into `tree` (merging points closer than [`MIN_SEPARATION`] to an
-/// existing vertex), recording where each came from; returns the map from `source` ids to `tree` ids.
+/// Gives the valid vertices of `source` ids in `T_new`: that of a vertex of `goal` closer than
+/// [`MIN_SEPARATION`] (merged), else the next new id, whose point is appended to `points` (`T_new`'s
+/// vertices after the root, in id order). Vertices of one tree are never that close (the path layer
+/// rejects such samples), so only the other tree is searched. Returns the map from `source` ids.
 fn merge_vertices(
-    tree: &mut Tree,
     source: &Tree,
     landmark: LandmarkIndex,
+    goal: &Tree,
+    goal_map: &[Option<VertexId>],
+    points: &mut Vec<Point>,
     sources: &mut Vec<(LandmarkIndex, VertexId)>,
 ) -> Vec<Option<VertexId>> {
     let mut map = vec![None; source.len()];
+    let near = &mut Vec::new();
     for v in source.ids() {
         if !source.is_valid(v) {
             continue;
         }
         let p = source.point(v);
-        let id = match tree.nearest(p) {
-            Some(n) if n.distance < MIN_SEPARATION => n.id,
-            _ => {
-                sources.push((landmark, v));
-                tree.insert_detached(p)
-            }
-        };
-        map[v.index()] = Some(id);
+        // A ball query this small is far cheaper than a nearest-neighbour search.
+        goal.within(p, MIN_SEPARATION, near);
+        let merged = near
+            .first()
+            .filter(|n| n.distance < MIN_SEPARATION)
+            .and_then(|n| goal_map[n.id.index()]);
+        map[v.index()] = Some(merged.unwrap_or_else(|| {
+            sources.push((landmark, v));
+            points.push(p);
+            VertexId(points.len() as u32)
+        }));
     }
     map
 }
@@ -152,22 +160,24 @@ impl LocalCorrector {
         }
         let goal_tree = multi.tree(to);
         let root = goal_tree.point(VertexId::ROOT);
-        let mut tree = Tree::new(root);
         let mut sources = vec![(to, VertexId::ROOT)];
+        let mut points = Vec::new();
         let mut extra = Vec::new();
+        // The goal tree's vertices first (its root is `T_new`'s), then the start tree's not merged with them.
         let mut map_goal = vec![None; goal_tree.len()];
         map_goal[0] = Some(VertexId::ROOT);
         for v in goal_tree.ids().skip(1) {
             if goal_tree.is_valid(v) {
                 sources.push((to, v));
-                map_goal[v.index()] = Some(tree.insert_detached(goal_tree.point(v)));
+                points.push(goal_tree.point(v));
+                map_goal[v.index()] = Some(VertexId(points.len() as u32));
             }
         }
         tree_edges(goal_tree, &map_goal, &mut extra);
         let mut start = VertexId::ROOT;
         if from != to {
             let start_tree = multi.tree(from);
-            let map_start = merge_vertices(&mut tree, start_tree, from, &mut sources);
+            let map_start = merge_vertices(start_tree, from, goal_tree, &map_goal, &mut points, &mut sources);
             tree_edges(start_tree, &map_start, &mut extra);
             start = map_start[0].unwrap_or(VertexId::ROOT);
             let (lo_map, hi_map) = if from.index() < to.index() {
@@ -187,6 +197,7 @@ impl LocalCorrector {
                 }
             }
         }
+        let mut tree = Tree::with_detached(root, &points);
         let rrtx = Rrtx::with_edges(&mut tree, config, space, &extra)?;
         Ok(Self {
             from,

@@ -45,13 +45,16 @@ use tpp_trrt::{Neighbour, Tree, VertexId};
 
 use crate::config::RrtxConfig;
 use crate::error::DynamicError;
-use crate::graph::{is_known, NeighbourGraph, UNKNOWN};
+use crate::graph::{is_known, radius_pairs, NeighbourGraph, UNKNOWN};
 use crate::queue::Queue;
 
 /// Flag: run `update_lmc` when the vertex is popped.
 const UPDATE: u8 = 1;
 /// Flag: run `rewire_neighbors` when the vertex is popped.
 const REWIRE: u8 = 2;
+/// New vertices above which [`Rrtx::extend_graph`] finds radius pairs by bucketing rather than by one
+/// radius query each.
+const BULK_PAIRS: usize = 256;
 /// "No parent" in [`Rrtx::synced_parent`].
 const NO_PARENT: u32 = u32::MAX;
 
@@ -182,6 +185,8 @@ impl Rrtx {
             low_keys: false,
             focus: None,
         };
+        // One rebuild of the rows for all of it: before it, every edge is pending and `set_known_edge`
+        // queues the extra and parent edges after the radius pairs, which they replace.
         state.extend_graph(tree, space);
         for &(a, b, cost) in extra {
             if a != b && tree.contains(a) && tree.contains(b) {
@@ -229,7 +234,8 @@ impl Rrtx {
     }
 
     /// Covers the tree's new vertices: side tables, and radius edges to every older vertex (valid ones
-    /// through the tree's index, invalid ones from the invalid list, since the index omits them).
+    /// through the tree's index, invalid ones from the invalid list, since the index omits them), queued
+    /// for the caller's rebuild of the rows.
     fn extend_graph(&mut self, tree: &Tree, space: &impl CostSpace) {
         let old = self.g.len();
         let n = tree.len();
@@ -245,6 +251,21 @@ impl Rrtx {
         let r = self.config.radius;
         let eager = self.config.eager_costs;
         let cost = |a: Point, b: Point| if eager { space.motion_cost(a, b) } else { UNKNOWN };
+        // Many new vertices (building the state): one bucketing pass finds the same pairs as a radius query
+        // per vertex, several times faster.
+        let bulk = n - old > BULK_PAIRS.max(old / 4);
+        if bulk {
+            let valid: Vec<(u32, Point)> = tree
+                .ids()
+                .filter(|&v| tree.is_valid(v))
+                .map(|v| (v.0, tree.point(v)))
+                .collect();
+            let graph = &mut self.graph;
+            radius_pairs(&valid, old as u32, r, |v, u, d| {
+                let (pv, pu) = (tree.point(VertexId(v)), tree.point(VertexId(u)));
+                graph.add_edge(v, u, d, cost(pv, pu));
+            });
+        }
         let mut near = std::mem::take(&mut self.near);
         for i in old..n {
             let v = VertexId(i as u32);
@@ -253,11 +274,13 @@ impl Rrtx {
                 continue;
             }
             let p = tree.point(v);
-            tree.within(p, r, &mut near);
-            for nb in &near {
-                if nb.id.0 < v.0 {
-                    self.graph
-                        .add_edge(v.0, nb.id.0, nb.distance, cost(p, tree.point(nb.id)));
+            if !bulk {
+                tree.within(p, r, &mut near);
+                for nb in &near {
+                    if nb.id.0 < v.0 {
+                        self.graph
+                            .add_edge(v.0, nb.id.0, nb.distance, cost(p, tree.point(nb.id)));
+                    }
                 }
             }
             for k in 0..self.invalid.len() {
@@ -269,7 +292,6 @@ impl Rrtx {
             }
         }
         self.near = near;
-        self.graph.rebuild(n);
     }
 
     /// Puts every parent edge that changed since the last look into the graph, with the tree's cost (the

@@ -56,6 +56,21 @@ impl PointIndex {
         }
     }
 
+    /// An index of `points` (id, point) built in one pass (rstar's bulk load, much faster than inserting
+    /// one by one), coordinates relative to `origin`.
+    pub(crate) fn bulk(origin: Point, points: impl IntoIterator<Item = (u32, Point)>) -> Self {
+        let mut index = Self::new(origin);
+        let entries: Vec<Entry> = points
+            .into_iter()
+            .map(|(id, p)| {
+                index.max_abs = index.max_abs.max(index.magnitude(p));
+                Entry::new(index.key(p), id)
+            })
+            .collect();
+        index.rtree = RTree::bulk_load_with_params(entries);
+        index
+    }
+
     #[inline]
     fn key(&self, p: Point) -> [f32; 2] {
         [(p.x - self.origin.x) as f32, (p.y - self.origin.y) as f32]

@@ -153,6 +153,32 @@ impl Tree {
         tree
     }
 
+    /// A tree holding its root at `root` and the detached vertices `points` (ids `1..=points.len()` in that
+    /// order, infinite costs), as [`Tree::new`] and [`Tree::insert_detached`] per point would give, with the
+    /// spatial index built in one pass: for assembling a large tree from others' vertices at once.
+    pub fn with_detached(root: Point, points: &[Point]) -> Self {
+        let mut tree = Self::new(root);
+        let n = points.len() + 1;
+        tree.points.reserve_exact(points.len());
+        tree.costs.reserve_exact(points.len());
+        tree.edge_costs.reserve_exact(points.len());
+        tree.links.reserve_exact(points.len());
+        tree.points.extend_from_slice(points);
+        tree.costs.resize(n, Real::INFINITY);
+        tree.edge_costs.resize(n, Real::INFINITY);
+        tree.links.resize(
+            n,
+            Links {
+                parent: NONE,
+                first_child: NONE,
+                next_sibling: NONE,
+            },
+        );
+        tree.invalid.resize(n.div_ceil(64), 0);
+        tree.index = PointIndex::bulk(root, tree.points.iter().enumerate().map(|(i, &p)| (i as u32, p)));
+        tree
+    }
+
     /// The root, `VertexId(0)`.
     pub fn root(&self) -> VertexId {
         VertexId::ROOT

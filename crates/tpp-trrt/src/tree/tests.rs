@@ -104,3 +104,42 @@ fn validate_catches_corruption() {
     assert!(t.validate_structure().is_err());
     let _ = a;
 }
+
+#[test]
+fn with_detached_is_insert_detached_in_one_pass() {
+    let root = point(3.0, -2.0);
+    let pts: Vec<Point> = (0..500)
+        .map(|i| {
+            let t = i as Real;
+            point((t * 0.618_034).fract() * 40.0, (t * 0.414_214).fract() * 30.0 - 10.0)
+        })
+        .collect();
+    let bulk = Tree::with_detached(root, &pts);
+    let mut one = Tree::new(root);
+    for &p in &pts {
+        one.insert_detached(p);
+    }
+    bulk.validate_structure().unwrap();
+    assert_eq!(bulk.len(), one.len());
+    for v in one.ids() {
+        assert_eq!(bulk.point(v), one.point(v));
+        assert_eq!(bulk.cost(v).to_bits(), one.cost(v).to_bits());
+        assert_eq!(bulk.parent(v), one.parent(v));
+        assert!(bulk.is_valid(v));
+    }
+    let (mut a, mut b) = (Vec::new(), Vec::new());
+    for q in [point(0.0, 0.0), point(20.0, 5.0), point(39.0, 19.0), point(-5.0, 50.0)] {
+        bulk.within(q, 6.0, &mut a);
+        one.within(q, 6.0, &mut b);
+        assert_eq!(a, b);
+        assert_eq!(bulk.nearest(q), one.nearest(q));
+        bulk.k_nearest(q, 7, &mut a);
+        one.k_nearest(q, 7, &mut b);
+        assert_eq!(a, b);
+    }
+    // It grows like any other tree.
+    let mut bulk = bulk;
+    let v = bulk.insert(point(1.0, 1.0), VertexId::ROOT, 2.5).unwrap();
+    assert_eq!(bulk.nearest(point(1.0, 1.0)).unwrap().id, v);
+    bulk.validate_structure().unwrap();
+}
