@@ -455,7 +455,7 @@ mod tests {
         for first in [0u32, 150, 302] {
             let mut got = Vec::new();
             radius_pairs(&pts, first, r, |v, u, d| got.push((v, u, d)));
-            got.sort_by(|a, b| (a.0, a.1).cmp(&(b.0, b.1)));
+            got.sort_by_key(|a| (a.0, a.1));
             let mut want = Vec::new();
             for &(v, pv) in &pts {
                 for &(u, pu) in &pts {
@@ -465,7 +465,7 @@ mod tests {
                     }
                 }
             }
-            want.sort_by(|a, b| (a.0, a.1).cmp(&(b.0, b.1)));
+            want.sort_by_key(|a| (a.0, a.1));
             assert_eq!(got, want);
         }
     }
