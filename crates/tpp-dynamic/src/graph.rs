@@ -24,16 +24,16 @@
 //! addition is not written into the edges: it is logged ([`NeighbourGraph::log_additions`], the epoch
 //! goes up by one), and every entry carries the epoch its cost was last current at. Reading an entry
 //! whose stamp is older ([`NeighbourGraph::entry_cost_at`], [`NeighbourGraph::cost_at`]) resolves it
-//! against the logged boxes it meets, exactly as an eager pass would have (known -> [`STALE`], or
-//! [`UNKNOWN`] when it meets the shape's reach and may be blocked; blocked and unknown stay as they are:
-//! additions never free a segment), and stamps that entry current (its twin in the other row resolves to
-//! the same when it is read). Resolving is compositional (blocked and unknown stay; else any reach met
-//! since the stamp gives unknown, any region met gives stale), so resolving late, or in steps, gives the
+//! against the logged additions it meets, exactly as an eager pass would have (known -> [`STALE`], or
+//! blocked when the logged shape is within the robot's radius of the segment; blocked and unknown stay
+//! as they are: additions never free a segment), and stamps that entry current (its twin in the other row resolves to
+//! the same when it is read). Resolving is compositional (blocked and unknown stay; else any logged shape
+//! that blocks the segment gives blocked, any region met gives stale), so resolving late, or in steps, gives the
 //! state an eager pass would have given, and the two entries of an edge always resolve alike.
 
 use std::ops::Range;
 
-use tpp_geom::{Point, Real};
+use tpp_geom::{PlacedShape, Point, Real};
 
 /// Cached cost of an edge whose segment is valid but whose cost is out of date.
 pub(crate) const STALE: Real = Real::NAN;
@@ -100,13 +100,16 @@ pub(crate) fn radius_pairs(points: &[(u32, Point)], first: u32, r: Real, mut fou
     }
 }
 
-/// One logged addition: the epoch it created, the box outside which no segment's cost changed, and the
-/// box outside which no segment's validity changed.
-#[derive(Clone, Copy, Debug)]
-struct Logged {
-    epoch: u32,
-    region: Aabb,
-    reach: Aabb,
+/// One logged addition: the epoch it created, the box outside which no segment's cost changed, the box
+/// outside which no segment's validity changed, and the shape with the robot's radius (a segment within the
+/// radius of it is blocked).
+#[derive(Clone, Debug)]
+pub(crate) struct Logged {
+    pub(crate) epoch: u32,
+    pub(crate) region: Aabb,
+    pub(crate) reach: Aabb,
+    pub(crate) shape: PlacedShape,
+    pub(crate) radius: Real,
 }
 
 /// The neighbour graph of one tree; see the module docs.
@@ -296,11 +299,12 @@ impl NeighbourGraph {
             // Current, or blocked or unknown: additions change neither.
             return c;
         }
+        // Known valid (a cost or stale): only the logged shapes can block it.
         let mut out = c;
         for l in self.log.iter().rev().take_while(|l| l.epoch > stamp) {
             if segment_meets_box(a, b, l.region) {
-                if segment_meets_box(a, b, l.reach) {
-                    return UNKNOWN;
+                if segment_meets_box(a, b, l.reach) && l.shape.distance_to_segment(a, b) <= l.radius {
+                    return Real::INFINITY;
                 }
                 out = STALE;
             }
@@ -308,13 +312,11 @@ impl NeighbourGraph {
         out
     }
 
-    /// Logs one batch of additions, each as `(region, reach)`: the box outside which no segment's cost
-    /// changed and the one outside which no segment became blocked. Entries are resolved when read.
-    pub(crate) fn log_additions(&mut self, boxes: impl IntoIterator<Item = (Aabb, Aabb)>) {
+    /// Logs one batch of additions (their `epoch` fields are set here). Entries are resolved when read.
+    pub(crate) fn log_additions(&mut self, additions: impl IntoIterator<Item = Logged>) {
         self.epoch += 1;
         let epoch = self.epoch;
-        self.log
-            .extend(boxes.into_iter().map(|(region, reach)| Logged { epoch, region, reach }));
+        self.log.extend(additions.into_iter().map(|l| Logged { epoch, ..l }));
     }
 
     /// The cached cost of edge `e` as stored, with the epoch it was current at.
@@ -472,27 +474,51 @@ mod tests {
 
     #[test]
     fn logged_additions_are_resolved_when_read() {
-        use tpp_geom::point;
-        let p = [point(0.0, 0.0), point(1.0, 0.0), point(5.0, 0.0), point(6.0, 0.0)];
+        use tpp_geom::{point, Shape};
+        let p = [
+            point(0.0, 0.0),
+            point(1.0, 0.0),
+            point(5.0, 0.0),
+            point(6.0, 0.0),
+            point(0.0, 3.0),
+        ];
         let ends = |a: usize, b: usize| move || (p[a], p[b]);
+        let added = |region: Aabb, reach: Aabb, centre: Point| Logged {
+            epoch: 0,
+            region,
+            reach,
+            shape: PlacedShape::new(&Shape::Circle {
+                center: centre,
+                radius: 0.2,
+            }),
+            radius: 0.1,
+        };
         let mut g = NeighbourGraph::default();
-        g.add_edge(0, 1, 1.0, 1.0); // near the box's reach: may be blocked
+        g.add_edge(0, 1, 1.0, 1.0); // through the shape: blocked
         g.add_edge(1, 2, 4.0, 4.0); // in its region only: stale
         g.add_edge(2, 3, 1.0, Real::INFINITY); // blocked stays blocked
         g.add_edge(0, 3, 6.0, UNKNOWN);
-        g.rebuild(4);
+        g.add_edge(0, 4, 3.0, 3.0); // meets the reach box but passes the shape by: stale
+        g.rebuild(5);
         let e = |a, b| g.find_edge(a, b).unwrap();
-        let (e01, e12, e23, e03) = (e(0, 1), e(1, 2), e(2, 3), e(0, 3));
-        let region = (point(-1.0, -1.0), point(3.0, 1.0));
-        let reach = (point(-1.0, -1.0), point(0.5, 1.0));
-        g.log_additions([(region, reach)]);
+        let (e01, e12, e23, e03, e04) = (e(0, 1), e(1, 2), e(2, 3), e(0, 3), e(0, 4));
+        let region = (point(-1.0, -1.0), point(3.0, 4.0));
+        let reach = (point(-1.0, -1.0), point(0.7, 3.5));
+        g.log_additions([added(region, reach, point(0.5, 0.0))]);
         // Stored values are untouched until read.
         assert_eq!(g.cost(e01), 1.0);
-        assert!(g.cost_at(e01, ends(0, 1)) < 0.0);
+        assert_eq!(g.cost_at(e01, ends(0, 1)), Real::INFINITY);
         assert!(g.cost_at(e12, ends(1, 2)).is_nan());
         assert_eq!(g.cost_at(e23, ends(2, 3)), Real::INFINITY);
         assert!(g.cost_at(e03, ends(0, 3)) < 0.0);
-        for (k, (a, b)) in [(e01, (0, 1)), (e12, (1, 2)), (e23, (2, 3)), (e03, (0, 3))] {
+        assert!(g.cost_at(e04, ends(0, 4)).is_nan());
+        for (k, (a, b)) in [
+            (e01, (0, 1)),
+            (e12, (1, 2)),
+            (e23, (2, 3)),
+            (e03, (0, 3)),
+            (e04, (0, 4)),
+        ] {
             assert!(g.entries_agree(k, (p[a], p[b])));
         }
         // Current now: a known cost set after the log stays.
@@ -503,19 +529,16 @@ mod tests {
             4.5
         );
         // One entry resolved alone: its twin still agrees.
-        g.log_additions([(region, region)]);
-        let k = g.entries(0).find(|&k| g.id(k) == 1).unwrap();
-        assert!(g.entry_cost_at(k, ends(0, 1)) < 0.0);
+        g.log_additions([added(region, region, point(3.0, 0.0))]);
+        let k = g.entries(1).find(|&k| g.id(k) == 2).unwrap();
+        assert_eq!(g.entry_cost_at(k, ends(1, 2)), Real::INFINITY);
         assert!(g.entries_agree(e12, (p[1], p[2])));
         let k = g.entries(2).find(|&k| g.id(k) == 1).unwrap();
-        assert!(g.entry_cost_at(k, ends(1, 2)) < 0.0);
-        assert!(g.entries_agree(e12, (p[1], p[2])));
+        assert_eq!(g.entry_cost_at(k, ends(1, 2)), Real::INFINITY);
         g.set_cost(e12, 4.5);
-        // An edge far from a second addition keeps its cost.
-        g.log_additions([(
-            (point(10.0, 10.0), point(11.0, 11.0)),
-            (point(10.0, 10.0), point(11.0, 11.0)),
-        )]);
+        // An edge far from a third addition keeps its cost.
+        let far = (point(10.0, 10.0), point(11.0, 11.0));
+        g.log_additions([added(far, far, point(10.5, 10.5))]);
         assert_eq!(g.cost_at(e12, ends(1, 2)), 4.5);
         assert_eq!(g.stored(e12), (4.5, 3));
     }

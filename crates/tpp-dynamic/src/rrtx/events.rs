@@ -36,7 +36,7 @@ use tpp_trrt::{Tree, VertexId};
 
 use super::{Focus, RepairStats, RobotTarget, Rrtx, UPDATE};
 use crate::error::DynamicError;
-use crate::graph::{segment_meets_box, STALE, UNKNOWN};
+use crate::graph::{segment_meets_box, Logged, STALE, UNKNOWN};
 
 /// Whether an obstacle appeared or went away.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -239,9 +239,17 @@ impl Rrtx {
         let mut orphan_roots: Vec<VertexId> = newly_invalid.iter().copied().filter(|&v| tree.is_attached(v)).collect();
         let mut updates: Vec<(VertexId, Real)> = Vec::new();
         let mut touched: Vec<u32> = Vec::new();
-        if tighten {
-            // Other edges learn of the additions when they are next read (`graph.rs`).
-            self.graph.log_additions(changed.iter().map(|c| (c.region, c.reach)));
+        if tighten && target.is_some() {
+            // Other edges learn of the additions when they are next read (`graph.rs`): an early-stopped
+            // repair reads a fraction of them. An exhaustive one reads most, and marking them in one
+            // pass over the region's rows is cheaper than resolving them one read at a time.
+            self.graph.log_additions(changed.iter().map(|c| Logged {
+                epoch: 0,
+                region: c.region,
+                reach: c.reach,
+                shape: c.placed.clone(),
+                radius: rr,
+            }));
             self.scan_tree_edges(tree, space, &changed, &region, &mut orphan_roots, &mut updates);
         } else {
             self.scan_edges(
