@@ -14,9 +14,11 @@
 //! # Cached costs
 //! - a number `> 0`: the search cost of the segment, known;
 //! - `+inf`: the segment is blocked (known);
-//! - [`STALE`] (NaN): the segment is known to be valid but its cost must be recomputed (an obstacle changed
-//!   the clearance field nearby);
-//! - [`UNKNOWN`] (negative): neither is known; the first use evaluates `CostSpace::motion_cost`.
+//! - stale, [`stale`]`(b)` (a number `<= -2`): the segment is known to be valid but its cost must be
+//!   recomputed (an obstacle changed the clearance nearby); its cost is at least `b` ([`stale_bound`]), the
+//!   cost it had before additions, which only raise costs (0 after a removal), so searches can prune it
+//!   without evaluating it;
+//! - [`UNKNOWN`] (-1): neither is known; the first use evaluates `CostSpace::motion_cost`.
 //!
 //! # Lazy staleness after additions
 //! An added obstacle changes the cost of every edge whose bounding box meets its influence region: tens of
@@ -24,7 +26,7 @@
 //! addition is not written into the edges: it is logged ([`NeighbourGraph::log_additions`], the epoch
 //! goes up by one), and every entry carries the epoch its cost was last current at. Reading an entry
 //! whose stamp is older ([`NeighbourGraph::entry_cost_at`], [`NeighbourGraph::cost_at`]) resolves it
-//! against the logged additions it meets, exactly as an eager pass would have (known -> [`STALE`], or
+//! against the logged additions it meets, exactly as an eager pass would have (known -> stale, or
 //! blocked when the logged shape is within the robot's radius of the segment; blocked and unknown stay
 //! as they are: additions never free a segment), and stamps that entry current (its twin in the other row resolves to
 //! the same when it is read). Resolving is compositional (blocked and unknown stay; else any logged shape
@@ -35,8 +37,31 @@ use std::ops::Range;
 
 use tpp_geom::{PlacedShape, Point, Real};
 
-/// Cached cost of an edge whose segment is valid but whose cost is out of date.
-pub(crate) const STALE: Real = Real::NAN;
+/// Cached state of an edge whose segment is valid but whose cost is out of date, and at least `bound`
+/// (finite, `>= 0`). The bound is shaded by a relative and an absolute `1e-12` so that decoding it
+/// ([`stale_bound`]) never gives more than `bound`.
+#[inline]
+pub(crate) fn stale(bound: Real) -> Real {
+    debug_assert!(bound.is_finite() && bound >= 0.0);
+    -2.0 - (bound * (1.0 - 1e-12) - 1e-12).max(0.0)
+}
+
+/// True when the cached state `c` is stale.
+#[inline]
+pub(crate) fn is_stale(c: Real) -> bool {
+    c <= -2.0
+}
+
+/// A lower bound of the cost of an edge in cached state `c` that is not known: the stale bound, 0 when
+/// unknown.
+#[inline]
+pub(crate) fn stale_bound(c: Real) -> Real {
+    if is_stale(c) {
+        (-2.0 - c).max(0.0)
+    } else {
+        0.0
+    }
+}
 
 /// Cached cost of an edge about which nothing is known.
 pub(crate) const UNKNOWN: Real = -1.0;
@@ -295,7 +320,7 @@ impl NeighbourGraph {
 
     /// What the cached cost `c`, current at epoch `stamp`, of the segment `a`-`b` is now.
     pub(crate) fn resolve(&self, c: Real, stamp: u32, a: Point, b: Point) -> Real {
-        if stamp == self.epoch || c == Real::INFINITY || c < 0.0 {
+        if stamp == self.epoch || c == Real::INFINITY || c == UNKNOWN {
             // Current, or blocked or unknown: additions change neither.
             return c;
         }
@@ -306,7 +331,10 @@ impl NeighbourGraph {
                 if segment_meets_box(a, b, l.reach) && l.shape.distance_to_segment(a, b) <= l.radius {
                     return Real::INFINITY;
                 }
-                out = STALE;
+                // The cost before the additions bounds the cost after them from below.
+                if !is_stale(out) {
+                    out = stale(out);
+                }
             }
         }
         out
@@ -419,7 +447,12 @@ mod tests {
         assert_eq!(g.neighbour_ids(2).len(), 2);
         assert_eq!((g.edges()[e as usize].a, g.edges()[e as usize].b), (0, 2));
         assert_eq!(g.max_length(), 1.5);
-        assert!(!is_known(g.cost(e)) && !is_known(STALE) && is_known(Real::INFINITY));
+        assert!(!is_known(g.cost(e)) && !is_known(stale(1.0)) && is_known(Real::INFINITY));
+        for b in [0.0, 1e-9, 0.3, 7.5, 1e8] {
+            let c = stale(b);
+            assert!(is_stale(c) && !is_known(c) && stale_bound(c) <= b && stale_bound(c) >= b * (1.0 - 1e-11) - 2e-12);
+        }
+        assert!(!is_stale(UNKNOWN) && stale_bound(UNKNOWN) == 0.0);
         g.set_cost(e, 2.0);
         assert_eq!(g.cost(e), 2.0);
         // More vertices and an edge later: costs and indices stay.
@@ -508,10 +541,10 @@ mod tests {
         // Stored values are untouched until read.
         assert_eq!(g.cost(e01), 1.0);
         assert_eq!(g.cost_at(e01, ends(0, 1)), Real::INFINITY);
-        assert!(g.cost_at(e12, ends(1, 2)).is_nan());
+        assert_eq!(stale_bound(g.cost_at(e12, ends(1, 2))), stale_bound(stale(4.0)));
         assert_eq!(g.cost_at(e23, ends(2, 3)), Real::INFINITY);
         assert!(g.cost_at(e03, ends(0, 3)) < 0.0);
-        assert!(g.cost_at(e04, ends(0, 4)).is_nan());
+        assert!(is_stale(g.cost_at(e04, ends(0, 4))));
         for (k, (a, b)) in [
             (e01, (0, 1)),
             (e12, (1, 2)),

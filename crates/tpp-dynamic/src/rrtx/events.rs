@@ -36,7 +36,7 @@ use tpp_trrt::{Tree, VertexId};
 
 use super::{Focus, RepairStats, RobotTarget, Rrtx, UPDATE};
 use crate::error::DynamicError;
-use crate::graph::{segment_meets_box, Logged, STALE, UNKNOWN};
+use crate::graph::{is_stale, segment_meets_box, stale, Logged, UNKNOWN};
 
 /// Whether an obstacle appeared or went away.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -527,30 +527,32 @@ impl Rrtx {
                     }
                     continue;
                 }
-                let unknown = old < 0.0;
                 let new = if old == Real::INFINITY {
                     if !near_removed {
                         continue;
                     }
                     UNKNOWN
-                } else if unknown {
+                } else if old == UNKNOWN {
                     if tighten && near_added && blocked_by_new() {
                         Real::INFINITY
                     } else {
                         UNKNOWN
                     }
-                } else if near_added {
-                    if tighten {
-                        if blocked_by_new() {
-                            Real::INFINITY
-                        } else {
-                            STALE
-                        }
+                } else if tighten {
+                    // Valid before (a cost, or stale with a bound): additions only raise its cost, so the
+                    // cost before bounds the cost after.
+                    if near_added && blocked_by_new() {
+                        Real::INFINITY
+                    } else if is_stale(old) {
+                        old
                     } else {
-                        UNKNOWN
+                        stale(old)
                     }
+                } else if near_added {
+                    UNKNOWN
                 } else {
-                    STALE
+                    // A removal may lower the cost: no bound but 0.
+                    stale(0.0)
                 };
                 self.graph.set_cost(e, new);
                 if !tighten {

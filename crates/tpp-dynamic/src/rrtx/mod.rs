@@ -45,7 +45,7 @@ use tpp_trrt::{Neighbour, Tree, VertexId};
 
 use crate::config::RrtxConfig;
 use crate::error::DynamicError;
-use crate::graph::{is_known, radius_pairs, NeighbourGraph, UNKNOWN};
+use crate::graph::{is_known, is_stale, radius_pairs, stale_bound, NeighbourGraph, UNKNOWN};
 use crate::queue::Queue;
 
 /// Flag: run `update_lmc` when the vertex is popped.
@@ -436,7 +436,7 @@ impl Rrtx {
             return c;
         }
         // A stale edge is known to be valid: only its cost changed.
-        let d = if c.is_nan() {
+        let d = if is_stale(c) {
             space.segment_cost(a, b)
         } else {
             space.motion_cost(a, b)
@@ -458,7 +458,7 @@ impl Rrtx {
     }
 
     /// RRT^X `updateLMC(v)`: re-parents `v` to the neighbour `u` minimising `cost(u) + d(u, v)` when that is
-    /// below `v`'s cost. Candidates are pruned by the lower bound `cost(u) + w_b |u - v|` before an unknown
+    /// below `v`'s cost. Candidates are pruned by the lower bound `cost(u) + max(w_b |u - v|, stale bound)` before an unknown
     /// edge is evaluated. Never for the root.
     pub fn update_lmc(&mut self, tree: &mut Tree, v: VertexId, space: &impl CostSpace) {
         if v == VertexId::ROOT || !tree.is_valid(v) {
@@ -480,7 +480,7 @@ impl Rrtx {
                 c
             } else {
                 let pu = tree.point(u);
-                if lu + w_b * (pu - pv).norm() >= best {
+                if lu + (w_b * (pu - pv).norm()).max(stale_bound(c)) >= best {
                     continue;
                 }
                 self.edge_cost(self.graph.entry_edge(k), pu, pv, space)
@@ -517,7 +517,7 @@ impl Rrtx {
                 c
             } else {
                 let pu = tree.point(u);
-                if lv + w_b * (pu - pv).norm() >= lu {
+                if lv + (w_b * (pu - pv).norm()).max(stale_bound(c)) >= lu {
                     continue;
                 }
                 self.edge_cost(self.graph.entry_edge(k), pv, pu, space)

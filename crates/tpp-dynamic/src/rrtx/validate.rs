@@ -20,7 +20,7 @@ use tpp_trrt::{Tree, TreeDefect, VertexId};
 
 use super::Rrtx;
 use crate::defaults::COST_TOLERANCE;
-use crate::graph::is_known;
+use crate::graph::{is_known, is_stale, stale_bound};
 
 /// A broken invariant found by [`Rrtx::validate`].
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -201,8 +201,9 @@ impl Rrtx {
             let cost = self.graph.resolve(stored, stamp, a, b);
             let ok = if is_known(cost) {
                 agree(cost, actual)
-            } else if cost.is_nan() {
-                space.segment_valid(a, b)
+            } else if is_stale(cost) {
+                // Valid, and the bound is one: never above the actual cost.
+                space.segment_valid(a, b) && stale_bound(cost) <= actual
             } else {
                 true
             };
