@@ -74,6 +74,7 @@
 //! References: Otte and Frazzoli, IJRR 2016 (RRT^X); Wong et al., DA-TPP, section IV; Koenig, Likhachev and
 //! Furcy, "Lifelong Planning A*", AIJ 2004 (the treatment of cost increases).
 
+mod cells;
 pub mod config;
 pub mod defaults;
 pub mod error;

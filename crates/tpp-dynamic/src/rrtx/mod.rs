@@ -43,6 +43,7 @@ use tpp_geom::{CostSpace, Point, Real};
 use tpp_trrt::tree::Children;
 use tpp_trrt::{Neighbour, Tree, VertexId};
 
+use crate::cells::CellIndex;
 use crate::config::RrtxConfig;
 use crate::error::DynamicError;
 use crate::graph::{is_known, is_stale, radius_pairs, stale_bound, NeighbourGraph, UNKNOWN};
@@ -135,6 +136,9 @@ pub struct Rrtx {
     low_keys: bool,
     /// The robot the queue's order is focused on (`target.rs`), or none for RRT^X's own order.
     focus: Option<Focus>,
+    /// The vertices by cell, for finding the orphans' attached neighbours (`cells.rs`); rebuilt with the
+    /// rows, `None` when the coordinates are out of its keys' range.
+    cells: Option<CellIndex>,
 }
 
 /// A lower bound of the cost from any point on to the robot, `per_metre * |p - point|`, that orders the
@@ -184,6 +188,7 @@ impl Rrtx {
             stats: RepairStats::default(),
             low_keys: false,
             focus: None,
+            cells: None,
         };
         // One rebuild of the rows for all of it: before it, every edge is pending and `set_known_edge`
         // queues the extra and parent edges after the radius pairs, which they replace.
@@ -195,6 +200,7 @@ impl Rrtx {
         }
         state.sync_parents(tree);
         state.graph.rebuild(tree.len());
+        state.rebuild_cells(tree);
         // Every attached vertex, the root too, rewires once (its `g` is +inf): each edge is then checked from
         // both ends.
         for v in tree.ids() {
@@ -216,6 +222,9 @@ impl Rrtx {
         self.extend_graph(tree, space);
         self.sync_parents(tree);
         self.graph.rebuild(tree.len());
+        if self.cells.as_ref().is_none_or(|c| c.len() != tree.len()) {
+            self.rebuild_cells(tree);
+        }
         for v in tree.ids() {
             let i = v.index();
             if !tree.is_valid(v) {
@@ -292,6 +301,13 @@ impl Rrtx {
             }
         }
         self.near = near;
+    }
+
+    /// Buckets the tree's vertices and lists the graph's far edges (`cells.rs`).
+    fn rebuild_cells(&mut self, tree: &Tree) {
+        let points: Vec<Point> = tree.ids().map(|v| tree.point(v)).collect();
+        let edges = self.graph.edges().iter().map(|e| (e.a, e.b));
+        self.cells = CellIndex::build(&points, self.config.radius, edges);
     }
 
     /// Puts every parent edge that changed since the last look into the graph, with the tree's cost (the
@@ -380,6 +396,7 @@ impl Rrtx {
             + self.synced_parent.capacity() * 4
             + self.invalid.capacity() * 4
             + self.marks.stamp.capacity() * 4
+            + self.cells.as_ref().map_or(0, CellIndex::memory_bytes)
     }
 
     /// Fails unless the state covers exactly the tree's vertices.
@@ -569,22 +586,60 @@ impl Rrtx {
             self.g[o as usize] = Real::INFINITY;
             self.flags[o as usize] = 0;
         }
-        // (3) The attached neighbours of orphans (orphans are detached now, so never among them) rewire. The
-        // rows are read in id order, which is their order in memory: the scan streams instead of missing
-        // the cache once per row.
+        // (3) The attached neighbours of orphans (orphans are detached now, so never among them) rewire.
         let count = orphans.len();
-        orphans.sort_unstable();
-        for &o in &orphans {
-            for k in self.graph.entries(o) {
-                let u = self.graph.id(k);
-                if tree.is_attached(VertexId(u)) && self.flags[u as usize] & REWIRE == 0 {
-                    self.flags[u as usize] |= REWIRE;
-                    self.push(tree, u);
-                }
+        let boundary = self.attached_neighbours(tree, &mut orphans);
+        for u in boundary {
+            if self.flags[u as usize] & REWIRE == 0 {
+                self.flags[u as usize] |= REWIRE;
+                self.push(tree, u);
             }
         }
         self.stats.orphans += count;
         count
+    }
+
+    /// The attached neighbours of `orphans` (marked in `self.marks`, detached), each at most once per cell
+    /// visit. With the cell index: the members of the cells around the orphans that have an orphan in their
+    /// row, and the orphans' far neighbours; that reads the rows of the vertices along the orphans'
+    /// boundary instead of those of every orphan. Without it: every orphan's row, in id order (the rows'
+    /// order in memory, so the scan streams).
+    fn attached_neighbours(&self, tree: &Tree, orphans: &mut [u32]) -> Vec<u32> {
+        let mut out = Vec::new();
+        let attached = |u: u32| !self.marks.contains(u) && tree.is_attached(VertexId(u));
+        match self.cells.as_ref().filter(|c| c.len() == tree.len()) {
+            Some(cells) => {
+                let mut around: Vec<(i64, i64)> = orphans
+                    .iter()
+                    .filter_map(|&o| cells.cell_of(tree.point(VertexId(o))))
+                    .collect();
+                around.sort_unstable();
+                around.dedup();
+                let mut near: Vec<(i64, i64)> = around
+                    .iter()
+                    .flat_map(|&(x, y)| (-1..=1).flat_map(move |dx| (-1..=1).map(move |dy| (x + dx, y + dy))))
+                    .collect();
+                near.sort_unstable();
+                near.dedup();
+                for c in near {
+                    for &u in cells.members(c) {
+                        if attached(u) && self.graph.neighbour_ids(u).iter().any(|&w| self.marks.contains(w)) {
+                            out.push(u);
+                        }
+                    }
+                }
+                for &o in orphans.iter() {
+                    out.extend(cells.far_neighbours(o).iter().copied().filter(|&u| attached(u)));
+                }
+            }
+            None => {
+                orphans.sort_unstable();
+                for &o in orphans.iter() {
+                    out.extend(self.graph.neighbour_ids(o).iter().copied().filter(|&u| attached(u)));
+                }
+            }
+        }
+        out
     }
 
     /// RRT^X `reduceInconsistency`, run until the queue is empty; see the module docs.
