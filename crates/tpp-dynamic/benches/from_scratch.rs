@@ -15,18 +15,10 @@ mod setup;
 use std::time::{Duration, Instant};
 
 use rand::SeedableRng;
-use setup::{median, obstacle_across, robot_on_path, scenario, trrt_config, with_obstacle, OBSTACLES, SIZES};
+use setup::{list, median, obstacle_across, robot_on_path, scenario, trrt_config, with_obstacle, OBSTACLES, SIZES};
 use tpp_dynamic::RobotTarget;
 use tpp_geom::Real;
 use tpp_trrt::{ChaCha8Rng, TrrtStar};
-
-fn list<T: std::str::FromStr + Copy>(var: &str, default: &[T]) -> Vec<T> {
-    std::env::var(var)
-        .ok()
-        .map(|v| v.split(',').filter_map(|x| x.trim().parse().ok()).collect())
-        .filter(|v: &Vec<T>| !v.is_empty())
-        .unwrap_or_else(|| default.to_vec())
-}
 
 fn main() {
     if std::env::args().any(|a| a == "--list") {

@@ -4,6 +4,8 @@
 //! outside the timing, and cloned for every iteration; the obstacle is already in the space (adding it,
 //! which patches the field, is the caller's cost, measured separately as `space_update`).
 //!
+//! `TPP_BENCH_SIZES` and `TPP_BENCH_OBSTACLES` (comma-separated) select the cases, as in `from_scratch.rs`.
+//!
 //! Each iteration asserts the answer: the goal's repaired cost is finite, never below the old one.
 //!
 //! `repair_toward` times the same repairs with RRT^X's robot-targeted early stop (`Rrtx::apply_toward`), the
@@ -20,7 +22,7 @@ mod setup;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BatchSize, BenchmarkId, Criterion, SamplingMode};
-use setup::{obstacle_across, robot_on_path, scenario, with_obstacle, OBSTACLES, SIZES};
+use setup::{list, obstacle_across, robot_on_path, scenario, with_obstacle, OBSTACLES, SIZES};
 use tpp_dynamic::{connect_point, RobotTarget};
 
 fn repair(c: &mut Criterion) {
@@ -29,7 +31,7 @@ fn repair(c: &mut Criterion) {
         .sampling_mode(SamplingMode::Flat)
         .sample_size(20)
         .warm_up_time(Duration::from_secs(1));
-    for n in SIZES {
+    for n in list("TPP_BENCH_SIZES", &SIZES) {
         let s = scenario(n);
         let before = s.tree.cost(s.goal_vertex);
         eprintln!(
@@ -41,7 +43,7 @@ fn repair(c: &mut Criterion) {
             s.rrtx.radius(),
             s.rrtx.edge_count()
         );
-        for size in OBSTACLES {
+        for size in list("TPP_BENCH_OBSTACLES", &OBSTACLES) {
             let shape = obstacle_across(&s, size);
             let (space, change) = with_obstacle(&s, &shape);
             let fast = space.fast();

@@ -151,6 +151,16 @@ pub fn with_obstacle(s: &Scenario, shape: &Shape) -> (Space, ObstacleChange) {
     (space, change)
 }
 
+/// The comma-separated values of environment variable `var` (for example `TPP_BENCH_SIZES`), or `default`
+/// when it is unset, empty or holds nothing that parses.
+pub fn list<T: std::str::FromStr + Copy>(var: &str, default: &[T]) -> Vec<T> {
+    std::env::var(var)
+        .ok()
+        .map(|v| v.split(',').filter_map(|x| x.trim().parse().ok()).collect())
+        .filter(|v: &Vec<T>| !v.is_empty())
+        .unwrap_or_else(|| default.to_vec())
+}
+
 /// The median of `xs` (sorted in place).
 pub fn median(xs: &mut [Real]) -> Real {
     xs.sort_by(|a, b| a.total_cmp(b));

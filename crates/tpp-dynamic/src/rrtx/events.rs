@@ -267,12 +267,17 @@ impl Rrtx {
         self.propagate_descendants(tree, &orphan_roots);
         for &v in &newly_invalid {
             self.queue.remove(v.0);
-            let done = tree.invalidate(v);
-            debug_assert!(done.is_ok(), "the root is never invalidated");
             self.g[v.index()] = Real::INFINITY;
             self.flags[v.index()] = 0;
             self.invalid.push(v);
         }
+        // One pass over the tree's index for all of them (the root is never among them).
+        let done = tree.invalidate_many(&newly_invalid);
+        debug_assert_eq!(
+            done,
+            newly_invalid.len(),
+            "newly invalid vertices are distinct and valid"
+        );
         self.stats.invalidated = newly_invalid.len();
 
         // With the early stop and additions only, raised vertices are queued under a lower bound of their
@@ -393,23 +398,20 @@ impl Rrtx {
         self.marks.clear();
         let pad = self.graph.max_length();
         let mut out = Vec::new();
-        let mut near = std::mem::take(&mut self.near);
+        let mut inside = Vec::new();
         for c in changed {
             let (lo, hi) = c.region;
             let (lo, hi) = (
                 tpp_geom::point(lo.x - pad, lo.y - pad),
                 tpp_geom::point(hi.x + pad, hi.y + pad),
             );
-            let centre = tpp_geom::point(0.5 * (lo.x + hi.x), 0.5 * (lo.y + hi.y));
-            let reach = 0.5 * (hi - lo).norm();
-            tree.within(centre, reach, &mut near);
-            for nb in &near {
-                if segment_meets_box(tree.point(nb.id), tree.point(nb.id), (lo, hi)) && self.marks.insert(nb.id.0) {
-                    out.push(nb.id.0);
+            tree.within_box(lo, hi, &mut inside);
+            for &v in &inside {
+                if self.marks.insert(v.0) {
+                    out.push(v.0);
                 }
             }
         }
-        self.near = near;
         out
     }
 

@@ -609,10 +609,15 @@ impl Rrtx {
         let attached = |u: u32| !self.marks.contains(u) && tree.is_attached(VertexId(u));
         match self.cells.as_ref().filter(|c| c.len() == tree.len()) {
             Some(cells) => {
-                let mut around: Vec<(i64, i64)> = orphans
-                    .iter()
-                    .filter_map(|&o| cells.cell_of(tree.point(VertexId(o))))
-                    .collect();
+                // Orphans come subtree by subtree, so neighbours in the list often share a cell.
+                let mut around: Vec<(i64, i64)> = Vec::new();
+                for &o in orphans.iter() {
+                    if let Some(c) = cells.cell_of(tree.point(VertexId(o))) {
+                        if around.last() != Some(&c) {
+                            around.push(c);
+                        }
+                    }
+                }
                 around.sort_unstable();
                 around.dedup();
                 let mut near: Vec<(i64, i64)> = around

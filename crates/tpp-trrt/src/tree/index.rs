@@ -16,7 +16,7 @@
 //! margin of four or more.
 
 use rstar::primitives::GeomWithData;
-use rstar::{RStarInsertionStrategy, RTree, RTreeNode, RTreeParams};
+use rstar::{Envelope, RStarInsertionStrategy, RTree, RTreeNode, RTreeParams, SelectionFunction, AABB};
 use tpp_geom::{Point, Real};
 
 /// R-tree node sizes: larger than rstar's default (6) so fewer, fuller nodes hold the points; measured in
@@ -102,6 +102,47 @@ impl PointIndex {
     /// Removes vertex `id` at `p`; false when it was not there.
     pub(crate) fn remove(&mut self, id: u32, p: Point) -> bool {
         self.rtree.remove(&Entry::new(self.key(p), id)).is_some()
+    }
+
+    /// The `f32` box that holds every stored key of a point in `[lo, hi]`: the keys of the corners
+    /// grown by the slack.
+    fn key_box(&self, lo: Point, hi: Point) -> AABB<[f32; 2]> {
+        let pad = self.slack(lo, 0.0).max(self.slack(hi, 0.0)) as f32;
+        let (a, b) = (self.key(lo), self.key(hi));
+        AABB::from_corners([a[0] - pad, a[1] - pad], [b[0] + pad, b[1] + pad])
+    }
+
+    /// Appends to `out` the ids of the entries whose exact point (`point_of`) lies in the box `[lo, hi]`,
+    /// in index order.
+    pub(crate) fn in_box(&self, lo: Point, hi: Point, point_of: impl Fn(u32) -> Point, out: &mut Vec<u32>) {
+        for e in self.rtree.locate_in_envelope(&self.key_box(lo, hi)) {
+            let p = point_of(e.data);
+            if p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y {
+                out.push(e.data);
+            }
+        }
+    }
+
+    /// Removes the entries of `ids` (sorted, distinct), whose points lie in the box `[lo, hi]`, in one pass
+    /// over the index; returns how many were removed.
+    pub(crate) fn remove_sorted(&mut self, ids: &[u32], lo: Point, hi: Point) -> usize {
+        struct Select<'a> {
+            envelope: AABB<[f32; 2]>,
+            ids: &'a [u32],
+        }
+        impl SelectionFunction<Entry> for Select<'_> {
+            fn should_unpack_parent(&self, envelope: &AABB<[f32; 2]>) -> bool {
+                self.envelope.intersects(envelope)
+            }
+            fn should_unpack_leaf(&self, leaf: &Entry) -> bool {
+                self.ids.binary_search(&leaf.data).is_ok()
+            }
+        }
+        let select = Select {
+            envelope: self.key_box(lo, hi),
+            ids,
+        };
+        self.rtree.drain_with_selection_function(select).count()
     }
 
     /// True when vertex `id` at `p` is indexed.

@@ -143,3 +143,56 @@ fn with_detached_is_insert_detached_in_one_pass() {
     assert_eq!(bulk.nearest(point(1.0, 1.0)).unwrap().id, v);
     bulk.validate_structure().unwrap();
 }
+
+#[test]
+fn within_box_and_invalidate_many_match_their_one_by_one_forms() {
+    let pts: Vec<Point> = (0..400)
+        .map(|i| {
+            let t = i as Real;
+            point((t * 0.618_034).fract() * 30.0 - 5.0, (t * 0.414_214).fract() * 20.0)
+        })
+        .collect();
+    let mut a = Tree::new(point(0.0, 0.0));
+    for (i, &p) in pts.iter().enumerate() {
+        let parent = VertexId((i as u32) / 3);
+        a.insert(p, parent, (p - a.point(parent)).norm() + 0.1).unwrap();
+    }
+    let mut b = a.clone();
+    let (lo, hi) = (point(2.0, 3.0), point(9.5, 11.0));
+    let mut got = Vec::new();
+    a.within_box(lo, hi, &mut got);
+    got.sort();
+    let want: Vec<VertexId> = a
+        .ids()
+        .filter(|&v| {
+            let p = a.point(v);
+            p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y
+        })
+        .collect();
+    assert_eq!(got, want);
+    assert!(want.len() > 10);
+    // Invalidate the box's vertices (and the root, and one twice, which are skipped) both ways.
+    let mut many = want.clone();
+    many.push(VertexId::ROOT);
+    many.push(want[0]);
+    assert_eq!(b.invalidate_many(&many), want.len());
+    for &v in &want {
+        a.invalidate(v).unwrap();
+    }
+    a.validate_structure().unwrap();
+    b.validate_structure().unwrap();
+    for v in a.ids() {
+        assert_eq!(a.is_valid(v), b.is_valid(v));
+        assert_eq!(a.parent(v), b.parent(v));
+        assert_eq!(a.cost(v).to_bits(), b.cost(v).to_bits());
+    }
+    let (mut x, mut y) = (Vec::new(), Vec::new());
+    for q in [point(5.0, 7.0), point(20.0, 2.0), point(-4.0, 19.0)] {
+        a.within(q, 4.0, &mut x);
+        b.within(q, 4.0, &mut y);
+        assert_eq!(x, y);
+        assert_eq!(a.nearest(q), b.nearest(q));
+    }
+    b.within_box(lo, hi, &mut got);
+    assert!(got.is_empty(), "invalid vertices leave the index");
+}
