@@ -26,6 +26,8 @@ pub(crate) struct CellIndex {
     /// Far neighbours of vertex `v`: `far[far_starts[v]..far_starts[v + 1]]`.
     far_starts: Vec<u32>,
     far: Vec<u32>,
+    /// Edges it was built from: an index built before edges were added is out of date.
+    edges: usize,
 }
 
 impl CellIndex {
@@ -50,7 +52,9 @@ impl CellIndex {
         starts.push(order.len() as u32);
         let members = order.into_iter().map(|(_, v)| v).collect();
         let mut far_pairs: Vec<(u32, u32)> = Vec::new();
+        let mut count = 0;
         for (a, b) in edges {
+            count += 1;
             let (ca, cb) = (cells[a as usize], cells[b as usize]);
             if (ca.0 - cb.0).abs() > 1 || (ca.1 - cb.1).abs() > 1 {
                 far_pairs.push((a, b));
@@ -73,12 +77,18 @@ impl CellIndex {
             members,
             far_starts,
             far,
+            edges: count,
         })
     }
 
     /// Vertices covered.
     pub(crate) fn len(&self) -> usize {
         self.far_starts.len() - 1
+    }
+
+    /// True when the index describes `vertices` vertices and `edges` edges, as built.
+    pub(crate) fn covers(&self, vertices: usize, edges: usize) -> bool {
+        self.len() == vertices && self.edges == edges
     }
 
     /// The cell of `p`, `None` when out of the keys' range.
@@ -138,6 +148,7 @@ mod tests {
         let edges = [(0u32, 1u32), (1, 2), (0, 3), (4, 0)];
         let idx = CellIndex::build(&pts, 1.0, edges.into_iter()).unwrap();
         assert_eq!(idx.len(), 5);
+        assert!(idx.covers(5, 4) && !idx.covers(5, 5) && !idx.covers(6, 4));
         let c0 = idx.cell_of(pts[0]).unwrap();
         assert_eq!(idx.members(c0), &[0, 1]);
         assert_eq!(idx.members(idx.cell_of(pts[2]).unwrap()), &[2]);

@@ -222,7 +222,7 @@ impl Rrtx {
         self.extend_graph(tree, space);
         self.sync_parents(tree);
         self.graph.rebuild(tree.len());
-        if self.cells.as_ref().is_none_or(|c| c.len() != tree.len()) {
+        if !self.cells_current(tree) {
             self.rebuild_cells(tree);
         }
         for v in tree.ids() {
@@ -301,6 +301,13 @@ impl Rrtx {
             }
         }
         self.near = near;
+    }
+
+    /// True when the cell index describes the tree's vertices and the graph's edges as they are.
+    fn cells_current(&self, tree: &Tree) -> bool {
+        self.cells
+            .as_ref()
+            .is_some_and(|c| c.covers(tree.len(), self.graph.edge_count()))
     }
 
     /// Buckets the tree's vertices and lists the graph's far edges (`cells.rs`).
@@ -607,7 +614,8 @@ impl Rrtx {
     fn attached_neighbours(&self, tree: &Tree, orphans: &mut [u32]) -> Vec<u32> {
         let mut out = Vec::new();
         let attached = |u: u32| !self.marks.contains(u) && tree.is_attached(VertexId(u));
-        match self.cells.as_ref().filter(|c| c.len() == tree.len()) {
+        let cells = self.cells.as_ref().filter(|_| self.cells_current(tree));
+        match cells {
             Some(cells) => {
                 // Orphans come subtree by subtree, so neighbours in the list often share a cell.
                 let mut around: Vec<(i64, i64)> = Vec::new();

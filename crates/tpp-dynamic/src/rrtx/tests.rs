@@ -131,3 +131,56 @@ fn improving_reparent_falls_back_to_the_checked_one() {
     assert_eq!(tree.cost(detached), c);
     tree.validate(&space).unwrap();
 }
+
+#[test]
+fn the_cell_index_finds_the_same_attached_neighbours_as_the_rows() {
+    // A scatter with a long tree edge (0 -> far vertex), so far edges matter too.
+    let space = Space::new(
+        Bounds::new(point(0.0, 0.0), point(30.0, 30.0)),
+        0.1,
+        CostParams::default(),
+    );
+    let mut tree = Tree::new(point(1.0, 1.0));
+    let far = tree.insert(
+        point(25.0, 25.0),
+        VertexId::ROOT,
+        space.motion_cost(point(1.0, 1.0), point(25.0, 25.0)),
+    );
+    let far = far.unwrap();
+    for i in 0..300u32 {
+        let t = i as Real;
+        tree.insert_detached(point(
+            (t * 0.618_034).fract() * 28.0 + 1.0,
+            (t * 0.414_214).fract() * 28.0 + 1.0,
+        ));
+    }
+    let mut rrtx = Rrtx::new(&mut tree, RrtxConfig::new(2.5), &space).unwrap();
+    assert!(rrtx.cells_current(&tree));
+    // Orphans: the root's subtree below `far` and every vertex right of x = 20, marked as propagate does.
+    rrtx.marks.clear();
+    let mut orphans: Vec<u32> = tree
+        .ids()
+        .filter(|&v| v != VertexId::ROOT && (v == far || tree.point(v).x > 20.0))
+        .map(|v| v.0)
+        .collect();
+    for &o in &orphans {
+        rrtx.marks.insert(o);
+    }
+    for &o in &orphans {
+        let _ = tree.detach(VertexId(o));
+    }
+    let mut with_cells = rrtx.attached_neighbours(&tree, &mut orphans);
+    let cells = rrtx.cells.take();
+    let mut with_rows = rrtx.attached_neighbours(&tree, &mut orphans);
+    rrtx.cells = cells;
+    with_cells.sort_unstable();
+    with_cells.dedup();
+    with_rows.sort_unstable();
+    with_rows.dedup();
+    assert!(!with_rows.is_empty());
+    assert!(
+        with_rows.contains(&0),
+        "the root is a neighbour of `far` over the long edge"
+    );
+    assert_eq!(with_cells, with_rows);
+}
