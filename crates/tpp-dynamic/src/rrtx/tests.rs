@@ -147,7 +147,8 @@ fn the_cell_index_finds_the_same_attached_neighbours_as_the_rows() {
         space.motion_cost(point(1.0, 1.0), point(25.0, 25.0)),
     );
     let far = far.unwrap();
-    for i in 0..300u32 {
+    // Distinct points, none on the root (i = 0 would be).
+    for i in 1..=300u32 {
         let t = i as Real;
         tree.insert_detached(point(
             (t * 0.618_034).fract() * 28.0 + 1.0,
