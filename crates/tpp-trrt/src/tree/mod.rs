@@ -476,16 +476,7 @@ impl Tree {
             let p = self.points[v.index()];
             lo = tpp_geom::point(lo.x.min(p.x), lo.y.min(p.y));
             hi = tpp_geom::point(hi.x.max(p.x), hi.y.max(p.y));
-            let _ = self.detach(v);
-            loop {
-                let c = self.links[v.index()].first_child;
-                if c == NONE {
-                    break;
-                }
-                let _ = self.detach(VertexId(c));
-            }
-            self.invalid[v.index() / 64] |= 1 << (v.index() % 64);
-            self.invalid_count += 1;
+            self.cut_out(v);
         }
         let removed = self.index.remove_sorted(&ids, lo, hi);
         debug_assert_eq!(removed, ids.len(), "every valid vertex is indexed");
@@ -512,19 +503,25 @@ impl Tree {
         if !self.is_valid(v) {
             return Ok(());
         }
-        self.detach(v)?;
+        self.cut_out(v);
+        let removed = self.index.remove(v.0, self.points[v.index()]);
+        debug_assert!(removed, "a valid vertex is indexed");
+        Ok(())
+    }
+
+    /// The arena's part of invalidating the valid non-root vertex `v`: detached, its children detached,
+    /// marked invalid (the caller takes it out of the index).
+    fn cut_out(&mut self, v: VertexId) {
+        let _ = self.detach(v);
         loop {
             let c = self.links[v.index()].first_child;
             if c == NONE {
                 break;
             }
-            self.detach(VertexId(c))?;
+            let _ = self.detach(VertexId(c));
         }
-        let removed = self.index.remove(v.0, self.points[v.index()]);
-        debug_assert!(removed, "a valid vertex is indexed");
         self.invalid[v.index() / 64] |= 1 << (v.index() % 64);
         self.invalid_count += 1;
-        Ok(())
     }
 
     /// Makes an invalid vertex valid again (its obstacle went away): back in the index, still detached.
