@@ -140,6 +140,41 @@ fn tree_edges(source: &Tree, map: &[Option<VertexId>], out: &mut Vec<(VertexId, 
     }
 }
 
+/// `T_new` before its tree is made: the non-root vertices' points, every vertex's origin (root first), the
+/// `N0` edges, and the start landmark's vertex.
+type Assembled = (
+    Vec<Point>,
+    Vec<(LandmarkIndex, VertexId)>,
+    Vec<(VertexId, VertexId, Real)>,
+    VertexId,
+);
+
+/// `T_new`'s vertices renumbered along a Hilbert curve ([`tpp_geom::order`]; the root stays `VertexId(0)`):
+/// vertices near in the plane are then near in every table a repair reads, so a repair around an obstacle
+/// touches a few compact ranges of memory instead of scattered entries (`docs/PERFORMANCE.md` measures the
+/// difference).
+fn along_the_curve(
+    points: Vec<Point>,
+    sources: Vec<(LandmarkIndex, VertexId)>,
+    mut extra: Vec<(VertexId, VertexId, Real)>,
+    start: VertexId,
+) -> Assembled {
+    let order = tpp_geom::order::hilbert_order(&points);
+    let mut new_id = vec![VertexId::ROOT; points.len() + 1];
+    for (k, &i) in order.iter().enumerate() {
+        new_id[i + 1] = VertexId(k as u32 + 1);
+    }
+    let points = order.iter().map(|&i| points[i]).collect();
+    let sources = std::iter::once(sources[0])
+        .chain(order.iter().map(|&i| sources[i + 1]))
+        .collect();
+    for e in &mut extra {
+        e.0 = new_id[e.0.index()];
+        e.1 = new_id[e.1.index()];
+    }
+    (points, sources, extra, new_id[start.index()])
+}
+
 impl LocalCorrector {
     /// Assembles `T_new` for the move `from -> to` from `multi`'s trees and links (see the module docs). The
     /// trees must be consistent with `space` (their stored edge and link costs are reused). A move from a
@@ -197,6 +232,7 @@ impl LocalCorrector {
                 }
             }
         }
+        let (points, sources, extra, start) = along_the_curve(points, sources, extra, start);
         let mut tree = Tree::with_detached(root, &points);
         let rrtx = Rrtx::with_edges(&mut tree, config, space, &extra)?;
         Ok(Self {

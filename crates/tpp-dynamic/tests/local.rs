@@ -60,6 +60,38 @@ fn n0_of(multi: &MultiTree, a: LandmarkIndex, b: LandmarkIndex, t_new: &Tree) ->
     out
 }
 
+/// Every vertex of `T_new` sits where its source vertex does, the root is the goal landmark's, and the
+/// vertices are numbered along the curve: consecutive ids are far closer than in the sources' order.
+fn check_sources(lc: &LocalCorrector, multi: &MultiTree) {
+    let t = lc.tree();
+    assert_eq!(lc.source(VertexId::ROOT), Some((lc.to(), VertexId::ROOT)));
+    for v in t.ids() {
+        let (l, src) = lc.source(v).expect("every vertex has a source");
+        assert_eq!(
+            t.point(v),
+            multi.tree(l).point(src),
+            "vertex {v} is not at its source {l:?}/{src}"
+        );
+    }
+    assert_eq!(lc.source(VertexId(t.len() as u32)), None);
+    let mean_step = |pts: &[Point]| pts.windows(2).map(|w| (w[1] - w[0]).norm()).sum::<f64>() / (pts.len() - 1) as f64;
+    let ours: Vec<Point> = t.ids().skip(1).map(|v| t.point(v)).collect();
+    let theirs: Vec<Point> = t
+        .ids()
+        .skip(1)
+        .map(|v| lc.source(v).unwrap())
+        .collect::<BTreeSet<_>>()
+        .into_iter()
+        .map(|(l, src)| multi.tree(l).point(src))
+        .collect();
+    assert!(
+        mean_step(&ours) < 0.5 * mean_step(&theirs),
+        "T_new is not numbered along the curve: mean step {} m vs {} m in the sources' order",
+        mean_step(&ours),
+        mean_step(&theirs)
+    );
+}
+
 /// `lc` validates as it is (maybe with an early stop's queue left), and once its queue is run to the end its
 /// costs are Dijkstra's.
 fn check_tree(lc: &LocalCorrector, n0: &BTreeSet<(u32, u32)>, space: &impl CostSpace) {
@@ -104,6 +136,7 @@ fn scenario(seed: u64, ops: &[Op]) {
     let n0 = n0_of(&multi, a, b, lc.tree());
     check_tree(&lc, &n0, &space);
     assert_eq!(lc.tree().point(lc.start_vertex()), l0);
+    check_sources(&lc, &multi);
     let mut temp = space.clone();
     let mut q = l0;
     let mut current = lc.current_path(q, &temp);

@@ -14,6 +14,7 @@
 //! - [`cost`]: eq. (1) for segments and paths.
 //! - [`io`]: world files in and out ([`load_world`], [`parse_world`], [`world_to_toml`]) with errors that name
 //!   the file, the field and its line ([`WorldError`]), and ROS map_server import ([`io::ros`]).
+//! - [`order`]: Hilbert-curve orders of points, for numbering vertices so that neighbours share memory.
 //!
 //! ```
 //! use tpp_geom::{point, Bounds, CostParams, CostSpace, Shape, Space};
@@ -41,6 +42,7 @@ pub mod generate;
 pub mod ids;
 pub mod io;
 pub mod math;
+pub mod order;
 pub mod shape;
 pub mod space;
 pub mod world;

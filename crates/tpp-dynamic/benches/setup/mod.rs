@@ -67,8 +67,20 @@ pub struct Scenario {
     pub build_time: Duration,
 }
 
-/// Grows a T-RRT* tree of at least `n` vertices that reaches the goal, and builds its repair state.
+/// Grows a T-RRT* tree of at least `n` vertices that reaches the goal, numbers its vertices along a Hilbert
+/// curve as the local corrector numbers the `T_new` it assembles (`Tree::spatially_ordered`), and builds its
+/// repair state.
 pub fn scenario(n: usize) -> Scenario {
+    scenario_with(n, true)
+}
+
+/// [`scenario`] with the vertices left in growth order, as the landmark trees of a multi-tree planner are
+/// (global re-planning repairs those).
+pub fn scenario_in_growth_order(n: usize) -> Scenario {
+    scenario_with(n, false)
+}
+
+fn scenario_with(n: usize, along_the_curve: bool) -> Scenario {
     let (space, start, goal) = world();
     let config = trrt_config(&space);
     let fast = space.fast();
@@ -80,7 +92,11 @@ pub fn scenario(n: usize) -> Scenario {
     }
     let grow_time = t0.elapsed();
     let iterations = planner.iterations();
-    let mut tree = planner.tree().clone();
+    let mut tree = if along_the_curve {
+        planner.tree().spatially_ordered().0
+    } else {
+        planner.tree().clone()
+    };
     let t0 = Instant::now();
     let rrtx_config = RrtxConfig::for_tree(&config, tree.valid_count());
     let rrtx = Rrtx::new(&mut tree, rrtx_config, &fast).expect("valid config");

@@ -196,3 +196,65 @@ fn within_box_and_invalidate_many_match_their_one_by_one_forms() {
     b.within_box(lo, hi, &mut got);
     assert!(got.is_empty(), "invalid vertices leave the index");
 }
+
+#[test]
+fn spatially_ordered_keeps_the_tree_and_numbers_it_along_the_curve() {
+    let pts: Vec<Point> = (0..600)
+        .map(|i| {
+            let t = i as Real;
+            point((t * 0.618_034).fract() * 40.0, (t * 0.414_214).fract() * 30.0)
+        })
+        .collect();
+    let mut t = Tree::new(point(20.0, 15.0));
+    for (i, &p) in pts.iter().enumerate() {
+        let parent = VertexId((i as u32) / 4);
+        t.insert(p, parent, (p - t.point(parent)).norm() + 0.05).unwrap();
+    }
+    // Some vertices invalid, a subtree detached: every state survives the renumbering.
+    t.invalidate(VertexId(37)).unwrap();
+    t.invalidate(VertexId(400)).unwrap();
+    t.detach(VertexId(9)).unwrap();
+    let (s, map) = t.spatially_ordered();
+    s.validate_structure().unwrap();
+    assert_eq!(map[0], VertexId::ROOT);
+    assert_eq!((s.len(), s.valid_count()), (t.len(), t.valid_count()));
+    let mut seen = vec![false; s.len()];
+    for v in t.ids() {
+        let w = map[v.index()];
+        assert!(
+            !std::mem::replace(&mut seen[w.index()], true),
+            "two vertices map to {w}"
+        );
+        assert_eq!(s.point(w), t.point(v));
+        assert_eq!(s.cost(w).to_bits(), t.cost(v).to_bits());
+        assert_eq!(s.edge_cost(w).to_bits(), t.edge_cost(v).to_bits());
+        assert_eq!(s.parent(w), t.parent(v).map(|p| map[p.index()]));
+        assert_eq!(s.is_valid(w), t.is_valid(v));
+        let kids: Vec<VertexId> = s.children(w).collect();
+        let mut want: Vec<VertexId> = t.children(v).map(|c| map[c.index()]).collect();
+        want.sort();
+        assert_eq!(kids, want, "children of {w} in id order");
+    }
+    // Queries answer the same vertices.
+    let (mut a, mut b) = (Vec::new(), Vec::new());
+    for q in [point(0.0, 0.0), point(20.0, 5.0), point(39.0, 29.0)] {
+        s.within(q, 5.0, &mut a);
+        t.within(q, 5.0, &mut b);
+        let mapped: Vec<VertexId> = b.iter().map(|n| map[n.id.index()]).collect();
+        let mut got: Vec<VertexId> = a.iter().map(|n| n.id).collect();
+        let mut want = mapped.clone();
+        got.sort();
+        want.sort();
+        assert_eq!(got, want);
+        assert!(!got.contains(&map[37]));
+    }
+    // Consecutive ids are near in the plane: the mean step is a fraction of the input's.
+    let step = |tree: &Tree| {
+        let n = tree.len() as Real;
+        (1..tree.len() - 1)
+            .map(|i| (tree.point(VertexId(i as u32 + 1)) - tree.point(VertexId(i as u32))).norm())
+            .sum::<Real>()
+            / (n - 2.0)
+    };
+    assert!(step(&s) < 0.25 * step(&t), "{} vs {}", step(&s), step(&t));
+}
