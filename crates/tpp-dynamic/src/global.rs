@@ -77,12 +77,16 @@ impl GlobalReplanner {
     /// Builds the repair state of every tree of `multi` (neighbour radius: RRT*'s ball at the tree's size,
     /// [`RrtxConfig::for_tree`]; change threshold `epsilon`), which makes every tree consistent over its
     /// neighbour graph (costs only drop). The trees must be consistent with `space`.
+    ///
+    /// First the trees are renumbered along a Hilbert curve ([`MultiTree::spatially_order`]), so repairs
+    /// read compact ranges of memory: vertex ids of `multi` taken before the call are void after it.
     pub fn new(multi: &mut MultiTree, epsilon: Real, space: &impl CostSpace) -> Result<Self, DynamicError> {
         RrtxConfig {
             epsilon,
             ..RrtxConfig::new(1.0)
         }
         .validate()?;
+        multi.spatially_order();
         let mut planner = Self {
             epsilon,
             states: Vec::new(),

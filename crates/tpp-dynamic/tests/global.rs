@@ -71,6 +71,9 @@ fn scenario(seed: u64, ops: &[Op]) {
     let mut space = world(seed, 2, &landmarks);
     let mut multi = grown_forest(&space, &landmarks, 600, seed);
     let mut n0 = vec![BTreeSet::new(); landmarks.len()];
+    // The replanner renumbers the trees along the curve; renumbered already, they keep their ids, so the
+    // parent edges recorded here are the ones its graphs start from.
+    multi.spatially_order();
     record_n0(&multi, &mut n0);
     let mut replanner = GlobalReplanner::new(&mut multi, 0.0, &space).unwrap();
     check(&replanner, &mut multi, &n0, &space);

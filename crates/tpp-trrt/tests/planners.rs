@@ -227,3 +227,36 @@ fn a_new_obstacle_raises_costs_after_repair() {
     assert!(after.is_some_and(|p| space.score_path(&p.points).valid));
     assert!(before.cost.is_finite());
 }
+
+#[test]
+fn spatially_ordered_forest_keeps_its_costs_and_links_and_grows_on() {
+    let (space, mut a) = grown(11, 2500);
+    let mut b = a.clone();
+    b.spatially_order();
+    b.validate(&space.fast()).unwrap();
+    let bits = |p: &mut MultiTree| -> Vec<u64> {
+        p.best_costs()
+            .iter()
+            .map(|c| c.cost.unwrap_or(Real::NAN).to_bits())
+            .collect()
+    };
+    assert_eq!(bits(&mut a), bits(&mut b));
+    assert_eq!(a.best_paths(&space), b.best_paths(&space));
+    let n = a.landmark_count();
+    for i in 0..n {
+        for j in i + 1..n {
+            let (li, lj) = (LandmarkIndex::from_index(i), LandmarkIndex::from_index(j));
+            let ends = |p: &MultiTree| -> Vec<(Point, Point, u64)> {
+                p.links(li, lj)
+                    .iter()
+                    .map(|l| (p.tree(li).point(l.u), p.tree(lj).point(l.v), l.cost.to_bits()))
+                    .collect()
+            };
+            assert_eq!(ends(&a), ends(&b), "the links of pair ({i}, {j}) join the same points");
+        }
+    }
+    // Growth goes on from the renumbered trees.
+    b.run_iterations(1500, &space.fast(), &mut ChaCha8Rng::seed_from_u64(3));
+    b.validate(&space.fast()).unwrap();
+    assert!(b.vertex_count() > a.vertex_count());
+}

@@ -433,6 +433,29 @@ impl MultiTree {
         made
     }
 
+    /// Renumbers every tree's vertices along a Hilbert curve ([`Tree::spatially_ordered`]) and the links
+    /// with them: the trees, their costs and the pairs' best costs are unchanged, but vertices near in the
+    /// plane are then near in memory, which makes RRT^X repairs of the trees (`tpp-dynamic`'s global
+    /// re-planning) markedly faster. Vertex ids taken before the call name other vertices afterwards; growth
+    /// goes on as before (new vertices get the next ids). Forests already in this order keep their ids.
+    pub fn spatially_order(&mut self) {
+        let maps: Vec<Vec<VertexId>> = self
+            .trees
+            .iter_mut()
+            .map(|t| {
+                let (tree, map) = t.tree.spatially_ordered();
+                t.tree = tree;
+                map
+            })
+            .collect();
+        for pair in &mut self.pairs {
+            for link in &mut pair.links {
+                link.u = maps[pair.lo][link.u.index()];
+                link.v = maps[pair.hi][link.v.index()];
+            }
+        }
+    }
+
     /// Drops every link whose segment is blocked (`+inf`, as [`MultiTree::space_changed`] marks it) or
     /// whose end vertex is invalid, and recomputes those pairs' costs (global re-planning in `tpp-dynamic`).
     /// Returns how many links were dropped.

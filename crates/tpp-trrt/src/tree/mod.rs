@@ -183,7 +183,8 @@ impl Tree {
     /// `VertexId(0)`, and the map from old ids to new (`map[old.index()]`). Points, parents, costs (bit for
     /// bit), edge costs and validity are kept; children are listed in id order. Vertices near each other in
     /// the plane then sit near each other in every per-vertex table, which a repair of the tree around an
-    /// obstacle reads far faster (`tpp-dynamic` numbers the trees it assembles this way).
+    /// obstacle reads far faster (`tpp-dynamic` numbers the trees it assembles this way). A tree already in
+    /// this order keeps its ids (the map is the identity).
     pub fn spatially_ordered(&self) -> (Tree, Vec<VertexId>) {
         let order = tpp_geom::order::hilbert_order(&self.points[1..]);
         let mut map = vec![VertexId::ROOT; self.len()];

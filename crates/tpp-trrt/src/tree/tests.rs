@@ -235,6 +235,12 @@ fn spatially_ordered_keeps_the_tree_and_numbers_it_along_the_curve() {
         want.sort();
         assert_eq!(kids, want, "children of {w} in id order");
     }
+    // Renumbering again changes nothing.
+    let (again, identity) = s.spatially_ordered();
+    assert!(identity.iter().enumerate().all(|(i, v)| v.index() == i));
+    assert!(s
+        .ids()
+        .all(|v| again.point(v) == s.point(v) && again.parent(v) == s.parent(v)));
     // Queries answer the same vertices.
     let (mut a, mut b) = (Vec::new(), Vec::new());
     for q in [point(0.0, 0.0), point(20.0, 5.0), point(39.0, 29.0)] {
