@@ -13,16 +13,22 @@ use tpp_geom::{Point, Real};
 
 /// Largest cell coordinate magnitude a key holds.
 const MAX_CELL: i64 = (1 << 30) - 2;
+/// "No occupied cell" in [`CellIndex`]'s blocks.
+const EMPTY: u32 = u32::MAX;
 
 /// The cell index of one tree; see the module docs.
 #[derive(Clone, Debug)]
 pub(crate) struct CellIndex {
-    side: Real,
     /// Sorted, distinct keys of the occupied cells.
     keys: Vec<u64>,
     /// Members of cell `keys[c]`: `members[starts[c]..starts[c + 1]]`, by id.
     starts: Vec<u32>,
     members: Vec<u32>,
+    /// The slot (index into `keys`) of each vertex's cell.
+    slot_of: Vec<u32>,
+    /// The occupied cells of the 3 x 3 block centred on slot `s`, itself included:
+    /// `around[9 s..9 s + 9]`, [`EMPTY`] where a cell is empty.
+    around: Vec<u32>,
     /// Far neighbours of vertex `v`: `far[far_starts[v]..far_starts[v + 1]]`.
     far_starts: Vec<u32>,
     far: Vec<u32>,
@@ -50,6 +56,24 @@ impl CellIndex {
             }
         }
         starts.push(order.len() as u32);
+        let mut slot_of = vec![0u32; points.len()];
+        for (k, &(_, v)) in order.iter().enumerate() {
+            // `starts` is sorted: the slot is the last start at or before `k`.
+            slot_of[v as usize] = (starts.partition_point(|&st| st as usize <= k) - 1) as u32;
+        }
+        let mut around = Vec::with_capacity(keys.len() * 9);
+        for &k in &keys {
+            let (x, y) = unkey(k);
+            for dx in -1..=1 {
+                for dy in -1..=1 {
+                    let c = (x + dx, y + dy);
+                    let found = (c.0.abs() <= MAX_CELL && c.1.abs() <= MAX_CELL)
+                        .then(|| keys.binary_search(&key(c)).ok())
+                        .flatten();
+                    around.push(found.map_or(EMPTY, |i| i as u32));
+                }
+            }
+        }
         let members = order.into_iter().map(|(_, v)| v).collect();
         let mut far_pairs: Vec<(u32, u32)> = Vec::new();
         let mut count = 0;
@@ -71,10 +95,11 @@ impl CellIndex {
         }
         let far = far_pairs.into_iter().map(|(_, b)| b).collect();
         Some(Self {
-            side,
             keys,
             starts,
             members,
+            slot_of,
+            around,
             far_starts,
             far,
             edges: count,
@@ -91,20 +116,27 @@ impl CellIndex {
         self.len() == vertices && self.edges == edges
     }
 
-    /// The cell of `p`, `None` when out of the keys' range.
-    pub(crate) fn cell_of(&self, p: Point) -> Option<(i64, i64)> {
-        cell(p, self.side)
+    /// Occupied cells.
+    pub(crate) fn cell_count(&self) -> usize {
+        self.keys.len()
     }
 
-    /// The members of cell `c` (none when it is empty or out of range).
-    pub(crate) fn members(&self, c: (i64, i64)) -> &[u32] {
-        if c.0.abs() > MAX_CELL || c.1.abs() > MAX_CELL {
-            return &[];
-        }
-        match self.keys.binary_search(&key(c)) {
-            Ok(i) => &self.members[self.starts[i] as usize..self.starts[i + 1] as usize],
-            Err(_) => &[],
-        }
+    /// The slot of vertex `v`'s cell (in `0..cell_count()`).
+    pub(crate) fn slot(&self, v: u32) -> usize {
+        self.slot_of[v as usize] as usize
+    }
+
+    /// The occupied cells of the 3 x 3 block centred on slot `s`, `s` included.
+    pub(crate) fn around(&self, s: usize) -> impl Iterator<Item = usize> + '_ {
+        self.around[9 * s..9 * s + 9]
+            .iter()
+            .filter(|&&c| c != EMPTY)
+            .map(|&c| c as usize)
+    }
+
+    /// The members of slot `s`, by id.
+    pub(crate) fn members(&self, s: usize) -> &[u32] {
+        &self.members[self.starts[s] as usize..self.starts[s + 1] as usize]
     }
 
     /// The neighbours of `v` over edges joining non-adjacent cells.
@@ -118,6 +150,7 @@ impl CellIndex {
         self.keys.capacity() * 8
             + (self.starts.capacity() + self.members.capacity()) * 4
             + (self.far_starts.capacity() + self.far.capacity()) * 4
+            + (self.slot_of.capacity() + self.around.capacity()) * 4
     }
 }
 
@@ -129,6 +162,10 @@ fn cell(p: Point, side: Real) -> Option<(i64, i64)> {
 
 fn key((x, y): (i64, i64)) -> u64 {
     (((x + (1 << 31)) as u64) << 32) | ((y + (1 << 31)) as u64)
+}
+
+fn unkey(k: u64) -> (i64, i64) {
+    ((k >> 32) as i64 - (1 << 31), (k & 0xffff_ffff) as i64 - (1 << 31))
 }
 
 #[cfg(test)]
@@ -149,11 +186,22 @@ mod tests {
         let idx = CellIndex::build(&pts, 1.0, edges.into_iter()).unwrap();
         assert_eq!(idx.len(), 5);
         assert!(idx.covers(5, 4) && !idx.covers(5, 5) && !idx.covers(6, 4));
-        let c0 = idx.cell_of(pts[0]).unwrap();
-        assert_eq!(idx.members(c0), &[0, 1]);
-        assert_eq!(idx.members(idx.cell_of(pts[2]).unwrap()), &[2]);
-        assert_eq!(idx.members((c0.0 - 1, c0.1)), &[4]);
-        assert!(idx.members((40, 40)).is_empty());
+        assert_eq!(idx.cell_count(), 4);
+        let s0 = idx.slot(0);
+        assert_eq!(idx.slot(1), s0);
+        assert_eq!(idx.members(s0), &[0, 1]);
+        assert_eq!(idx.members(idx.slot(2)), &[2]);
+        assert_eq!(idx.members(idx.slot(4)), &[4]);
+        // Around vertex 0's cell: itself, 2's cell to the right, 4's to the left; 3's is far.
+        let mut block: Vec<usize> = idx.around(s0).collect();
+        block.sort_unstable();
+        let mut want = vec![s0, idx.slot(2), idx.slot(4)];
+        want.sort_unstable();
+        assert_eq!(block, want);
+        assert_eq!(idx.around(idx.slot(3)).collect::<Vec<_>>(), vec![idx.slot(3)]);
+        for (k, (x, y)) in [(0i64, 0i64), (-3, 7), (MAX_CELL, -MAX_CELL)].into_iter().enumerate() {
+            assert_eq!(unkey(key((x, y))), (x, y), "case {k}");
+        }
         // Only 0-3 joins cells that are not adjacent.
         assert_eq!(idx.far_neighbours(0), &[3]);
         assert_eq!(idx.far_neighbours(3), &[0]);

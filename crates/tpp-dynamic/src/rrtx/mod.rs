@@ -40,7 +40,6 @@ pub use target::RobotTarget;
 pub use validate::RrtxDefect;
 
 use tpp_geom::{CostSpace, Point, Real};
-use tpp_trrt::tree::Children;
 use tpp_trrt::{Neighbour, Tree, VertexId};
 
 use crate::cells::CellIndex;
@@ -553,47 +552,32 @@ impl Rrtx {
         }
     }
 
-    /// RRT^X `propagateDescendants`, for the orphan roots `roots`: (1) closes the set under children, all
-    /// generations, taking each orphan out of the queue; (2) detaches every orphan, leaves first, with
-    /// `g = lmc = +inf`; (3) queues every valid, attached neighbour of an orphan for rewiring. Returns the
-    /// orphans found.
+    /// RRT^X `propagateDescendants`, for the orphan roots `roots`: (1) every root and every vertex below it,
+    /// all generations, is detached and left alone (`Tree::dissolve`), out of the queue, with `g = lmc =
+    /// +inf`; (2) every valid, attached neighbour of an orphan is queued for rewiring. Returns the orphans
+    /// found.
     pub fn propagate_descendants(&mut self, tree: &mut Tree, roots: &[VertexId]) -> usize {
-        // (1) Every generation, in post-order with siblings in list order: detaching in that order takes
-        // each vertex off the front of its parent's children list once its own children are gone, so the
-        // whole pass is linear in the orphans.
         self.marks.clear();
-        let mut orphans: Vec<u32> = Vec::new();
-        let t: &Tree = tree;
-        let mut stack: Vec<(VertexId, Children<'_>)> = Vec::new();
+        let mut orphans: Vec<VertexId> = Vec::new();
         for &r in roots {
-            if r == VertexId::ROOT || !t.contains(r) || !self.marks.insert(r.0) {
+            // A root below an earlier one was dissolved with it.
+            if r == VertexId::ROOT || !tree.contains(r) || self.marks.contains(r.0) {
                 continue;
             }
-            stack.push((r, t.children(r)));
-            while let Some(top) = stack.last_mut() {
-                let v = top.0;
-                match top.1.next() {
-                    Some(c) => {
-                        if self.marks.insert(c.0) {
-                            stack.push((c, t.children(c)));
-                        }
-                    }
-                    None => {
-                        orphans.push(v.0);
-                        stack.pop();
-                    }
-                }
+            let from = orphans.len();
+            let done = tree.dissolve(r, &mut orphans);
+            debug_assert!(done.is_ok(), "orphan roots are non-root vertices of the tree");
+            for &o in &orphans[from..] {
+                self.marks.insert(o.0);
             }
         }
-        // (2) Detach, out of the queue, g = lmc = +inf.
         for &o in &orphans {
-            self.queue.remove(o);
-            let detached = tree.detach(VertexId(o));
-            debug_assert!(detached.is_ok(), "orphans are non-root vertices of the tree");
-            self.g[o as usize] = Real::INFINITY;
-            self.flags[o as usize] = 0;
+            let i = o.index();
+            self.queue.remove(o.0);
+            self.g[i] = Real::INFINITY;
+            self.flags[i] = 0;
         }
-        // (3) The attached neighbours of orphans (orphans are detached now, so never among them) rewire.
+        // The attached neighbours of orphans (orphans are detached now, so never among them) rewire.
         let count = orphans.len();
         let boundary = self.attached_neighbours(tree, &mut orphans);
         for u in boundary {
@@ -607,33 +591,34 @@ impl Rrtx {
     }
 
     /// The attached neighbours of `orphans` (marked in `self.marks`, detached), each at most once per cell
-    /// visit. With the cell index: the members of the cells around the orphans that have an orphan in their
-    /// row, and the orphans' far neighbours; that reads the rows of the vertices along the orphans'
+    /// visit. With the cell index: the members of the cells around the orphans' cells that have an orphan in
+    /// their row, and the orphans' far neighbours; that reads the rows of the vertices along the orphans'
     /// boundary instead of those of every orphan. Without it: every orphan's row, in id order (the rows'
     /// order in memory, so the scan streams).
-    fn attached_neighbours(&self, tree: &Tree, orphans: &mut [u32]) -> Vec<u32> {
+    fn attached_neighbours(&self, tree: &Tree, orphans: &mut [VertexId]) -> Vec<u32> {
         let mut out = Vec::new();
         let attached = |u: u32| !self.marks.contains(u) && tree.is_attached(VertexId(u));
         let cells = self.cells.as_ref().filter(|_| self.cells_current(tree));
         match cells {
             Some(cells) => {
-                // Orphans come subtree by subtree, so neighbours in the list often share a cell.
-                let mut around: Vec<(i64, i64)> = Vec::new();
+                // Each orphan's cell once, then each cell of the blocks around them once, in the order
+                // found.
+                let mut seen = vec![0u8; cells.cell_count()];
+                const ORPHANS: u8 = 1;
+                const LISTED: u8 = 2;
+                let mut near: Vec<usize> = Vec::new();
                 for &o in orphans.iter() {
-                    if let Some(c) = cells.cell_of(tree.point(VertexId(o))) {
-                        if around.last() != Some(&c) {
-                            around.push(c);
+                    let s = cells.slot(o.0);
+                    if seen[s] & ORPHANS == 0 {
+                        seen[s] |= ORPHANS;
+                        for c in cells.around(s) {
+                            if seen[c] & LISTED == 0 {
+                                seen[c] |= LISTED;
+                                near.push(c);
+                            }
                         }
                     }
                 }
-                around.sort_unstable();
-                around.dedup();
-                let mut near: Vec<(i64, i64)> = around
-                    .iter()
-                    .flat_map(|&(x, y)| (-1..=1).flat_map(move |dx| (-1..=1).map(move |dy| (x + dx, y + dy))))
-                    .collect();
-                near.sort_unstable();
-                near.dedup();
                 for c in near {
                     for &u in cells.members(c) {
                         if attached(u) && self.graph.neighbour_ids(u).iter().any(|&w| self.marks.contains(w)) {
@@ -642,13 +627,13 @@ impl Rrtx {
                     }
                 }
                 for &o in orphans.iter() {
-                    out.extend(cells.far_neighbours(o).iter().copied().filter(|&u| attached(u)));
+                    out.extend(cells.far_neighbours(o.0).iter().copied().filter(|&u| attached(u)));
                 }
             }
             None => {
                 orphans.sort_unstable();
                 for &o in orphans.iter() {
-                    out.extend(self.graph.neighbour_ids(o).iter().copied().filter(|&u| attached(u)));
+                    out.extend(self.graph.neighbour_ids(o.0).iter().copied().filter(|&u| attached(u)));
                 }
             }
         }

@@ -159,16 +159,15 @@ fn the_cell_index_finds_the_same_attached_neighbours_as_the_rows() {
     assert!(rrtx.cells_current(&tree));
     // Orphans: the root's subtree below `far` and every vertex right of x = 20, marked as propagate does.
     rrtx.marks.clear();
-    let mut orphans: Vec<u32> = tree
+    let mut orphans: Vec<VertexId> = tree
         .ids()
         .filter(|&v| v != VertexId::ROOT && (v == far || tree.point(v).x > 20.0))
-        .map(|v| v.0)
         .collect();
     for &o in &orphans {
-        rrtx.marks.insert(o);
+        rrtx.marks.insert(o.0);
     }
     for &o in &orphans {
-        let _ = tree.detach(VertexId(o));
+        let _ = tree.detach(o);
     }
     let mut with_cells = rrtx.attached_neighbours(&tree, &mut orphans);
     let cells = rrtx.cells.take();

@@ -511,6 +511,38 @@ impl Tree {
         Ok(())
     }
 
+    /// Detaches `v` and every vertex below it, each left alone (no parent, no children, infinite cost), and
+    /// appends them to `out`, `v` first, breadth-first: RRT^X's orphaning of a subtree in one pass, instead
+    /// of [`Tree::detach`] vertex by vertex from the leaves up. Returns how many were appended. Fails on the
+    /// root or a foreign id (nothing changes then).
+    pub fn dissolve(&mut self, v: VertexId, out: &mut Vec<VertexId>) -> Result<usize, TreeError> {
+        self.check(v)?;
+        if v == VertexId::ROOT {
+            return Err(TreeError::Root);
+        }
+        self.unlink_from_parent(v.0);
+        self.cost_epoch += 1;
+        let start = out.len();
+        out.push(v);
+        let mut k = start;
+        while k < out.len() {
+            let x = out[k].index();
+            k += 1;
+            let mut c = std::mem::replace(&mut self.links[x].first_child, NONE);
+            while c != NONE {
+                let ci = c as usize;
+                let next = self.links[ci].next_sibling;
+                self.links[ci].parent = NONE;
+                self.links[ci].next_sibling = NONE;
+                out.push(VertexId(c));
+                c = next;
+            }
+            self.costs[x] = Real::INFINITY;
+            self.edge_costs[x] = Real::INFINITY;
+        }
+        Ok(out.len() - start)
+    }
+
     /// [`Tree::invalidate`] for many vertices at once, with one pass over the spatial index instead of one
     /// removal each (the index's removals dominate invalidating the vertices inside a new obstacle).
     /// Ids that are not vertices, the root, and vertices already invalid are skipped; returns how many
@@ -595,6 +627,9 @@ impl Tree {
     /// Recomputes `cost = cost(parent) + edge_cost` over the subtree below `v` (not `v` itself), top-down.
     pub fn propagate_from(&mut self, v: VertexId) {
         self.cost_epoch += 1;
+        if self.links[v.index()].first_child == NONE {
+            return;
+        }
         let mut stack = std::mem::take(&mut self.stack);
         stack.clear();
         stack.push(v.0);

@@ -264,3 +264,59 @@ fn spatially_ordered_keeps_the_tree_and_numbers_it_along_the_curve() {
     };
     assert!(step(&s) < 0.25 * step(&t), "{} vs {}", step(&s), step(&t));
 }
+
+#[test]
+fn dissolve_is_detach_from_the_leaves_up() {
+    let pts: Vec<Point> = (0..300)
+        .map(|i| {
+            let t = i as Real;
+            point((t * 0.618_034).fract() * 20.0, (t * 0.414_214).fract() * 20.0)
+        })
+        .collect();
+    let mut t = Tree::new(point(10.0, 10.0));
+    for (i, &p) in pts.iter().enumerate() {
+        let parent = VertexId((i as u32) / 3);
+        t.insert(p, parent, (p - t.point(parent)).norm() + 0.05).unwrap();
+    }
+    let mut one = t.clone();
+    let v = VertexId(2);
+    // One by one: the subtree in post-order, each detached once its children are gone.
+    let mut post = Vec::new();
+    let mut stack = vec![(v, false)];
+    while let Some((x, done)) = stack.pop() {
+        if done {
+            post.push(x);
+        } else {
+            stack.push((x, true));
+            stack.extend(one.children(x).map(|c| (c, false)));
+        }
+    }
+    for &x in &post {
+        one.detach(x).unwrap();
+    }
+    let mut out = vec![VertexId(999)];
+    let n = t.dissolve(v, &mut out).unwrap();
+    assert_eq!((n, out[0], out[1]), (post.len(), VertexId(999), v));
+    let mut got = out[1..].to_vec();
+    got.sort();
+    post.sort();
+    assert_eq!(got, post);
+    t.validate_structure().unwrap();
+    for x in t.ids() {
+        assert_eq!(t.parent(x), one.parent(x));
+        assert_eq!(t.cost(x).to_bits(), one.cost(x).to_bits());
+        assert_eq!(t.edge_cost(x).to_bits(), one.edge_cost(x).to_bits());
+        let (mut a, mut b): (Vec<_>, Vec<_>) = (t.children(x).collect(), one.children(x).collect());
+        a.sort();
+        b.sort();
+        assert_eq!(a, b);
+    }
+    assert!(post
+        .iter()
+        .all(|&x| !t.is_attached(x) && t.children(x).next().is_none()));
+    assert_eq!(t.dissolve(VertexId::ROOT, &mut out), Err(TreeError::Root));
+    assert_eq!(
+        t.dissolve(VertexId(10_000), &mut out),
+        Err(TreeError::UnknownVertex(VertexId(10_000)))
+    );
+}
