@@ -5,6 +5,7 @@
 //! The early-stop column times `Rrtx::apply_toward` the same way, the robot on the current path 25% of its
 //! length from the goal (upstream of the obstacle), reconnecting within the repair radius; its ratio is
 //! against the same from-scratch time (the robot's cost it gives equals the exhaustive repair's).
+//! The trees are numbered along a Hilbert curve, as in `repair.rs`.
 //!
 //! `TPP_BENCH_SIZES` (comma-separated vertex counts, default `5000,20000,100000`), `TPP_BENCH_OBSTACLES`
 //! (metres, default `1,5,20`) and `TPP_REPAIR_RUNS` (default 15) select the cases. Run with `cargo bench -p tpp-dynamic --bench from_scratch`.

@@ -4,6 +4,10 @@
 //! outside the timing, and cloned for every iteration; the obstacle is already in the space (adding it,
 //! which patches the field, is the caller's cost, measured separately as `space_update`).
 //!
+//! The trees are numbered along a Hilbert curve, as the local corrector numbers `T_new` and the global
+//! re-planner the landmark trees; `repair/growth_order/...` repeats the 20k / 5 m case on the same tree in
+//! growth order, to show what the numbering is worth in every run.
+//!
 //! `TPP_BENCH_SIZES` and `TPP_BENCH_OBSTACLES` (comma-separated) select the cases, as in `from_scratch.rs`.
 //!
 //! Each iteration asserts the answer: the goal's repaired cost is finite, never below the old one.

@@ -25,10 +25,12 @@
 //! [`crate::remaining_cost`] gives `c_p'`.
 //!
 //! # Cost
-//! Assembly is one radius query per vertex and one Dijkstra over the graph. With
+//! Assembly finds the radius pairs in one bucketing pass and runs one Dijkstra over the graph. With
 //! [`RrtxConfig::eager_costs`] (the default) every neighbour edge is costed then, so later repairs are fast
-//! (`docs/PERFORMANCE.md`: building the state of a 20k-vertex tree takes about 0.3 s); with it off, assembly
-//! evaluates only the edges Dijkstra needs and repairs evaluate the rest on first use.
+//! (`docs/PERFORMANCE.md`: building the state of a 20k-vertex tree takes about 0.17 s); with it off, assembly
+//! evaluates only the edges Dijkstra needs and repairs evaluate the rest on first use. `T_new`'s vertices are
+//! numbered along a Hilbert curve, so a repair around an obstacle reads compact ranges of memory (about 2x
+//! faster than in growth order).
 
 use tpp_geom::{CostSpace, Point, Real};
 use tpp_trrt::{LandmarkIndex, MultiTree, Tree, VertexId};
