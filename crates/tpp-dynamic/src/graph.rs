@@ -207,18 +207,40 @@ impl NeighbourGraph {
         }
         let mut costs: Vec<Real> = self.edges.iter().map(|e| self.costs[e.at_a as usize]).collect();
         let mut stamps: Vec<u32> = self.edges.iter().map(|e| self.stamps[e.at_a as usize]).collect();
-        // By pair, the order of addition kept within a pair (a stable sort), so the last of a run wins.
-        let mut pending = std::mem::take(&mut self.pending);
-        pending.sort_by_key(|&(a, b, _, _)| (a, b));
-        for (i, &(a, b, length, cost)) in pending.iter().enumerate() {
-            if pending.get(i + 1).is_some_and(|next| (next.0, next.1) == (a, b)) {
-                continue;
-            }
-            self.edges.push(Edge { a, b, at_a: 0, at_b: 0 });
-            costs.push(cost);
-            stamps.push(self.epoch);
-            self.max_length = self.max_length.max(length);
+        // By pair, the order of addition kept within a pair, so the last of a run wins: positions bucketed by
+        // `a` (a counting sort, stable), then each bucket, a few dozen entries, sorted by `(b, position)`.
+        // The order of one stable sort by `(a, b)`, without sorting millions of entries at once.
+        let pending = std::mem::take(&mut self.pending);
+        let mut start = vec![0u32; n + 1];
+        for &(a, ..) in &pending {
+            start[a as usize + 1] += 1;
         }
+        for i in 0..n {
+            start[i + 1] += start[i];
+        }
+        let mut order = vec![0u32; pending.len()];
+        let mut fill = start.clone();
+        for (i, &(a, ..)) in pending.iter().enumerate() {
+            order[fill[a as usize] as usize] = i as u32;
+            fill[a as usize] += 1;
+        }
+        drop(fill);
+        self.edges.reserve(pending.len());
+        for a in 0..n {
+            let bucket = &mut order[start[a] as usize..start[a + 1] as usize];
+            bucket.sort_unstable_by_key(|&i| (pending[i as usize].1, i));
+            for (j, &i) in bucket.iter().enumerate() {
+                let (a, b, length, cost) = pending[i as usize];
+                if bucket.get(j + 1).is_some_and(|&next| pending[next as usize].1 == b) {
+                    continue;
+                }
+                self.edges.push(Edge { a, b, at_a: 0, at_b: 0 });
+                costs.push(cost);
+                stamps.push(self.epoch);
+                self.max_length = self.max_length.max(length);
+            }
+        }
+        drop(order);
         drop(pending);
         let mut degree = vec![0u32; n + 1];
         for e in &self.edges {
@@ -434,6 +456,39 @@ pub(crate) fn is_known(c: Real) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A rebuild's edges are the pending pairs sorted by `(a, b)`, each once with the cost of its last
+    /// addition: what one stable sort of the whole list gives.
+    #[test]
+    fn rebuild_orders_pairs_and_keeps_the_last_addition() {
+        let n = 60u32;
+        let mut g = NeighbourGraph::default();
+        let mut added = Vec::new();
+        let mut x = 12_345u64;
+        for k in 0..2_000 {
+            x = x
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            let (a, b) = ((x >> 33) as u32 % n, (x >> 13) as u32 % n);
+            if a != b {
+                g.add_edge(a, b, 1.0, k as Real);
+                added.push((a.min(b), a.max(b), k as Real));
+            }
+        }
+        g.rebuild(n as usize);
+        added.sort_by_key(|&(a, b, _)| (a, b));
+        let want: Vec<(u32, u32, Real)> = added
+            .iter()
+            .enumerate()
+            .filter(|&(i, e)| added.get(i + 1).is_none_or(|next| (next.0, next.1) != (e.0, e.1)))
+            .map(|(_, &e)| e)
+            .collect();
+        let got: Vec<(u32, u32, Real)> = (0..g.edge_count() as u32)
+            .map(|e| (g.edges()[e as usize].a, g.edges()[e as usize].b, g.cost(e)))
+            .collect();
+        assert_eq!(got, want);
+        assert!(want.len() < added.len(), "the case has repeated pairs");
+    }
 
     #[test]
     fn edges_are_shared_by_both_ends_and_survive_rebuilds() {
