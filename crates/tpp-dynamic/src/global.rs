@@ -15,6 +15,7 @@
 //!
 //! Building the task problem from the new costs is the supervisor's job.
 
+use rayon::prelude::*;
 use tpp_geom::{CostSpace, Point, Real, Space};
 use tpp_trrt::{LandmarkIndex, MultiTree, PairCost};
 
@@ -80,7 +81,7 @@ impl GlobalReplanner {
     ///
     /// First the trees are renumbered along a Hilbert curve ([`MultiTree::spatially_order`]), so repairs
     /// read compact ranges of memory: vertex ids of `multi` taken before the call are void after it.
-    pub fn new(multi: &mut MultiTree, epsilon: Real, space: &impl CostSpace) -> Result<Self, DynamicError> {
+    pub fn new(multi: &mut MultiTree, epsilon: Real, space: &(impl CostSpace + Sync)) -> Result<Self, DynamicError> {
         RrtxConfig {
             epsilon,
             ..RrtxConfig::new(1.0)
@@ -96,21 +97,31 @@ impl GlobalReplanner {
     }
 
     /// Brings every repair state up to date with its tree's growth, and adds states for trees added to the
-    /// planner since (for example a temporary landmark made permanent).
-    pub fn sync(&mut self, multi: &mut MultiTree, space: &impl CostSpace) -> Result<(), DynamicError> {
-        for i in 0..multi.landmark_count() {
-            let l = LandmarkIndex::from_index(i);
-            if i < self.states.len() {
-                self.states[i].sync(multi.tree_mut(l), space);
-            } else {
-                let n = multi.tree(l).valid_count();
+    /// planner since (for example a temporary landmark made permanent). The trees are independent, so they
+    /// are handled side by side on rayon's pool (`RAYON_NUM_THREADS` sets its size; the result is the same
+    /// with any number of threads).
+    pub fn sync(&mut self, multi: &mut MultiTree, space: &(impl CostSpace + Sync)) -> Result<(), DynamicError> {
+        let (epsilon, trrt) = (self.epsilon, *multi.config());
+        let mut trees = multi.trees_mut();
+        let fresh = trees.split_off(self.states.len().min(trees.len()));
+        trees
+            .into_par_iter()
+            .zip(self.states.par_iter_mut())
+            .for_each(|(tree, state)| {
+                state.sync(tree, space);
+            });
+        let built: Vec<Result<Rrtx, DynamicError>> = fresh
+            .into_par_iter()
+            .map(|tree| {
                 let config = RrtxConfig {
-                    epsilon: self.epsilon,
-                    ..RrtxConfig::for_tree(multi.config(), n)
+                    epsilon,
+                    ..RrtxConfig::for_tree(&trrt, tree.valid_count())
                 };
-                let state = Rrtx::new(multi.tree_mut(l), config, space)?;
-                self.states.push(state);
-            }
+                Rrtx::new(tree, config, space)
+            })
+            .collect();
+        for state in built {
+            self.states.push(state?);
         }
         Ok(())
     }
@@ -126,17 +137,20 @@ impl GlobalReplanner {
     pub fn replan(
         &mut self,
         multi: &mut MultiTree,
-        space: &impl CostSpace,
+        space: &(impl CostSpace + Sync),
         exact: &Space,
         changes: &[ObstacleChange],
         q_rob: Point,
     ) -> Result<GlobalReplan, DynamicError> {
         self.sync(multi, space)?;
         let before = multi.best_costs();
-        let mut repairs = Vec::with_capacity(self.states.len());
-        for (i, state) in self.states.iter_mut().enumerate() {
-            repairs.push(state.apply(multi.tree_mut(LandmarkIndex::from_index(i)), space, changes)?);
-        }
+        // Every tree on its own, side by side (each repair is deterministic, so the result is too).
+        let repairs: Vec<RepairStats> = multi
+            .trees_mut()
+            .into_par_iter()
+            .zip(self.states.par_iter_mut())
+            .map(|(tree, state)| state.apply(tree, space, changes))
+            .collect::<Result<_, _>>()?;
         multi.space_changed(space, exact);
         let links_dropped = multi.drop_broken_links();
         let removal = changes.iter().any(|c| c.kind == ChangeKind::Removed);

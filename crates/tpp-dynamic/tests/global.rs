@@ -164,3 +164,42 @@ fn a_wall_between_two_landmarks_raises_their_pair_cost() {
     replanner.validate(&multi, &space).unwrap();
     multi.validate(&space).unwrap();
 }
+
+/// The trees are repaired side by side on rayon's pool: one thread or two, the forest comes out the same,
+/// bit for bit.
+#[test]
+fn replanning_gives_the_same_forest_on_any_number_of_threads() {
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| {
+            let landmarks: Vec<_> = LANDMARKS.iter().map(|&(x, y)| point(x, y)).collect();
+            let mut space = world(7, 2, &landmarks);
+            let mut multi = grown_forest(&space, &landmarks, 1200, 7);
+            let mut replanner = GlobalReplanner::new(&mut multi, 0.0, &space).unwrap();
+            let wall = tpp_geom::Shape::Rect {
+                min: point(8.0, 6.0),
+                max: point(12.0, 14.0),
+            };
+            let (_, change) = add_obstacle(&mut space, &wall);
+            let result = replanner
+                .replan(&mut multi, &space, &space, &[change], point(4.0, 4.0))
+                .unwrap();
+            replanner.validate(&multi, &space).unwrap();
+            let mut bits = Vec::new();
+            for i in 0..multi.landmark_count() {
+                let tree = multi.tree(LandmarkIndex::from_index(i));
+                bits.extend(
+                    tree.ids()
+                        .map(|v| (tree.cost(v).to_bits(), tree.parent(v).map(|p| p.0))),
+                );
+            }
+            (bits, result.repairs, format!("{:?}", result.pair_costs))
+        })
+    };
+    let one = run(1);
+    assert!(
+        one.1.iter().any(|r| r.orphans > 0 || r.raised > 0),
+        "the wall changes some tree"
+    );
+    assert_eq!(one, run(2));
+}

@@ -154,6 +154,12 @@ impl MultiTree {
         &mut self.trees[i.index()].tree
     }
 
+    /// Every landmark's tree, in landmark order, mutably at once (to repair them side by side in
+    /// `tpp-dynamic`). After changing trees or the space, call [`MultiTree::space_changed`].
+    pub fn trees_mut(&mut self) -> Vec<&mut Tree> {
+        self.trees.iter_mut().map(|t| &mut t.tree).collect()
+    }
+
     /// The tree of landmark `i` with its transition-test state. Panics when `i` is out of range.
     pub fn growing_tree(&self, i: LandmarkIndex) -> &GrowingTree {
         &self.trees[i.index()]
