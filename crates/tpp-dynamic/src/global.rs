@@ -3,7 +3,9 @@
 //! Triggered by eq. (3), it makes an obstruction permanent in every tree of a [`MultiTree`]:
 //!
 //! 1. every landmark tree is repaired with RRT^X ([`Rrtx::apply`]: invalidate, orphan, cascade), each with
-//!    its own repair state, kept between calls and brought up to date with the trees' growth;
+//!    its own repair state, kept between calls and brought up to date with the trees' growth; the trees are
+//!    independent, so they are repaired side by side on rayon's pool (the result does not depend on the
+//!    number of threads);
 //! 2. the planner re-costs its links ([`MultiTree::space_changed`]), links with a blocked segment or an
 //!    invalid end are dropped, and for every pair whose cost rose (or, after a removal, every pair) the link
 //!    search is re-run over the vertices of the smaller tree ([`MultiTree::relink_pair`]), which finds the new
