@@ -83,7 +83,7 @@ impl GlobalReplanner {
     ///
     /// First the trees are renumbered along a Hilbert curve ([`MultiTree::spatially_order`]), so repairs
     /// read compact ranges of memory: vertex ids of `multi` taken before the call are void after it.
-    pub fn new(multi: &mut MultiTree, epsilon: Real, space: &(impl CostSpace + Sync)) -> Result<Self, DynamicError> {
+    pub fn new(multi: &mut MultiTree, epsilon: Real, space: &impl CostSpace) -> Result<Self, DynamicError> {
         RrtxConfig {
             epsilon,
             ..RrtxConfig::new(1.0)
@@ -102,7 +102,7 @@ impl GlobalReplanner {
     /// planner since (for example a temporary landmark made permanent). The trees are independent, so they
     /// are handled side by side on rayon's pool (`RAYON_NUM_THREADS` sets its size; the result is the same
     /// with any number of threads).
-    pub fn sync(&mut self, multi: &mut MultiTree, space: &(impl CostSpace + Sync)) -> Result<(), DynamicError> {
+    pub fn sync(&mut self, multi: &mut MultiTree, space: &impl CostSpace) -> Result<(), DynamicError> {
         let (epsilon, trrt) = (self.epsilon, *multi.config());
         let mut trees = multi.trees_mut();
         let fresh = trees.split_off(self.states.len().min(trees.len()));
@@ -139,7 +139,7 @@ impl GlobalReplanner {
     pub fn replan(
         &mut self,
         multi: &mut MultiTree,
-        space: &(impl CostSpace + Sync),
+        space: &impl CostSpace,
         exact: &Space,
         changes: &[ObstacleChange],
         q_rob: Point,

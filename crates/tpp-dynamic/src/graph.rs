@@ -35,6 +35,8 @@
 
 use std::ops::Range;
 
+use rayon::prelude::*;
+
 use tpp_geom::{PlacedShape, Point, Real};
 
 /// Cached state of an edge whose segment is valid but whose cost is out of date, and at least `bound`
@@ -197,6 +199,21 @@ impl NeighbourGraph {
     pub(crate) fn add_edge(&mut self, a: u32, b: u32, length: Real, cost: Real) {
         debug_assert!(a != b);
         self.pending.push((a.min(b), a.max(b), length, cost));
+    }
+
+    /// Pending edges queued so far (their positions, for [`NeighbourGraph::cost_pending_from`]).
+    pub(crate) fn pending_len(&self) -> usize {
+        self.pending.len()
+    }
+
+    /// Sets the cached cost of every pending edge from position `start` on to `cost(a, b)` (`a < b` its
+    /// ends), the edges split over rayon's pool: the same costs as one loop, since `cost` is a pure function.
+    pub(crate) fn cost_pending_from(&mut self, start: usize, cost: impl Fn(u32, u32) -> Real + Sync) {
+        let start = start.min(self.pending.len());
+        self.pending[start..]
+            .par_iter_mut()
+            .with_min_len(1 << 12)
+            .for_each(|e| e.3 = cost(e.0, e.1));
     }
 
     /// Covers vertices `0..n` and puts the pending edges into the rows (one pass over every edge).

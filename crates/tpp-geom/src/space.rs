@@ -18,7 +18,9 @@ use crate::shape::{PlacedShape, Shape};
 use crate::world::{Bounds, CostParams, World};
 
 /// The queries planners make of a cost space. `tpp-trrt` and `tpp-dynamic` see geometry only through this.
-pub trait CostSpace {
+/// A cost space is read-only while it is queried, and shared between threads (`tpp-dynamic` costs the edges
+/// of a new neighbour graph on rayon's pool), hence `Sync`.
+pub trait CostSpace: Sync {
     /// The walls.
     fn bounds(&self) -> Bounds;
     /// The disc robot's radius.

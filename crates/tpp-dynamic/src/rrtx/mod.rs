@@ -269,10 +269,15 @@ impl Rrtx {
                 .map(|v| (v.0, tree.point(v)))
                 .collect();
             let graph = &mut self.graph;
-            radius_pairs(&valid, old as u32, r, |v, u, d| {
-                let (pv, pu) = (tree.point(VertexId(v)), tree.point(VertexId(u)));
-                graph.add_edge(v, u, d, cost(pv, pu));
-            });
+            let start = graph.pending_len();
+            radius_pairs(&valid, old as u32, r, |v, u, d| graph.add_edge(v, u, d, UNKNOWN));
+            if eager {
+                // Millions of independent segment costs: on rayon's pool. A pending edge is `(u, v)` with
+                // `u < v`; the cost is taken from the new vertex `v`, as one at a time would.
+                graph.cost_pending_from(start, |u, v| {
+                    space.motion_cost(tree.point(VertexId(v)), tree.point(VertexId(u)))
+                });
+            }
         }
         let mut near = std::mem::take(&mut self.near);
         for i in old..n {
