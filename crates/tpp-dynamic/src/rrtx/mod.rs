@@ -651,7 +651,6 @@ impl Rrtx {
         while let Some(v) = self.queue.pop() {
             self.process(tree, VertexId(v), space);
         }
-        self.queue.compact();
     }
 
     /// One popped vertex: `update_lmc` if its cost rose above `g + epsilon` (or it was flagged),

@@ -156,6 +156,5 @@ impl Rrtx {
             self.process(tree, VertexId(v), space);
             since += 1;
         }
-        self.queue.compact();
     }
 }
