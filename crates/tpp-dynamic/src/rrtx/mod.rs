@@ -2,7 +2,7 @@
 //!
 //! # What it holds
 //! Per vertex, indexed by [`VertexId`]: `g` (the cost last propagated to the neighbours), a flag byte, the
-//! queue handle (a version in the lazy heap of `queue.rs`), and the parent last seen by [`Rrtx::sync`];
+//! queue handle (its position in the heap of `queue.rs`), and the parent last seen by [`Rrtx::sync`];
 //! per edge, the cost cache of the neighbour graph (`graph.rs`). The tree's own cost-to-root plays RRT^X's
 //! `lmc`: `tpp-trrt` keeps it exact (`cost(v) = cost(parent) + edge_cost(v)`, re-propagated on every
 //! re-parenting), so `lmc` is always the
