@@ -4,7 +4,7 @@
 //!    cheaper route is kept. A warm start (the previous plan's order, completed by cheapest insertion) competes
 //!    with them.
 //! 2. **Local search** to a local optimum of Or-opt, 2-opt and Or-3opt, all evaluated with directed costs
-//!    (see [`local`]).
+//!    (see the `local` module).
 //! 3. **Chained local search** in the manner of chained Lin-Kernighan (Martin, Otto and Felten 1991;
 //!    Applegate, Cook and Rohe 2003): a random double-bridge kick (the segment exchange `A B C D -> A C B D`,
 //!    which needs no reversal and so suits asymmetric costs), local search again, and keep the result when it

@@ -1,5 +1,5 @@
 //! PDDL: the domain and problem writer ([`PddlWriter`]), parsers for what LPG-td, ENHSP and Metric-FF print
-//! ([`parse`]), and the way back from a parsed plan to a checked [`TaskPlan`](crate::TaskPlan) ([`decode`]).
+//! ([`parse`]), and the way back from a parsed plan to a checked [`TaskPlan`](crate::TaskPlan) ([`decode()`](decode())).
 
 pub mod decode;
 pub mod names;

@@ -1,7 +1,7 @@
 //! Parsers for the plans LPG-td, ENHSP and Metric-FF print (formats and traps: `INTEROP.md` section 2).
 //!
 //! Every parser returns plain [`RawAction`]s (lower-cased name and arguments) or says the planner reported
-//! no plan; mapping names back and checking the plan is [`crate::pddl::decode`]'s job. Exit statuses are not
+//! no plan; mapping names back and checking the plan is [`crate::pddl::decode()`]'s job. Exit statuses are not
 //! trusted: the outcome is read from the text.
 
 use thiserror::Error;
