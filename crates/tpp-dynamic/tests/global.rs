@@ -203,3 +203,30 @@ fn replanning_gives_the_same_forest_on_any_number_of_threads() {
     );
     assert_eq!(one, run(2));
 }
+
+/// The replanner numbers the landmark trees along the curve before building their states: renumbering
+/// them again changes nothing, and the pair costs are what they were.
+#[test]
+fn the_replanner_numbers_the_trees_along_the_curve() {
+    let landmarks: Vec<_> = LANDMARKS.iter().map(|&(x, y)| point(x, y)).collect();
+    let space = world(5, 2, &landmarks);
+    let mut multi = grown_forest(&space, &landmarks, 900, 5);
+    let before = format!("{:?}", multi.best_costs());
+    let grown_in_order = (0..multi.landmark_count()).all(|i| {
+        let (_, map) = multi.tree(LandmarkIndex::from_index(i)).spatially_ordered();
+        map.iter().enumerate().all(|(k, v)| v.index() == k)
+    });
+    assert!(!grown_in_order, "a grown forest is not in curve order yet");
+    let _replanner = GlobalReplanner::new(&mut multi, 0.0, &space).unwrap();
+    for i in 0..multi.landmark_count() {
+        let (_, map) = multi.tree(LandmarkIndex::from_index(i)).spatially_ordered();
+        assert!(
+            map.iter().enumerate().all(|(k, v)| v.index() == k),
+            "tree {i} is not in curve order"
+        );
+    }
+    // Building the states only lowers costs over the richer graph; the renumbering itself changes none.
+    let mut renumbered = grown_forest(&space, &landmarks, 900, 5);
+    renumbered.spatially_order();
+    assert_eq!(format!("{:?}", renumbered.best_costs()), before);
+}
