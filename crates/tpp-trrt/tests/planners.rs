@@ -39,22 +39,24 @@ fn grown(seed: u64, iterations: u64) -> (Space, MultiTree) {
     (space, planner)
 }
 
+/// Every pair's best cost, as bits (`NaN` for none), in pair order.
+fn cost_bits(p: &mut MultiTree) -> Vec<u64> {
+    p.best_costs()
+        .iter()
+        .map(|c| c.cost.unwrap_or(Real::NAN).to_bits())
+        .collect()
+}
+
 #[test]
 fn same_seed_same_forest_and_paths() {
     let (space, mut a) = grown(5, 1500);
     let (_, mut b) = grown(5, 1500);
     assert_eq!(a.vertex_count(), b.vertex_count());
     assert_eq!(a.link_count(), b.link_count());
-    let bits = |p: &mut MultiTree| -> Vec<u64> {
-        p.best_costs()
-            .iter()
-            .map(|c| c.cost.unwrap_or(Real::NAN).to_bits())
-            .collect()
-    };
-    assert_eq!(bits(&mut a), bits(&mut b));
+    assert_eq!(cost_bits(&mut a), cost_bits(&mut b));
     assert_eq!(a.best_paths(&space), b.best_paths(&space));
     let (_, mut c) = grown(6, 1500);
-    assert_ne!(bits(&mut a), bits(&mut c), "another seed grows other trees");
+    assert_ne!(cost_bits(&mut a), cost_bits(&mut c), "another seed grows other trees");
 }
 
 #[test]
@@ -234,13 +236,7 @@ fn spatially_ordered_forest_keeps_its_costs_and_links_and_grows_on() {
     let mut b = a.clone();
     b.spatially_order();
     b.validate(&space.fast()).unwrap();
-    let bits = |p: &mut MultiTree| -> Vec<u64> {
-        p.best_costs()
-            .iter()
-            .map(|c| c.cost.unwrap_or(Real::NAN).to_bits())
-            .collect()
-    };
-    assert_eq!(bits(&mut a), bits(&mut b));
+    assert_eq!(cost_bits(&mut a), cost_bits(&mut b));
     assert_eq!(a.best_paths(&space), b.best_paths(&space));
     let n = a.landmark_count();
     for i in 0..n {

@@ -3,6 +3,20 @@
 use super::*;
 use tpp_geom::point;
 
+/// `n` points spread over `[x0, x0 + width] x [y0, y0 + height]` by two golden-ratio-like sequences
+/// (deterministic, distinct, no point on another).
+fn scatter(n: u32, (x0, width): (Real, Real), (y0, height): (Real, Real)) -> Vec<Point> {
+    (0..n)
+        .map(|i| {
+            let t = i as Real;
+            point(
+                (t * 0.618_034).fract() * width + x0,
+                (t * 0.414_214).fract() * height + y0,
+            )
+        })
+        .collect()
+}
+
 /// root(0,0) -> a(1,0) -> b(2,0), root -> c(0,1)
 fn small() -> (Tree, VertexId, VertexId, VertexId) {
     let mut t = Tree::new(point(0.0, 0.0));
@@ -108,12 +122,7 @@ fn validate_catches_corruption() {
 #[test]
 fn with_detached_is_insert_detached_in_one_pass() {
     let root = point(3.0, -2.0);
-    let pts: Vec<Point> = (0..500)
-        .map(|i| {
-            let t = i as Real;
-            point((t * 0.618_034).fract() * 40.0, (t * 0.414_214).fract() * 30.0 - 10.0)
-        })
-        .collect();
+    let pts = scatter(500, (0.0, 40.0), (-10.0, 30.0));
     let bulk = Tree::with_detached(root, &pts);
     let mut one = Tree::new(root);
     for &p in &pts {
@@ -146,12 +155,7 @@ fn with_detached_is_insert_detached_in_one_pass() {
 
 #[test]
 fn within_box_and_invalidate_many_match_their_one_by_one_forms() {
-    let pts: Vec<Point> = (0..400)
-        .map(|i| {
-            let t = i as Real;
-            point((t * 0.618_034).fract() * 30.0 - 5.0, (t * 0.414_214).fract() * 20.0)
-        })
-        .collect();
+    let pts = scatter(400, (-5.0, 30.0), (0.0, 20.0));
     let mut a = Tree::new(point(0.0, 0.0));
     for (i, &p) in pts.iter().enumerate() {
         let parent = VertexId((i as u32) / 3);
@@ -199,12 +203,7 @@ fn within_box_and_invalidate_many_match_their_one_by_one_forms() {
 
 #[test]
 fn spatially_ordered_keeps_the_tree_and_numbers_it_along_the_curve() {
-    let pts: Vec<Point> = (0..600)
-        .map(|i| {
-            let t = i as Real;
-            point((t * 0.618_034).fract() * 40.0, (t * 0.414_214).fract() * 30.0)
-        })
-        .collect();
+    let pts = scatter(600, (0.0, 40.0), (0.0, 30.0));
     let mut t = Tree::new(point(20.0, 15.0));
     for (i, &p) in pts.iter().enumerate() {
         let parent = VertexId((i as u32) / 4);
@@ -267,12 +266,7 @@ fn spatially_ordered_keeps_the_tree_and_numbers_it_along_the_curve() {
 
 #[test]
 fn dissolve_is_detach_from_the_leaves_up() {
-    let pts: Vec<Point> = (0..300)
-        .map(|i| {
-            let t = i as Real;
-            point((t * 0.618_034).fract() * 20.0, (t * 0.414_214).fract() * 20.0)
-        })
-        .collect();
+    let pts = scatter(300, (0.0, 20.0), (0.0, 20.0));
     let mut t = Tree::new(point(10.0, 10.0));
     for (i, &p) in pts.iter().enumerate() {
         let parent = VertexId((i as u32) / 3);
