@@ -156,6 +156,7 @@ impl Sim<'_> {
         self.events.push(e);
         match path {
             Some(path) if !needs_global_replan(c_corr, c_prime, eta_d) => {
+                self.followed.push((self.now(), path.clone()));
                 if let Some(active) = self.current.as_mut() {
                     active.follower = Follower::new(path);
                 }

@@ -13,7 +13,8 @@
 //!   `(1 + eta_d)` of the rest of the original path.
 //! - [`sim`]: the simulator: a disc robot in simulated time with the laser of [`sensor`], collision
 //!   accounting against the true world, and the trace JSON of `da-tpp simulate`; [`svg`] draws worlds, plans
-//!   and runs.
+//!   and runs; [`views`] writes a run as a self-contained HTML replay and as an MCAP file for Foxglove.
+//! - [`progress`]: progress bars on stderr for long commands, only when it is a terminal.
 //! - [`defaults`]: every constant, among them the work-based budget that makes runs reproducible.
 //!
 //! # Example
@@ -72,7 +73,9 @@ pub mod defaults;
 pub mod dynamic_loop;
 pub mod mission;
 pub mod plan;
+pub mod progress;
 pub mod sensor;
 pub mod sim;
 pub mod solver;
 pub mod svg;
+pub mod views;

@@ -13,6 +13,7 @@ pub mod render;
 pub mod simulate;
 pub mod task;
 pub mod validate;
+pub mod views;
 
 /// Exit code: success.
 pub const EXIT_OK: u8 = 0;

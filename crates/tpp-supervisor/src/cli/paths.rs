@@ -156,7 +156,9 @@ fn paths_output(world: &World, args: &PathsArgs) -> Result<String, CliError> {
     let seed = args.seed.unwrap_or(world.planner.seed);
     let start = Instant::now();
     let mut layer = PathLayer::new(world, seed).map_err(|e| CliError::failure(e.to_string()))?;
+    let progress = crate::progress::Reporter::deadline("paths", args.time);
     let connected_at = grow(&mut layer, PlanBudget::from_secs(args.time, args.wall_clock), start);
+    drop(progress);
     let best = layer.planner.best_paths(&layer.space);
     let pairs = best
         .iter()

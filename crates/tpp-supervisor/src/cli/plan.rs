@@ -46,7 +46,9 @@ pub fn run(args: &PlanArgs) -> CliResult {
     let world = load_world_arg(&args.world)?;
     let config = args.planning.config(&world)?;
     let solver = TaskSolver::new(args.planning.task_planner.into(), config.seed);
+    let progress = crate::progress::Reporter::deadline("plan", args.planning.time);
     let out = plan(&world, &config, &solver).map_err(|e| CliError::failure(e.to_string()))?;
+    drop(progress);
     if let Some(note) = &out.meta.task_planner_note {
         eprintln!("da-tpp: {note}; the native solver planned the tasks instead");
     }

@@ -1,9 +1,10 @@
 //! `da-tpp simulate WORLD [--seed K] [--trace FILE] [--svg FILE] [--time SECS] [--task-planner P]
-//! [--realtime]`: the full DA-TPP in simulation (`CONTRACTS.md` sections 2 and 5).
+//! [--html FILE] [--mcap FILE] [--realtime]`: the full DA-TPP in simulation (`CONTRACTS.md` sections 2 and 5).
 //!
 //! Prints a summary on stdout; `--trace FILE` writes the trace JSON of section 5 (`-` for stdout, then the
 //! summary goes to stderr); `--svg FILE` draws the run over the world: the initial plan, the driven path,
-//! the unknown obstacles, and where local corrections and global re-plans happened. Simulated time runs as
+//! the unknown obstacles, and where local corrections and global re-plans happened; `--html FILE` and
+//! `--mcap FILE` write the views of section 7 ([`crate::views`]). Simulated time runs as
 //! fast as the machine allows and the run replays exactly for the same world, flags and seed (time fields
 //! aside); `--realtime` paces it to the wall clock instead (not reproducible). Exit code 0 when the mission
 //! was completed with every task done, 3 when it could not be (a task landmark no path reaches, or a robot
@@ -40,6 +41,12 @@ pub struct SimulateArgs {
     /// Draw the run over the world into this SVG file.
     #[arg(long, value_name = "FILE")]
     pub svg: Option<PathBuf>,
+    /// Write the run as a self-contained HTML replay page (CONTRACTS.md section 7).
+    #[arg(long, value_name = "FILE")]
+    pub html: Option<PathBuf>,
+    /// Write the run as an MCAP file for Foxglove (CONTRACTS.md section 7).
+    #[arg(long, value_name = "FILE")]
+    pub mcap: Option<PathBuf>,
     /// Pace simulated time to the wall clock; the path layer grows for whatever time each tick leaves (NOT
     /// reproducible).
     #[arg(long)]
@@ -75,7 +82,11 @@ pub fn run(args: &SimulateArgs) -> CliResult {
         realtime: args.realtime,
         ..SimConfig::new(base)
     };
+    let views = super::views::ViewArgs::checked(args.html.as_deref(), args.mcap.as_deref(), &args.world)?;
+    let progress = crate::progress::Reporter::mission("simulate", world.task_count());
     let out = simulate(&world, &config, &solver).map_err(|e| CliError::failure(e.to_string()))?;
+    drop(progress);
+    views.write(&world, &out)?;
     if let Some(note) = &out.trace.task_planner_note {
         eprintln!("da-tpp: {note}; the native solver planned the tasks instead");
     }

@@ -57,6 +57,7 @@ impl Sim<'_> {
             }
         }
         let follower = Follower::new(mv.path.clone());
+        self.followed.push((self.now(), mv.path.clone()));
         self.current = Some(Active {
             mv,
             follower,

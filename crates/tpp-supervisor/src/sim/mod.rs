@@ -99,6 +99,8 @@ pub struct SimOutcome {
     pub initial: ActionSequence,
     /// The driven path (the points of `trace.executed_path`).
     pub executed: Vec<Point>,
+    /// Each path the robot began to follow, with the simulated time it did (for the views).
+    pub followed: Vec<(Real, Vec<Point>)>,
 }
 
 /// The move in progress.
@@ -158,6 +160,8 @@ pub(crate) struct Sim<'w> {
     pub collisions: u64,
     pub executed: Vec<(Real, Point)>,
     pub events: Vec<Event>,
+    /// Each path the robot began to follow, with the simulated time (for the views).
+    pub followed: Vec<(Real, Vec<Point>)>,
     /// When execution began (after the initial plan): simulated time 0 on the wall clock, for `realtime`.
     pub exec_start: Instant,
 }
@@ -213,6 +217,7 @@ pub fn simulate(world: &World, config: &SimConfig, solver: &TaskSolver) -> Resul
         collisions: 0,
         executed: vec![(0.0, start)],
         events: Vec::new(),
+        followed: Vec::new(),
         exec_start: Instant::now(),
     };
     let mut first = Event::new(0.0, EventKind::InitialPlan)
@@ -253,6 +258,7 @@ pub fn simulate(world: &World, config: &SimConfig, solver: &TaskSolver) -> Resul
         trace,
         initial: base.sequence,
         executed,
+        followed: sim.followed,
     })
 }
 
@@ -291,6 +297,7 @@ impl Sim<'_> {
             }
             self.drive();
             self.ticks += 1;
+            crate::progress::mission(self.now(), self.book.done_count(), self.book.len());
             if self.config.realtime {
                 self.pace();
             }

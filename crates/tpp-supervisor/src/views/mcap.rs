@@ -1,0 +1,231 @@
+//! `simulate --mcap FILE`: the run as an MCAP file Foxglove opens with no setup (`CONTRACTS.md` section 7).
+//!
+//! Written with the `mcap` crate; every channel uses a Foxglove schema (see [`super::schemas`]) in JSON
+//! Schema encoding with JSON messages, all in frame `map` (the world's metres, z up). Log and publish time
+//! are the simulated time in nanoseconds; messages are written in log-time order.
+//!
+//! | topic | schema | messages |
+//! |---|---|---|
+//! | `/robot` | `foxglove.PoseInFrame` | one per `executed_path` point, heading along the motion |
+//! | `/scan` | `foxglove.LaserScan` | one per scan; a beam that hit nothing has range 0 |
+//! | `/map` | `foxglove.SceneUpdate` | entity `known` at t = 0 (the known obstacles, occupancy maps included), then entity `sensed` (everything the laser added, whole) at every map change |
+//! | `/plan` | `foxglove.SceneUpdate` | entity `plan`, the path being followed, at every change |
+//! | `/events` | `foxglove.Log` | one per trace event: the kind, then the event's JSON |
+
+use std::collections::BTreeMap;
+use std::io::Cursor;
+
+use serde_json::{json, Value};
+use tpp_geom::{Point, Real, Shape};
+
+use super::{schemas, Replay};
+
+/// The topics, in the order their channels are added.
+pub const TOPICS: [&str; 5] = ["/robot", "/scan", "/map", "/plan", "/events"];
+
+/// Simulated seconds to nanoseconds of log time.
+pub fn log_time_ns(t: Real) -> u64 {
+    (t.max(0.0) * 1e9).round() as u64
+}
+
+/// The MCAP bytes of a replay.
+///
+/// # Errors
+/// The `mcap` crate's error, which an in-memory buffer never raises in practice.
+pub fn mcap_bytes(replay: &Replay<'_>) -> Result<Vec<u8>, ::mcap::McapError> {
+    let mut messages = Vec::new();
+    robot_messages(replay, &mut messages);
+    scan_messages(replay, &mut messages);
+    map_messages(replay, &mut messages);
+    plan_messages(replay, &mut messages);
+    event_messages(replay, &mut messages);
+    // Stable: messages of one time keep their channel's order.
+    messages.sort_by_key(|m| m.time);
+    let options = ::mcap::WriteOptions::new()
+        .compression(None)
+        .profile("")
+        .library(concat!("da-tpp ", env!("CARGO_PKG_VERSION")));
+    let mut writer = options.create(Cursor::new(Vec::new()))?;
+    let defs = [
+        ("foxglove.PoseInFrame", schemas::pose_in_frame()),
+        ("foxglove.LaserScan", schemas::laser_scan()),
+        ("foxglove.SceneUpdate", schemas::scene_update()),
+        ("foxglove.SceneUpdate", schemas::scene_update()),
+        ("foxglove.Log", schemas::log()),
+    ];
+    let mut channels = [0u16; 5];
+    for (k, (name, schema)) in defs.iter().enumerate() {
+        let text = serde_json::to_vec(schema).unwrap_or_default();
+        let schema_id = writer.add_schema(name, "jsonschema", &text)?;
+        channels[k] = writer.add_channel(schema_id, TOPICS[k], "json", &BTreeMap::new())?;
+    }
+    let mut sequence = [0u32; 5];
+    for m in &messages {
+        sequence[m.topic] += 1;
+        let header = ::mcap::records::MessageHeader {
+            channel_id: channels[m.topic],
+            sequence: sequence[m.topic],
+            log_time: m.time,
+            publish_time: m.time,
+        };
+        writer.write_to_known_channel(&header, &m.data)?;
+    }
+    writer.finish()?;
+    Ok(writer.into_inner().into_inner())
+}
+
+/// One message before writing: topic index into [`TOPICS`], log time, JSON bytes.
+struct Out {
+    topic: usize,
+    time: u64,
+    data: Vec<u8>,
+}
+
+fn push(out: &mut Vec<Out>, topic: usize, t: Real, value: &Value) {
+    out.push(Out {
+        topic,
+        time: log_time_ns(t),
+        data: serde_json::to_vec(value).unwrap_or_default(),
+    });
+}
+
+fn stamp(t: Real) -> Value {
+    let ns = log_time_ns(t);
+    json!({"sec": ns / 1_000_000_000, "nsec": ns % 1_000_000_000})
+}
+
+fn pose(x: Real, y: Real, yaw: Real) -> Value {
+    json!({"position": {"x": x, "y": y, "z": 0.0},
+           "orientation": {"x": 0.0, "y": 0.0, "z": (yaw / 2.0).sin(), "w": (yaw / 2.0).cos()}})
+}
+
+fn robot_messages(replay: &Replay<'_>, out: &mut Vec<Out>) {
+    let path = &replay.trace.executed_path;
+    let mut yaw = 0.0;
+    for (k, p) in path.iter().enumerate() {
+        // Heading: towards the next point that differs (a standing robot keeps its heading).
+        if let Some(q) = path[k + 1..].iter().find(|q| q[1] != p[1] || q[2] != p[2]) {
+            yaw = (q[2] - p[2]).atan2(q[1] - p[1]);
+        }
+        let msg = json!({"timestamp": stamp(p[0]), "frame_id": "map", "pose": pose(p[1], p[2], yaw)});
+        push(out, 0, p[0], &msg);
+    }
+}
+
+fn scan_messages(replay: &Replay<'_>, out: &mut Vec<Out>) {
+    for s in &replay.scans {
+        let n = s.ranges.len().max(1) as Real;
+        // Millimetres are plenty; no hit becomes 0 (JSON has no infinity).
+        let ranges: Vec<Value> = s
+            .ranges
+            .iter()
+            .map(|&r| {
+                if r.is_finite() {
+                    json!((f64::from(r) * 1000.0).round() / 1000.0)
+                } else {
+                    json!(0)
+                }
+            })
+            .collect();
+        let msg = json!({
+            "timestamp": stamp(s.t), "frame_id": "map", "pose": pose(s.origin.x, s.origin.y, 0.0),
+            "start_angle": s.angle_min, "end_angle": s.angle_min + s.angle_increment * (n - 1.0),
+            "ranges": ranges, "intensities": []
+        });
+        push(out, 1, s.t, &msg);
+    }
+}
+
+fn rgba(r: f64, g: f64, b: f64, a: f64) -> Value {
+    json!({"r": r, "g": g, "b": b, "a": a})
+}
+
+fn point3(p: Point) -> Value {
+    json!({"x": p.x, "y": p.y, "z": 0.0})
+}
+
+/// Cubes, cylinders and outlines drawing `shapes` in `color`.
+fn shapes_entity(t: Real, id: &str, shapes: &[&Shape], cells: &[super::Rect], color: &Value) -> Value {
+    let (mut cubes, mut cylinders, mut lines) = (Vec::new(), Vec::new(), Vec::new());
+    let mut cube = |min: Point, max: Point| {
+        let c = tpp_geom::point((min.x + max.x) / 2.0, (min.y + max.y) / 2.0);
+        cubes.push(json!({"pose": pose(c.x, c.y, 0.0),
+            "size": {"x": max.x - min.x, "y": max.y - min.y, "z": 0.5}, "color": color}));
+    };
+    for cell in cells {
+        cube(cell.min, cell.max);
+    }
+    for shape in shapes {
+        match shape {
+            Shape::Rect { min, max } => cube(*min, *max),
+            Shape::Circle { center, radius } => cylinders.push(json!({
+                "pose": pose(center.x, center.y, 0.0), "size": {"x": 2.0 * radius, "y": 2.0 * radius, "z": 0.5},
+                "bottom_scale": 1.0, "top_scale": 1.0, "color": color})),
+            Shape::Polygon { points } => lines.push(json!({
+                "type": 1, "pose": pose(0.0, 0.0, 0.0), "thickness": 0.1, "scale_invariant": false,
+                "points": points.iter().map(|&p| point3(p)).collect::<Vec<_>>(), "color": color,
+                "colors": [], "indices": []})),
+        }
+    }
+    entity(t, id, cubes, cylinders, lines)
+}
+
+fn entity(t: Real, id: &str, cubes: Vec<Value>, cylinders: Vec<Value>, lines: Vec<Value>) -> Value {
+    json!({"timestamp": stamp(t), "frame_id": "map", "id": id, "lifetime": {"sec": 0, "nsec": 0},
+        "frame_locked": false, "metadata": [], "arrows": [], "cubes": cubes, "spheres": [],
+        "cylinders": cylinders, "lines": lines, "triangles": [], "texts": [], "models": []})
+}
+
+fn map_messages(replay: &Replay<'_>, out: &mut Vec<Out>) {
+    let world = replay.world;
+    let known: Vec<&Shape> = world.known_obstacles().map(|o| &o.shape).collect();
+    let grey = rgba(0.62, 0.62, 0.62, 1.0);
+    let start = json!({"deletions": [], "entities": [shapes_entity(0.0, "known", &known, &[], &grey)]});
+    push(out, 2, 0.0, &start);
+    let blue = rgba(0.13, 0.59, 0.95, 0.8);
+    let mut obstacles: Vec<usize> = Vec::new();
+    // Sensed cells by their corners' bits, so a removal finds its cell and the order stays fixed.
+    let mut cells: BTreeMap<[u64; 4], super::Rect> = BTreeMap::new();
+    let key = |r: &super::Rect| {
+        [
+            r.min.x.to_bits(),
+            r.min.y.to_bits(),
+            r.max.x.to_bits(),
+            r.max.y.to_bits(),
+        ]
+    };
+    for change in &replay.map_changes {
+        obstacles.extend(change.obstacles.iter().filter(|&&i| i < world.obstacles.len()));
+        for r in &change.removed {
+            cells.remove(&key(r));
+        }
+        for r in &change.added {
+            cells.insert(key(r), *r);
+        }
+        let shapes: Vec<&Shape> = obstacles.iter().map(|&i| &world.obstacles[i].shape).collect();
+        let rects: Vec<super::Rect> = cells.values().copied().collect();
+        let msg = json!({"deletions": [], "entities": [shapes_entity(change.t, "sensed", &shapes, &rects, &blue)]});
+        push(out, 2, change.t, &msg);
+    }
+}
+
+fn plan_messages(replay: &Replay<'_>, out: &mut Vec<Out>) {
+    for plan in &replay.plans {
+        let line = json!({"type": 0, "pose": pose(0.0, 0.0, 0.0), "thickness": 0.15, "scale_invariant": false,
+            "points": plan.path.iter().map(|&p| point3(p)).collect::<Vec<_>>(),
+            "color": rgba(0.3, 0.69, 0.31, 1.0), "colors": [], "indices": []});
+        let msg = json!({"deletions": [], "entities": [entity(plan.t, "plan", vec![], vec![], vec![line])]});
+        push(out, 3, plan.t, &msg);
+    }
+}
+
+fn event_messages(replay: &Replay<'_>, out: &mut Vec<Out>) {
+    for e in &replay.trace.events {
+        let figures = serde_json::to_string(e).unwrap_or_default();
+        let kind = serde_json::to_value(e.kind).unwrap_or_default();
+        let kind = kind.as_str().unwrap_or("event");
+        let msg = json!({"timestamp": stamp(e.t), "level": 2, "message": format!("{kind} {figures}"),
+            "name": "da-tpp", "file": "", "line": 0});
+        push(out, 4, e.t, &msg);
+    }
+}
