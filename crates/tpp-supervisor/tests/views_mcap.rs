@@ -60,7 +60,18 @@ fn the_mcap_crate_reads_back_every_channel_and_message() {
                 assert_eq!(ranges.len(), 360, "one range per beam");
                 assert!(body["end_angle"].as_f64().unwrap() > body["start_angle"].as_f64().unwrap());
             }
-            _ => assert!(body["entities"].as_array().is_some_and(|e| !e.is_empty())),
+            topic => {
+                let entities = body["entities"].as_array().unwrap();
+                let deletions = body["deletions"].as_array().unwrap();
+                assert!(
+                    !entities.is_empty() || !deletions.is_empty(),
+                    "an empty update on {topic}"
+                );
+                for e in entities {
+                    assert_eq!(e["frame_id"], "map");
+                    assert!(e["id"].as_str().is_some_and(|id| !id.is_empty()));
+                }
+            }
         }
     }
     assert_eq!(counts["/robot"], path.len());

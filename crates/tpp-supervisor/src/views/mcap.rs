@@ -8,7 +8,7 @@
 //! |---|---|---|
 //! | `/robot` | `foxglove.PoseInFrame` | one per `executed_path` point, heading along the motion |
 //! | `/scan` | `foxglove.LaserScan` | one per scan; a beam that hit nothing has range 0 |
-//! | `/map` | `foxglove.SceneUpdate` | entity `known` at t = 0 (the known obstacles, occupancy maps included), then entity `sensed` (everything the laser added, whole) at every map change |
+//! | `/map` | `foxglove.SceneUpdate` | entity `known` at t = 0 (the known obstacles, occupancy maps included), then at every map change one update: an entity per obstacle the laser added (`obstacle/I`) and per sensed cell (`cell/...`), deletions for cells cleared |
 //! | `/plan` | `foxglove.SceneUpdate` | entity `plan`, the path being followed, at every change |
 //! | `/events` | `foxglove.Log` | one per trace event: the kind, then the event's JSON |
 
@@ -183,29 +183,28 @@ fn map_messages(replay: &Replay<'_>, out: &mut Vec<Out>) {
     let start = json!({"deletions": [], "entities": [shapes_entity(0.0, "known", &known, &[], &grey)]});
     push(out, 2, 0.0, &start);
     let blue = rgba(0.13, 0.59, 0.95, 0.8);
-    let mut obstacles: Vec<usize> = Vec::new();
-    // Sensed cells by their corners' bits, so a removal finds its cell and the order stays fixed.
-    let mut cells: BTreeMap<[u64; 4], super::Rect> = BTreeMap::new();
-    let key = |r: &super::Rect| {
-        [
-            r.min.x.to_bits(),
-            r.min.y.to_bits(),
-            r.max.x.to_bits(),
-            r.max.y.to_bits(),
-        ]
-    };
+    // One update per change, holding only the change: new obstacles and cells as entities of their own,
+    // removed cells as deletions of theirs, so the file grows with the changes, not with the map.
+    let cell_id = |r: &super::Rect| format!("cell/{:.3}/{:.3}/{:.3}/{:.3}", r.min.x, r.min.y, r.max.x, r.max.y);
     for change in &replay.map_changes {
-        obstacles.extend(change.obstacles.iter().filter(|&&i| i < world.obstacles.len()));
-        for r in &change.removed {
-            cells.remove(&key(r));
-        }
-        for r in &change.added {
-            cells.insert(key(r), *r);
-        }
-        let shapes: Vec<&Shape> = obstacles.iter().map(|&i| &world.obstacles[i].shape).collect();
-        let rects: Vec<super::Rect> = cells.values().copied().collect();
-        let msg = json!({"deletions": [], "entities": [shapes_entity(change.t, "sensed", &shapes, &rects, &blue)]});
-        push(out, 2, change.t, &msg);
+        let deletions: Vec<Value> = change
+            .removed
+            .iter()
+            .map(|r| json!({"timestamp": stamp(change.t), "type": 0, "id": cell_id(r)}))
+            .collect();
+        let mut entities: Vec<Value> = change
+            .obstacles
+            .iter()
+            .filter_map(|&i| world.obstacles.get(i).map(|o| (i, &o.shape)))
+            .map(|(i, shape)| shapes_entity(change.t, &format!("obstacle/{i}"), &[shape], &[], &blue))
+            .collect();
+        entities.extend(
+            change
+                .added
+                .iter()
+                .map(|r| shapes_entity(change.t, &cell_id(r), &[], std::slice::from_ref(r), &blue)),
+        );
+        push(out, 2, change.t, &json!({"deletions": deletions, "entities": entities}));
     }
 }
 
@@ -227,5 +226,91 @@ fn event_messages(replay: &Replay<'_>, out: &mut Vec<Out>) {
         let msg = json!({"timestamp": stamp(e.t), "level": 2, "message": format!("{kind} {figures}"),
             "name": "da-tpp", "file": "", "line": 0});
         push(out, 4, e.t, &msg);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::trace::{Event, EventKind, Trace};
+    use crate::views::{MapChange, PlanChange, Rect};
+    use tpp_geom::point;
+
+    fn trace() -> Trace {
+        Trace {
+            world: "w".into(),
+            seed: 1,
+            task_planner: "native".into(),
+            task_planner_note: None,
+            completed: true,
+            collisions: 0,
+            executed_cost: 1.0,
+            executed_length: 1.0,
+            mission_duration: 2.0,
+            tasks_done: 0,
+            tasks_total: 0,
+            unreachable: vec![],
+            discovered: vec![],
+            iterations: 0,
+            wall_time_s: 0.0,
+            executed_path: vec![[0.0, 1.0, 1.0], [1.0, 2.0, 1.0], [2.0, 2.0, 2.0]],
+            events: vec![
+                Event::new(0.0, EventKind::InitialPlan),
+                Event::new(2.0, EventKind::GoalReached),
+            ],
+        }
+    }
+
+    #[test]
+    fn map_changes_add_and_delete_cells_by_id_and_times_never_go_back() {
+        let world = tpp_geom::parse_world(
+            "[bounds]\nmin = [0.0, 0.0]\nmax = [10.0, 10.0]\n[[landmarks]]\nname = \"a\"\nat = [1.0, 1.0]\n\
+             [mission]\nstart = \"a\"\n",
+            std::path::Path::new("w.toml"),
+        )
+        .unwrap();
+        let trace = trace();
+        let cell = Rect {
+            min: point(5.0, 5.0),
+            max: point(5.25, 5.25),
+        };
+        let replay = Replay {
+            world: &world,
+            trace: &trace,
+            scans: vec![],
+            map_changes: vec![
+                MapChange {
+                    t: 0.5,
+                    added: vec![cell],
+                    ..MapChange::default()
+                },
+                MapChange {
+                    t: 1.5,
+                    removed: vec![cell],
+                    ..MapChange::default()
+                },
+            ],
+            plans: vec![PlanChange {
+                t: 0.0,
+                path: vec![point(1.0, 1.0), point(2.0, 2.0)],
+            }],
+        };
+        let mut out = Vec::new();
+        map_messages(&replay, &mut out);
+        assert_eq!(out.len(), 3);
+        let added: Value = serde_json::from_slice(&out[1].data).unwrap();
+        let removed: Value = serde_json::from_slice(&out[2].data).unwrap();
+        let id = added["entities"][0]["id"].as_str().unwrap();
+        assert_eq!(id, "cell/5.000/5.000/5.250/5.250");
+        assert_eq!(added["entities"][0]["cubes"][0]["size"]["x"], 0.25);
+        assert_eq!(removed["deletions"][0]["id"], id);
+        assert_eq!(out[2].time, 1_500_000_000);
+        let bytes = mcap_bytes(&replay).unwrap();
+        let times: Vec<u64> = ::mcap::MessageStream::new(&bytes)
+            .unwrap()
+            .map(|m| m.unwrap().log_time)
+            .collect();
+        assert_eq!(times.len(), 3 + 3 + 1 + 2);
+        assert!(times.windows(2).all(|w| w[0] <= w[1]));
     }
 }

@@ -220,5 +220,7 @@
   fit();
   const t0 = fromHash();
   setTime(t0 === null ? 0 : t0);
+  // When the first frame was drawn, in milliseconds since navigation began (for measurements).
+  document.body.dataset.firstFrameMs = performance.now().toFixed(1);
   if (t0 === null) setPlaying(true);
 })();
