@@ -137,3 +137,28 @@ fn bad_output_paths_exit_2_before_the_run() {
     let world = std::fs::read_to_string(&run.world).unwrap();
     assert_eq!(world, views_support::WORLD, "the world file is untouched");
 }
+
+#[test]
+fn progress_bars_show_on_a_terminal_only() {
+    let run = run();
+    let world = s(&run.world);
+    let piped = da_tpp(&["plan", world, "--time", "0.05"]);
+    assert_eq!(piped.status.code(), Some(0));
+    assert!(
+        piped.stderr.is_empty(),
+        "stderr is not a terminal, yet: {}",
+        String::from_utf8_lossy(&piped.stderr)
+    );
+    // `script` (util-linux) runs the command on a pseudo-terminal and copies what it drew to stdout.
+    let command = format!("{} plan {world} --time 0.05 >/dev/null", env!("CARGO_BIN_EXE_da-tpp"));
+    let out = std::process::Command::new("script")
+        .args(["-qec", &command, "/dev/null"])
+        .output()
+        .expect("this test needs `script` from util-linux to give the command a terminal");
+    assert!(out.status.success(), "script: {}", String::from_utf8_lossy(&out.stderr));
+    let drawn = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        drawn.contains("plan [") && drawn.contains("of 0.05 s"),
+        "no bar on the terminal: {drawn:?}"
+    );
+}
