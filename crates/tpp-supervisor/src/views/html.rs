@@ -18,9 +18,9 @@ const CSS: &str = include_str!("replay.css");
 const JS: &str = include_str!("replay.js");
 
 /// At most one scan per this many simulated seconds goes into the page.
-pub const HTML_SCAN_PERIOD_S: Real = 0.5;
+pub const HTML_SCAN_PERIOD_S: Real = 1.0;
 /// At most this many beams per scan go into the page.
-pub const HTML_SCAN_BEAMS: usize = 120;
+pub const HTML_SCAN_BEAMS: usize = 90;
 
 /// The page of a replay.
 pub fn html_page(replay: &Replay<'_>) -> String {

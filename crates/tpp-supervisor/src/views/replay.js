@@ -136,7 +136,7 @@
     const n = upper(path, t, (p) => p[0]);
     const here = robotAt(t);
     polyline(path.slice(0, n).map((p) => [p[1], p[2]]).concat([here]), COLORS.trail, 3);
-    ctx.beginPath(); ctx.arc(sx(here[0]), sy(here[1]), Math.max(W.radius * view.scale, 3), 0, 2 * Math.PI);
+    ctx.beginPath(); ctx.arc(sx(here[0]), sy(here[1]), Math.max(W.radius * view.scale, 6), 0, 2 * Math.PI);
     ctx.fillStyle = COLORS.robot; ctx.globalAlpha = 0.85; ctx.fill(); ctx.globalAlpha = 1;
     ctx.strokeStyle = "#880e4f"; ctx.lineWidth = 1.5; ctx.stroke();
   }
