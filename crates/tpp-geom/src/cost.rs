@@ -14,6 +14,7 @@
 //! (everything reported) and with a [`crate::ClearanceField`] (search).
 
 use crate::math::{canonical_order, Point, Real};
+use crate::space::CostSpace;
 use crate::world::CostParams;
 
 /// The state cost `c(q) = 1 / delta^2` for a clearance `delta`; `+inf` where `delta <= 0` (not free).
@@ -41,24 +42,67 @@ pub fn sample_count(length: Real, resolution: Real) -> usize {
 /// Eq. (1) cost of the segment `a`-`b` under the clearance `clearance` (no continuous validity check: a
 /// sample that is not free makes it `+inf`, but a segment that only grazes an obstacle between samples still
 /// gets a finite value; pair it with a validity check).
+///
+/// This is [`segment_cost_below_with`] with no bound, so the two agree bit for bit.
 #[inline]
-pub fn segment_cost_with(a: Point, b: Point, params: &CostParams, mut clearance: impl FnMut(Point) -> Real) -> Real {
+pub fn segment_cost_with(a: Point, b: Point, params: &CostParams, clearance: impl FnMut(Point) -> Real) -> Real {
+    segment_cost_below_with(a, b, params, Real::INFINITY, clearance)
+}
+
+/// The bounded form of eq. (1): the cost of the segment `a`-`b` when it is below `limit`, else `+inf`, possibly
+/// without sampling the whole segment. The one integration loop of the workspace.
+///
+/// Choose-parent, rewiring, links and path shortcutting only need a cost when it beats the best found so far.
+/// The samples are summed in one fixed order with one arithmetic, so a returned finite value is exactly the
+/// unbounded cost; the loop stops as soon as the partial sum proves the cost is at least `limit` (sample costs
+/// are never negative, so the partial sum only grows). A zero-length segment costs 0 when `0 < limit`.
+#[inline]
+pub fn segment_cost_below_with(
+    a: Point,
+    b: Point,
+    params: &CostParams,
+    limit: Real,
+    mut clearance: impl FnMut(Point) -> Real,
+) -> Real {
     let (p, q) = canonical_order(a, b);
     let d = q - p;
     let length = d.norm();
     if length == 0.0 {
-        return 0.0;
+        return if 0.0 < limit { 0.0 } else { Real::INFINITY };
+    }
+    if limit.is_nan() || length * params.w_b >= limit {
+        return Real::INFINITY;
     }
     let n = sample_count(length, params.resolution);
     let inv_n = 1.0 / n as Real;
     let mut sum = 0.0;
     if params.w_a != 0.0 {
+        // cost < limit  <=>  sum < (limit / length - w_b) / (w_a * inv_n); a hair of slack keeps the exit
+        // conservative under rounding (the final comparison below decides exactly). With no bound the
+        // threshold is +inf and the loop never exits early.
+        let sum_limit = (limit / length - params.w_b) / (params.w_a * inv_n) * (1.0 + 1e-12);
         for k in 0..n {
             let t = (k as Real + 0.5) * inv_n;
             sum += state_cost_from_clearance(clearance(p + d * t));
+            if sum > sum_limit {
+                return Real::INFINITY;
+            }
         }
     }
-    length * (params.w_a * inv_n * sum + params.w_b)
+    let cost = length * (params.w_a * inv_n * sum + params.w_b);
+    if cost < limit {
+        cost
+    } else {
+        Real::INFINITY
+    }
+}
+
+/// [`segment_cost_below_with`] under the clearance of a [`CostSpace`]: its eq. (1) segment cost when below
+/// `limit`, else `+inf` (no validity check, as [`CostSpace::segment_cost`]).
+#[inline]
+pub fn segment_cost_below(space: &impl CostSpace, a: Point, b: Point, limit: Real) -> Real {
+    let params = space.cost_params();
+    segment_cost_below_with(a, b, &params, limit, |q| space.clearance(q))
 }
 
 /// Eq. (1) cost of a polyline: the sum of its segments' costs.
