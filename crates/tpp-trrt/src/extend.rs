@@ -20,10 +20,10 @@
 use tpp_geom::{CostSpace, Point, Real};
 
 use crate::config::{Config, NeighbourRule};
-use crate::cost::segment_cost_below;
 use crate::defaults::MIN_SEPARATION;
 use crate::transition::TransitionTest;
 use crate::tree::{Tree, VertexId};
+use tpp_geom::cost::segment_cost_below;
 
 /// Why an extension added no vertex.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

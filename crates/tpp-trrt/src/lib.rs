@@ -55,7 +55,6 @@
 pub mod bidirectional;
 mod clock;
 pub mod config;
-pub mod cost;
 pub mod defaults;
 pub mod extend;
 pub mod multi;

@@ -18,8 +18,8 @@
 use tpp_geom::{CostSpace, FastSpace, Point, Real, Space};
 
 use crate::config::PathConfig;
-use crate::cost::segment_cost_below;
 use crate::tree::{Tree, VertexId};
+use tpp_geom::cost::segment_cost_below;
 
 /// Screen evaluations per local search (each costs two segments).
 const MAX_EVALUATIONS: usize = 40;

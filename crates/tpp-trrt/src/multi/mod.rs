@@ -44,10 +44,10 @@ use rand_chacha::ChaCha8Rng;
 use tpp_geom::{CostSpace, Point, Real};
 
 use crate::config::{Config, ConfigError, NeighbourRule};
-use crate::cost::segment_cost_below;
 use crate::extend::{sample_uniform, Extender, Extension, GrowingTree};
 use crate::tree::{Tree, VertexId};
 use pairs::{link_value, slot, Components, Pair};
+use tpp_geom::cost::segment_cost_below;
 
 /// Iterations between two pruning refreshes of the pair table inside [`MultiTree::step`].
 const REFRESH_PERIOD: u64 = 256;
