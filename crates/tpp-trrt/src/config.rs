@@ -24,9 +24,13 @@ pub enum NeighbourRule {
 /// The transition test of T-RRT in the form of Devaurs et al. (ICRA 2013), `ALGORITHMS.md` section 1b.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TransitionConfig {
-    /// Initial and lowest temperature `T_init` in state-cost units (1/m^2). Default
+    /// Initial temperature `T_init` in state-cost units (1/m^2), by default also the lowest. Default
     /// [`defaults::INIT_TEMPERATURE`]. `+inf` accepts every extension (plain RRT*).
     pub init_temperature: Real,
+    /// The temperature floor `T_min` (1/m^2): `None` (the default) floors `T` at `init_temperature`, as
+    /// libmove3d's T-RRT* does (`ALGORITHMS.md` section 1b); `Some(t)` with `0 < t <= init_temperature` lets
+    /// cooling go down to `t` (the paper states no floor; `docs/PERFORMANCE.md` measures both).
+    pub min_temperature: Option<Real>,
     /// Highest temperature `T_max` (1/m^2), >= `init_temperature` (ignored when that is `+inf`). Default [`defaults::MAX_TEMPERATURE`].
     pub max_temperature: Real,
     /// A rejection multiplies `T` by `2^temperature_rate` (>= 0). Default [`defaults::TEMPERATURE_RATE`].
@@ -42,6 +46,7 @@ impl Default for TransitionConfig {
     fn default() -> Self {
         Self {
             init_temperature: defaults::INIT_TEMPERATURE,
+            min_temperature: None,
             max_temperature: defaults::MAX_TEMPERATURE,
             temperature_rate: defaults::TEMPERATURE_RATE,
             cost_range_factor: defaults::COST_RANGE_FACTOR,
@@ -137,6 +142,86 @@ fn check(field: &'static str, value: Real, ok: bool, allowed: &'static str) -> R
     }
 }
 
+impl TransitionConfig {
+    /// Checks every field against its documented range (field names as in [`Config`]).
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let t = self;
+        let pos = "a finite number > 0";
+        check(
+            "transition.init_temperature",
+            t.init_temperature,
+            t.init_temperature > 0.0,
+            "> 0 (may be +inf)",
+        )?;
+        if let Some(floor) = t.min_temperature {
+            check(
+                "transition.min_temperature",
+                floor,
+                floor > 0.0 && floor <= t.init_temperature,
+                "> 0 and <= transition.init_temperature",
+            )?;
+        }
+        check(
+            "transition.max_temperature",
+            t.max_temperature,
+            t.max_temperature >= t.init_temperature || t.init_temperature == Real::INFINITY,
+            ">= transition.init_temperature",
+        )?;
+        check(
+            "transition.temperature_rate",
+            t.temperature_rate,
+            t.temperature_rate.is_finite() && t.temperature_rate >= 0.0,
+            "a finite number >= 0",
+        )?;
+        check(
+            "transition.cost_range_factor",
+            t.cost_range_factor,
+            t.cost_range_factor.is_finite() && t.cost_range_factor > 0.0,
+            pos,
+        )?;
+        check(
+            "transition.cost_threshold",
+            t.cost_threshold,
+            t.cost_threshold > 0.0,
+            "> 0 (may be +inf)",
+        )?;
+        Ok(())
+    }
+}
+
+impl PathConfig {
+    /// Checks every field against its documented range (field names as in [`Config`]).
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let p = self;
+        let pos = "a finite number > 0";
+        check(
+            "path.shortcut_window",
+            p.shortcut_window as Real,
+            p.shortcut_window >= 2,
+            "an integer >= 2",
+        )?;
+        check(
+            "path.relax_initial_step",
+            p.relax_initial_step,
+            p.relax_initial_step.is_finite() && p.relax_initial_step > 0.0,
+            pos,
+        )?;
+        check(
+            "path.relax_min_step",
+            p.relax_min_step,
+            p.relax_min_step > 0.0 && p.relax_min_step <= p.relax_initial_step,
+            "> 0 and <= path.relax_initial_step",
+        )?;
+        check(
+            "path.reoptimize_gain",
+            p.reoptimize_gain,
+            (0.0..1.0).contains(&p.reoptimize_gain),
+            "in [0, 1)",
+        )?;
+        Ok(())
+    }
+}
+
 impl Config {
     /// The defaults for `space`: step size from its extent, free area estimated on a lattice of clearances.
     pub fn for_space(space: &impl CostSpace) -> Self {
@@ -168,6 +253,13 @@ impl Config {
 
     /// Checks every field against its documented range.
     pub fn validate(&self) -> Result<(), ConfigError> {
+        self.validate_growth()?;
+        self.transition.validate()?;
+        self.path.validate()
+    }
+
+    /// The growth fields: step, rewire factor, free area, landmark bias and link limits.
+    fn validate_growth(&self) -> Result<(), ConfigError> {
         let pos = "a finite number > 0";
         check(
             "step_size",
@@ -204,62 +296,6 @@ impl Config {
             self.links_per_pair as Real,
             self.links_per_pair >= 1,
             "an integer >= 1",
-        )?;
-        let t = &self.transition;
-        check(
-            "transition.init_temperature",
-            t.init_temperature,
-            t.init_temperature > 0.0,
-            "> 0 (may be +inf)",
-        )?;
-        check(
-            "transition.max_temperature",
-            t.max_temperature,
-            t.max_temperature >= t.init_temperature || t.init_temperature == Real::INFINITY,
-            ">= transition.init_temperature",
-        )?;
-        check(
-            "transition.temperature_rate",
-            t.temperature_rate,
-            t.temperature_rate.is_finite() && t.temperature_rate >= 0.0,
-            "a finite number >= 0",
-        )?;
-        check(
-            "transition.cost_range_factor",
-            t.cost_range_factor,
-            t.cost_range_factor.is_finite() && t.cost_range_factor > 0.0,
-            pos,
-        )?;
-        check(
-            "transition.cost_threshold",
-            t.cost_threshold,
-            t.cost_threshold > 0.0,
-            "> 0 (may be +inf)",
-        )?;
-        let p = &self.path;
-        check(
-            "path.shortcut_window",
-            p.shortcut_window as Real,
-            p.shortcut_window >= 2,
-            "an integer >= 2",
-        )?;
-        check(
-            "path.relax_initial_step",
-            p.relax_initial_step,
-            p.relax_initial_step.is_finite() && p.relax_initial_step > 0.0,
-            pos,
-        )?;
-        check(
-            "path.relax_min_step",
-            p.relax_min_step,
-            p.relax_min_step > 0.0 && p.relax_min_step <= p.relax_initial_step,
-            "> 0 and <= path.relax_initial_step",
-        )?;
-        check(
-            "path.reoptimize_gain",
-            p.reoptimize_gain,
-            (0.0..1.0).contains(&p.reoptimize_gain),
-            "in [0, 1)",
         )?;
         Ok(())
     }

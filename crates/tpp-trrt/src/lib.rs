@@ -14,7 +14,7 @@
 //! - [`transition`]: the transition test and temperature of T-RRT (Devaurs' form);
 //! - [`extend`]: one T-RRT* extension (steer, transition test, choose-parent, rewire);
 //! - [`trrt_star`], [`bidirectional`], [`multi`]: the planners;
-//! - [`cost`]: eq. (1) segment costs with early exit above a bound;
+//! - eq. (1) segment costs with early exit above a bound come from [`tpp_geom::cost::segment_cost_below`];
 //! - [`path`]: path extraction and cost-based post-processing in exact costs;
 //! - [`config`] and [`defaults`]: every tunable, with units and defaults.
 //!

@@ -9,8 +9,10 @@
 //!
 //! The temperature adapts: an accepted uphill step cools it, `T <- T / 2^((c_j - c_i) / (f * range))` with
 //! `range = max(1, c_max - c_min)` the spread of state costs in the tree (M3D's rule), and a rejection heats
-//! it, `T <- T * 2^rate`. `T` lives in log space, clamped to `[T_init, T_max]` (M3D floors it at `T_init`),
-//! so it can neither underflow to 0 nor overflow to infinity (pitfalls 1 and 2 of `ALGORITHMS.md` section 8).
+//! it, `T <- T * 2^rate`. `T` lives in log space, clamped to `[T_min, T_max]`, so it can neither underflow to 0
+//! nor overflow to infinity (pitfalls 1 and 2 of `ALGORITHMS.md` section 8). The floor `T_min` is `T_init` by
+//! default, as in M3D; the paper states none. [`TransitionConfig::min_temperature`] lowers it, so the floor's
+//! effect can be measured (`docs/PERFORMANCE.md`, "Temperature floor").
 //! The test applies in the growth direction, parent to child (pitfall 10).
 
 use tpp_geom::Real;
@@ -21,8 +23,10 @@ use crate::config::TransitionConfig;
 #[derive(Clone, Debug)]
 pub struct TransitionTest {
     config: TransitionConfig,
-    /// `log2 T`, within `[log2 T_init, log2 T_max]`.
+    /// `log2 T`, within `[log2 T_min, log2 T_max]`.
     log2_t: Real,
+    /// `log2 T_init`; `+inf` turns the test off.
+    log2_init: Real,
     log2_min: Real,
     log2_max: Real,
     cost_min: Real,
@@ -34,12 +38,16 @@ pub struct TransitionTest {
 impl TransitionTest {
     /// A test at temperature `T_init` whose cost range starts from the root's state cost.
     pub fn new(config: &TransitionConfig, root_state_cost: Real) -> Self {
-        let log2_min = config.init_temperature.log2();
+        let log2_init = config.init_temperature.log2();
+        let log2_min = config
+            .min_temperature
+            .map_or(log2_init, |floor| floor.log2().min(log2_init));
         let mut t = Self {
             config: *config,
-            log2_t: log2_min,
+            log2_t: log2_init,
+            log2_init,
             log2_min,
-            log2_max: config.max_temperature.log2().max(log2_min),
+            log2_max: config.max_temperature.log2().max(log2_init),
             cost_min: Real::INFINITY,
             cost_max: Real::NEG_INFINITY,
             accepted_uphill: 0,
@@ -49,7 +57,7 @@ impl TransitionTest {
         t
     }
 
-    /// The current temperature (1/m^2); finite and within `[T_init, T_max]` unless `T_init` is `+inf`.
+    /// The current temperature (1/m^2); finite and within `[T_min, T_max]` unless `T_init` is `+inf`.
     pub fn temperature(&self) -> Real {
         self.log2_t.exp2()
     }
@@ -82,7 +90,7 @@ impl TransitionTest {
         if c_child <= c_parent {
             return true;
         }
-        if self.log2_min == Real::INFINITY {
+        if self.log2_init == Real::INFINITY {
             // T_init = +inf: every extension passes (plain RRT*).
             return true;
         }
@@ -137,6 +145,7 @@ mod tests {
     fn temperature_stays_clamped_and_finite() {
         let config = TransitionConfig {
             init_temperature: 1e-6,
+            min_temperature: None,
             max_temperature: 1e3,
             temperature_rate: 5.0,
             cost_range_factor: 1e-300,
@@ -170,5 +179,23 @@ mod tests {
         let mut t = TransitionTest::new(&config, 0.0);
         assert!(t.transition_test(0.0, 1.9));
         assert!(t.temperature().is_infinite());
+    }
+
+    #[test]
+    fn a_lower_floor_lets_cooling_go_below_the_initial_temperature() {
+        let floored = TransitionConfig::default();
+        let unfloored = TransitionConfig {
+            min_temperature: Some(1e-9),
+            ..floored
+        };
+        let (mut a, mut b) = (TransitionTest::new(&floored, 0.0), TransitionTest::new(&unfloored, 0.0));
+        // A climb of 0.5 passes at T = 1 (0.5 < ln 2) and cools by 0.5 / (0.1 * range 1) = 5 halvings.
+        assert!(a.transition_test(0.0, 0.5));
+        assert!(b.transition_test(0.0, 0.5));
+        assert_eq!(a.temperature(), floored.init_temperature);
+        assert_eq!(b.temperature(), 1.0 / 32.0);
+        // Now the same climb fails where the floored tree still passes it.
+        assert!(a.transition_test(0.0, 0.5));
+        assert!(!b.transition_test(0.0, 0.5));
     }
 }

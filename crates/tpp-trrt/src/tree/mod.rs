@@ -23,8 +23,10 @@
 //! [`Tree::validate`] checks every structural and cost invariant (after parry's `assert_well_formed`).
 
 mod index;
+mod order;
 mod queries;
 pub(crate) mod validate;
+mod validity;
 
 pub use validate::TreeDefect;
 
@@ -177,62 +179,6 @@ impl Tree {
         tree.invalid.resize(n.div_ceil(64), 0);
         tree.index = PointIndex::bulk(root, tree.points.iter().enumerate().map(|(i, &p)| (i as u32, p)));
         tree
-    }
-
-    /// The same tree with its vertices numbered along a Hilbert curve ([`tpp_geom::order`]), the root still
-    /// `VertexId(0)`, and the map from old ids to new (`map[old.index()]`). Points, parents, costs (bit for
-    /// bit), edge costs and validity are kept; children are listed in id order. Vertices near each other in
-    /// the plane then sit near each other in every per-vertex table, which a repair of the tree around an
-    /// obstacle reads far faster (`tpp-dynamic` numbers the trees it assembles this way). A tree already in
-    /// this order keeps its ids (the map is the identity).
-    pub fn spatially_ordered(&self) -> (Tree, Vec<VertexId>) {
-        let order = tpp_geom::order::hilbert_order(&self.points[1..]);
-        let mut map = vec![VertexId::ROOT; self.len()];
-        let mut old_of = Vec::with_capacity(self.len());
-        old_of.push(0usize);
-        for (k, &i) in order.iter().enumerate() {
-            map[i + 1] = VertexId(k as u32 + 1);
-            old_of.push(i + 1);
-        }
-        let n = self.len();
-        let mut tree = Tree {
-            points: old_of.iter().map(|&o| self.points[o]).collect(),
-            costs: old_of.iter().map(|&o| self.costs[o]).collect(),
-            edge_costs: old_of.iter().map(|&o| self.edge_costs[o]).collect(),
-            links: vec![
-                Links {
-                    parent: NONE,
-                    first_child: NONE,
-                    next_sibling: NONE,
-                };
-                n
-            ],
-            invalid: vec![0; n.div_ceil(64)],
-            invalid_count: self.invalid_count,
-            index: PointIndex::new(self.points[0]),
-            cost_epoch: self.cost_epoch,
-            stack: Vec::new(),
-        };
-        // Children pushed on the front of their parent's list, highest id first: lists in id order.
-        for new in (1..n).rev() {
-            let old = old_of[new];
-            if !self.is_valid(VertexId(old as u32)) {
-                tree.invalid[new / 64] |= 1 << (new % 64);
-            }
-            let p = self.links[old].parent;
-            if p != NONE {
-                let np = map[p as usize].0;
-                tree.links[new].parent = np;
-                tree.links[new].next_sibling = tree.links[np as usize].first_child;
-                tree.links[np as usize].first_child = new as u32;
-            }
-        }
-        let valid = (0..n as u32).filter(|&i| tree.is_valid(VertexId(i)));
-        tree.index = PointIndex::bulk(
-            tree.points[0],
-            valid.map(|i| (i, tree.points[i as usize])).collect::<Vec<_>>(),
-        );
-        (tree, map)
     }
 
     /// The root, `VertexId(0)`.
@@ -541,87 +487,6 @@ impl Tree {
             self.edge_costs[x] = Real::INFINITY;
         }
         Ok(out.len() - start)
-    }
-
-    /// [`Tree::invalidate`] for many vertices at once, with one pass over the spatial index instead of one
-    /// removal each (the index's removals dominate invalidating the vertices inside a new obstacle).
-    /// Ids that are not vertices, the root, and vertices already invalid are skipped; returns how many
-    /// were invalidated.
-    pub fn invalidate_many(&mut self, vs: &[VertexId]) -> usize {
-        let mut ids: Vec<u32> = vs
-            .iter()
-            .filter(|&&v| self.contains(v) && v != VertexId::ROOT && self.is_valid(v))
-            .map(|v| v.0)
-            .collect();
-        ids.sort_unstable();
-        ids.dedup();
-        if ids.is_empty() {
-            return 0;
-        }
-        let (mut lo, mut hi) = (self.points[ids[0] as usize], self.points[ids[0] as usize]);
-        for &i in &ids {
-            let v = VertexId(i);
-            let p = self.points[v.index()];
-            lo = tpp_geom::point(lo.x.min(p.x), lo.y.min(p.y));
-            hi = tpp_geom::point(hi.x.max(p.x), hi.y.max(p.y));
-            self.cut_out(v);
-        }
-        let removed = self.index.remove_sorted(&ids, lo, hi);
-        debug_assert_eq!(removed, ids.len(), "every valid vertex is indexed");
-        ids.len()
-    }
-
-    /// The valid vertices whose points lie in the box `[lo, hi]` (bounds included), into `out` (cleared
-    /// first) in the index's order, which is deterministic but not sorted.
-    pub fn within_box(&self, lo: Point, hi: Point, out: &mut Vec<VertexId>) {
-        let mut raw = Vec::new();
-        let pts = &self.points;
-        self.index.in_box(lo, hi, |i| pts[i as usize], &mut raw);
-        out.clear();
-        out.extend(raw.into_iter().map(VertexId));
-    }
-
-    /// Marks `v` invalid (inside an obstacle): detaches it and each of its children (whose subtrees keep
-    /// their shape with infinite costs) and removes it from the spatial index. Its id stays allocated.
-    pub fn invalidate(&mut self, v: VertexId) -> Result<(), TreeError> {
-        self.check(v)?;
-        if v == VertexId::ROOT {
-            return Err(TreeError::Root);
-        }
-        if !self.is_valid(v) {
-            return Ok(());
-        }
-        self.cut_out(v);
-        let removed = self.index.remove(v.0, self.points[v.index()]);
-        debug_assert!(removed, "a valid vertex is indexed");
-        Ok(())
-    }
-
-    /// The arena's part of invalidating the valid non-root vertex `v`: detached, its children detached,
-    /// marked invalid (the caller takes it out of the index).
-    fn cut_out(&mut self, v: VertexId) {
-        let _ = self.detach(v);
-        loop {
-            let c = self.links[v.index()].first_child;
-            if c == NONE {
-                break;
-            }
-            let _ = self.detach(VertexId(c));
-        }
-        self.invalid[v.index() / 64] |= 1 << (v.index() % 64);
-        self.invalid_count += 1;
-    }
-
-    /// Makes an invalid vertex valid again (its obstacle went away): back in the index, still detached.
-    pub fn revalidate(&mut self, v: VertexId) -> Result<(), TreeError> {
-        self.check(v)?;
-        if self.is_valid(v) {
-            return Ok(());
-        }
-        self.invalid[v.index() / 64] &= !(1 << (v.index() % 64));
-        self.invalid_count -= 1;
-        self.index.insert(v.0, self.points[v.index()]);
-        Ok(())
     }
 
     /// Recomputes `cost = cost(parent) + edge_cost` over the subtree below `v` (not `v` itself), top-down.

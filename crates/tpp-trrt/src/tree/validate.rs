@@ -103,60 +103,87 @@ pub enum TreeDefect {
 impl Tree {
     /// Checks every structural and cost invariant (see the module docs); `Ok` or the first defect found.
     pub fn validate_structure(&self) -> Result<(), TreeDefect> {
-        let n = self.points.len();
+        self.check_root()?;
+        let mut with_parent = 0usize;
+        for i in 1..self.points.len() {
+            with_parent += usize::from(self.check_vertex(VertexId(i as u32))?);
+        }
+        self.check_child_lists(with_parent)?;
+        self.check_acyclic()?;
+        if self.index.len() != self.valid_count() {
+            return Err(TreeDefect::IndexSize {
+                indexed: self.index.len(),
+                valid: self.valid_count(),
+            });
+        }
+        Ok(())
+    }
+
+    /// I1: the root has no parent, cost 0, and is valid.
+    fn check_root(&self) -> Result<(), TreeDefect> {
         if self.links[0].parent != NONE || self.costs[0] != 0.0 || !self.is_valid(VertexId::ROOT) {
             return Err(TreeDefect::Root(format!(
                 "parent {}, cost {}",
                 self.links[0].parent, self.costs[0]
             )));
         }
-        let mut with_parent = 0usize;
-        for i in 1..n {
-            let v = VertexId(i as u32);
-            let (links, cost, edge_cost) = (self.links[i], self.costs[i], self.edge_costs[i]);
-            let valid = self.is_valid(v);
-            if valid != self.index.contains(v.0, self.points[i]) {
-                return Err(TreeDefect::Validity(v));
-            }
-            if !valid && (links.parent != NONE || links.first_child != NONE || cost.is_finite()) {
-                return Err(TreeDefect::Validity(v));
-            }
-            if links.parent == NONE {
-                if cost.is_finite() {
-                    return Err(TreeDefect::Cost {
-                        vertex: v,
-                        cost,
-                        expected: Real::INFINITY,
-                    });
-                }
-                continue;
-            }
-            with_parent += 1;
-            let p = links.parent;
-            if p as usize >= n || p as usize == i || !self.is_valid(VertexId(p)) {
-                return Err(TreeDefect::BadParent { vertex: v, parent: p });
-            }
-            if edge_cost.is_nan() || edge_cost <= 0.0 {
-                return Err(TreeDefect::EdgeCost {
-                    vertex: v,
-                    cost: edge_cost,
-                });
-            }
-            let expected = self.costs[p as usize] + edge_cost;
-            if !costs_agree(cost, expected) {
+        Ok(())
+    }
+
+    /// The non-root vertex `v`: validity agrees with the index and its edges, a parentless vertex has an
+    /// infinite cost, a parent is a valid other vertex, the edge cost is positive, the cost is the parent's plus
+    /// the edge's (I6), and `v` is listed once among its parent's children (I3). True when `v` has a parent.
+    fn check_vertex(&self, v: VertexId) -> Result<bool, TreeDefect> {
+        let (n, i) = (self.points.len(), v.index());
+        let (links, cost, edge_cost) = (self.links[i], self.costs[i], self.edge_costs[i]);
+        let valid = self.is_valid(v);
+        if valid != self.index.contains(v.0, self.points[i]) {
+            return Err(TreeDefect::Validity(v));
+        }
+        if !valid && (links.parent != NONE || links.first_child != NONE || cost.is_finite()) {
+            return Err(TreeDefect::Validity(v));
+        }
+        if links.parent == NONE {
+            if cost.is_finite() {
                 return Err(TreeDefect::Cost {
                     vertex: v,
                     cost,
-                    expected,
+                    expected: Real::INFINITY,
                 });
             }
-            if self.children(VertexId(p)).take(n).filter(|&c| c == v).count() != 1 {
-                return Err(TreeDefect::NotAChild {
-                    vertex: v,
-                    parent: VertexId(p),
-                });
-            }
+            return Ok(false);
         }
+        let p = links.parent;
+        if p as usize >= n || p as usize == i || !self.is_valid(VertexId(p)) {
+            return Err(TreeDefect::BadParent { vertex: v, parent: p });
+        }
+        if edge_cost.is_nan() || edge_cost <= 0.0 {
+            return Err(TreeDefect::EdgeCost {
+                vertex: v,
+                cost: edge_cost,
+            });
+        }
+        let expected = self.costs[p as usize] + edge_cost;
+        if !costs_agree(cost, expected) {
+            return Err(TreeDefect::Cost {
+                vertex: v,
+                cost,
+                expected,
+            });
+        }
+        if self.children(VertexId(p)).take(n).filter(|&c| c == v).count() != 1 {
+            return Err(TreeDefect::NotAChild {
+                vertex: v,
+                parent: VertexId(p),
+            });
+        }
+        Ok(true)
+    }
+
+    /// I3 from the children's side: every listed child names the list's owner as parent, no list runs on
+    /// forever, and the lists hold `with_parent` entries in all (one per vertex with a parent).
+    fn check_child_lists(&self, with_parent: usize) -> Result<(), TreeDefect> {
+        let n = self.points.len();
         let mut listed = 0usize;
         for i in 0..n {
             let mut c = self.links[i].first_child;
@@ -177,13 +204,6 @@ impl Tree {
             return Err(TreeDefect::BadChildList {
                 parent: VertexId::ROOT,
                 child: NONE,
-            });
-        }
-        self.check_acyclic()?;
-        if self.index.len() != self.valid_count() {
-            return Err(TreeDefect::IndexSize {
-                indexed: self.index.len(),
-                valid: self.valid_count(),
             });
         }
         Ok(())
