@@ -17,13 +17,42 @@ pub fn cores() -> usize {
     std::thread::available_parallelism().map_or(1, |n| n.get())
 }
 
-/// The short git revision of the working tree, or "unknown".
-pub fn git_revision() -> String {
+/// Runs git with `args` in the workspace; its trimmed stdout when it succeeds.
+fn git(args: &[&str]) -> Option<String> {
     std::process::Command::new("git")
-        .args(["rev-parse", "--short", "HEAD"])
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .ok()
         .filter(|o| o.status.success())
         .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
-        .unwrap_or_else(|| "unknown".to_string())
+}
+
+/// True when tracked files differ from `HEAD` (untracked files do not count: benchmarks write under the
+/// git-ignored `target/`). `None` when git cannot tell.
+pub fn tree_is_dirty() -> Option<bool> {
+    git(&["status", "--porcelain", "--untracked-files=no"]).map(|s| !s.is_empty())
+}
+
+/// The commit the working tree was built from, as a 12-digit hash with `-dirty` appended when tracked files
+/// differ from it, or "unknown": never a bare commit for a tree that is not that commit.
+pub fn git_revision() -> String {
+    match (git(&["rev-parse", "--short=12", "HEAD"]), tree_is_dirty()) {
+        (Some(rev), Some(false)) => rev,
+        (Some(rev), _) => format!("{rev}-dirty"),
+        (None, _) => "unknown".to_string(),
+    }
+}
+
+/// Refuses a benchmark run on a dirty tree unless `allow_dirty` (the `--allow-dirty` flag): results must name
+/// the commit they measured. Returns the revision to record.
+pub fn revision_for_results(allow_dirty: bool) -> anyhow::Result<String> {
+    let rev = git_revision();
+    if rev.ends_with("-dirty") && !allow_dirty {
+        anyhow::bail!(
+            "the working tree has uncommitted changes, so results could not name the commit they measured: \
+             commit first, or pass --allow-dirty to record the revision as {rev}"
+        );
+    }
+    Ok(rev)
 }

@@ -83,6 +83,13 @@ pub struct PathsBenchArgs {
     /// Initial temperature of the transition test, 1/m^2 (default: the crate's).
     #[arg(long)]
     pub init_temperature: Option<f64>,
+    /// Temperature floor of the transition test, 1/m^2 (default: the initial temperature, the crate's floor;
+    /// a smaller value measures T-RRT* without it, `ALGORITHMS.md` section 1b).
+    #[arg(long)]
+    pub min_temperature: Option<f64>,
+    /// Run on a tree with uncommitted changes, recording the revision as `HASH-dirty`.
+    #[arg(long)]
+    pub allow_dirty: bool,
     /// Skip the per-pair bidirectional baseline.
     #[arg(long)]
     pub no_baseline: bool,
@@ -171,6 +178,8 @@ struct Settings {
     spacing: f64,
     /// Initial temperature override.
     init_temperature: Option<f64>,
+    /// Temperature floor override.
+    min_temperature: Option<f64>,
 }
 
 impl Settings {
@@ -187,6 +196,9 @@ impl Settings {
         if let Some(t) = self.init_temperature {
             config.transition.init_temperature = t;
             config.transition.max_temperature = config.transition.max_temperature.max(t);
+        }
+        if let Some(t) = self.min_temperature {
+            config.transition.min_temperature = Some(t.min(config.transition.init_temperature));
         }
         config
     }
@@ -328,30 +340,39 @@ fn row(name: &str, target: &str, values: Vec<f64>, digits: usize) -> String {
     )
 }
 
-fn host() -> String {
+fn host(rev: &str) -> String {
     let cpu = crate::host::cpu_model();
-    let rev = crate::host::git_revision();
-    let dirty = std::process::Command::new("git")
-        .args(["status", "--porcelain"])
-        .output()
-        .ok()
-        .is_some_and(|o| !o.stdout.is_empty());
     let load = std::fs::read_to_string("/proc/loadavg")
         .ok()
         .and_then(|s| s.split_whitespace().next().map(str::to_string))
         .unwrap_or_else(|| "unknown".into());
     format!(
-        "{cpu}, {} logical cores, load average {load} at the end; clock: {}; git {rev}{}",
+        "{cpu}, {} logical cores, load average {load} at the end; clock: {}; git {rev}",
         std::thread::available_parallelism().map_or(0, |n| n.get()),
         ThreadClock::new().name(),
-        if dirty { " (uncommitted changes)" } else { "" }
     )
 }
 
-/// Runs `cargo xtask paths-bench`.
-pub fn run(args: &PathsBenchArgs) -> anyhow::Result<()> {
+/// What every trial shares: the world, the grid optimum of its pairs and the planner settings.
+struct Setup {
+    path: PathBuf,
+    world: World,
+    landmarks: Vec<Point>,
+    grid: CostGrid,
+    grid_s: f64,
+    pairs: Vec<(usize, usize)>,
+    optimum: Vec<Real>,
+    settings: Settings,
+    checkpoints: Vec<f64>,
+}
+
+/// Step 1: checks the arguments, loads the world and computes the grid optimum of every pair.
+fn prepare(args: &PathsBenchArgs) -> anyhow::Result<Setup> {
     if args.seeds == 0 || args.checkpoints.is_empty() || args.checkpoints.iter().any(|c| !(c.is_finite() && *c > 0.0)) {
         bail!("--seeds must be >= 1 and --checkpoints a list of positive seconds");
+    }
+    if args.min_temperature.is_some_and(|t| !(t.is_finite() && t > 0.0)) {
+        bail!("--min-temperature must be a positive number");
     }
     let path = resolve(&args.fixture);
     let world = tpp_geom::load_world(&path).with_context(|| format!("loading {}", path.display()))?;
@@ -370,15 +391,33 @@ pub fn run(args: &PathsBenchArgs) -> anyhow::Result<()> {
     let settings = Settings {
         spacing,
         init_temperature: args.init_temperature,
+        min_temperature: args.min_temperature,
     };
     let mut checkpoints = args.checkpoints.clone();
     checkpoints.sort_by(f64::total_cmp);
+    Ok(Setup {
+        path,
+        world,
+        landmarks,
+        grid,
+        grid_s,
+        pairs,
+        optimum,
+        settings,
+        checkpoints,
+    })
+}
+
+/// Step 2: the multi-tree and, unless `--no-baseline`, the per-pair baseline for every seed.
+fn run_trials(args: &PathsBenchArgs, setup: &Setup) -> anyhow::Result<Vec<Trial>> {
     let mut trials = Vec::new();
     for seed in 1..=args.seeds {
-        let mut trial = multi_trial(&world, &settings, seed, &checkpoints, &optimum)?;
+        let mut trial = multi_trial(&setup.world, &setup.settings, seed, &setup.checkpoints, &setup.optimum)?;
         if !args.no_baseline {
-            for &cp in &checkpoints {
-                trial.baseline.push(baseline(&world, &settings, seed, cp, &optimum)?);
+            for &cp in &setup.checkpoints {
+                trial
+                    .baseline
+                    .push(baseline(&setup.world, &setup.settings, seed, cp, &setup.optimum)?);
             }
         }
         eprintln!(
@@ -393,21 +432,12 @@ pub fn run(args: &PathsBenchArgs) -> anyhow::Result<()> {
         );
         trials.push(trial);
     }
-    let mut md = format!(
-        "### paths-bench: {} ({} landmarks, {} obstacles), seeds 1..={}\n\nHost: {}.\nClearance field: {spacing} m. Grid optimum: {} x {} m cells, {} nodes, sum over {} pairs {:.2} ({:.1} s to build and search).\n\n",
-        path.display(),
-        landmarks.len(),
-        world.obstacles.len(),
-        args.seeds,
-        host(),
-        grid.cell(),
-        grid.cell(),
-        grid.node_count(),
-        pairs.len(),
-        optimum.iter().filter(|x| x.is_finite()).sum::<f64>(),
-        grid_s
-    );
-    md.push_str("| metric | target | median | min | max |\n|---|---|---|---|---|\n");
+    Ok(trials)
+}
+
+/// Step 3a: the rows of the table that do not depend on a checkpoint.
+fn summary_rows(trials: &[Trial]) -> String {
+    let mut md = String::new();
     md.push_str(&row(
         "setup (space, field, trees), ms wall-clock",
         "",
@@ -435,70 +465,107 @@ pub fn run(args: &PathsBenchArgs) -> anyhow::Result<()> {
         trials.iter().map(|t| t.iterations_per_second).collect(),
         0,
     ));
-    for (k, &cp) in checkpoints.iter().enumerate() {
-        let target = if cp == 2.0 {
-            "<= 1.10"
-        } else if cp == 10.0 {
-            "<= 1.05"
-        } else {
-            ""
-        };
+    md
+}
+
+/// Step 3b: the rows of checkpoint `k` (at `cp` seconds).
+fn checkpoint_rows(trials: &[Trial], k: usize, cp: f64, baseline: bool) -> String {
+    let mut md = String::new();
+    let target = if cp == 2.0 {
+        "<= 1.10"
+    } else if cp == 10.0 {
+        "<= 1.05"
+    } else {
+        ""
+    };
+    let col = |f: &dyn Fn(&Trial) -> f64| trials.iter().map(f).collect::<Vec<f64>>();
+    md.push_str(&row(
+        &format!("multi-tree sum / grid optimum at {cp} s"),
+        target,
+        col(&|t| t.checkpoints[k].ratio),
+        4,
+    ));
+    md.push_str(&row(
+        &format!("multi-tree search sum / grid optimum at {cp} s"),
+        "",
+        col(&|t| t.checkpoints[k].search_ratio),
+        4,
+    ));
+    md.push_str(&row(
+        &format!("multi-tree pairs without path at {cp} s"),
+        "0",
+        col(&|t| t.checkpoints[k].missing as f64),
+        0,
+    ));
+    if baseline {
         md.push_str(&row(
-            &format!("multi-tree sum / grid optimum at {cp} s"),
-            target,
-            trials.iter().map(|t| t.checkpoints[k].ratio).collect(),
+            &format!("bidirectional per pair sum / grid optimum at {cp} s"),
+            "> multi-tree",
+            col(&|t| t.baseline[k].ratio),
             4,
         ));
         md.push_str(&row(
-            &format!("multi-tree search sum / grid optimum at {cp} s"),
+            &format!("bidirectional per pair search sum / grid optimum at {cp} s"),
             "",
-            trials.iter().map(|t| t.checkpoints[k].search_ratio).collect(),
+            col(&|t| t.baseline[k].search_ratio),
             4,
         ));
         md.push_str(&row(
-            &format!("multi-tree pairs without path at {cp} s"),
-            "0",
-            trials.iter().map(|t| t.checkpoints[k].missing as f64).collect(),
+            &format!("bidirectional pairs without path at {cp} s"),
+            "",
+            col(&|t| t.baseline[k].missing as f64),
             0,
         ));
-        if !args.no_baseline {
-            md.push_str(&row(
-                &format!("bidirectional per pair sum / grid optimum at {cp} s"),
-                "> multi-tree",
-                trials.iter().map(|t| t.baseline[k].ratio).collect(),
-                4,
-            ));
-            md.push_str(&row(
-                &format!("bidirectional per pair search sum / grid optimum at {cp} s"),
-                "",
-                trials.iter().map(|t| t.baseline[k].search_ratio).collect(),
-                4,
-            ));
-            md.push_str(&row(
-                &format!("bidirectional pairs without path at {cp} s"),
-                "",
-                trials.iter().map(|t| t.baseline[k].missing as f64).collect(),
-                0,
-            ));
-        }
-        md.push_str(&row(
-            &format!("vertices at {cp} s"),
-            "",
-            trials.iter().map(|t| t.checkpoints[k].vertices as f64).collect(),
-            0,
-        ));
-        md.push_str(&row(
-            &format!("memory estimate at {cp} s, bytes per vertex"),
-            "<= 128",
-            trials.iter().map(|t| t.checkpoints[k].bytes_per_vertex).collect(),
-            1,
-        ));
-        md.push_str(&row(
-            &format!("best_paths post-processing at {cp} s, ms"),
-            "",
-            trials.iter().map(|t| t.checkpoints[k].post_ms).collect(),
-            1,
-        ));
+    }
+    md.push_str(&row(
+        &format!("vertices at {cp} s"),
+        "",
+        col(&|t| t.checkpoints[k].vertices as f64),
+        0,
+    ));
+    md.push_str(&row(
+        &format!("memory estimate at {cp} s, bytes per vertex"),
+        "<= 128",
+        col(&|t| t.checkpoints[k].bytes_per_vertex),
+        1,
+    ));
+    md.push_str(&row(
+        &format!("best_paths post-processing at {cp} s, ms"),
+        "",
+        col(&|t| t.checkpoints[k].post_ms),
+        1,
+    ));
+    md
+}
+
+/// Runs `cargo xtask paths-bench`.
+pub fn run(args: &PathsBenchArgs) -> anyhow::Result<()> {
+    let rev = crate::host::revision_for_results(args.allow_dirty)?;
+    let setup = prepare(args)?;
+    let trials = run_trials(args, &setup)?;
+    let floor = match args.min_temperature {
+        Some(t) => format!(" Temperature floor {t} (1/m^2)."),
+        None => String::new(),
+    };
+    let mut md = format!(
+        "### paths-bench: {} ({} landmarks, {} obstacles), seeds 1..={}\n\nHost: {}.\nClearance field: {} m.{floor} Grid optimum: {} x {} m cells, {} nodes, sum over {} pairs {:.2} ({:.1} s to build and search).\n\n",
+        setup.path.display(),
+        setup.landmarks.len(),
+        setup.world.obstacles.len(),
+        args.seeds,
+        host(&rev),
+        setup.settings.spacing,
+        setup.grid.cell(),
+        setup.grid.cell(),
+        setup.grid.node_count(),
+        setup.pairs.len(),
+        setup.optimum.iter().filter(|x| x.is_finite()).sum::<f64>(),
+        setup.grid_s
+    );
+    md.push_str("| metric | target | median | min | max |\n|---|---|---|---|---|\n");
+    md.push_str(&summary_rows(&trials));
+    for (k, &cp) in setup.checkpoints.iter().enumerate() {
+        md.push_str(&checkpoint_rows(&trials, k, cp, !args.no_baseline));
     }
     println!("{md}");
     if let Some(file) = &args.json {

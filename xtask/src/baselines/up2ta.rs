@@ -63,16 +63,20 @@ fn attach(grid: &BlockedGrid, space: &Space, at: Point, radius: usize) -> Option
         .map(|(_, i, j)| (i, j))
 }
 
-/// Runs the grid search between every pair of landmarks of `world` (in `space`, its known obstacles).
-pub fn search_all_pairs(world: &World, space: &Space, config: &Up2taConfig) -> Up2taSearch {
-    let grid = BlockedGrid::new(space, config.cell);
+/// UP2TA's preprocessing: the blocked-cell grid of `space` at `config.cell`.
+pub fn build_grid(space: &Space, config: &Up2taConfig) -> BlockedGrid {
+    BlockedGrid::new(space, config.cell)
+}
+
+/// The queries alone: the grid search between every pair of landmarks of `world` on a built `grid`.
+pub fn search_all_pairs_on(grid: &BlockedGrid, world: &World, space: &Space, config: &Up2taConfig) -> Up2taSearch {
     let n = world.landmarks.len();
     let nodes: Vec<Option<(usize, usize)>> = world
         .landmarks
         .iter()
-        .map(|l| attach(&grid, space, l.at, config.attach_radius_cells))
+        .map(|l| attach(grid, space, l.at, config.attach_radius_cells))
         .collect();
-    let mut search = ThetaStar::new(&grid);
+    let mut search = ThetaStar::new(grid);
     let mut paths = vec![vec![None; n]; n];
     for i in 0..n {
         for j in (i + 1)..n {
@@ -139,7 +143,8 @@ mod tests {
                 goal: None,
             },
         };
-        let s = search_all_pairs(&world, &space, &Up2taConfig::default());
+        let config = Up2taConfig::default();
+        let s = search_all_pairs_on(&build_grid(&space, &config), &world, &space, &config);
         let p = s.paths[0][1].as_ref().expect("a way around the wall");
         assert_eq!(p.first(), Some(&point(4.3, 4.7)));
         assert_eq!(p.last(), Some(&point(25.2, 5.1)));

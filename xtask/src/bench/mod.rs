@@ -8,10 +8,16 @@
 //! - DA-TPP gets a work budget of multi-tree iterations, `--budget * sqrt(size / 50)` nominal seconds (see
 //!   `run::da_tpp_iterations`); it also keeps iterating until the landmark graph is connected, as the base
 //!   planner does.
-//! - Isolated TP gets, for each move it chose, a bidirectional T-RRT* of the same work per landmark pair that
-//!   DA-TPP spends on average (its total divided by the number of pairs), and more until a path is found. So
-//!   each path has the same sampling effort; isolated TP just needs fewer paths.
-//! - UP2TA's grid searches are complete and run to the end; they have no budget to set.
+//! - Isolated TP runs a bidirectional T-RRT* for each move it chose (and more iterations until a path is
+//!   found), in two rows: `isolated-tp` at equal *total* work (DA-TPP's iterations spread evenly over its
+//!   moves) and `isolated-tp-pair` at equal work *per pair* (each move gets the `2/n` of DA-TPP's iterations
+//!   that the pair's two trees get, `n` landmarks). The first spends what DA-TPP spends; the second gives each
+//!   path the sampling DA-TPP's path for that pair had.
+//! - UP2TA's grid searches are complete and run to the end; they have no budget to set. The grid build is
+//!   preprocessing and is timed apart from the queries (the `preprocessing_s` column).
+//!
+//! Results name the commit they measured and a run on a tree with uncommitted changes is refused unless
+//! `--allow-dirty`, which records the revision as `HASH-dirty`.
 //!
 //! Budgets are counted in iterations, not seconds, so the costs are the same whatever `--jobs` is and whatever
 //! else the machine is doing; only the measured planning times vary.
@@ -61,6 +67,9 @@ pub struct BenchArgs {
     /// Output root (a fresh folder is made inside it).
     #[arg(long, default_value = "target/bench")]
     pub out: PathBuf,
+    /// Run on a tree with uncommitted changes, recording the revision as `HASH-dirty`.
+    #[arg(long)]
+    pub allow_dirty: bool,
     /// Redraw Fig. 3 and Fig. 4 of an earlier run's folder from its `trials.json` and `fig4-anytime.csv`,
     /// running nothing.
     #[arg(long, value_name = "DIR")]
@@ -98,11 +107,8 @@ fn replot(dir: &std::path::Path) -> Result<()> {
     Ok(())
 }
 
-/// Runs `cargo xtask bench`.
-pub fn run(args: &BenchArgs) -> Result<()> {
-    if let Some(dir) = &args.replot {
-        return replot(dir);
-    }
+/// Step 1: the arguments checked, and the suite they describe (with the sizes, seeds and budget scale used).
+fn suite_of(args: &BenchArgs) -> Result<(Suite, Vec<u32>, u64, f64)> {
     for k in &args.kinds {
         if k != "cluttered" && k != "structured" {
             bail!("--kinds takes cluttered and structured, not {k:?}");
@@ -134,6 +140,43 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         task_planner: args.task_planner,
         budget_scale: scale,
     };
+    Ok((suite, sizes, seeds, scale))
+}
+
+/// Step 3: Fig. 4, the anytime planner on the first 100 m cluttered world from its first solution (the base
+/// planner stops as soon as the landmark graph is connected, budget 0, as the paper's section V-B runs it),
+/// then growing in chunks; returns the SVG and the CSV of its samples.
+fn fig4_files(args: &BenchArgs) -> Result<(String, String)> {
+    let anytime_spec = WorldSpec {
+        size: 100,
+        kind: "cluttered".into(),
+        seed: 1,
+    };
+    let anytime_world = anytime_spec.world(args.landmarks)?;
+    let nominal = tpp_supervisor::defaults::NOMINAL_ITERATIONS_PER_SECOND;
+    let (steps, chunk) = if args.quick {
+        (12, nominal / 20)
+    } else {
+        (40, nominal / 10)
+    };
+    let samples = figures::anytime_run(&anytime_world, 1, 0, chunk, steps, 0.03)?;
+    let csv: String = std::iter::once("t_s,iterations,cost,order_changed\n".to_owned())
+        .chain(
+            samples
+                .iter()
+                .map(|s| format!("{},{},{},{}\n", s.t, s.iterations, s.cost, s.order_changed)),
+        )
+        .collect();
+    Ok((figures::fig4(&samples), csv))
+}
+
+/// Runs `cargo xtask bench`.
+pub fn run(args: &BenchArgs) -> Result<()> {
+    if let Some(dir) = &args.replot {
+        return replot(dir);
+    }
+    let revision = crate::host::revision_for_results(args.allow_dirty)?;
+    let (suite, sizes, seeds, scale) = suite_of(args)?;
     let jobs = args
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
@@ -143,10 +186,10 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         suite.worlds.len(),
         PLANNERS.len()
     );
+    // Step 2: the suite and Fig. 3.
     let t0 = std::time::Instant::now();
     let trials = run_suite(&suite, jobs)?;
     let suite_time = t0.elapsed().as_secs_f64();
-
     let planners: Vec<String> = PLANNERS.iter().map(|p| (*p).to_owned()).collect();
     let write = |name: &str, text: &str| -> Result<()> {
         std::fs::write(dir.join(name), text).with_context(|| format!("writing {name}"))
@@ -156,43 +199,18 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     let (fig3a, fig3b) = figures::fig3(&trials);
     write("fig3a-time.svg", &fig3a)?;
     write("fig3b-cost.svg", &fig3b)?;
-
-    // Fig. 4: the anytime planner on the first 100 m cluttered world of the suite, from its first solution
-    // (the base planner stops as soon as the landmark graph is connected), as the paper's section V-B runs it.
-    let anytime_spec = WorldSpec {
-        size: 100,
-        kind: "cluttered".into(),
-        seed: 1,
-    };
-    let anytime_world = anytime_spec.world(args.landmarks)?;
+    let (fig4, fig4_csv) = fig4_files(args)?;
+    write("fig4-anytime.svg", &fig4)?;
+    write("fig4-anytime.csv", &fig4_csv)?;
+    // Step 4: Fig. 5, a dynamic run of the warehouse demo (unknown obstacles, eta_d 0.05, a 30 m laser).
     let nominal = tpp_supervisor::defaults::NOMINAL_ITERATIONS_PER_SECOND;
-    // From the first solution: the base planner stops as soon as the landmark graph is connected (budget 0),
-    // as the paper's section V-B runs it, then grows in chunks.
-    let (steps, chunk) = if args.quick {
-        (12, nominal / 20)
-    } else {
-        (40, nominal / 10)
-    };
-    let samples = figures::anytime_run(&anytime_world, 1, 0, chunk, steps, 0.03)?;
-    write("fig4-anytime.svg", &figures::fig4(&samples))?;
-    let anytime_csv: String = std::iter::once("t_s,iterations,cost,order_changed\n".to_owned())
-        .chain(
-            samples
-                .iter()
-                .map(|s| format!("{},{},{},{}\n", s.t, s.iterations, s.cost, s.order_changed)),
-        )
-        .collect();
-    write("fig4-anytime.csv", &anytime_csv)?;
-
-    // Fig. 5: a dynamic run of the warehouse demo (unknown obstacles, eta_d 0.05, a 30 m laser).
     let warehouse = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../fixtures/warehouse.toml");
     let world = tpp_geom::load_world(&warehouse).with_context(|| format!("loading {}", warehouse.display()))?;
     let (fig5, fig5_summary) = figures::fig5(&world, 1, nominal)?;
     write("fig5-dynamic.svg", &fig5)?;
-
     let header = format!(
         "Run of `cargo xtask bench{}`: sizes {:?}, kinds {:?}, {} seeds, {} landmarks, task planner {:?}, DA-TPP budget \
-         {:.2} nominal s x sqrt(size / 50) ({} iterations per nominal s), {jobs} jobs, suite wall time {:.1} s; git {}; host: {}, {} cores.\n\n\
+         {:.2} nominal s x sqrt(size / 50) ({} iterations per nominal s), {jobs} jobs, suite wall time {:.1} s; git {revision}; host: {}, {} cores.\n\n\
          Fig. 5 run (warehouse.toml, seed 1): {fig5_summary}.",
         if args.quick { " --quick" } else { "" },
         sizes,
@@ -203,7 +221,6 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         scale,
         nominal,
         suite_time,
-        crate::host::git_revision(),
         crate::host::cpu_model(),
         crate::host::cores()
     );

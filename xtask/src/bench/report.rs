@@ -15,10 +15,14 @@ pub struct Trial {
     pub kind: String,
     /// World seed.
     pub seed: u64,
-    /// Planner name (`da-tpp`, `isolated-tp`, `up2ta`).
+    /// Planner name (`da-tpp`, `isolated-tp` (equal total work), `isolated-tp-pair` (equal work per pair),
+    /// `up2ta`).
     pub planner: String,
-    /// Wall-clock planning time in seconds.
+    /// Wall-clock planning time in seconds, preprocessing excluded.
     pub planning_time_s: f64,
+    /// Wall-clock preprocessing time in seconds (UP2TA's grid build), for planners that have one.
+    #[serde(default)]
+    pub preprocessing_s: Option<f64>,
     /// Exact eq. (1) plan cost; `None` when the plan failed.
     pub cost: Option<f64>,
     /// Plan length in metres; `None` when the plan failed.
@@ -46,13 +50,13 @@ pub fn median_iqr(values: &[f64]) -> Option<(f64, f64, f64)> {
 
 /// The trials as CSV with a header row.
 pub fn to_csv(trials: &[Trial]) -> String {
-    let mut out = String::from("size,kind,seed,planner,planning_time_s,cost,length,valid,failure\n");
+    let mut out = String::from("size,kind,seed,planner,planning_time_s,cost,length,valid,failure,preprocessing_s\n");
     let opt = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v}"));
     for t in trials {
         let failure = t.failure.as_deref().unwrap_or("").replace('"', "'");
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{},{},\"{}\"",
+            "{},{},{},{},{},{},{},{},\"{}\",{}",
             t.size,
             t.kind,
             t.seed,
@@ -61,7 +65,8 @@ pub fn to_csv(trials: &[Trial]) -> String {
             opt(t.cost),
             opt(t.length),
             t.valid,
-            failure
+            failure,
+            opt(t.preprocessing_s)
         );
     }
     out
@@ -168,10 +173,16 @@ pub fn to_markdown(trials: &[Trial], planners: &[String], header: &str) -> Strin
     let _ = writeln!(out, "## Planning time and plan cost per size, kind and planner\n");
     let _ = writeln!(
         out,
-        "Medians with the interquartile range in brackets; cost is the exact eq. (1) cost of valid plans only.\n"
+        "Medians with the interquartile range in brackets; cost is the exact eq. (1) cost of valid plans only. \
+         `isolated-tp` gets DA-TPP's total iterations spread over the moves it plans, `isolated-tp-pair` for each \
+         move the iterations DA-TPP's two trees of a pair get. Time excludes preprocessing (UP2TA's grid build), \
+         which has its own column.\n"
     );
-    let _ = writeln!(out, "| size | kind | planner | valid | time s (IQR) | cost (IQR) |");
-    let _ = writeln!(out, "| ---: | --- | --- | ---: | --- | --- |");
+    let _ = writeln!(
+        out,
+        "| size | kind | planner | valid | time s (IQR) | preprocessing s (IQR) | cost (IQR) |"
+    );
+    let _ = writeln!(out, "| ---: | --- | --- | ---: | --- | --- | --- |");
     for ((size, kind), ts) in groups(trials) {
         for p in planners {
             let mine: Vec<&&Trial> = ts.iter().filter(|t| &t.planner == p).collect();
@@ -181,15 +192,17 @@ pub fn to_markdown(trials: &[Trial], planners: &[String], header: &str) -> Strin
             let valid = mine.iter().filter(|t| t.valid).count();
             let times: Vec<f64> = mine.iter().map(|t| t.planning_time_s).collect();
             let costs: Vec<f64> = mine.iter().filter_map(|t| t.cost).collect();
+            let prep: Vec<f64> = mine.iter().filter_map(|t| t.preprocessing_s).collect();
             let fmt = |m: Option<(f64, f64, f64)>, prec: usize| match m {
                 Some((m, a, b)) => format!("{m:.prec$} [{a:.prec$}, {b:.prec$}]"),
                 None => "-".to_owned(),
             };
             let _ = writeln!(
                 out,
-                "| {size} | {kind} | {p} | {valid}/{} | {} | {} |",
+                "| {size} | {kind} | {p} | {valid}/{} | {} | {} | {} |",
                 mine.len(),
                 fmt(median_iqr(&times), 3),
+                fmt(median_iqr(&prep), 3),
                 fmt(median_iqr(&costs), 1)
             );
         }
@@ -251,6 +264,7 @@ mod tests {
             seed,
             planner: planner.into(),
             planning_time_s: time,
+            preprocessing_s: (planner == "up2ta").then_some(0.5),
             cost,
             length: cost,
             valid: cost.is_some(),
@@ -286,6 +300,12 @@ mod tests {
         );
         let md = to_markdown(&trials, &planners, "test");
         assert!(md.contains("| da-tpp | 1 / 2 |") && md.contains("## Failures"));
+        assert!(
+            md.contains("| up2ta | 1/2 | 2.000 [2.000, 2.000] | 0.500 [0.500, 0.500] |"),
+            "{md}"
+        );
+        assert!(md.contains("| da-tpp | 2/2 | 2.000 [1.500, 2.500] | - |"), "{md}");
+        assert!(to_csv(&trials).lines().nth(3).is_some_and(|l| l.ends_with(",0.5")));
         let csv = to_csv(&trials);
         assert_eq!(csv.lines().count(), 7);
     }

@@ -18,8 +18,10 @@ use super::report::Trial;
 use super::score::{score_mission, scoring_space, PlannedMove, Score};
 use crate::baselines::{isolated, up2ta};
 
-/// The planners, in report order.
-pub const PLANNERS: [&str; 3] = ["da-tpp", "isolated-tp", "up2ta"];
+/// The planners, in report order: DA-TPP; isolated TP at equal total work (DA-TPP's iterations spread over
+/// the moves it plans) and at equal work per pair (each move gets what DA-TPP's two trees of a pair get);
+/// UP2TA.
+pub const PLANNERS: [&str; 4] = ["da-tpp", "isolated-tp", "isolated-tp-pair", "up2ta"];
 
 /// One world of the suite.
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
@@ -79,9 +81,26 @@ fn kind_of(choice: TaskPlannerChoice) -> TaskPlannerKind {
     }
 }
 
-fn trial(spec: &WorldSpec, planner: &str, time: f64, world: &World, moves: Result<Vec<PlannedMove>, String>) -> Trial {
+/// What a planner run gives back: its moves (or why it failed) and the seconds it spent preprocessing, for a
+/// planner that builds something before its queries (UP2TA's grid).
+struct Outcome {
+    moves: Result<Vec<PlannedMove>, String>,
+    preprocessing_s: Option<f64>,
+}
+
+impl From<Result<Vec<PlannedMove>, String>> for Outcome {
+    fn from(moves: Result<Vec<PlannedMove>, String>) -> Self {
+        Self {
+            moves,
+            preprocessing_s: None,
+        }
+    }
+}
+
+fn trial(spec: &WorldSpec, planner: &str, time: f64, world: &World, outcome: Outcome) -> Trial {
     let space = scoring_space(world);
-    let score = match moves {
+    let preprocessing_s = outcome.preprocessing_s;
+    let score = match outcome.moves {
         Ok(m) => score_mission(world, &space, &m),
         Err(reason) => Score::Invalid(reason),
     };
@@ -94,7 +113,8 @@ fn trial(spec: &WorldSpec, planner: &str, time: f64, world: &World, moves: Resul
         kind: spec.kind.clone(),
         seed: spec.seed,
         planner: planner.to_owned(),
-        planning_time_s: time,
+        planning_time_s: time - preprocessing_s.unwrap_or(0.0),
+        preprocessing_s,
         valid: cost.is_some(),
         cost,
         length,
@@ -102,7 +122,11 @@ fn trial(spec: &WorldSpec, planner: &str, time: f64, world: &World, moves: Resul
     }
 }
 
-fn run_da_tpp(world: &World, suite: &Suite, spec: &WorldSpec) -> Result<Vec<PlannedMove>, String> {
+fn run_da_tpp(world: &World, suite: &Suite, spec: &WorldSpec) -> Outcome {
+    da_tpp_moves(world, suite, spec).into()
+}
+
+fn da_tpp_moves(world: &World, suite: &Suite, spec: &WorldSpec) -> Result<Vec<PlannedMove>, String> {
     let config = BaseConfig {
         budget: PlanBudget::Iterations(da_tpp_iterations(spec.size, suite.budget_scale)),
         seed: spec.seed,
@@ -127,23 +151,43 @@ fn run_da_tpp(world: &World, suite: &Suite, spec: &WorldSpec) -> Result<Vec<Plan
         .collect()
 }
 
-fn run_isolated(world: &World, suite: &Suite, spec: &WorldSpec) -> Result<Vec<PlannedMove>, String> {
+fn isolated_with(world: &World, suite: &Suite, spec: &WorldSpec, work: isolated::Work) -> Outcome {
     let mut space = scoring_space(world);
     space.build_field(field_spacing(&world.bounds));
-    let n = world.landmarks.len() as u64;
-    let pairs = (n * (n - 1) / 2).max(1);
-    let per_move = (da_tpp_iterations(spec.size, suite.budget_scale) / pairs).max(100);
     let solver = TaskSolver::new(kind_of(suite.task_planner), spec.seed);
-    isolated::plan(world, &space, &solver, per_move, 20, spec.seed)
+    isolated::plan(world, &space, &solver, work, 20, spec.seed).into()
 }
 
-fn run_up2ta(world: &World, suite: &Suite, spec: &WorldSpec) -> Result<Vec<PlannedMove>, String> {
+/// Isolated TP at equal total work: DA-TPP's whole iteration budget, spread over the moves it plans.
+fn run_isolated(world: &World, suite: &Suite, spec: &WorldSpec) -> Outcome {
+    let total = da_tpp_iterations(spec.size, suite.budget_scale);
+    isolated_with(world, suite, spec, isolated::Work::Total(total))
+}
+
+/// Isolated TP at equal work per pair: each move gets the iterations DA-TPP's two trees of that pair get,
+/// `2 / n` of the total for `n` landmarks (the multi-tree grows its trees in turn).
+fn run_isolated_pair(world: &World, suite: &Suite, spec: &WorldSpec) -> Outcome {
+    let total = da_tpp_iterations(spec.size, suite.budget_scale);
+    let n = world.landmarks.len().max(2) as u64;
+    isolated_with(world, suite, spec, isolated::Work::PerMove((2 * total / n).max(100)))
+}
+
+/// UP2TA; the grid build is preprocessing, timed apart from the queries (all-pairs Theta*, task order).
+fn run_up2ta(world: &World, suite: &Suite, spec: &WorldSpec) -> Outcome {
     let space = scoring_space(world);
-    let search = up2ta::search_all_pairs(world, &space, &up2ta::Up2taConfig::default());
+    let config = up2ta::Up2taConfig::default();
+    let t0 = Instant::now();
+    let grid = up2ta::build_grid(&space, &config);
+    let preprocessing_s = Some(t0.elapsed().as_secs_f64());
+    let search = up2ta::search_all_pairs_on(&grid, world, &space, &config);
     let solver = TaskSolver::new(kind_of(suite.task_planner), spec.seed);
-    let order = solve_order(world, |i, j| search.cost(i, j), &solver).map_err(|e| format!("{e} on the grid"))?;
-    isolated::moves_from_paths(&order, |a, b| search.paths[a.index()][b.index()].clone())
-        .ok_or_else(|| "the task order uses a move the grid search did not find".to_owned())
+    let moves = solve_order(world, |i, j| search.cost(i, j), &solver)
+        .map_err(|e| format!("{e} on the grid"))
+        .and_then(|order| {
+            isolated::moves_from_paths(&order, |a, b| search.paths[a.index()][b.index()].clone())
+                .ok_or_else(|| "the task order uses a move the grid search did not find".to_owned())
+        });
+    Outcome { moves, preprocessing_s }
 }
 
 /// Runs every planner on one world, one after the other (so each is timed alone on its thread).
@@ -159,6 +203,7 @@ fn run_world(spec: &WorldSpec, suite: &Suite) -> Vec<Trial> {
                     seed: spec.seed,
                     planner: (*p).to_owned(),
                     planning_time_s: 0.0,
+                    preprocessing_s: None,
                     cost: None,
                     length: None,
                     valid: false,
@@ -167,19 +212,20 @@ fn run_world(spec: &WorldSpec, suite: &Suite) -> Vec<Trial> {
                 .collect()
         }
     };
-    type Runner = fn(&World, &Suite, &WorldSpec) -> Result<Vec<PlannedMove>, String>;
-    let runners: [(&str, Runner); 3] = [
+    type Runner = fn(&World, &Suite, &WorldSpec) -> Outcome;
+    let runners: [(&str, Runner); 4] = [
         ("da-tpp", run_da_tpp),
         ("isolated-tp", run_isolated),
+        ("isolated-tp-pair", run_isolated_pair),
         ("up2ta", run_up2ta),
     ];
     runners
         .iter()
         .map(|(name, run)| {
             let t0 = Instant::now();
-            let moves = run(&world, suite, spec);
+            let outcome = run(&world, suite, spec);
             let time = t0.elapsed().as_secs_f64();
-            trial(spec, name, time, &world, moves)
+            trial(spec, name, time, &world, outcome)
         })
         .collect()
 }
