@@ -14,7 +14,8 @@
 //! only when its search cost has itself dropped below `(1 - eta_a)` of the search cost it had when the
 //! reference was set (the same test in the path layer's own currency); its best path is then post-processed
 //! and scored exactly, and eq. (2) is decided on that exact cost, which is also what enters the next task
-//! problem.
+//! problem. The paper has no such gate (`ALGORITHMS.md` section 7); [`AnytimeMonitor::set_search_gate`] turns
+//! it off, and `docs/PERFORMANCE.md` ("Anytime search-cost gate") measures cost and time with and without it.
 
 use tpp_geom::Real;
 
@@ -44,6 +45,8 @@ pub struct AnytimeMonitor {
     reference: Vec<Real>,
     /// The path layer's search cost of each pair when the reference was set.
     search_reference: Vec<Real>,
+    /// The search-cost gate (module docs); on by default, off only to measure it (`docs/PERFORMANCE.md`).
+    search_gate: bool,
 }
 
 impl AnytimeMonitor {
@@ -56,6 +59,7 @@ impl AnytimeMonitor {
             eta_a,
             reference: vec![Real::INFINITY; n * n],
             search_reference: vec![Real::INFINITY; n * n],
+            search_gate: true,
         };
         m.reset(pairs, layer);
         m
@@ -79,6 +83,12 @@ impl AnytimeMonitor {
                 self.search_reference[b * n + a] = c;
             }
         }
+    }
+
+    /// Turns the search-cost gate on (the default) or off: off, every improved pair is post-processed and
+    /// scored exactly on every look, as eq. (2) alone would have it (`ALGORITHMS.md` section 7).
+    pub fn set_search_gate(&mut self, on: bool) {
+        self.search_gate = on;
     }
 
     /// The reference `c_p` of pair `(a, b)`.
@@ -107,7 +117,9 @@ impl AnytimeMonitor {
             .drain_improvements()
             .into_iter()
             .map(|imp| (imp.pair.0.index(), imp.pair.1.index(), imp.new))
-            .filter(|&(a, b, search)| a < n && b < n && search < keep * self.search_reference[a * n + b])
+            .filter(|&(a, b, search)| {
+                a < n && b < n && (!self.search_gate || search < keep * self.search_reference[a * n + b])
+            })
             .map(|(a, b, _)| (a, b))
             .collect();
         let mut triggers = Vec::new();

@@ -82,6 +82,20 @@ pub fn anytime_run(
     steps: usize,
     eta_a: f64,
 ) -> Result<Vec<AnytimeSample>> {
+    anytime_run_gated(world, seed, budget, chunk, steps, eta_a, true)
+}
+
+/// [`anytime_run`] with the anytime loop's search-cost gate on or off (`ALGORITHMS.md` section 7), to measure
+/// what the gate changes.
+pub fn anytime_run_gated(
+    world: &World,
+    seed: u64,
+    budget: u64,
+    chunk: u64,
+    steps: usize,
+    eta_a: f64,
+    search_gate: bool,
+) -> Result<Vec<AnytimeSample>> {
     let t0 = Instant::now();
     let solver = TaskSolver::new(TaskPlannerKind::Native, seed);
     let mut plan = base::plan(
@@ -102,6 +116,7 @@ pub fn anytime_run(
         order_changed: false,
     }];
     let mut monitor = AnytimeMonitor::new(&plan.pairs, &mut plan.layer, eta_a);
+    monitor.set_search_gate(search_gate);
     let mut iterations = plan.meta.iterations;
     for _ in 0..steps {
         plan.layer.grow(chunk);

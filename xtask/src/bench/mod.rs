@@ -70,6 +70,10 @@ pub struct BenchArgs {
     /// Run on a tree with uncommitted changes, recording the revision as `HASH-dirty`.
     #[arg(long)]
     pub allow_dirty: bool,
+    /// Measure only the anytime loop's search-cost gate: the Fig. 4 run on seeds 1..=`--seeds`, with the gate
+    /// and without it, alternated, printing final cost and time per seed as Markdown.
+    #[arg(long)]
+    pub gate_ablation: bool,
     /// Redraw Fig. 3 and Fig. 4 of an earlier run's folder from its `trials.json` and `fig4-anytime.csv`,
     /// running nothing.
     #[arg(long, value_name = "DIR")]
@@ -170,12 +174,56 @@ fn fig4_files(args: &BenchArgs) -> Result<(String, String)> {
     Ok((figures::fig4(&samples), csv))
 }
 
+/// `--gate-ablation`: the Fig. 4 anytime run with and without the search-cost gate, same seeds, alternated so
+/// that machine load falls on both alike. Prints a Markdown table.
+fn gate_ablation(args: &BenchArgs, revision: &str) -> Result<()> {
+    let world = WorldSpec {
+        size: 100,
+        kind: "cluttered".into(),
+        seed: 1,
+    }
+    .world(args.landmarks)?;
+    let nominal = tpp_supervisor::defaults::NOMINAL_ITERATIONS_PER_SECOND;
+    let (steps, chunk) = if args.quick {
+        (12, nominal / 20)
+    } else {
+        (40, nominal / 10)
+    };
+    println!(
+        "Anytime search-cost gate, Fig. 4 world (100 m cluttered, seed 1, {} landmarks), {steps} chunks of {chunk} \
+         iterations after the first solution, eta_a 0.03; git {revision}; host: {}, {} cores.\n",
+        args.landmarks,
+        crate::host::cpu_model(),
+        crate::host::cores()
+    );
+    println!("| seed | gate | final cost | first cost | task re-plans that changed the order | wall time s |");
+    println!("| ---: | --- | ---: | ---: | ---: | ---: |");
+    for seed in 1..=args.seeds.max(1) {
+        for gate in [true, false] {
+            let samples = figures::anytime_run_gated(&world, seed, 0, chunk, steps, 0.03, gate)?;
+            let (first, last) = (samples.first(), samples.last());
+            println!(
+                "| {seed} | {} | {:.3} | {:.3} | {} | {:.3} |",
+                if gate { "on" } else { "off" },
+                last.map_or(f64::NAN, |s| s.cost),
+                first.map_or(f64::NAN, |s| s.cost),
+                samples.iter().filter(|s| s.order_changed).count(),
+                last.map_or(f64::NAN, |s| s.t)
+            );
+        }
+    }
+    Ok(())
+}
+
 /// Runs `cargo xtask bench`.
 pub fn run(args: &BenchArgs) -> Result<()> {
     if let Some(dir) = &args.replot {
         return replot(dir);
     }
     let revision = crate::host::revision_for_results(args.allow_dirty)?;
+    if args.gate_ablation {
+        return gate_ablation(args, &revision);
+    }
     let (suite, sizes, seeds, scale) = suite_of(args)?;
     let jobs = args
         .jobs

@@ -166,18 +166,9 @@ pub fn summarise(trials: &[Trial], planners: &[String]) -> Summary {
     }
 }
 
-/// `REPORT.md`: configuration, per-group tables, win counts and ratios.
-pub fn to_markdown(trials: &[Trial], planners: &[String], header: &str) -> String {
+/// The table of medians per size, kind and planner.
+fn group_table(trials: &[Trial], planners: &[String]) -> String {
     let mut out = String::new();
-    let _ = writeln!(out, "# DA-TPP benchmark report\n\n{header}\n");
-    let _ = writeln!(out, "## Planning time and plan cost per size, kind and planner\n");
-    let _ = writeln!(
-        out,
-        "Medians with the interquartile range in brackets; cost is the exact eq. (1) cost of valid plans only. \
-         `isolated-tp` gets DA-TPP's total iterations spread over the moves it plans, `isolated-tp-pair` for each \
-         move the iterations DA-TPP's two trees of a pair get. Time excludes preprocessing (UP2TA's grid build), \
-         which has its own column.\n"
-    );
     let _ = writeln!(
         out,
         "| size | kind | planner | valid | time s (IQR) | preprocessing s (IQR) | cost (IQR) |"
@@ -207,6 +198,22 @@ pub fn to_markdown(trials: &[Trial], planners: &[String], header: &str) -> Strin
             );
         }
     }
+    out
+}
+
+/// `REPORT.md`: configuration, per-group tables, win counts and ratios.
+pub fn to_markdown(trials: &[Trial], planners: &[String], header: &str) -> String {
+    let mut out = String::new();
+    let _ = writeln!(out, "# DA-TPP benchmark report\n\n{header}\n");
+    let _ = writeln!(out, "## Planning time and plan cost per size, kind and planner\n");
+    let _ = writeln!(
+        out,
+        "Medians with the interquartile range in brackets; cost is the exact eq. (1) cost of valid plans only. \
+         `isolated-tp` gets DA-TPP's total iterations spread over the moves it plans, `isolated-tp-pair` for each \
+         move the iterations DA-TPP's two trees of a pair get. Time excludes preprocessing (UP2TA's grid build), \
+         which has its own column.\n"
+    );
+    out.push_str(&group_table(trials, planners));
     let win = winners(trials, planners);
     let _ = writeln!(
         out,
