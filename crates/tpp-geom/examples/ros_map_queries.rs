@@ -2,7 +2,8 @@
 //!
 //! Loads `fixtures/office.toml`, whose obstacles come from `fixtures/maps/office.yaml` and its PGM image,
 //! then asks the exact [`Space`] for the clearance at every landmark and for the eq. (1) cost, validity and
-//! length of the straight move from the base to each other landmark (a wall in the way makes it invalid).
+//! length of the straight move from the base to each other landmark (a wall in the way makes it invalid) and
+//! along the corridor.
 //!
 //! Run it with `cargo run -p tpp-geom --example ros_map_queries`.
 
@@ -44,5 +45,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             );
         }
     }
+    // Along the corridor the straight line is free: its eq. (1) cost weighs the length by the clearance.
+    let east = tpp_geom::point(base.at.x + 12.0, base.at.y);
+    let score = space.score_path(&[base.at, east]);
+    println!(
+        "  corridor {:?} -> {:?}: valid {}, eq. (1) cost {:.3}, {:.2} m, min clearance {:.2} m",
+        base.at, east, score.valid, score.cost, score.length, score.min_clearance
+    );
     Ok(())
 }
