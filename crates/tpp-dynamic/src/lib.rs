@@ -73,6 +73,9 @@
 //!
 //! References: Otte and Frazzoli, IJRR 2016 (RRT^X); Wong et al., DA-TPP, section IV; Koenig, Likhachev and
 //! Furcy, "Lifelong Planning A*", AIJ 2004 (the treatment of cost increases).
+//!
+//! Runnable example: `examples/repair_after_obstacle.rs`, repairing a tree when a wall appears, and again when it goes
+//! (`cargo run -p tpp-dynamic --example repair_after_obstacle`).
 
 mod cells;
 pub mod config;

@@ -35,6 +35,9 @@
 //!
 //! References: C. Wong et al., "Dynamic, Anytime Task and Path Planning for Mobile Robots" (eq. 1);
 //! ROS `map_server` for the occupancy-map semantics.
+//!
+//! Runnable example: `examples/ros_map_queries.rs`, clearance and eq. (1) queries on the ROS-map office fixture
+//! (`cargo run -p tpp-geom --example ros_map_queries`).
 
 pub mod cost;
 pub mod field;

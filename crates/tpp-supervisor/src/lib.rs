@@ -64,6 +64,9 @@
 //! References: C. Wong, E. Yang, X.-T. Yan and D. Gu, "Dynamic, Anytime Task and Path Planning for Mobile
 //! Robots" (the paper); M. Otte and E. Frazzoli, "RRT^X", IJRR 2016 (the repair behind the dynamic loop);
 //! D. Ferguson and A. Stentz, "Anytime RRTs", IROS 2006 (the bound of eq. 2).
+//!
+//! Runnable example: `examples/plan_and_simulate.rs`, the base plan and a DA-TPP simulation from Rust
+//! (`cargo run -p tpp-supervisor --example plan_and_simulate`).
 
 pub mod anytime;
 pub mod base;

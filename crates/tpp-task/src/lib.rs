@@ -61,6 +61,9 @@
 //!   blood banking", PhD thesis, Northwestern University, 1976.
 //! - Martin, Otto and Felten, "Large-step Markov chains for the traveling salesman problem", Complex Systems
 //!   5(3), 1991.
+//!
+//! Runnable example: `examples/order_from_matrix.rs`, a task order from a cost matrix
+//! (`cargo run -p tpp-task --example order_from_matrix`).
 
 pub mod budget;
 pub mod closure;

@@ -51,6 +51,9 @@
 //! complex cost spaces", ICRA 2013, and "Optimal path planning in complex cost spaces with sampling-based
 //! algorithms", IEEE T-ASE 2016 (T-RRT*, BiTRRT); Karaman and Frazzoli, "Sampling-based algorithms for optimal
 //! motion planning", IJRR 2011 (RRT*); Wong et al. 2018 (multi-tree T-RRT*, cost-based shortcutting).
+//!
+//! Runnable example: `examples/all_pairs.rs`, the multi-tree T-RRT*'s best path between every pair of landmarks
+//! (`cargo run -p tpp-trrt --example all_pairs`).
 
 pub mod bidirectional;
 mod clock;
