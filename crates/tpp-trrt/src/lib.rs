@@ -14,7 +14,7 @@
 //! - [`transition`]: the transition test and temperature of T-RRT (Devaurs' form);
 //! - [`extend`]: one T-RRT* extension (steer, transition test, choose-parent, rewire);
 //! - [`trrt_star`], [`bidirectional`], [`multi`]: the planners;
-//! - [`cost`]: eq. (1) segment costs with early exit above a bound;
+//! - eq. (1) segment costs with early exit above a bound come from [`tpp_geom::cost::segment_cost_below`];
 //! - [`path`]: path extraction and cost-based post-processing in exact costs;
 //! - [`config`] and [`defaults`]: every tunable, with units and defaults.
 //!
@@ -51,11 +51,13 @@
 //! complex cost spaces", ICRA 2013, and "Optimal path planning in complex cost spaces with sampling-based
 //! algorithms", IEEE T-ASE 2016 (T-RRT*, BiTRRT); Karaman and Frazzoli, "Sampling-based algorithms for optimal
 //! motion planning", IJRR 2011 (RRT*); Wong et al. 2018 (multi-tree T-RRT*, cost-based shortcutting).
+//!
+//! Runnable example: `examples/all_pairs.rs`, the multi-tree T-RRT*'s best path between every pair of landmarks
+//! (`cargo run -p tpp-trrt --example all_pairs`).
 
 pub mod bidirectional;
 mod clock;
 pub mod config;
-pub mod cost;
 pub mod defaults;
 pub mod extend;
 pub mod multi;
