@@ -44,6 +44,7 @@ pub mod io;
 pub mod math;
 pub mod order;
 pub mod shape;
+mod simplicity;
 pub mod space;
 pub mod world;
 

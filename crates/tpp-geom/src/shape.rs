@@ -124,23 +124,29 @@ pub fn check_polygon(points: &[Point]) -> Result<(), PolygonDefect> {
     if collinear {
         return Err(PolygonDefect::ZeroArea);
     }
-    for i in 0..n {
+    // Consecutive edges share one endpoint and must not fold back onto each other; other edges must
+    // not share a point.
+    let meets = |i: usize, j: usize| {
         let (a, b) = (points[i], points[(i + 1) % n]);
-        for j in (i + 1)..n {
-            let (c, d) = (points[j], points[(j + 1) % n]);
-            let adjacent = j == i + 1 || (i == 0 && j == n - 1);
-            if adjacent {
-                // Adjacent edges share one endpoint; they must not fold back onto each other.
-                let (shared, p, q) = if j == i + 1 { (b, a, d) } else { (a, b, c) };
-                let u = p - shared;
-                let v = q - shared;
-                if cross(u, v) == 0.0 && u.dot(&v) > 0.0 {
-                    return Err(PolygonDefect::SelfIntersecting(i, j));
-                }
-            } else if segment_segment_distance(a, b, c, d) == 0.0 {
-                return Err(PolygonDefect::SelfIntersecting(i, j));
-            }
+        let (c, d) = (points[j], points[(j + 1) % n]);
+        if j == i + 1 || (i == 0 && j == n - 1) {
+            let (shared, p, q) = if j == i + 1 { (b, a, d) } else { (a, b, c) };
+            let u = p - shared;
+            let v = q - shared;
+            cross(u, v) == 0.0 && u.dot(&v) > 0.0
+        } else {
+            segment_segment_distance(a, b, c, d) == 0.0
         }
+    };
+    // Small polygons report the first pair in index order; large ones the sweep's first find, in
+    // O(n log n) (see [`crate::simplicity`]).
+    let crossing = if n <= 64 {
+        crate::simplicity::brute_crossing(n, meets)
+    } else {
+        crate::simplicity::sweep_crossing(points, meets)
+    };
+    if let Some((i, j)) = crossing {
+        return Err(PolygonDefect::SelfIntersecting(i, j));
     }
     let scale = points.iter().map(|p| p.x.abs().max(p.y.abs())).fold(1.0, Real::max);
     if signed_area(points).abs() <= 1e-12 * scale * scale {

@@ -11,6 +11,7 @@ use toml::Spanned;
 
 use crate::ids::LandmarkId;
 use crate::io::errors::{nearest_name, LineIndex, WorldError};
+use crate::io::limits;
 use crate::io::ros::{self, Semantics};
 use crate::io::schema::*;
 use crate::math::{point, Point, Real};
@@ -32,6 +33,7 @@ pub(crate) fn check(raw: &RawWorld, origin: &Path, lines: &LineIndex<'_>) -> Res
     let robot = c.robot(&raw.robot)?;
     let cost = c.cost(raw)?;
     let planner = c.planner(&raw.planner)?;
+    c.counts(raw)?;
     let mut obstacles = raw
         .obstacles
         .iter()
@@ -40,7 +42,8 @@ pub(crate) fn check(raw: &RawWorld, origin: &Path, lines: &LineIndex<'_>) -> Res
         .collect::<Result<Vec<_>>>()?;
     let mut map_extent: Option<Bounds> = None;
     for (k, occ) in raw.occupancy.iter().enumerate() {
-        let (shapes, extent) = c.occupancy(k, occ, origin)?;
+        let room = limits::MAX_OBSTACLES.saturating_sub(obstacles.len());
+        let (shapes, extent) = c.occupancy(k, occ, origin, room)?;
         let known = occ.get_ref().known;
         obstacles.extend(shapes.into_iter().map(|shape| Obstacle {
             shape,
@@ -66,6 +69,7 @@ pub(crate) fn check(raw: &RawWorld, origin: &Path, lines: &LineIndex<'_>) -> Res
             })
         }
     };
+    c.resolution_floor(raw, &cost, &bounds)?;
     let landmarks = c.landmarks(raw, &bounds)?;
     let mission = c.mission(&raw.mission, &landmarks)?;
     let world = World {
@@ -112,12 +116,12 @@ impl Checker<'_> {
             sensor_rays: match &r.sensor_rays {
                 None => d.sensor_rays,
                 Some(w) => match w.get_ref().value.and_then(|v| u32::try_from(v).ok()) {
-                    Some(v) if v >= 1 => v,
+                    Some(v) if (1..=limits::MAX_SENSOR_RAYS).contains(&v) => v,
                     _ => {
                         return Err(self.out_of_range(
                             w.span(),
                             "robot.sensor_rays",
-                            "a whole number in [1, 4294967295]",
+                            "a whole number in [1, 100000] (the limit is 100,000 rays)",
                             &w.get_ref().literal,
                         ))
                     }
@@ -200,8 +204,74 @@ impl Checker<'_> {
         })
     }
 
-    /// Loads the `k`-th occupancy map: its obstacle shapes and its extent.
-    fn occupancy(&self, k: usize, occ: &Spanned<RawOccupancy>, origin: &Path) -> Result<(Vec<Shape>, Bounds)> {
+    /// The counts that the limits bound, checked before any of them is processed.
+    fn counts(&self, raw: &RawWorld) -> Result<()> {
+        let too_many = |span: Option<std::ops::Range<usize>>, what: &str, count: usize, limit: usize| {
+            if count <= limit {
+                return Ok(());
+            }
+            Err(WorldError::TooMany {
+                at: span.map_or_else(|| self.lines.file(), |s| self.lines.span(&s)),
+                what: what.into(),
+                count,
+                limit,
+            })
+        };
+        let first_obstacle = raw.obstacles.first().map(|o| o.span());
+        too_many(
+            first_obstacle,
+            "the number of obstacles",
+            raw.obstacles.len(),
+            limits::MAX_OBSTACLES,
+        )?;
+        for (i, o) in raw.obstacles.iter().enumerate() {
+            if let RawShape::Polygon { points } = &o.get_ref().shape {
+                let what = format!("the number of points of obstacles[{i}]");
+                let n = points.get_ref().len();
+                too_many(Some(points.span()), &what, n, limits::MAX_POLYGON_VERTICES)?;
+            }
+        }
+        let span = raw.landmarks_span.clone();
+        too_many(
+            span.clone(),
+            "the number of landmarks",
+            raw.landmarks.len(),
+            limits::MAX_LANDMARKS,
+        )?;
+        let tasks = raw.landmarks.iter().map(|l| l.get_ref().tasks.len()).sum();
+        too_many(span, "the number of tasks", tasks, limits::MAX_TASKS)
+    }
+
+    /// `cost.resolution` at least [`limits::min_resolution`] of the bounds' diagonal, so that the eq. (1)
+    /// integral of any path inside the bounds takes a bounded number of samples.
+    fn resolution_floor(&self, raw: &RawWorld, cost: &CostParams, bounds: &Bounds) -> Result<()> {
+        let diagonal = bounds.width().hypot(bounds.height());
+        let floor = limits::min_resolution(diagonal);
+        if cost.resolution >= floor {
+            return Ok(());
+        }
+        let (span, found) = match &raw.cost.resolution {
+            Some(n) => (n.span(), n.get_ref().literal.clone()),
+            None => (
+                raw.cost_span.clone().unwrap_or(0..0),
+                crate::io::errors::fmt_num(cost.resolution),
+            ),
+        };
+        let allowed = format!(
+            "at least {} m (the limit: 1e-6 m and the bounds' diagonal / 10^7)",
+            crate::io::errors::fmt_num(floor)
+        );
+        Err(self.out_of_range(span, "cost.resolution", &allowed, &found))
+    }
+
+    /// Loads the `k`-th occupancy map: its obstacle shapes (at most `room`) and its extent.
+    fn occupancy(
+        &self,
+        k: usize,
+        occ: &Spanned<RawOccupancy>,
+        origin: &Path,
+        room: usize,
+    ) -> Result<(Vec<Shape>, Bounds)> {
         let o = occ.get_ref();
         let semantics = match &o.semantics {
             None => Semantics::default(),
@@ -241,7 +311,17 @@ impl Checker<'_> {
                 ),
             }));
         }
-        Ok((grid.obstacle_shapes(), extent))
+        let shapes = grid.obstacle_shapes_at_most(room).map_err(|made| {
+            wrap(ros::RosMapError::TooLarge {
+                file: yaml.clone(),
+                what: format!(
+                    "its occupied cells make more than {made} rectangle obstacles, beyond the limit of {} \
+                     obstacles in a world (a checkerboard-like map cannot be merged)",
+                    limits::MAX_OBSTACLES
+                ),
+            })
+        })?;
+        Ok((shapes, extent))
     }
 
     fn landmarks(&self, raw: &RawWorld, bounds: &Bounds) -> Result<Vec<Landmark>> {
@@ -277,10 +357,13 @@ impl Checker<'_> {
                 });
             }
             let mut tasks: Vec<String> = Vec::with_capacity(l.tasks.len());
+            // A set beside the list: a landmark may hold up to 10^6 tasks, and `contains` on the list
+            // made this loop quadratic.
+            let mut seen: std::collections::BTreeSet<&str> = std::collections::BTreeSet::new();
             for (t, task) in l.tasks.iter().enumerate() {
                 let field = format!("landmarks[{i}].tasks[{t}]");
                 let task_name = self.non_empty(task, &field)?;
-                if tasks.contains(&task_name) {
+                if !seen.insert(task.get_ref().as_str()) {
                     return Err(WorldError::DuplicateTask {
                         at: self.lines.span(&task.span()),
                         field,

@@ -329,6 +329,18 @@ pub enum WorldError {
         /// The nearest landmark name, when one is close.
         suggestion: Option<String>,
     },
+    /// A count above one of the limits of [`crate::io::limits`].
+    #[error("{at}: {what} ({count}) is more than the limit of {limit}")]
+    TooMany {
+        /// The array or value that holds too many.
+        at: Place,
+        /// What is counted, e.g. "the number of landmarks".
+        what: String,
+        /// How many there are (or a lower bound on it).
+        count: usize,
+        /// The limit.
+        limit: usize,
+    },
     /// An `[[occupancy]]` map could not be loaded.
     #[error("{at}: occupancy[{index}]: {source}")]
     Occupancy {
@@ -363,6 +375,7 @@ impl WorldError {
             | WorldError::LandmarkOutside { at, .. }
             | WorldError::LandmarkNotFree { at, .. }
             | WorldError::UnknownLandmark { at, .. }
+            | WorldError::TooMany { at, .. }
             | WorldError::Occupancy { at, .. } => at.clone(),
         }
     }

@@ -9,6 +9,9 @@
 //! - [`world_to_toml`]: a world back to TOML that parses to an equal world ([`as_written`]).
 //! - [`summary`]: the one-line description `da-tpp validate` prints.
 //! - [`ros`]: ROS map_server YAML + PGM/PNG maps, turned into rectangle obstacles.
+//! - [`limits`]: the numeric limits of section 1 (file size, pixels, obstacle, vertex, landmark and task
+//!   counts, `sensor_rays`, the smallest `cost.resolution`) and [`limits::read_file`], the one way files
+//!   are read (regular files only, size-capped).
 //!
 //! Decisions the contract leaves open:
 //! - Array indices in messages count from 0, in file order (`landmarks[0]` is the first landmark).
@@ -65,6 +68,7 @@
 
 mod check;
 mod errors;
+pub mod limits;
 mod reader;
 pub mod ros;
 mod schema;
@@ -80,7 +84,7 @@ use crate::world::World;
 
 /// Reads and checks the world file at `path`.
 pub fn load_world(path: &Path) -> Result<World, WorldError> {
-    let bytes = std::fs::read(path).map_err(|source| WorldError::Read {
+    let bytes = limits::read_file(path).map_err(|source| WorldError::Read {
         file: path.to_path_buf(),
         source,
     })?;

@@ -9,8 +9,9 @@ use std::path::Path;
 
 use super::RosMapError;
 
-/// The most pixels a map image may have (10^8, a 10 000 x 10 000 map), checked before any allocation.
-pub const MAX_PIXELS: usize = 100_000_000;
+/// The most pixels a map image may have (10^8, a 10 000 x 10 000 map), checked from the header before
+/// any allocation (the same constant as [`crate::io::limits::MAX_PIXELS`]).
+pub use crate::io::limits::MAX_PIXELS;
 
 /// The most bytes a decoded PNG may take (512 MiB: a 10^8-pixel gray + alpha map at 16 bits is 400 MB).
 pub const MAX_PNG_BYTES: usize = 512 << 20;
@@ -72,7 +73,7 @@ fn check_size(width: usize, height: usize, file: &Path) -> Result<usize, RosMapE
         Some(n) if n <= MAX_PIXELS => Ok(n),
         _ => Err(RosMapError::TooLarge {
             file: file.to_path_buf(),
-            what: format!("the image is {width} x {height} pixels, more than the {MAX_PIXELS} allowed"),
+            what: format!("the image is {width} x {height} pixels, more than the limit of {MAX_PIXELS} pixels"),
         }),
     }
 }

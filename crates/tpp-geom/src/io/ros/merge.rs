@@ -34,7 +34,21 @@ impl CellRect {
 /// Merges the cells of a `width` x `height` grid for which `is_obstacle(i, j)` holds into disjoint
 /// rectangles whose union is exactly those cells. The result is sorted (by `i0`, then `j0`, ...), so it
 /// does not depend on the merge order.
-pub fn merge_cells(width: usize, height: usize, mut is_obstacle: impl FnMut(usize, usize) -> bool) -> Vec<CellRect> {
+pub fn merge_cells(width: usize, height: usize, is_obstacle: impl FnMut(usize, usize) -> bool) -> Vec<CellRect> {
+    match merge_cells_at_most(width, height, usize::MAX, is_obstacle) {
+        Ok(rects) | Err(rects) => rects,
+    }
+}
+
+/// Like [`merge_cells`], but gives up as soon as more than `max` rectangles are made (a checkerboard
+/// defeats merging: one rectangle per occupied cell), so memory stays bounded by `max`. `Err` holds the
+/// rectangles made so far (more than `max`, unsorted).
+pub fn merge_cells_at_most(
+    width: usize,
+    height: usize,
+    max: usize,
+    mut is_obstacle: impl FnMut(usize, usize) -> bool,
+) -> Result<Vec<CellRect>, Vec<CellRect>> {
     let mut done = Vec::new();
     // Rectangles open at the previous row, sorted by their first column (runs of a row are disjoint).
     let mut open: Vec<CellRect> = Vec::new();
@@ -77,10 +91,14 @@ pub fn merge_cells(width: usize, height: usize, mut is_obstacle: impl FnMut(usiz
         }
         done.extend_from_slice(&open[k..]);
         open = next_open;
+        if done.len().saturating_add(open.len()) > max {
+            done.extend(open);
+            return Err(done);
+        }
     }
     done.extend(open);
     done.sort_unstable();
-    done
+    Ok(done)
 }
 
 #[cfg(test)]
@@ -99,6 +117,14 @@ mod tests {
                 j1: 8
             }]
         );
+    }
+
+    #[test]
+    fn a_checkerboard_stops_at_the_cap() {
+        let board = |i: usize, j: usize| (i + j) % 2 == 0;
+        let over = merge_cells_at_most(100, 100, 1000, board).unwrap_err();
+        assert!(over.len() > 1000 && over.len() <= 1000 + 100, "{}", over.len());
+        assert_eq!(merge_cells_at_most(100, 100, 5000, board).unwrap().len(), 5000);
     }
 
     #[test]

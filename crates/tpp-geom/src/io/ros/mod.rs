@@ -31,7 +31,7 @@ mod merge;
 use std::path::{Path, PathBuf};
 
 pub use image::{decode, Image, MAX_PIXELS, MAX_PNG_BYTES};
-pub use merge::{merge_cells, CellRect};
+pub use merge::{merge_cells, merge_cells_at_most, CellRect};
 
 use crate::io::errors::fmt_num;
 pub(crate) use crate::io::errors::lowercase_first;
@@ -215,7 +215,19 @@ impl OccupancyGrid {
     /// The obstacle shapes in the world frame: axis-aligned rectangles when the yaw is 0, rotated
     /// four-point polygons otherwise.
     pub fn obstacle_shapes(&self) -> Vec<Shape> {
-        self.obstacle_rects()
+        self.shapes_of(self.obstacle_rects())
+    }
+
+    /// Like [`OccupancyGrid::obstacle_shapes`], but `Err(n)` as soon as more than `max` shapes would be
+    /// made (`n > max` is how many were made when merging gave up), with memory bounded by `max`.
+    pub fn obstacle_shapes_at_most(&self, max: usize) -> Result<Vec<Shape>, usize> {
+        let rects = merge_cells_at_most(self.width, self.height, max, |i, j| self.is_obstacle(i, j))
+            .map_err(|made| made.len())?;
+        Ok(self.shapes_of(rects))
+    }
+
+    fn shapes_of(&self, rects: Vec<CellRect>) -> Vec<Shape> {
+        rects
             .into_iter()
             .map(|r| {
                 if self.origin[2] == 0.0 {
@@ -260,7 +272,7 @@ impl OccupancyGrid {
 /// Loads the map described by the YAML file `yaml`, with the pixel rules of `semantics`.
 pub fn load_map(yaml: &Path, semantics: Semantics) -> Result<OccupancyGrid, RosMapError> {
     let meta = read_metadata(yaml, semantics)?;
-    let bytes = std::fs::read(&meta.image).map_err(|source| RosMapError::Read {
+    let bytes = crate::io::limits::read_file(&meta.image).map_err(|source| RosMapError::Read {
         file: meta.image.clone(),
         source,
     })?;
@@ -281,9 +293,14 @@ pub fn grid_from_image(image: &Image, meta: &MapMetadata, semantics: Semantics) 
 
 /// Reads and checks the YAML file `yaml`.
 pub fn read_metadata(yaml: &Path, semantics: Semantics) -> Result<MapMetadata, RosMapError> {
-    let text = std::fs::read_to_string(yaml).map_err(|source| RosMapError::Read {
+    let bytes = crate::io::limits::read_file(yaml).map_err(|source| RosMapError::Read {
         file: yaml.to_path_buf(),
         source,
+    })?;
+    let text = String::from_utf8(bytes).map_err(|_| RosMapError::Yaml {
+        file: yaml.to_path_buf(),
+        line_col: None,
+        message: "the file is not UTF-8 text".into(),
     })?;
     parse_metadata(&text, yaml, semantics)
 }
@@ -291,12 +308,21 @@ pub fn read_metadata(yaml: &Path, semantics: Semantics) -> Result<MapMetadata, R
 /// Parses and checks map YAML `text`; `yaml` is its path (for messages and to resolve `image`).
 pub fn parse_metadata(text: &str, yaml: &Path, semantics: Semantics) -> Result<MapMetadata, RosMapError> {
     let file = yaml.to_path_buf();
-    let doc: serde_yaml::Value = serde_yaml::from_str(text).map_err(|e| RosMapError::Yaml {
+    // The YAML parser is slow on deep flow nesting (quadratic); a ROS map needs one level.
+    let limit = crate::io::limits::MAX_YAML_DEPTH;
+    if crate::io::limits::yaml_flow_depth(text, limit) > limit {
+        return Err(RosMapError::Yaml {
+            file,
+            line_col: None,
+            message: format!("lists or mappings are nested more than {limit} deep, the limit"),
+        });
+    }
+    let doc: serde_yaml_ng::Value = serde_yaml_ng::from_str(text).map_err(|e| RosMapError::Yaml {
         file: file.clone(),
         line_col: e.location().map(|l| (l.line(), l.column())),
         message: lowercase_first(&e.to_string()),
     })?;
-    let serde_yaml::Value::Mapping(map) = doc else {
+    let serde_yaml_ng::Value::Mapping(map) = doc else {
         return Err(RosMapError::Yaml {
             file,
             line_col: None,
@@ -350,12 +376,12 @@ pub fn parse_metadata(text: &str, yaml: &Path, semantics: Semantics) -> Result<M
 
 /// Typed access to the keys of a map YAML mapping.
 struct Yaml<'a> {
-    map: &'a serde_yaml::Mapping,
+    map: &'a serde_yaml_ng::Mapping,
     file: &'a Path,
 }
 
 impl Yaml<'_> {
-    fn get(&self, key: &str) -> Result<&serde_yaml::Value, RosMapError> {
+    fn get(&self, key: &str) -> Result<&serde_yaml_ng::Value, RosMapError> {
         self.map.get(key).ok_or_else(|| RosMapError::MissingKey {
             file: self.file.to_path_buf(),
             key: key.into(),
@@ -373,16 +399,16 @@ impl Yaml<'_> {
 
     fn string(&self, key: &str) -> Result<String, RosMapError> {
         match self.get(key)? {
-            serde_yaml::Value::String(s) => Ok(s.clone()),
+            serde_yaml_ng::Value::String(s) => Ok(s.clone()),
             other => Err(self.bad(key, "a string", &describe(other))),
         }
     }
 
     /// A finite number; yaml-cpp reads quoted numbers too, so numeric strings are accepted.
-    fn number_value(&self, key: &str, v: &serde_yaml::Value) -> Result<Real, RosMapError> {
+    fn number_value(&self, key: &str, v: &serde_yaml_ng::Value) -> Result<Real, RosMapError> {
         let x = match v {
-            serde_yaml::Value::Number(n) => n.as_f64(),
-            serde_yaml::Value::String(s) => s.trim().parse::<f64>().ok(),
+            serde_yaml_ng::Value::Number(n) => n.as_f64(),
+            serde_yaml_ng::Value::String(s) => s.trim().parse::<f64>().ok(),
             _ => None,
         };
         match x {
@@ -397,7 +423,7 @@ impl Yaml<'_> {
 
     fn origin(&self) -> Result<[Real; 3], RosMapError> {
         let v = self.get("origin")?;
-        let serde_yaml::Value::Sequence(items) = v else {
+        let serde_yaml_ng::Value::Sequence(items) = v else {
             return Err(self.bad("origin", "a list [x, y, yaw]", &describe(v)));
         };
         if items.len() != 3 {
@@ -420,9 +446,9 @@ impl Yaml<'_> {
     fn negate(&self) -> Result<bool, RosMapError> {
         let v = self.get("negate")?;
         match v {
-            serde_yaml::Value::Bool(b) => Ok(*b),
-            serde_yaml::Value::Number(n) if n.as_i64() == Some(0) => Ok(false),
-            serde_yaml::Value::Number(n) if n.as_i64() == Some(1) => Ok(true),
+            serde_yaml_ng::Value::Bool(b) => Ok(*b),
+            serde_yaml_ng::Value::Number(n) if n.as_i64() == Some(0) => Ok(false),
+            serde_yaml_ng::Value::Number(n) if n.as_i64() == Some(1) => Ok(true),
             _ => Err(self.bad("negate", "0, 1, true or false", &describe(v))),
         }
     }
@@ -431,7 +457,7 @@ impl Yaml<'_> {
         let Some(v) = self.map.get("mode") else {
             return Ok(MapMode::Trinary);
         };
-        let serde_yaml::Value::String(s) = v else {
+        let serde_yaml_ng::Value::String(s) = v else {
             return Err(self.bad("mode", "\"trinary\", \"scale\" or \"raw\"", &describe(v)));
         };
         // ROS 1 compares case-sensitively; Nav2 lower-cases first.
@@ -449,15 +475,15 @@ impl Yaml<'_> {
     }
 }
 
-fn describe(v: &serde_yaml::Value) -> String {
+fn describe(v: &serde_yaml_ng::Value) -> String {
     match v {
-        serde_yaml::Value::Null => "nothing (null)".into(),
-        serde_yaml::Value::Bool(b) => format!("{b}"),
-        serde_yaml::Value::Number(n) => format!("{n}"),
-        serde_yaml::Value::String(s) => format!("\"{s}\""),
-        serde_yaml::Value::Sequence(s) => format!("a list of {} items", s.len()),
-        serde_yaml::Value::Mapping(_) => "a mapping".into(),
-        serde_yaml::Value::Tagged(_) => "a tagged value".into(),
+        serde_yaml_ng::Value::Null => "nothing (null)".into(),
+        serde_yaml_ng::Value::Bool(b) => format!("{b}"),
+        serde_yaml_ng::Value::Number(n) => format!("{n}"),
+        serde_yaml_ng::Value::String(s) => format!("\"{s}\""),
+        serde_yaml_ng::Value::Sequence(s) => format!("a list of {} items", s.len()),
+        serde_yaml_ng::Value::Mapping(_) => "a mapping".into(),
+        serde_yaml_ng::Value::Tagged(_) => "a tagged value".into(),
     }
 }
 
