@@ -70,6 +70,7 @@ pub mod base;
 pub mod cli;
 pub mod defaults;
 pub mod dynamic_loop;
+pub mod interrupt;
 pub mod mission;
 pub mod plan;
 pub mod sensor;

@@ -3,6 +3,7 @@
 //! Input: a JSON list of paths, each a list of `[x, y]` robot centres. Output (stdout): a JSON list with one
 //! `{"valid", "cost", "length", "min_clearance"}` per path, in input order, computed with exact clearance
 //! against the world's known obstacles and walls. `cost` is `null` when a cost sample is not free (infinite);
+//! a path with a point outside the bounds is `valid: false` at once, with `cost` and `min_clearance` null;
 //! `min_clearance` is the smallest exact clearance anywhere along the path (negative where it overlaps an obstacle).
 
 use std::path::{Path, PathBuf};
@@ -70,6 +71,21 @@ fn parse_paths(text: &str, file: &Path) -> Result<Vec<Vec<Point>>, CliError> {
     Ok(paths)
 }
 
+/// A path with a point outside the bounds is invalid at once, without sampling its cost (a point at
+/// 1e300 would take for ever): `valid: false`, `cost` and `min_clearance` null, its polyline length.
+fn leaves_bounds(world: &tpp_geom::World, path: &[Point]) -> Option<Scored> {
+    if path.iter().all(|&p| world.bounds.contains(p)) {
+        return None;
+    }
+    let length = path.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
+    Some(Scored {
+        valid: false,
+        cost: None,
+        length,
+        min_clearance: None,
+    })
+}
+
 fn finite(x: f64) -> Option<f64> {
     x.is_finite().then_some(x)
 }
@@ -77,13 +93,15 @@ fn finite(x: f64) -> Option<f64> {
 /// Runs `da-tpp cost`.
 pub fn run(args: CostArgs) -> CliResult {
     let world = load_world_arg(&args.world)?;
-    let text = std::fs::read_to_string(&args.paths)
-        .map_err(|e| CliError::bad_input(format!("{}: cannot read the paths file: {e}", args.paths.display())))?;
+    let text = super::common::read_input_text(&args.paths, "paths file")?;
     let paths = parse_paths(&text, &args.paths)?;
     let space = Space::from_world(&world, ObstacleSet::Known);
     let scored: Vec<Scored> = paths
         .iter()
         .map(|p| {
+            if let Some(outside) = leaves_bounds(&world, p) {
+                return outside;
+            }
             let s = space.score_path(p);
             Scored {
                 valid: s.valid,
@@ -95,7 +113,7 @@ pub fn run(args: CostArgs) -> CliResult {
         .collect();
     let json =
         serde_json::to_string_pretty(&scored).map_err(|e| CliError::failure(format!("cannot print JSON: {e}")))?;
-    println!("{json}");
+    super::output::write_atomic(std::path::Path::new("-"), format!("{json}\n").as_bytes())?;
     Ok(EXIT_OK)
 }
 

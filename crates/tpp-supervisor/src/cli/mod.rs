@@ -6,6 +6,7 @@ use clap::{Parser, Subcommand};
 pub mod common;
 pub mod cost;
 pub mod generate;
+pub mod output;
 pub mod paths;
 pub mod plan;
 pub mod planning;
@@ -22,6 +23,8 @@ pub const EXIT_FAILURE: u8 = 1;
 pub const EXIT_BAD_INPUT: u8 = 2;
 /// Exit code: no plan exists (for example an unreachable task landmark).
 pub const EXIT_NO_PLAN: u8 = 3;
+/// Exit code: interrupted by SIGINT or SIGTERM (see [`crate::interrupt`]).
+pub const EXIT_INTERRUPTED: u8 = crate::interrupt::EXIT_INTERRUPTED;
 
 /// A failure of a subcommand: the exit code and one sentence for stderr.
 #[derive(Debug, Clone, PartialEq, Eq)]

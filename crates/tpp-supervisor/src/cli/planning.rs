@@ -80,14 +80,11 @@ impl PlanningArgs {
 /// # Errors
 /// A failure (exit 1) naming the file when it cannot be written.
 pub fn write_output(path: &Path, text: &str, what: &str) -> Result<(), CliError> {
-    if path.as_os_str() == "-" {
-        return std::io::stdout()
-            .lock()
-            .write_all(text.as_bytes())
-            .map_err(|e| CliError::failure(format!("cannot write the {what} to stdout: {e}")));
-    }
-    std::fs::write(path, text)
-        .map_err(|e| CliError::failure(format!("cannot write the {what} to {}: {e}", path.display())))
+    // Whole or not at all, never over an input (see `cli::output`).
+    super::output::write_atomic(path, text.as_bytes()).map_err(|e| CliError {
+        message: format!("{what}: {}", e.message),
+        ..e
+    })
 }
 
 /// Prints `text` on stdout.

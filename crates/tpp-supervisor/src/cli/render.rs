@@ -5,7 +5,6 @@
 //! drawn as an arrowed polyline numbered in order; other fields are ignored. `-o -` writes the SVG to stdout.
 //! A bad world or plan exits 2; an output file that cannot be written exits 1.
 
-use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use clap::Args;
@@ -94,11 +93,13 @@ pub fn run(args: &RenderArgs) -> CliResult {
             args.width
         )));
     }
+    let mut inputs: Vec<&std::path::Path> = vec![&args.world];
+    inputs.extend(args.plan.as_deref());
+    super::output::check_outputs(&inputs, &[&args.output])?;
     let world = load_world_arg(&args.world)?;
     let moves = match &args.plan {
         Some(file) => {
-            let text = std::fs::read_to_string(file)
-                .map_err(|e| CliError::bad_input(format!("cannot read the plan {}: {e}", file.display())))?;
+            let text = super::common::read_input_text(file, "plan")?;
             parse_plan_moves(&text, file)?
         }
         None => Vec::new(),
@@ -113,14 +114,6 @@ pub fn run(args: &RenderArgs) -> CliResult {
         draw_moves(&mut scene, &moves, "plan", Some("planned move (badge = order)"));
     }
     let svg = scene.to_string();
-    if args.output.as_os_str() == "-" {
-        std::io::stdout()
-            .lock()
-            .write_all(svg.as_bytes())
-            .map_err(|e| CliError::failure(format!("cannot write the SVG to stdout: {e}")))?;
-    } else {
-        std::fs::write(&args.output, svg)
-            .map_err(|e| CliError::failure(format!("cannot write {}: {e}", args.output.display())))?;
-    }
+    super::output::write_atomic(&args.output, svg.as_bytes())?;
     Ok(EXIT_OK)
 }

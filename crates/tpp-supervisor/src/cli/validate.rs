@@ -19,7 +19,8 @@ pub struct ValidateArgs {
 /// Runs `da-tpp validate`: the summary goes to stdout only once the whole world has been checked.
 pub fn run(args: &ValidateArgs) -> CliResult {
     let world = load_world_arg(&args.world)?;
-    let line = tpp_geom::io::summary(&world);
+    // Names come from the file: escape control characters so that the line stays one line.
+    let line = super::common::escape_control(&tpp_geom::io::summary(&world));
     // `println!` would panic on a closed stdout (a broken pipe); report it as a failure instead.
     writeln!(std::io::stdout().lock(), "{line}")
         .map_err(|e| CliError::failure(format!("cannot write the summary to stdout: {e}")))?;

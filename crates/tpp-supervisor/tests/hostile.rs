@@ -1,0 +1,341 @@
+//! The hostile-input catalogue (issue 14): one case per class of defect, each with inputs the test
+//! writes itself. Every case checks the exit code, exactly one line on stderr, a generous time bound,
+//! a memory bound (the binary runs under `prlimit --as`, when util-linux's `prlimit` is installed), and
+//! that no input file changed.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+/// Address-space limit of every run: 2 GiB of virtual memory (the resident bound of the issue is 1 GB;
+/// threads and allocator arenas reserve address space they never touch).
+const MEMORY_LIMIT: &str = "--as=2147483648";
+/// No case may take longer (the contract's bound for refusing bad input).
+const TIME_LIMIT: Duration = Duration::from_secs(10);
+
+fn has_prlimit() -> bool {
+    Command::new("prlimit")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success())
+}
+
+fn command(args: &[&str]) -> Command {
+    let bin = env!("CARGO_BIN_EXE_da-tpp");
+    let mut c = if has_prlimit() {
+        let mut c = Command::new("prlimit");
+        c.args([MEMORY_LIMIT, "--", bin]);
+        c
+    } else {
+        Command::new(bin)
+    };
+    c.args(args).stdin(Stdio::null());
+    c
+}
+
+/// A run's outcome, with the checks every case shares.
+struct Run {
+    out: Output,
+    took: Duration,
+}
+
+impl Run {
+    fn code(&self) -> i32 {
+        self.out.status.code().unwrap_or(-1)
+    }
+    fn stderr(&self) -> String {
+        String::from_utf8_lossy(&self.out.stderr).into_owned()
+    }
+    fn stdout(&self) -> String {
+        String::from_utf8_lossy(&self.out.stdout).into_owned()
+    }
+}
+
+/// Runs `da-tpp args` and checks the exit code, one stderr line (when the code is not 0), the time
+/// bound and that `inputs` are unchanged.
+fn expect(case: &str, args: &[&str], code: i32, inputs: &[&Path]) -> Run {
+    let before: Vec<Vec<u8>> = inputs.iter().map(|p| std::fs::read(p).unwrap_or_default()).collect();
+    let start = Instant::now();
+    let out = command(args).output().expect("da-tpp runs");
+    let run = Run {
+        out,
+        took: start.elapsed(),
+    };
+    assert_eq!(run.code(), code, "{case}: exit code; stderr: {}", run.stderr());
+    assert!(run.took < TIME_LIMIT, "{case}: took {:?}", run.took);
+    if code != 0 {
+        let err = run.stderr();
+        assert_eq!(err.lines().count(), 1, "{case}: one line on stderr: {err}");
+        assert!(err.starts_with("da-tpp: "), "{case}: {err}");
+        assert!(!err.contains("panicked") && !err.contains('\u{1b}'), "{case}: {err}");
+        assert!(run.stdout().is_empty(), "{case}: nothing on stdout: {}", run.stdout());
+    }
+    for (p, b) in inputs.iter().zip(before) {
+        assert_eq!(
+            std::fs::read(p).unwrap_or_default(),
+            b,
+            "{case}: {} changed",
+            p.display()
+        );
+    }
+    run
+}
+
+const WORLD: &str = r#"
+[bounds]
+min = [0, 0]
+max = [20, 20]
+
+[[landmarks]]
+name = "base"
+at = [2, 2]
+
+[[landmarks]]
+name = "shelf"
+at = [18, 18]
+tasks = ["pick"]
+
+[mission]
+start = "base"
+"#;
+
+struct Dir {
+    dir: tempfile::TempDir,
+}
+
+impl Dir {
+    fn new() -> Self {
+        Self {
+            dir: tempfile::tempdir().unwrap(),
+        }
+    }
+    fn write(&self, name: &str, bytes: impl AsRef<[u8]>) -> PathBuf {
+        let p = self.dir.path().join(name);
+        std::fs::write(&p, bytes).unwrap();
+        p
+    }
+    fn path(&self, name: &str) -> PathBuf {
+        self.dir.path().join(name)
+    }
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// A map YAML for image `image` (1 m cells).
+fn map_yaml(image: &str) -> String {
+    format!("image: {image}\nresolution: 1.0\norigin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n")
+}
+
+fn map_world(yaml: &str) -> String {
+    format!(
+        "[[occupancy]]\nmap = \"{yaml}\"\n\n[[landmarks]]\nname = \"base\"\nat = [0.5, 0.5]\n\n[mission]\nstart = \"base\"\n"
+    )
+}
+
+#[test]
+fn class_1_decompression_sized_maps_are_refused_by_their_limits() {
+    let d = Dir::new();
+    // A 3000 x 3000 checkerboard: 4.5 million one-cell obstacles, beyond the 10^6 limit.
+    let n = 3000;
+    let mut pgm = format!("P5 {n} {n} 255\n").into_bytes();
+    pgm.extend((0..n * n).map(|k| if (k / n + k % n) % 2 == 0 { 0u8 } else { 255 }));
+    let img = d.write("board.pgm", &pgm);
+    let yaml = d.write("board.yaml", map_yaml("board.pgm"));
+    let world = d.write("board.toml", map_world("board.yaml"));
+    let run = expect("checkerboard", &["validate", s(&world)], 2, &[&world, &yaml, &img]);
+    assert!(run.stderr().contains("limit of 1000000 obstacles"), "{}", run.stderr());
+    // A header that promises 10^10 pixels is refused before anything is allocated.
+    let img = d.write("huge.pgm", "P5 100000 100000 255\n\0");
+    let yaml = d.write("huge.yaml", map_yaml("huge.pgm"));
+    let world = d.write("huge.toml", map_world("huge.yaml"));
+    let run = expect("huge header", &["validate", s(&world)], 2, &[&world, &yaml, &img]);
+    assert!(run.stderr().contains("limit of 100000000 pixels"), "{}", run.stderr());
+}
+
+#[test]
+fn class_2_only_regular_files_are_read() {
+    let d = Dir::new();
+    let run = expect("/dev/zero world", &["validate", "/dev/zero"], 2, &[]);
+    assert!(run.stderr().contains("not a regular file"), "{}", run.stderr());
+    let yaml = d.write("zero.yaml", map_yaml("/dev/zero"));
+    let world = d.write("zero.toml", map_world("zero.yaml"));
+    let run = expect("/dev/zero image", &["validate", s(&world)], 2, &[&world, &yaml]);
+    assert!(run.stderr().contains("not a regular file"), "{}", run.stderr());
+    let run = expect("directory", &["validate", s(d.dir.path())], 2, &[]);
+    assert!(run.stderr().contains("a directory"), "{}", run.stderr());
+    let fifo = d.path("fifo.toml");
+    if Command::new("mkfifo").arg(&fifo).status().is_ok_and(|s| s.success()) {
+        let run = expect("fifo", &["validate", s(&fifo)], 2, &[]);
+        assert!(run.stderr().contains("a FIFO"), "{}", run.stderr());
+    }
+}
+
+#[test]
+fn class_3_large_inputs_parse_in_linear_time() {
+    let d = Dir::new();
+    // 200 KB of nested flow lists in a map YAML.
+    let nested = format!("{}x: {}\n", map_yaml("m.pgm"), "[".repeat(200_000));
+    let yaml = d.write("nested.yaml", nested);
+    let world = d.write("nested.toml", map_world("nested.yaml"));
+    let run = expect("nested yaml", &["validate", s(&world)], 2, &[&world, &yaml]);
+    assert!(run.stderr().contains("nested more than 32 deep"), "{}", run.stderr());
+    // A 100,000-vertex star polygon is simple; checking it is O(n log n).
+    let n = 100_000;
+    let points: Vec<String> = (0..n)
+        .map(|k| {
+            let t = k as f64 / n as f64 * std::f64::consts::TAU;
+            let r = if k % 2 == 0 { 100.0 } else { 90.0 };
+            format!("[{:.9}, {:.9}]", 500.0 + r * t.cos(), 500.0 + r * t.sin())
+        })
+        .collect();
+    let text = format!(
+        "[bounds]\nmin = [0, 0]\nmax = [1000, 1000]\n\n[[obstacles]]\nshape = \"polygon\"\npoints = [{}]\n\n\
+         [[landmarks]]\nname = \"base\"\nat = [5, 5]\n\n[mission]\nstart = \"base\"\n",
+        points.join(", ")
+    );
+    let world = d.write("star.toml", text);
+    let run = expect("100,000-vertex polygon", &["validate", s(&world)], 0, &[&world]);
+    assert!(run.stdout().contains("1 obstacle"), "{}", run.stdout());
+    // 100,000 tasks at one landmark.
+    let tasks: Vec<String> = (0..100_000).map(|k| format!("\"t{k}\"")).collect();
+    let text = WORLD.replace("tasks = [\"pick\"]", &format!("tasks = [{}]", tasks.join(", ")));
+    let world = d.write("tasks.toml", text);
+    let run = expect("100,000 tasks", &["validate", s(&world)], 0, &[&world]);
+    assert!(run.stdout().contains("100000 tasks"), "{}", run.stdout());
+}
+
+#[test]
+fn class_4_validate_refuses_a_landmark_the_robot_disc_cannot_hold() {
+    let d = Dir::new();
+    let world = d.write("wall.toml", WORLD.replace("at = [2, 2]", "at = [0.4, 2]"));
+    let run = expect("landmark at the wall", &["validate", s(&world)], 2, &[&world]);
+    assert!(run.stderr().contains("landmarks[0]"), "{}", run.stderr());
+}
+
+#[test]
+fn class_5_every_section_1_limit_is_named() {
+    let d = Dir::new();
+    let cases = [
+        (
+            "tiny resolution",
+            WORLD.replace("[mission]", "[cost]\nresolution = 1e-9\n\n[mission]"),
+            "cost.resolution",
+        ),
+        (
+            "denormal resolution",
+            WORLD.replace("[mission]", "[cost]\nresolution = 5e-324\n\n[mission]"),
+            "cost.resolution",
+        ),
+        (
+            "sensor rays",
+            WORLD.replace("[mission]", "[robot]\nsensor_rays = 100000000\n\n[mission]"),
+            "100,000",
+        ),
+        (
+            "10,001 landmarks",
+            WORLD.replace("[mission]", &many_landmarks(10_000)),
+            "limit of 10000",
+        ),
+    ];
+    for (case, text, needle) in cases {
+        let world = d.write("limit.toml", text);
+        let run = expect(case, &["validate", s(&world)], 2, &[&world]);
+        assert!(run.stderr().contains(needle), "{case}: {}", run.stderr());
+    }
+    // `cost` on a path that leaves the bounds answers at once: invalid.
+    let world = d.write("w.toml", WORLD);
+    let paths = d.write("p.json", "[[[2, 2], [1e300, 2]], [[2, 2], [3, 3]]]");
+    let run = expect("cost at 1e300", &["cost", s(&world), s(&paths)], 0, &[&world, &paths]);
+    let v: serde_json::Value = serde_json::from_str(&run.stdout()).unwrap();
+    assert_eq!(v[0]["valid"], false, "{v}");
+    assert_eq!(v[1]["valid"], true, "{v}");
+}
+
+/// `n` more landmarks, then the `[mission]` header they replace.
+fn many_landmarks(n: usize) -> String {
+    let mut text: String = (0..n)
+        .map(|k| format!("[[landmarks]]\nname = \"l{k}\"\nat = [10, 10]\n\n"))
+        .collect();
+    text.push_str("[mission]");
+    text
+}
+
+#[test]
+fn class_6_outputs_never_clobber_inputs() {
+    let d = Dir::new();
+    let world = d.write("w.toml", WORLD);
+    let alias = d.dir.path().join(".").join("w.toml");
+    let run = expect("render -o W", &["render", s(&world), "-o", s(&alias)], 2, &[&world]);
+    assert!(run.stderr().contains("same file as an input"), "{}", run.stderr());
+    let run = expect(
+        "render -o DIR",
+        &["render", s(&world), "-o", s(d.dir.path())],
+        2,
+        &[&world],
+    );
+    assert!(run.stderr().contains("is a directory"), "{}", run.stderr());
+    let args = ["plan", s(&world), "--time", "0.2", "--svg", s(&alias)];
+    let run = expect("plan --svg W", &args, 2, &[&world]);
+    assert!(run.stderr().contains("same file as an input"), "{}", run.stderr());
+    // A good output is written whole, with no temporary file left beside it.
+    let svg = d.path("w.svg");
+    expect("render", &["render", s(&world), "-o", s(&svg)], 0, &[&world]);
+    assert!(std::fs::read_to_string(&svg).unwrap().trim_end().ends_with("</svg>"));
+    let names: Vec<String> = std::fs::read_dir(d.dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(names.iter().all(|n| !n.starts_with(".da-tpp")), "{names:?}");
+}
+
+#[test]
+fn class_7_an_interrupted_plan_exits_130_and_prints_nothing() {
+    let d = Dir::new();
+    let fixture = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/cluttered-100.toml");
+    let world = d.write("w.toml", std::fs::read(fixture).unwrap());
+    let child = command(&["plan", s(&world), "--time", "60", "--json"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(700));
+    // Under prlimit the child is prlimit itself, which execs da-tpp: the pid is the same.
+    let sent = Command::new("kill").args(["-TERM", &child.id().to_string()]).status();
+    assert!(sent.is_ok_and(|s| s.success()));
+    let start = Instant::now();
+    let out = child.wait_with_output().unwrap();
+    assert!(start.elapsed() < TIME_LIMIT);
+    assert_eq!(out.status.code(), Some(130), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(out.stdout.is_empty(), "nothing partial on stdout");
+}
+
+#[test]
+fn class_8_messages_are_one_escaped_sentence() {
+    let d = Dir::new();
+    let world = d.write(
+        "names.toml",
+        WORLD.replace("name = \"shelf\"", "name = \"sh\\\"elf\\n\\u001b[31mred\""),
+    );
+    let run = expect("escaped names", &["validate", s(&world)], 0, &[&world]);
+    assert_eq!(run.stdout().lines().count(), 1, "{}", run.stdout());
+    assert!(!run.stdout().contains('\u{1b}'), "{}", run.stdout());
+    let bad = d.write(
+        "bad.toml",
+        WORLD.replace("start = \"base\"", "start = \"ba\\u001b]0;x\\u0007se\""),
+    );
+    expect("escaped error", &["validate", s(&bad)], 2, &[&bad]);
+    // No arguments: the usage, on stderr, exit 2.
+    let out = command(&[]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("Usage"), "usage is shown");
+    for (flag, value, needle) in [("--time", "-1", "seconds"), ("--seed", "-1", "whole number")] {
+        let run = expect(flag, &["plan", s(&world), flag, value], 2, &[&world]);
+        assert!(
+            run.stderr().contains(flag) && run.stderr().contains(needle),
+            "{}",
+            run.stderr()
+        );
+    }
+}
