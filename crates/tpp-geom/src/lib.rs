@@ -37,6 +37,7 @@
 //! ROS `map_server` for the occupancy-map semantics.
 
 pub mod cost;
+mod ear_clip;
 pub mod field;
 pub mod generate;
 pub mod ids;

@@ -245,53 +245,17 @@ fn segment_hits_box(a: Point, b: Point, lo: Point, hi: Point) -> bool {
     true
 }
 
-/// Splits a simple polygon into triangles by ear clipping (O(n^2)); the result is counter-clockwise.
+/// Splits a simple polygon into triangles by ear clipping; the result is counter-clockwise. Fast on
+/// large polygons: only reflex vertices near an ear are tested (see [`crate::ear_clip`]).
 pub fn triangulate(points: &[Point]) -> Vec<[Point; 3]> {
     let mut poly: Vec<Point> = points.to_vec();
     if signed_area(&poly) < 0.0 {
         poly.reverse();
     }
-    let mut idx: Vec<usize> = (0..poly.len()).collect();
-    let mut out = Vec::with_capacity(poly.len().saturating_sub(2));
-    let mut guard = 0;
-    while idx.len() > 3 && guard < 10 * points.len() * points.len() + 10 {
-        guard += 1;
-        let m = idx.len();
-        let mut clipped = false;
-        for k in 0..m {
-            let (ia, ib, ic) = (idx[(k + m - 1) % m], idx[k], idx[(k + 1) % m]);
-            let (a, b, c) = (poly[ia], poly[ib], poly[ic]);
-            if orient(a, b, c) <= 0.0 {
-                continue; // reflex or flat vertex: not an ear
-            }
-            let blocked = idx.iter().any(|&j| {
-                j != ia && j != ib && j != ic && {
-                    let p = poly[j];
-                    orient(a, b, p) >= 0.0 && orient(b, c, p) >= 0.0 && orient(c, a, p) >= 0.0
-                }
-            });
-            if !blocked {
-                out.push([a, b, c]);
-                idx.remove(k);
-                clipped = true;
-                break;
-            }
-        }
-        if !clipped {
-            // Only collinear runs are left: drop a flat vertex and go on.
-            let k = (0..m)
-                .find(|&k| orient(poly[idx[(k + m - 1) % m]], poly[idx[k]], poly[idx[(k + 1) % m]]) == 0.0)
-                .unwrap_or(0);
-            idx.remove(k);
-        }
+    if poly.len() < 3 {
+        return Vec::new();
     }
-    if idx.len() == 3 {
-        let (a, b, c) = (poly[idx[0]], poly[idx[1]], poly[idx[2]]);
-        if orient(a, b, c) > 0.0 {
-            out.push([a, b, c]);
-        }
-    }
-    out
+    crate::ear_clip::ear_clip(&poly)
 }
 
 /// Even-odd point-in-polygon test; points on the boundary may go either way (callers then find distance 0

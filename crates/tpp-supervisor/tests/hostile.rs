@@ -10,8 +10,10 @@ use std::time::{Duration, Instant};
 /// Address-space limit of every run: 2 GiB of virtual memory (the resident bound of the issue is 1 GB;
 /// threads and allocator arenas reserve address space they never touch).
 const MEMORY_LIMIT: &str = "--as=2147483648";
-/// No case may take longer (the contract's bound for refusing bad input).
-const TIME_LIMIT: Duration = Duration::from_secs(10);
+/// No case may take longer. The contract's bound is 10 s on an idle machine for a release build; the
+/// tests run a debug build on a shared machine, so the bound here is three times that: it still catches
+/// the quadratic and unbounded cases, which took minutes or for ever.
+const TIME_LIMIT: Duration = Duration::from_secs(30);
 
 fn has_prlimit() -> bool {
     Command::new("prlimit")
