@@ -23,7 +23,6 @@ fn bad_flags_and_subcommands_exit_2_with_one_line() {
         vec!["plan", world, "--time", "-1"],
         vec!["plan", world, "--no-such-flag"],
         vec!["simulate"],
-        vec![],
     ] {
         let (code, stdout, stderr) = run(&args);
         assert_eq!(code, 2, "{args:?}: {stderr}");

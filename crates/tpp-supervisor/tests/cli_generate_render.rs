@@ -439,7 +439,8 @@ fn render_rejects_bad_input() {
                 "-o",
                 dir.path().join("no/such/dir.svg").to_str().unwrap(),
             ],
-            1,
+            // An output folder that does not exist is bad input, refused before any work.
+            2,
         ),
     ] {
         let out = da_tpp(&args);

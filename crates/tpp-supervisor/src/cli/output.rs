@@ -15,24 +15,32 @@ use std::sync::Mutex;
 
 use super::CliError;
 
-/// (device, inode) of every input file read so far.
-static INPUTS: Mutex<Vec<(u64, u64)>> = Mutex::new(Vec::new());
+/// Every input file read so far, with its (device, inode) when it was registered.
+static INPUTS: Mutex<Vec<(PathBuf, (u64, u64))>> = Mutex::new(Vec::new());
 
 fn identity(path: &Path) -> Option<(u64, u64)> {
     // `metadata` follows symlinks: the identity of the file the path finally names.
     std::fs::metadata(path).ok().map(|m| (m.dev(), m.ino()))
 }
 
-fn inputs() -> std::sync::MutexGuard<'static, Vec<(u64, u64)>> {
+fn inputs() -> std::sync::MutexGuard<'static, Vec<(PathBuf, (u64, u64))>> {
     INPUTS.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+/// True when `id` is the identity of a registered input that still exists (an inode number is reused
+/// once its file is deleted).
+fn is_input(id: (u64, u64)) -> bool {
+    inputs()
+        .iter()
+        .any(|(p, known)| *known == id && identity(p) == Some(id))
 }
 
 /// Records `path` as an input of this run: no output may be written over it.
 pub fn register_input(path: &Path) {
     if let Some(id) = identity(path) {
         let mut list = inputs();
-        if !list.contains(&id) {
-            list.push(id);
+        if !list.iter().any(|(_, known)| *known == id) {
+            list.push((path.to_path_buf(), id));
         }
     }
 }
@@ -85,7 +93,7 @@ fn check_one(out: &Path) -> Result<(), CliError> {
                 "the output {shown} is a directory; give a file name"
             )));
         }
-        if inputs().contains(&(meta.dev(), meta.ino())) {
+        if is_input((meta.dev(), meta.ino())) {
             return Err(CliError::bad_input(format!(
                 "the output {shown} is the same file as an input; give another file name"
             )));
