@@ -214,6 +214,14 @@ fn class_4_validate_refuses_a_landmark_the_robot_disc_cannot_hold() {
     let world = d.write("wall.toml", WORLD.replace("at = [2, 2]", "at = [0.4, 2]"));
     let run = expect("landmark at the wall", &["validate", s(&world)], 2, &[&world]);
     assert!(run.stderr().contains("landmarks[0]"), "{}", run.stderr());
+    // A 1 mm world: free by the exact rules, but not for the planner's clearance field, so `plan`
+    // could not start on it; `validate` says so.
+    let tiny = "[bounds]\nmin = [0, 0]\nmax = [0.001, 0.001]\n[robot]\nradius = 0.0001\n[[landmarks]]\n\
+                name = \"a\"\nat = [0.0002, 0.0002]\n[[landmarks]]\nname = \"b\"\nat = [0.0008, 0.0008]\n\
+                tasks = [\"t\"]\n[mission]\nstart = \"a\"\n";
+    let world = d.write("tiny.toml", tiny);
+    let run = expect("1 mm world", &["validate", s(&world)], 2, &[&world]);
+    assert!(run.stderr().contains("not free for the planner"), "{}", run.stderr());
 }
 
 #[test]

@@ -1,10 +1,16 @@
 //! `da-tpp validate WORLD`: parse and check a world; print a one-line summary (exit 0), or the error on
 //! stderr (exit 2).
+//!
+//! Beyond the rules of `CONTRACTS.md` section 1 (checked by [`tpp_geom::load_world`]), `validate` refuses
+//! what `plan` would refuse: a landmark where the planner cannot root a tree, because its clearance in the
+//! planner's clearance field (spacing [`tpp_trrt::field_spacing`], error up to `spacing / sqrt(2)`) is not
+//! positive, as in a world a few millimetres wide. Whatever `validate` accepts, `plan` can start on.
 
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::Args;
+use tpp_geom::{ObstacleSet, Space, World};
 
 use super::common::load_world_arg;
 use super::{CliError, CliResult, EXIT_OK};
@@ -16,9 +22,39 @@ pub struct ValidateArgs {
     pub world: PathBuf,
 }
 
+/// Refuses a landmark that is not free in the planner's view of the known map (bad input, exit 2).
+///
+/// The field differs from the exact clearance by at most `spacing / sqrt(2)`, so it is built (which
+/// costs one exact query per grid node) only when some landmark is that close to an obstacle or wall.
+fn planner_can_start(world: &World, file: &Path) -> Result<(), CliError> {
+    let mut space = Space::from_world(world, ObstacleSet::Known);
+    let spacing = tpp_trrt::field_spacing(&world.bounds);
+    let error_bound = spacing / std::f64::consts::SQRT_2;
+    if world.landmarks.iter().all(|l| space.clearance(l.at) > error_bound) {
+        return Ok(());
+    }
+    space.build_field(spacing);
+    for (i, l) in world.landmarks.iter().enumerate() {
+        let clearance = space.fast_clearance(l.at);
+        if clearance.is_nan() || clearance <= 0.0 {
+            return Err(CliError::bad_input(format!(
+                "{}: landmarks[{i}] (\"{}\") at [{}, {}] is not free for the planner: its clearance in the \
+                 planner's clearance field (spacing {spacing} m) is {clearance}; move it further from \
+                 obstacles and walls, or make the world larger",
+                file.display(),
+                l.name,
+                l.at.x,
+                l.at.y
+            )));
+        }
+    }
+    Ok(())
+}
+
 /// Runs `da-tpp validate`: the summary goes to stdout only once the whole world has been checked.
 pub fn run(args: &ValidateArgs) -> CliResult {
     let world = load_world_arg(&args.world)?;
+    planner_can_start(&world, &args.world)?;
     // Names come from the file: escape control characters so that the line stays one line.
     let line = super::common::escape_control(&tpp_geom::io::summary(&world));
     // `println!` would panic on a closed stdout (a broken pipe); report it as a failure instead.
