@@ -289,6 +289,17 @@ fn class_6_outputs_never_clobber_inputs() {
     let args = ["plan", s(&world), "--time", "0.2", "--svg", s(&alias)];
     let run = expect("plan --svg W", &args, 2, &[&world]);
     assert!(run.stderr().contains("same file as an input"), "{}", run.stderr());
+    // The map image a world names is an input too.
+    let img = d.write("m.pgm", [&b"P5 4 4 255\n"[..], &[255u8; 16]].concat());
+    let yaml = d.write("m.yaml", map_yaml("m.pgm"));
+    let map_world = d.write("m.toml", map_world("m.yaml").replace("[0.5, 0.5]", "[2, 2]"));
+    let run = expect(
+        "render -o IMAGE",
+        &["render", s(&map_world), "-o", s(&img)],
+        2,
+        &[&map_world, &yaml, &img],
+    );
+    assert!(run.stderr().contains("same file as an input"), "{}", run.stderr());
     // A good output is written whole, with no temporary file left beside it.
     let svg = d.path("w.svg");
     expect("render", &["render", s(&world), "-o", s(&svg)], 0, &[&world]);

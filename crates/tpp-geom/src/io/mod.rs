@@ -104,6 +104,35 @@ pub fn load_world(path: &Path) -> Result<World, WorldError> {
     parse_world(&text, path)
 }
 
+/// The files that loading the world file at `path` reads: the world file itself, then each
+/// `[[occupancy]]` map YAML and its image, in file order. Best effort, for callers that must not write
+/// over an input: what cannot be read or parsed is left out (loading reports it).
+pub fn input_files(path: &Path) -> Vec<std::path::PathBuf> {
+    let mut files = vec![path.to_path_buf()];
+    let Some(table) = limits::read_file(path)
+        .ok()
+        .and_then(|b| String::from_utf8(b).ok())
+        .and_then(|t| t.parse::<toml::Table>().ok())
+    else {
+        return files;
+    };
+    let dir = path.parent().unwrap_or(Path::new(""));
+    let maps = table.get("occupancy").and_then(toml::Value::as_array);
+    for entry in maps.into_iter().flatten() {
+        let Some(map) = entry.get("map").and_then(toml::Value::as_str) else {
+            continue;
+        };
+        let yaml = dir.join(map);
+        if let Ok(meta) = ros::read_metadata(&yaml, ros::Semantics::Ros1) {
+            files.push(yaml);
+            files.push(meta.image);
+        } else {
+            files.push(yaml);
+        }
+    }
+    files
+}
+
 /// Parses and checks world `text`. `origin` is the file it came from: messages name it, the default
 /// world name is its stem, and `[[occupancy]]` map paths are relative to its directory.
 pub fn parse_world(text: &str, origin: &Path) -> Result<World, WorldError> {

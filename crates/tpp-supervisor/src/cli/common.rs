@@ -9,10 +9,15 @@ use super::CliError;
 /// Loads and checks the world file `path` (`CONTRACTS.md` section 1). Any problem (a missing or
 /// unreadable file, broken TOML, a rule of the contract broken) is bad input: exit code 2, with the
 /// one-sentence message of [`tpp_geom::WorldError`], which names the file, the field and its line.
-/// The file is registered as an input ([`super::output::register_input`]): no output may overwrite it.
+/// The file, and the occupancy maps and images it names, are registered as inputs
+/// ([`super::output::register_input`]): no output may overwrite them.
 pub fn load_world_arg(path: &Path) -> Result<World, CliError> {
     super::output::register_input(path);
-    tpp_geom::load_world(path).map_err(|e| CliError::bad_input(e.to_string()))
+    let world = tpp_geom::load_world(path).map_err(|e| CliError::bad_input(e.to_string()))?;
+    for file in tpp_geom::io::input_files(path) {
+        super::output::register_input(&file);
+    }
+    Ok(world)
 }
 
 /// Reads a JSON (or other text) input file of a command: a regular file within the size limit of
