@@ -40,6 +40,7 @@
 //! (`cargo run -p tpp-geom --example ros_map_queries`).
 
 pub mod cost;
+mod ear_clip;
 pub mod field;
 pub mod generate;
 pub mod ids;
@@ -47,6 +48,7 @@ pub mod io;
 pub mod math;
 pub mod order;
 pub mod shape;
+mod simplicity;
 pub mod space;
 pub mod world;
 

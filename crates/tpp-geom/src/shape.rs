@@ -124,23 +124,29 @@ pub fn check_polygon(points: &[Point]) -> Result<(), PolygonDefect> {
     if collinear {
         return Err(PolygonDefect::ZeroArea);
     }
-    for i in 0..n {
+    // Consecutive edges share one endpoint and must not fold back onto each other; other edges must
+    // not share a point.
+    let meets = |i: usize, j: usize| {
         let (a, b) = (points[i], points[(i + 1) % n]);
-        for j in (i + 1)..n {
-            let (c, d) = (points[j], points[(j + 1) % n]);
-            let adjacent = j == i + 1 || (i == 0 && j == n - 1);
-            if adjacent {
-                // Adjacent edges share one endpoint; they must not fold back onto each other.
-                let (shared, p, q) = if j == i + 1 { (b, a, d) } else { (a, b, c) };
-                let u = p - shared;
-                let v = q - shared;
-                if cross(u, v) == 0.0 && u.dot(&v) > 0.0 {
-                    return Err(PolygonDefect::SelfIntersecting(i, j));
-                }
-            } else if segment_segment_distance(a, b, c, d) == 0.0 {
-                return Err(PolygonDefect::SelfIntersecting(i, j));
-            }
+        let (c, d) = (points[j], points[(j + 1) % n]);
+        if j == i + 1 || (i == 0 && j == n - 1) {
+            let (shared, p, q) = if j == i + 1 { (b, a, d) } else { (a, b, c) };
+            let u = p - shared;
+            let v = q - shared;
+            cross(u, v) == 0.0 && u.dot(&v) > 0.0
+        } else {
+            segment_segment_distance(a, b, c, d) == 0.0
         }
+    };
+    // Small polygons report the first pair in index order; large ones the sweep's first find, in
+    // O(n log n) (see [`crate::simplicity`]).
+    let crossing = if n <= 64 {
+        crate::simplicity::brute_crossing(n, meets)
+    } else {
+        crate::simplicity::sweep_crossing(points, meets)
+    };
+    if let Some((i, j)) = crossing {
+        return Err(PolygonDefect::SelfIntersecting(i, j));
     }
     let scale = points.iter().map(|p| p.x.abs().max(p.y.abs())).fold(1.0, Real::max);
     if signed_area(points).abs() <= 1e-12 * scale * scale {
@@ -239,53 +245,17 @@ fn segment_hits_box(a: Point, b: Point, lo: Point, hi: Point) -> bool {
     true
 }
 
-/// Splits a simple polygon into triangles by ear clipping (O(n^2)); the result is counter-clockwise.
+/// Splits a simple polygon into triangles by ear clipping; the result is counter-clockwise. Fast on
+/// large polygons: only reflex vertices near an ear are tested (see [`crate::ear_clip`]).
 pub fn triangulate(points: &[Point]) -> Vec<[Point; 3]> {
     let mut poly: Vec<Point> = points.to_vec();
     if signed_area(&poly) < 0.0 {
         poly.reverse();
     }
-    let mut idx: Vec<usize> = (0..poly.len()).collect();
-    let mut out = Vec::with_capacity(poly.len().saturating_sub(2));
-    let mut guard = 0;
-    while idx.len() > 3 && guard < 10 * points.len() * points.len() + 10 {
-        guard += 1;
-        let m = idx.len();
-        let mut clipped = false;
-        for k in 0..m {
-            let (ia, ib, ic) = (idx[(k + m - 1) % m], idx[k], idx[(k + 1) % m]);
-            let (a, b, c) = (poly[ia], poly[ib], poly[ic]);
-            if orient(a, b, c) <= 0.0 {
-                continue; // reflex or flat vertex: not an ear
-            }
-            let blocked = idx.iter().any(|&j| {
-                j != ia && j != ib && j != ic && {
-                    let p = poly[j];
-                    orient(a, b, p) >= 0.0 && orient(b, c, p) >= 0.0 && orient(c, a, p) >= 0.0
-                }
-            });
-            if !blocked {
-                out.push([a, b, c]);
-                idx.remove(k);
-                clipped = true;
-                break;
-            }
-        }
-        if !clipped {
-            // Only collinear runs are left: drop a flat vertex and go on.
-            let k = (0..m)
-                .find(|&k| orient(poly[idx[(k + m - 1) % m]], poly[idx[k]], poly[idx[(k + 1) % m]]) == 0.0)
-                .unwrap_or(0);
-            idx.remove(k);
-        }
+    if poly.len() < 3 {
+        return Vec::new();
     }
-    if idx.len() == 3 {
-        let (a, b, c) = (poly[idx[0]], poly[idx[1]], poly[idx[2]]);
-        if orient(a, b, c) > 0.0 {
-            out.push([a, b, c]);
-        }
-    }
-    out
+    crate::ear_clip::ear_clip(&poly)
 }
 
 /// Even-odd point-in-polygon test; points on the boundary may go either way (callers then find distance 0

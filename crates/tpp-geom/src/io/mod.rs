@@ -9,6 +9,9 @@
 //! - [`world_to_toml`]: a world back to TOML that parses to an equal world ([`as_written`]).
 //! - [`summary`]: the one-line description `da-tpp validate` prints.
 //! - [`ros`]: ROS map_server YAML + PGM/PNG maps, turned into rectangle obstacles.
+//! - [`limits`]: the numeric limits of section 1 (file size, pixels, obstacle, vertex, landmark and task
+//!   counts, `sensor_rays`, the smallest `cost.resolution`) and [`limits::read_file`], the one way files
+//!   are read (regular files only, size-capped).
 //!
 //! Decisions the contract leaves open:
 //! - Array indices in messages count from 0, in file order (`landmarks[0]` is the first landmark).
@@ -65,6 +68,7 @@
 
 mod check;
 mod errors;
+pub mod limits;
 mod reader;
 pub mod ros;
 mod schema;
@@ -80,7 +84,7 @@ use crate::world::World;
 
 /// Reads and checks the world file at `path`.
 pub fn load_world(path: &Path) -> Result<World, WorldError> {
-    let bytes = std::fs::read(path).map_err(|source| WorldError::Read {
+    let bytes = limits::read_file(path).map_err(|source| WorldError::Read {
         file: path.to_path_buf(),
         source,
     })?;
@@ -98,6 +102,35 @@ pub fn load_world(path: &Path) -> Result<World, WorldError> {
         }
     })?;
     parse_world(&text, path)
+}
+
+/// The files that loading the world file at `path` reads: the world file itself, then each
+/// `[[occupancy]]` map YAML and its image, in file order. Best effort, for callers that must not write
+/// over an input: what cannot be read or parsed is left out (loading reports it).
+pub fn input_files(path: &Path) -> Vec<std::path::PathBuf> {
+    let mut files = vec![path.to_path_buf()];
+    let Some(table) = limits::read_file(path)
+        .ok()
+        .and_then(|b| String::from_utf8(b).ok())
+        .and_then(|t| t.parse::<toml::Table>().ok())
+    else {
+        return files;
+    };
+    let dir = path.parent().unwrap_or(Path::new(""));
+    let maps = table.get("occupancy").and_then(toml::Value::as_array);
+    for entry in maps.into_iter().flatten() {
+        let Some(map) = entry.get("map").and_then(toml::Value::as_str) else {
+            continue;
+        };
+        let yaml = dir.join(map);
+        if let Ok(meta) = ros::read_metadata(&yaml, ros::Semantics::Ros1) {
+            files.push(yaml);
+            files.push(meta.image);
+        } else {
+            files.push(yaml);
+        }
+    }
+    files
 }
 
 /// Parses and checks world `text`. `origin` is the file it came from: messages name it, the default
