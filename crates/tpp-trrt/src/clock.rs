@@ -1,5 +1,5 @@
 //! The one place in this crate that reads the clock: the wall-clock termination condition of the planners'
-//! `run_for`. Everything else stops on iteration counts.
+//! `run_for`, `run_until` and the deadlines of post-processing. Everything else stops on iteration counts.
 
 use std::time::{Duration, Instant};
 
@@ -8,6 +8,23 @@ pub(crate) fn run_for(budget: Duration, mut step: impl FnMut()) -> u64 {
     let start = Instant::now();
     let mut done = 0;
     while start.elapsed() < budget {
+        for _ in 0..8 {
+            step();
+        }
+        done += 8;
+    }
+    done
+}
+
+/// True when `deadline` is given and has passed.
+pub(crate) fn passed(deadline: Option<Instant>) -> bool {
+    deadline.is_some_and(|d| Instant::now() >= d)
+}
+
+/// Calls `step` in batches of 8 until `deadline` has passed; returns how many steps ran.
+pub(crate) fn run_until(deadline: Instant, mut step: impl FnMut()) -> u64 {
+    let mut done = 0;
+    while Instant::now() < deadline {
         for _ in 0..8 {
             step();
         }

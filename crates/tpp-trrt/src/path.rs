@@ -15,6 +15,8 @@
 //! within its error bound of the exact cost), and every move is then confirmed with exact costs. The result
 //! is re-scored with [`Space::score_path`].
 
+use std::time::Instant;
+
 use tpp_geom::{CostSpace, FastSpace, Point, Real, Space};
 
 use crate::config::PathConfig;
@@ -322,12 +324,27 @@ pub fn shortcut(points: &[Point], exact: &Space, window: usize) -> Vec<Point> {
 /// splitting, relaxation and shortcutting. The result keeps both endpoints, is valid wherever `points` was,
 /// and its exact cost is never above that of `points` (the input is returned when nothing improves).
 pub fn optimize_path(points: &[Point], exact: &Space, config: &PathConfig) -> Vec<Point> {
+    optimize_path_until(points, exact, config, None)
+}
+
+/// [`optimize_path`] that stops at `deadline` (when given): the clock is read between passes, so it returns
+/// at most one pass after the deadline, with what the finished passes gained (every pass keeps the path
+/// valid and never raises its cost). Without a deadline it is [`optimize_path`], deterministic.
+pub fn optimize_path_until(
+    points: &[Point],
+    exact: &Space,
+    config: &PathConfig,
+    deadline: Option<Instant>,
+) -> Vec<Point> {
     let original = path_cost(points, exact);
     let mut line = Polyline::new(points, exact);
-    while line.shortcut_pass(config.shortcut_window) {}
+    while !crate::clock::passed(deadline) && line.shortcut_pass(config.shortcut_window) {}
     let min_split = 2.0 * config.relax_initial_step;
     let mut cost = line.exact_costs.iter().sum::<Real>();
     for _ in 0..config.relax_rounds {
+        if crate::clock::passed(deadline) {
+            break;
+        }
         // Vertex counts change with splits and shortcuts: every vertex is searched again each round, but
         // only once unless a neighbour moves.
         let mut settled = Vec::new();

@@ -31,6 +31,7 @@
 //! An iteration costs one nearest query, one ball query and about `|ball|` segment costs in its own tree, and
 //! one ball query per other tree. Memory is the trees (see [`crate::Tree`]) plus 16 bytes per kept link.
 
+mod batch;
 mod pairs;
 mod report;
 

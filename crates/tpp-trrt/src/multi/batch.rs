@@ -1,0 +1,146 @@
+//! Work on a [`MultiTree`] against a wall-clock deadline: growth until a given instant, and the
+//! post-processing of chosen pairs side by side on rayon's pool, each bounded by the deadline.
+//!
+//! Post-processing a pair is a pure function of its raw tree path and the exact space, so running pairs in
+//! parallel gives the same paths as one loop; without a deadline the result is deterministic. A pair whose
+//! post-processing the deadline cut short keeps the (valid, never dearer) partial result, and is taken up
+//! again by the next call.
+
+use std::time::Instant;
+
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use tpp_geom::{CostSpace, Point, Real, Space};
+
+use super::pairs::LandmarkIndex;
+use super::MultiTree;
+use crate::path::{joined_path_points, optimize_path_until, PlannedPath};
+
+impl MultiTree {
+    /// Runs iterations until `deadline` (checked every 8 iterations); returns how many ran.
+    pub fn run_until(&mut self, deadline: Instant, space: &impl CostSpace, rng: &mut ChaCha8Rng) -> u64 {
+        crate::clock::run_until(deadline, || {
+            self.step(space, rng);
+        })
+    }
+
+    /// The post-processed path of pair `(a, b)` as it stands, oriented from `a` to `b`, without doing any
+    /// work: `None` when the pair was never post-processed. It may be older than the pair's search cost.
+    pub fn processed_path(&self, a: LandmarkIndex, b: LandmarkIndex) -> Option<PlannedPath> {
+        let mut path = self.pairs[self.pair_slot(a, b)].path.clone()?;
+        if a.index() > b.index() {
+            path.points.reverse();
+        }
+        Some(path)
+    }
+
+    /// True when pair `(a, b)` has a post-processed path that is up to date with its search cost (the
+    /// rule of [`MultiTree::best_paths`]): asking for it again does no work.
+    pub fn path_is_current(&mut self, a: LandmarkIndex, b: LandmarkIndex) -> bool {
+        self.refresh();
+        let p = &self.pairs[self.pair_slot(a, b)];
+        p.best_link.is_none() || p.best >= p.path_search_cost * (1.0 - self.config.path.reoptimize_gain)
+    }
+
+    /// The best paths of `pairs` (each oriented from its first landmark to its second), as
+    /// [`MultiTree::best_path`] gives them, post-processed side by side on rayon's pool. With a `deadline`,
+    /// no post-processing starts after it and each stops at it; a pair cut short keeps its partial (valid,
+    /// never dearer) result and is post-processed again by a later call. Panics when a pair is `(a, a)` or
+    /// out of range.
+    pub fn best_paths_of(
+        &mut self,
+        pairs: &[(LandmarkIndex, LandmarkIndex)],
+        exact: &Space,
+        deadline: Option<Instant>,
+    ) -> Vec<Option<PlannedPath>> {
+        self.refresh();
+        let mut jobs: Vec<(usize, Real, Vec<Point>)> = Vec::new();
+        for &(a, b) in pairs {
+            let s = self.pair_slot(a, b);
+            let p = &self.pairs[s];
+            let Some(k) = p.best_link else {
+                continue;
+            };
+            let stale = p.best < p.path_search_cost * (1.0 - self.config.path.reoptimize_gain);
+            if stale && !jobs.iter().any(|j| j.0 == s) {
+                let link = p.links[k];
+                let raw = joined_path_points(&self.trees[p.lo].tree, link.u, &self.trees[p.hi].tree, link.v);
+                jobs.push((s, p.best, raw));
+            }
+        }
+        let config = &self.config.path;
+        let done: Vec<(Option<PlannedPath>, bool)> = jobs
+            .par_iter()
+            .map(|(_, _, raw)| {
+                if crate::clock::passed(deadline) {
+                    return (None, false);
+                }
+                let points = optimize_path_until(raw, exact, config, deadline);
+                let finished = !crate::clock::passed(deadline);
+                (PlannedPath::score(points, exact), finished)
+            })
+            .collect();
+        for ((s, search_cost, _), (candidate, finished)) in jobs.iter().zip(done) {
+            let p = &mut self.pairs[*s];
+            if finished {
+                p.path_search_cost = *search_cost;
+            }
+            if let Some(c) = candidate {
+                if p.path.as_ref().is_none_or(|old| c.cost < old.cost) {
+                    p.path = Some(c);
+                }
+            }
+        }
+        pairs.iter().map(|&(a, b)| self.processed_path(a, b)).collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Config;
+    use rand::SeedableRng;
+    use tpp_geom::{point, Bounds, CostParams, Shape};
+
+    fn planner() -> (MultiTree, Space) {
+        let mut space = Space::new(
+            Bounds::new(point(0.0, 0.0), point(30.0, 20.0)),
+            0.3,
+            CostParams::default(),
+        );
+        space.add_obstacle(&Shape::Circle {
+            center: point(15.0, 10.0),
+            radius: 4.0,
+        });
+        let landmarks = [point(2.0, 2.0), point(28.0, 18.0), point(2.0, 18.0), point(28.0, 2.0)];
+        let mut planner = MultiTree::new(Config::for_space(&space), &landmarks, &space).unwrap();
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        planner.run_iterations(4000, &space, &mut rng);
+        (planner, space)
+    }
+
+    #[test]
+    fn batch_paths_are_the_one_by_one_paths() {
+        let (mut a, space) = planner();
+        let mut b = a.clone();
+        let l = LandmarkIndex::from_index;
+        let pairs = [(l(0), l(1)), (l(3), l(2)), (l(1), l(2)), (l(0), l(3))];
+        let batch = a.best_paths_of(&pairs, &space, None);
+        for (&(x, y), got) in pairs.iter().zip(&batch) {
+            let one = b.best_path(x, y, &space);
+            assert_eq!(got, &one, "pair ({x}, {y})");
+            let got = got.as_ref().expect("connected after 4000 iterations");
+            assert_eq!(got.points[0], a.landmark(x));
+            assert!(a.path_is_current(x, y));
+        }
+    }
+
+    #[test]
+    fn a_passed_deadline_does_no_post_processing() {
+        let (mut a, space) = planner();
+        let l = LandmarkIndex::from_index;
+        let out = a.best_paths_of(&[(l(0), l(1))], &space, Some(Instant::now()));
+        assert_eq!(out, vec![None]);
+        assert!(!a.path_is_current(l(0), l(1)));
+    }
+}
