@@ -2,13 +2,24 @@
 //! the budget is spent, the cost matrix of the best pair paths, the task planner, and the action-motion
 //! sequence with the real paths.
 //!
-//! # Budget
-//! The budget counts multi-tree iterations ([`PlanBudget::Iterations`]; `--time SECS` buys
-//! `SECS * NOMINAL_ITERATIONS_PER_SECOND`, see [`crate::defaults`]), so a run is reproducible; the planner keeps
-//! iterating past it until the landmarks the mission needs (the start, the goal and every landmark with a
-//! task) lie in one component of the graph of found pairs, but never past [`CONNECT_CAP_FACTOR`] times the
-//! budget. Pairs still unconnected then stay infinite and the task planner reports the landmarks it cannot
-//! serve as unreachable. [`PlanBudget::WallClock`] does the same in wall-clock time (not reproducible).
+//! # Budget and deadline
+//! [`PlanBudget::WallClock`] (`--time SECS`) is a deadline counted from the start of the command
+//! ([`Deadline`]): the proof of sealed landmarks ([`tpp_geom::seal`]) may use the first
+//! [`SEAL_SHARE`] of it, the trees grow until [`GROW_SHARE`] of it, and post-processing of the pairs the
+//! task plan uses, alternating with the task planner, runs until [`POST_SHARE`]; the rest is the slack of
+//! expansion and output. Nothing grows past the deadline. [`PlanBudget::Iterations`] is the same work
+//! without a clock: exactly that many iterations, then post-processing to the end, so a run is
+//! reproducible byte for byte.
+//!
+//! A required landmark (start, goal, task landmark) proven sealed is `unreachable`; one that is not served
+//! but not proven sealed is `unconnected` ([`PlanMeta::unconnected`]). When a required landmark is sealed
+//! no plan can be feasible, so a wall-clock run grows only for [`SEALED_GROWTH_S`] more.
+//!
+//! # Post-processing that does not grow with N^2
+//! The task planner first sees the search costs of the raw tree paths; the pairs its order uses are then
+//! post-processed (side by side, [`MultiTree::best_paths_of`]) and scored exactly, and the task planner runs
+//! again on the improved costs, until its order uses only post-processed pairs or the time is up (at most
+//! [`POST_ROUNDS`] rounds). Only pairs that matter, and only those that changed, are post-processed.
 //!
 //! Landmarks without tasks are not needed for connectivity: the robot may pass through them, but a walled-in
 //! landmark that nobody must visit does not hold the plan back.
@@ -23,11 +34,8 @@ use std::time::{Duration, Instant};
 use rand::SeedableRng;
 use tpp_geom::{LandmarkId, ObstacleSet, Point, Real, Space, World};
 use tpp_task::{ProblemError, TaskError, TaskPlan, TaskProblem};
-use tpp_trrt::{field_spacing, ChaCha8Rng, Config, ConfigError, LandmarkIndex, MultiTree};
+use tpp_trrt::{field_spacing, ChaCha8Rng, Config, ConfigError, LandmarkIndex, MultiTree, PlannedPath};
 
-use crate::defaults::{
-    CONNECT_CAP_FACTOR, CONNECT_CHUNK_ITERATIONS, MIN_CAP_BASE_ITERATIONS, NOMINAL_ITERATIONS_PER_SECOND,
-};
 use crate::mission::{expand, task_problem, ExpandError, PairPaths, RobotAt, TaskBook};
 use crate::plan::{ActionSequence, PlanMeta};
 use crate::solver::{Solved, TaskSolver};
@@ -50,25 +58,62 @@ pub enum BaseError {
     Expand(#[from] ExpandError),
 }
 
+/// Share of a wall-clock budget the seal proof may use at most.
+pub const SEAL_SHARE: Real = 0.1;
+
+/// Share of a wall-clock budget after which the trees stop growing.
+pub const GROW_SHARE: Real = 0.55;
+
+/// Share of a wall-clock budget after which post-processing and task re-planning stop.
+pub const POST_SHARE: Real = 0.85;
+
+/// Rounds of task planning and post-processing of the pairs its order uses.
+pub const POST_ROUNDS: usize = 4;
+
+/// Seconds a wall-clock run grows once a required landmark is proven sealed (the plan cannot be feasible).
+pub const SEALED_GROWTH_S: Real = 0.05;
+
+/// Cells one flood of the seal proof may visit.
+pub const SEAL_CELL_CAP: usize = 400_000;
+
 /// How long the path layer grows before the first plan.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum PlanBudget {
     /// This many multi-tree iterations (reproducible).
     Iterations(u64),
-    /// This much wall-clock time (not reproducible).
+    /// This much wall-clock time (not reproducible): a deadline for the whole run.
     WallClock(Duration),
 }
 
 impl PlanBudget {
-    /// The budget `--time secs` buys: `secs * NOMINAL_ITERATIONS_PER_SECOND` iterations, or `secs` of wall
-    /// time when `wall_clock`. `secs` must be finite and >= 0 (the command line checks it); anything else
-    /// counts as 0.
-    pub fn from_secs(secs: Real, wall_clock: bool) -> Self {
+    /// The deadline `--time secs` sets: `secs` of wall time. `secs` must be finite and > 0 (the command
+    /// line checks it); anything else counts as 0.
+    pub fn from_secs(secs: Real) -> Self {
         let secs = if secs.is_finite() && secs > 0.0 { secs } else { 0.0 };
-        if wall_clock {
-            PlanBudget::WallClock(Duration::try_from_secs_f64(secs).unwrap_or(Duration::ZERO))
-        } else {
-            PlanBudget::Iterations((secs * NOMINAL_ITERATIONS_PER_SECOND as Real).round() as u64)
+        PlanBudget::WallClock(Duration::try_from_secs_f64(secs).unwrap_or(Duration::ZERO))
+    }
+}
+
+/// A budget with the instant its clock started (the start of the command).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Deadline {
+    /// When the run started.
+    pub started: Instant,
+    /// The budget.
+    pub budget: PlanBudget,
+}
+
+impl Deadline {
+    /// `budget` counted from `started`.
+    pub fn new(started: Instant, budget: PlanBudget) -> Self {
+        Self { started, budget }
+    }
+
+    /// The instant `share` of a wall-clock budget has passed; `None` for an iteration budget.
+    pub fn at(&self, share: Real) -> Option<Instant> {
+        match self.budget {
+            PlanBudget::Iterations(_) => None,
+            PlanBudget::WallClock(d) => Some(self.started + d.mul_f64(share.clamp(0.0, 1.0))),
         }
     }
 }
@@ -174,33 +219,83 @@ impl PathLayer {
             .all(|i| root(&mut parent, i) == r)
     }
 
-    /// Grows the trees for `budget`, then on until the needed landmarks are connected, but at most
-    /// [`CONNECT_CAP_FACTOR`] times the budget (see the module docs).
-    pub fn grow_for_plan(&mut self, budget: PlanBudget) -> Growth {
+    /// Grows the trees: exactly `n` iterations for [`PlanBudget::Iterations`], else until `until` (see the
+    /// module docs). Never past the budget.
+    pub fn grow_for_plan(&mut self, budget: PlanBudget, until: Option<Instant>) -> Growth {
         let before = self.planner.iterations();
-        match budget {
-            PlanBudget::Iterations(n) => {
-                self.grow(n);
-                let cap = CONNECT_CAP_FACTOR.saturating_mul(n.max(MIN_CAP_BASE_ITERATIONS));
-                while !self.required_connected() && self.planner.iterations() - before < cap {
-                    let left = cap - (self.planner.iterations() - before);
-                    self.grow(left.min(CONNECT_CHUNK_ITERATIONS));
-                }
+        let fast = self.space.fast();
+        match (budget, until) {
+            (PlanBudget::Iterations(n), _) => self.planner.run_iterations(n, &fast, &mut self.rng),
+            (PlanBudget::WallClock(_), Some(end)) => {
+                self.planner.run_until(end, &fast, &mut self.rng);
             }
-            PlanBudget::WallClock(d) => {
-                let start = Instant::now();
-                let fast = self.space.fast();
+            (PlanBudget::WallClock(d), None) => {
                 self.planner.run_for(d, &fast, &mut self.rng);
-                let cap = d.saturating_mul(CONNECT_CAP_FACTOR as u32);
-                while !self.required_connected() && start.elapsed() < cap {
-                    self.grow(CONNECT_CHUNK_ITERATIONS);
-                }
             }
         }
         Growth {
             iterations: self.planner.iterations() - before,
             connected: self.required_connected(),
         }
+    }
+
+    /// The required landmarks (start, goal, task landmarks) proven unreachable from the start
+    /// ([`tpp_geom::sealed_targets`] in the known map), searching until `until` at most.
+    pub fn sealed_required(&self, start: usize, until: Option<Instant>) -> Vec<usize> {
+        let targets: Vec<usize> = self.required.iter().copied().filter(|&i| i != start).collect();
+        let points: Vec<Point> = targets
+            .iter()
+            .map(|&i| self.planner.landmark(LandmarkIndex::from_index(i)))
+            .collect();
+        let at = self.planner.landmark(LandmarkIndex::from_index(start));
+        let sealed = tpp_geom::sealed_targets(&self.space, at, &points, SEAL_CELL_CAP, until);
+        targets
+            .into_iter()
+            .zip(sealed)
+            .filter(|(_, s)| *s)
+            .map(|(i, _)| i)
+            .collect()
+    }
+
+    /// The pair table the task planner sees: every pair's post-processed path where it has one, else its raw
+    /// tree path with its search cost (an estimate; only post-processed paths leave the program).
+    pub fn pair_estimates(&mut self) -> PairPaths {
+        let n = self.landmarks;
+        let mut pairs = PairPaths::new(n);
+        for a in 0..n {
+            for b in a + 1..n {
+                let (la, lb) = (LandmarkIndex::from_index(a), LandmarkIndex::from_index(b));
+                let path = self.planner.processed_path(la, lb).or_else(|| {
+                    self.planner.search_path(la, lb).map(|sp| PlannedPath {
+                        length: sp.points.windows(2).map(|w| (w[1] - w[0]).norm()).sum(),
+                        points: sp.points,
+                        cost: sp.cost,
+                    })
+                });
+                pairs.set(a, b, path);
+            }
+        }
+        pairs
+    }
+
+    /// Post-processes `used` pairs (see [`MultiTree::best_paths_of`]) and stores them in `pairs`; returns
+    /// how many were not yet current.
+    pub fn process_pairs(&mut self, used: &[(usize, usize)], pairs: &mut PairPaths, until: Option<Instant>) -> usize {
+        let idx: Vec<(LandmarkIndex, LandmarkIndex)> = used
+            .iter()
+            .map(|&(a, b)| (LandmarkIndex::from_index(a), LandmarkIndex::from_index(b)))
+            .filter(|&(a, b)| !self.planner.path_is_current(a, b))
+            .collect();
+        if idx.is_empty() {
+            return 0;
+        }
+        let paths = self.planner.best_paths_of(&idx, &self.space, until);
+        for (&(a, b), path) in idx.iter().zip(paths) {
+            if path.is_some() {
+                pairs.set(a.index(), b.index(), path);
+            }
+        }
+        idx.len()
     }
 
     /// The best path of every pair of world landmarks, post-processed and scored exactly in [`PathLayer::space`].
@@ -252,32 +347,58 @@ pub struct BasePlan {
     pub meta: PlanMeta,
 }
 
-/// Runs the base planner on `world` (see the module docs).
+/// Runs the base planner on `world` (see the module docs), its clock starting now.
 ///
 /// # Errors
 /// A [`BaseError`] when the path layer cannot start or the task layer fails; an unreachable task landmark is
 /// not an error (the sequence lists it in `unreachable`).
 pub fn plan(world: &World, config: &BaseConfig, solver: &TaskSolver) -> Result<BasePlan, BaseError> {
-    let start = Instant::now();
+    plan_from(world, config, solver, Instant::now())
+}
+
+/// [`plan`] with the clock started at `started` (the start of the command, so loading counts).
+///
+/// # Errors
+/// As [`plan`].
+pub fn plan_from(
+    world: &World,
+    config: &BaseConfig,
+    solver: &TaskSolver,
+    started: Instant,
+) -> Result<BasePlan, BaseError> {
+    let deadline = Deadline::new(started, config.budget);
     let mut layer = PathLayer::new(world, config.seed)?;
-    let growth = layer.grow_for_plan(config.budget);
-    let pairs = layer.pair_paths();
+    let start = world.mission.start.index();
+    let sealed = layer.sealed_required(start, deadline.at(SEAL_SHARE));
+    let mut grow_until = deadline.at(GROW_SHARE);
+    if !sealed.is_empty() {
+        let soon = Instant::now() + Duration::from_secs_f64(SEALED_GROWTH_S);
+        grow_until = grow_until.map(|g| g.min(soon));
+    }
+    let growth = layer.grow_for_plan(config.budget, grow_until);
     let book = TaskBook::new(world);
     let at = RobotAt::Landmark(world.mission.start);
-    let problem = task_problem(world, &pairs, &book, &at)?;
+    let (pairs, problem, solved) = plan_tasks(world, &mut layer, &book, &at, solver, deadline.at(POST_SHARE))?;
     let Solved {
         plan: task_plan,
         planner,
         note,
-    } = solver.solve(&problem, None)?;
+    } = solved;
     let sequence = expand(world, &task_plan, &pairs, &book, &at, &layer.space)?;
+    let unconnected = sequence
+        .unreachable
+        .iter()
+        .copied()
+        .filter(|id| !sealed.contains(&id.index()))
+        .collect();
     let meta = PlanMeta {
         seed: config.seed,
         task_planner: planner.to_string(),
         task_planner_note: note,
-        planning_time_s: start.elapsed().as_secs_f64(),
+        planning_time_s: started.elapsed().as_secs_f64(),
         iterations: growth.iterations,
         vertices: layer.planner.vertex_count(),
+        unconnected,
     };
     Ok(BasePlan {
         sequence,
@@ -287,6 +408,47 @@ pub fn plan(world: &World, config: &BaseConfig, solver: &TaskSolver) -> Result<B
         layer,
         meta,
     })
+}
+
+/// The landmark pairs (lower index first) that the moves of `plan` use, in order, without repeats.
+fn used_pairs(plan: &TaskPlan, n: usize) -> Vec<(usize, usize)> {
+    let mut used: Vec<(usize, usize)> = Vec::new();
+    for w in plan.order.windows(2) {
+        let (a, b) = (w[0].index(), w[1].index());
+        if a < n && b < n && a != b && !used.contains(&(a.min(b), a.max(b))) {
+            used.push((a.min(b), a.max(b)));
+        }
+    }
+    used
+}
+
+/// Task planning alternating with the post-processing of the pairs its order uses (see the module docs),
+/// until the order uses only post-processed pairs, [`POST_ROUNDS`] rounds or `until`.
+fn plan_tasks(
+    world: &World,
+    layer: &mut PathLayer,
+    book: &TaskBook,
+    at: &RobotAt,
+    solver: &TaskSolver,
+    until: Option<Instant>,
+) -> Result<(PairPaths, TaskProblem, Solved), BaseError> {
+    let n = layer.landmark_count();
+    let mut pairs = layer.pair_estimates();
+    let mut round = 0;
+    loop {
+        let began = Instant::now();
+        let problem = task_problem(world, &pairs, book, at)?;
+        let solved = solver.solve(&problem, None)?;
+        let used = used_pairs(&solved.plan, n);
+        round += 1;
+        // Another round needs time for post-processing and one more solve like this one.
+        let solve_time = began.elapsed();
+        let late = until.is_some_and(|u| Instant::now() + solve_time.mul_f64(2.0) >= u);
+        let changed = layer.process_pairs(&used, &mut pairs, until);
+        if changed == 0 || round >= POST_ROUNDS || late {
+            return Ok((pairs, problem, solved));
+        }
+    }
 }
 
 #[cfg(test)]
@@ -323,14 +485,14 @@ mod tests {
     #[test]
     fn budgets_from_seconds() {
         assert_eq!(
-            PlanBudget::from_secs(0.5, false),
-            PlanBudget::Iterations(NOMINAL_ITERATIONS_PER_SECOND / 2)
-        );
-        assert_eq!(PlanBudget::from_secs(f64::NAN, false), PlanBudget::Iterations(0));
-        assert_eq!(
-            PlanBudget::from_secs(2.0, true),
+            PlanBudget::from_secs(2.0),
             PlanBudget::WallClock(Duration::from_secs(2))
         );
+        assert_eq!(PlanBudget::from_secs(f64::NAN), PlanBudget::WallClock(Duration::ZERO));
+        let t0 = Instant::now();
+        let d = Deadline::new(t0, PlanBudget::from_secs(2.0));
+        assert_eq!(d.at(0.5), Some(t0 + Duration::from_secs(1)));
+        assert_eq!(Deadline::new(t0, PlanBudget::Iterations(5)).at(0.5), None);
     }
 
     #[test]

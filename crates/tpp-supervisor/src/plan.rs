@@ -153,6 +153,9 @@ pub struct PlanMeta {
     pub iterations: u64,
     /// Vertices over all trees.
     pub vertices: usize,
+    /// Required landmarks not served and not proven unreachable: not connected within the budget (a subset
+    /// of the sequence's `unreachable`).
+    pub unconnected: Vec<LandmarkId>,
 }
 
 /// `da-tpp plan --json`: the JSON of `CONTRACTS.md` section 3.
@@ -179,8 +182,10 @@ pub struct PlanJson {
     pub vertices: usize,
     /// True when every task landmark is reached (and the goal, if set).
     pub feasible: bool,
-    /// Names of the landmarks no path reaches, in world order.
+    /// Names of the required landmarks proven unreachable (no path exists), in world order.
     pub unreachable: Vec<String>,
+    /// Names of the required landmarks neither reached nor proven unreachable within the budget.
+    pub unconnected: Vec<String>,
     /// Sum of the moves' costs.
     pub total_cost: Real,
     /// Sum of the moves' lengths.
@@ -271,6 +276,11 @@ impl PlanJson {
         let mut unreachable = sequence.unreachable.clone();
         unreachable.sort_unstable();
         unreachable.dedup();
+        let mut unconnected = meta.unconnected.clone();
+        unconnected.sort_unstable();
+        unconnected.dedup();
+        unreachable.retain(|id| !unconnected.contains(id));
+        let names = |ids: &[LandmarkId]| ids.iter().map(|&id| world.landmark(id).name.clone()).collect();
         Self {
             world: world.name.clone(),
             seed: meta.seed,
@@ -282,7 +292,8 @@ impl PlanJson {
             iterations: meta.iterations,
             vertices: meta.vertices,
             feasible: sequence.is_feasible(),
-            unreachable: unreachable.iter().map(|&id| world.landmark(id).name.clone()).collect(),
+            unreachable: names(&unreachable),
+            unconnected: names(&unconnected),
             total_cost: sequence.total_cost(),
             total_length: sequence.total_length(),
             steps: steps_json(sequence, world),

@@ -70,6 +70,7 @@ fn json(out: &Output) -> Value {
 fn without_time(mut v: Value) -> Value {
     let map = v.as_object_mut().unwrap();
     map.remove("time_to_connected_s");
+    map.remove("time_to_all_pairs_s");
     v
 }
 
@@ -80,14 +81,14 @@ fn pt(v: &Value) -> Point {
 #[test]
 fn json_has_every_pair_with_exact_valid_paths() {
     let dir = tempfile::tempdir().unwrap();
-    let out = json(&run(dir.path(), &["--json", "--time", "0.1"]));
+    let out = json(&run(dir.path(), &["--json", "--iterations", "11000"]));
     let keys: Vec<&str> = out.as_object().unwrap().keys().map(String::as_str).collect();
     for k in [
         "world",
         "seed",
-        "time_budget_s",
         "connected",
         "time_to_connected_s",
+        "time_to_all_pairs_s",
         "iterations",
         "vertices",
         "pairs",
@@ -96,7 +97,8 @@ fn json_has_every_pair_with_exact_valid_paths() {
     }
     assert_eq!(out["world"], "gap");
     assert_eq!(out["seed"], 7, "the seed defaults to planner.seed");
-    assert_eq!(out["time_budget_s"], 0.1);
+    assert_eq!(out["iterations_budget"], 11000);
+    assert!(out.get("time_budget_s").is_none(), "--iterations sets no deadline");
     assert!(out["iterations"].as_u64().unwrap() > 0 && out["vertices"].as_u64().unwrap() > 4);
     // The island is walled in: the graph is not connected and its pairs are null.
     assert_eq!(out["connected"], false);
@@ -141,11 +143,11 @@ fn json_has_every_pair_with_exact_valid_paths() {
 #[test]
 fn same_seed_same_output_except_time() {
     let dir = tempfile::tempdir().unwrap();
-    let a = json(&run(dir.path(), &["--json", "--time", "0.05", "--seed", "3"]));
-    let b = json(&run(dir.path(), &["--json", "--time", "0.05", "--seed", "3"]));
+    let a = json(&run(dir.path(), &["--json", "--iterations", "5500", "--seed", "3"]));
+    let b = json(&run(dir.path(), &["--json", "--iterations", "5500", "--seed", "3"]));
     assert_eq!(a["seed"], 3);
     assert_eq!(without_time(a.clone()), without_time(b));
-    let c = json(&run(dir.path(), &["--json", "--time", "0.05", "--seed", "4"]));
+    let c = json(&run(dir.path(), &["--json", "--iterations", "5500", "--seed", "4"]));
     assert_ne!(
         without_time(a)["pairs"],
         without_time(c)["pairs"],
@@ -159,13 +161,17 @@ fn connected_worlds_report_the_time_to_connect() {
     let world = dir.path().join("open.toml");
     std::fs::write(&world, WORLD.replace("at = [25.5, 5.5]", "at = [25.5, 12.0]")).unwrap();
     let out = Command::new(env!("CARGO_BIN_EXE_da-tpp"))
-        .args(["paths", world.to_str().unwrap(), "--json", "--time", "0.1"])
+        .args(["paths", world.to_str().unwrap(), "--json", "--iterations", "11000"])
         .output()
         .unwrap();
     let out = json(&out);
     assert_eq!(out["connected"], true);
     let t = out["time_to_connected_s"].as_f64().expect("a number once connected");
     assert!(t > 0.0 && t.is_finite());
+    // Every pair of this open world is found: the last of them no earlier than the graph was connected.
+    assert!(out["pairs"].as_array().unwrap().iter().all(|p| !p["cost"].is_null()));
+    let all = out["time_to_all_pairs_s"].as_f64().expect("every pair found");
+    assert!(all >= t && all.is_finite(), "{all} < {t}");
 }
 
 #[test]
@@ -192,13 +198,13 @@ fn bad_input_exits_2() {
     let dir = tempfile::tempdir().unwrap();
     let out = run(dir.path(), &["--time=-1"]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("--time -1 is out of range"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--time takes a number of seconds above 0"));
     assert!(out.stdout.is_empty(), "nothing partial on stdout");
     let missing = Command::new(env!("CARGO_BIN_EXE_da-tpp"))
         .args(["paths", dir.path().join("none.toml").to_str().unwrap()])
         .output()
         .unwrap();
     assert_eq!(missing.status.code(), Some(2));
-    let unknown_flag = run(dir.path(), &["--iterations", "5"]);
+    let unknown_flag = run(dir.path(), &["--wall-clock"]);
     assert_eq!(unknown_flag.status.code(), Some(2));
 }

@@ -11,8 +11,8 @@ fn plan_json(world: &str, seed: &str) -> Value {
     let out = da_tpp(&[
         "plan",
         path.to_str().unwrap(),
-        "--time",
-        "0.05",
+        "--iterations",
+        "20000",
         "--seed",
         seed,
         "--json",
@@ -35,8 +35,8 @@ fn trace_json(world: &str, seed: &str) -> Value {
     let out = da_tpp(&[
         "simulate",
         path.to_str().unwrap(),
-        "--time",
-        "0.05",
+        "--iterations",
+        "20000",
         "--iterations-per-second",
         "100",
         "--seed",

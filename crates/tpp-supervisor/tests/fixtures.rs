@@ -74,6 +74,8 @@ fn every_fixture_loads_validates_and_is_reachable() {
         "structured-100.toml",
         "structured-300.toml",
         "structured-50.toml",
+        "walled-in-gaps.toml",
+        "walled-in-room.toml",
         "warehouse.toml",
     ] {
         assert!(names.iter().any(|n| n == expected), "fixtures/{expected} is missing");
@@ -88,10 +90,52 @@ fn every_fixture_loads_validates_and_is_reachable() {
             for l in &world.landmarks {
                 let c = g.cell_of(l.at).expect("landmark inside the bounds");
                 let reached = steps[(c.iy * nx + c.ix) as usize] != u32::MAX;
-                assert!(reached, "{}: {} unreachable ({which:?})", path.display(), l.name);
+                // Walled-in fixtures name their sealed landmarks `sealed-*` (see walled_in_fixtures_exit_3).
+                if l.name.starts_with("sealed") {
+                    assert!(!reached, "{}: {} is reachable ({which:?})", path.display(), l.name);
+                } else {
+                    assert!(reached, "{}: {} unreachable ({which:?})", path.display(), l.name);
+                }
             }
         }
     }
+}
+
+/// The walled-in fixtures (`fixtures/walled-in-*.toml`): `da-tpp plan` proves their `sealed-*` task
+/// landmarks unreachable, exit 3, and lists exactly those in `unreachable` (none `unconnected`).
+#[test]
+fn walled_in_fixtures_exit_3() {
+    let mut seen = 0;
+    for path in world_files() {
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        if !name.starts_with("walled-in-") {
+            continue;
+        }
+        seen += 1;
+        let world = load_world(&path).unwrap();
+        let out = Command::new(env!("CARGO_BIN_EXE_da-tpp"))
+            .args(["plan", path.to_str().unwrap(), "--time", "5", "--json"])
+            .output()
+            .expect("da-tpp runs");
+        assert_eq!(
+            out.status.code(),
+            Some(3),
+            "{name}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let plan: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let sealed: Vec<&str> = world
+            .landmarks
+            .iter()
+            .filter(|l| l.name.starts_with("sealed"))
+            .map(|l| l.name.as_str())
+            .collect();
+        assert!(!sealed.is_empty(), "{name}");
+        assert_eq!(plan["unreachable"], serde_json::json!(sealed), "{name}");
+        assert_eq!(plan["unconnected"], serde_json::json!([]), "{name}");
+        assert_eq!(plan["feasible"], false, "{name}");
+    }
+    assert!(seen >= 2, "{seen} walled-in fixtures");
 }
 
 /// The command recorded on the first line (`# da-tpp generate ...`) of a generated fixture, as arguments.

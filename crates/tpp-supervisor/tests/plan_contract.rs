@@ -6,10 +6,10 @@ mod common;
 
 use common::{da_tpp, fixture, load, stdout_json, validate_plan};
 
-fn check_fixture(name: &str, time: &str) {
+fn check_fixture(name: &str, iterations: &str) {
     let path = fixture(name);
     let world = load(&path);
-    let out = da_tpp(&["plan", path.to_str().unwrap(), "--time", time, "--json"]);
+    let out = da_tpp(&["plan", path.to_str().unwrap(), "--iterations", iterations, "--json"]);
     assert_eq!(
         out.status.code(),
         Some(0),
@@ -24,23 +24,23 @@ fn check_fixture(name: &str, time: &str) {
 
 #[test]
 fn cluttered_50_plan_obeys_the_contract() {
-    check_fixture("cluttered-50.toml", "0.1");
+    check_fixture("cluttered-50.toml", "11000");
 }
 
 #[test]
 fn structured_50_plan_obeys_the_contract() {
-    check_fixture("structured-50.toml", "0.1");
+    check_fixture("structured-50.toml", "60000");
 }
 
 #[test]
 fn warehouse_plan_obeys_the_contract() {
-    check_fixture("warehouse.toml", "0.1");
+    check_fixture("warehouse.toml", "11000");
 }
 
 #[test]
 fn dynamic_fixtures_plan_obeys_the_contract() {
-    check_fixture("blocked-corridor.toml", "0.05");
-    check_fixture("small-obstacle.toml", "0.05");
+    check_fixture("blocked-corridor.toml", "5500");
+    check_fixture("small-obstacle.toml", "5500");
 }
 
 const WALLED_IN: &str = r#"
@@ -87,7 +87,7 @@ fn walled_in_task_landmark_is_unreachable_and_exits_3() {
     let path = dir.path().join("walled-in.toml");
     std::fs::write(&path, WALLED_IN).unwrap();
     let world = load(&path);
-    let out = da_tpp(&["plan", path.to_str().unwrap(), "--time", "0.01", "--json"]);
+    let out = da_tpp(&["plan", path.to_str().unwrap(), "--iterations", "5000", "--json"]);
     assert_eq!(
         out.status.code(),
         Some(3),
@@ -105,6 +105,42 @@ fn walled_in_task_landmark_is_unreachable_and_exits_3() {
 }
 
 #[test]
+fn walled_in_landmark_is_proven_unreachable_within_the_deadline() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("walled-in.toml");
+    std::fs::write(&path, WALLED_IN).unwrap();
+    let started = std::time::Instant::now();
+    let out = da_tpp(&["plan", path.to_str().unwrap(), "--time", "2", "--json"]);
+    let took = started.elapsed();
+    assert_eq!(out.status.code(), Some(3), "{}", String::from_utf8_lossy(&out.stderr));
+    let plan = stdout_json(&out);
+    assert_eq!(plan["unreachable"], serde_json::json!(["locked"]));
+    assert_eq!(plan["unconnected"], serde_json::json!([]));
+    // The contract's bound (2 s + 10% + 0.2 s), far above the proof's milliseconds: not a timing test.
+    assert!(took.as_secs_f64() < 2.4 + 5.0, "{took:?}");
+}
+
+#[test]
+fn a_landmark_not_connected_in_time_is_unconnected_and_exits_4() {
+    // One iteration connects nothing but the landmarks within one ball of each other.
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("walled-in.toml");
+    std::fs::write(&path, WALLED_IN).unwrap();
+    let out = da_tpp(&[
+        "plan",
+        fixture("cluttered-50.toml").to_str().unwrap(),
+        "--iterations",
+        "1",
+        "--json",
+    ]);
+    assert_eq!(out.status.code(), Some(4), "{}", String::from_utf8_lossy(&out.stderr));
+    let plan = stdout_json(&out);
+    assert_eq!(plan["feasible"], false);
+    assert_eq!(plan["unreachable"], serde_json::json!([]));
+    assert!(!plan["unconnected"].as_array().unwrap().is_empty());
+}
+
+#[test]
 fn summary_svg_and_pddl_outputs() {
     let dir = tempfile::tempdir().unwrap();
     let path = fixture("small-obstacle.toml");
@@ -113,8 +149,8 @@ fn summary_svg_and_pddl_outputs() {
     let out = da_tpp(&[
         "plan",
         path.to_str().unwrap(),
-        "--time",
-        "0.05",
+        "--iterations",
+        "20000",
         "--svg",
         svg.to_str().unwrap(),
         "--pddl",
@@ -141,7 +177,7 @@ fn summary_svg_and_pddl_outputs() {
 fn render_draws_a_plan_json_over_its_world() {
     let dir = tempfile::tempdir().unwrap();
     let path = fixture("warehouse.toml");
-    let out = da_tpp(&["plan", path.to_str().unwrap(), "--time", "0.05", "--json"]);
+    let out = da_tpp(&["plan", path.to_str().unwrap(), "--iterations", "20000", "--json"]);
     assert_eq!(out.status.code(), Some(0));
     let plan = dir.path().join("plan.json");
     std::fs::write(&plan, &out.stdout).unwrap();
@@ -160,7 +196,13 @@ fn render_draws_a_plan_json_over_its_world() {
         String::from_utf8_lossy(&out.stderr)
     );
     let drawing = std::fs::read_to_string(&svg).unwrap();
-    let moves = stdout_json(&da_tpp(&["plan", path.to_str().unwrap(), "--time", "0.05", "--json"]))["steps"]
+    let moves = stdout_json(&da_tpp(&[
+        "plan",
+        path.to_str().unwrap(),
+        "--iterations",
+        "20000",
+        "--json",
+    ]))["steps"]
         .as_array()
         .unwrap()
         .iter()
@@ -172,9 +214,25 @@ fn render_draws_a_plan_json_over_its_world() {
 #[test]
 fn bad_flags_exit_2() {
     let path = fixture("small-obstacle.toml");
-    let out = da_tpp(&["plan", path.to_str().unwrap(), "--time", "-1"]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(out.stdout.is_empty());
+    for bad in [
+        &["--time", "-1"][..],
+        &["--time", "0"],
+        &["--time", "nan"],
+        &["--time", "inf"],
+        &["--iterations", "0"],
+        &["--iterations", "2.5"],
+        &["--time", "1", "--iterations", "100"],
+        &["--wall-clock"],
+    ] {
+        let mut args = vec!["plan", path.to_str().unwrap()];
+        args.extend_from_slice(bad);
+        let out = da_tpp(&args);
+        assert_eq!(out.status.code(), Some(2), "{bad:?}");
+        assert!(out.stdout.is_empty());
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(err.trim_end().lines().count(), 1, "{bad:?}: one sentence, got {err}");
+        assert!(!bad[0].starts_with("--t") || err.contains("--time"), "{bad:?}: {err}");
+    }
     let out = da_tpp(&["plan", path.to_str().unwrap(), "--task-planner", "ff"]);
     assert_eq!(out.status.code(), Some(2));
     let out = da_tpp(&["plan", "/nonexistent/world.toml"]);
@@ -189,8 +247,8 @@ fn failing_external_planner_falls_back_to_native_with_a_note() {
         .args([
             "plan",
             path.to_str().unwrap(),
-            "--time",
-            "0.05",
+            "--iterations",
+            "20000",
             "--json",
             "--task-planner",
             "metric-ff",

@@ -237,8 +237,8 @@ fn cli_writes_the_trace_and_the_run_svg() {
     let out = da_tpp(&[
         "simulate",
         world_path.to_str().unwrap(),
-        "--time",
-        "0.05",
+        "--iterations",
+        "20000",
         "--iterations-per-second",
         "100",
         "--seed",

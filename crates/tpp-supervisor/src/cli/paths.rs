@@ -1,15 +1,18 @@
-//! `da-tpp paths WORLD [--time SECS] [--seed K] [--json]`: the path layer alone (`CONTRACTS.md` section 6).
+//! `da-tpp paths WORLD [--time SECS | --iterations N] [--seed K] [--json]`: the path layer alone
+//! (`CONTRACTS.md` section 6).
 //!
 //! Builds the path layer of the world exactly as the base planner does ([`crate::base::PathLayer`]: the known
-//! obstacles, a clearance field for the search, one T-RRT* tree per landmark), grows the multi-tree for the
-//! budget, and prints the best path of every unordered landmark pair, post-processed and scored exactly.
+//! obstacles, a clearance field for the search, one T-RRT* tree per landmark), grows the multi-tree, and
+//! prints the best path of every unordered landmark pair, post-processed and scored exactly.
 //!
-//! The budget follows `da-tpp plan`: `--time SECS` buys `SECS * NOMINAL_ITERATIONS_PER_SECOND` iterations
-//! (see [`crate::defaults`]), so the same world, flags and seed print the same output byte for byte except the
-//! two time fields; `--wall-clock` spends `SECS` of real time instead (not reproducible). Unlike `plan`, the
-//! growth stops at the budget whether or not the landmarks are connected: pairs not found are `null`.
-//! `time_to_connected_s` is the wall-clock time from the start of path planning (building the clearance field
-//! included) to the iteration that connected the landmark graph, `null` if that never happened.
+//! `--time SECS` (default 1) is a deadline from the start of the command: the trees grow until
+//! [`GROW_SHARE`] of it, the pairs are post-processed side by side until [`PAIRS_SHARE`], and a pair whose
+//! post-processing did not start by then is printed with its raw tree path where that is valid and time
+//! allows ([`RAW_SHARE`]), else `null`. `--iterations N` grows exactly `N` iterations and post-processes
+//! every pair: the same world, flags and seed print the same output byte for byte except the `time_to_`
+//! fields. `time_to_connected_s` is the wall-clock time from the start of the command to the iteration that
+//! connected the landmark graph, `time_to_all_pairs_s` to the one that connected the last of all pairs
+//! (`null` when that did not happen).
 
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -17,34 +20,33 @@ use std::time::{Duration, Instant};
 use clap::Args;
 use serde::Serialize;
 use tpp_geom::World;
+use tpp_trrt::{LandmarkIndex, PlannedPath};
 
 use super::common::load_world_arg;
-use super::planning::print_stdout;
+use super::planning::{print_stdout, BudgetArgs};
 use super::{CliError, CliResult, EXIT_OK};
-use crate::base::{PathLayer, PlanBudget};
-use crate::defaults::MAX_TIME_S;
+use crate::base::{Deadline, PathLayer, PlanBudget, GROW_SHARE};
 
-/// Default `--time` of `da-tpp paths`, seconds.
-pub const DEFAULT_PATHS_TIME_S: f64 = 2.0;
+/// Share of the deadline after which no pair's post-processing starts or goes on.
+pub const PAIRS_SHARE: f64 = 0.8;
+
+/// Share of the deadline after which pairs not post-processed get no raw path either.
+pub const RAW_SHARE: f64 = 0.9;
 
 /// Arguments of `da-tpp paths`.
 #[derive(Debug, Args)]
 pub struct PathsArgs {
     /// The world file (TOML).
     pub world: PathBuf,
-    /// Path-planning budget in seconds. It buys a fixed amount of work (multi-tree iterations at the nominal
-    /// rate of docs/PERFORMANCE.md), so runs are reproducible; see --wall-clock.
-    #[arg(long, value_name = "SECS", default_value_t = DEFAULT_PATHS_TIME_S)]
-    pub time: f64,
+    /// `--time` or `--iterations`.
+    #[command(flatten)]
+    pub budget: BudgetArgs,
     /// Seed of every random choice (default: the world's planner.seed).
     #[arg(long, value_name = "K")]
     pub seed: Option<u64>,
     /// Print the JSON of CONTRACTS.md section 6 instead of a table.
     #[arg(long)]
     pub json: bool,
-    /// Spend --time in wall-clock seconds instead of a fixed amount of work (NOT reproducible).
-    #[arg(long)]
-    pub wall_clock: bool,
 }
 
 /// One landmark pair, as printed.
@@ -62,59 +64,99 @@ struct PairOut<'a> {
 struct PathsOut<'a> {
     world: &'a str,
     seed: u64,
-    time_budget_s: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    time_budget_s: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    iterations_budget: Option<u64>,
     connected: bool,
     time_to_connected_s: Option<f64>,
+    time_to_all_pairs_s: Option<f64>,
     iterations: u64,
     vertices: usize,
     pairs: Vec<PairOut<'a>>,
 }
 
-/// Grows `layer` for `budget`, returning the wall-clock time (since `start`) at which the landmark graph
-/// became connected.
-fn grow(layer: &mut PathLayer, budget: PlanBudget, start: Instant) -> Option<Duration> {
-    let fast = layer.space.fast();
-    let mut connected_at = layer.planner.is_connected().then(|| start.elapsed());
-    let mut step = |layer_planner: &mut tpp_trrt::MultiTree, rng: &mut tpp_trrt::ChaCha8Rng| {
-        layer_planner.step(&fast, rng);
-        if connected_at.is_none() && layer_planner.is_connected() {
-            connected_at = Some(start.elapsed());
-        }
-    };
-    match budget {
-        PlanBudget::Iterations(n) => {
-            for _ in 0..n {
-                step(&mut layer.planner, &mut layer.rng);
-            }
-        }
-        PlanBudget::WallClock(d) => {
-            let begin = Instant::now();
-            while begin.elapsed() < d {
-                step(&mut layer.planner, &mut layer.rng);
-            }
-        }
-    }
-    connected_at
+/// When the growth connected the landmark graph and when it connected every pair, since `start`.
+#[derive(Clone, Copy, Debug, Default)]
+struct Milestones {
+    connected: Option<Duration>,
+    all_pairs: Option<Duration>,
 }
 
-/// Checks `--time`.
-fn check_time(time: f64) -> Result<(), CliError> {
-    if time.is_finite() && (0.0..=MAX_TIME_S).contains(&time) {
-        Ok(())
-    } else {
-        Err(CliError::bad_input(format!(
-            "--time {time} is out of range: allowed 0 to {MAX_TIME_S} seconds"
-        )))
+/// Grows `layer` for `budget` (until `until` for a wall-clock one), noting the milestones.
+fn grow(layer: &mut PathLayer, budget: PlanBudget, until: Option<Instant>, start: Instant) -> Milestones {
+    let fast = layer.space.fast();
+    let m = layer.planner.landmark_count();
+    let all = m * m.saturating_sub(1) / 2;
+    let mut seen = Milestones::default();
+    let mut note = |planner: &tpp_trrt::MultiTree| {
+        if seen.connected.is_none() && planner.is_connected() {
+            seen.connected = Some(start.elapsed());
+        }
+        if seen.all_pairs.is_none() && planner.connected_pair_count() == all {
+            seen.all_pairs = Some(start.elapsed());
+        }
+    };
+    note(&layer.planner);
+    match (budget, until) {
+        (PlanBudget::Iterations(n), _) => {
+            for _ in 0..n {
+                layer.planner.step(&fast, &mut layer.rng);
+                note(&layer.planner);
+            }
+        }
+        (PlanBudget::WallClock(_), end) => {
+            let end = end.unwrap_or(start);
+            while Instant::now() < end {
+                for _ in 0..8 {
+                    layer.planner.step(&fast, &mut layer.rng);
+                    note(&layer.planner);
+                }
+            }
+        }
     }
+    seen
+}
+
+/// Every pair's best path (pairs in the order of section 6), post-processed until `until`; pairs left
+/// over get their raw tree path where valid, until `raw_until`.
+fn pair_paths(
+    layer: &mut PathLayer,
+    until: Option<Instant>,
+    raw_until: Option<Instant>,
+) -> Vec<(usize, usize, Option<PlannedPath>)> {
+    let m = layer.landmark_count();
+    let pairs: Vec<(LandmarkIndex, LandmarkIndex)> = (0..m)
+        .flat_map(|a| (a + 1..m).map(move |b| (LandmarkIndex::from_index(a), LandmarkIndex::from_index(b))))
+        .collect();
+    let paths = layer.planner.best_paths_of(&pairs, &layer.space, until);
+    pairs
+        .iter()
+        .zip(paths)
+        .map(|(&(a, b), path)| {
+            let path = path.or_else(|| {
+                if raw_until.is_some_and(|r| Instant::now() >= r) {
+                    return None;
+                }
+                let raw = layer.planner.search_path(a, b)?;
+                PlannedPath::score(raw.points, &layer.space)
+            });
+            (a.index(), b.index(), path)
+        })
+        .collect()
 }
 
 /// The readable table printed without `--json`.
 fn table(out: &PathsOut<'_>) -> String {
     let mut s = format!(
-        "{}: seed {}, budget {} s, {} iterations, {} vertices; landmark graph {}\n",
+        "{}: seed {}, budget {}, {} iterations, {} vertices; landmark graph {}\n",
         out.world,
         out.seed,
-        out.time_budget_s,
+        match (out.time_budget_s, out.iterations_budget) {
+            (Some(t), _) => format!("{t} s"),
+            (None, Some(n)) => format!("{n} iterations"),
+            (None, None) => "none".to_string(),
+        },
         out.iterations,
         out.vertices,
         match out.time_to_connected_s {
@@ -151,35 +193,31 @@ fn table(out: &PathsOut<'_>) -> String {
 }
 
 /// Plans and formats; the output text.
-fn paths_output(world: &World, args: &PathsArgs) -> Result<String, CliError> {
-    check_time(args.time)?;
+fn paths_output(world: &World, args: &PathsArgs, start: Instant) -> Result<String, CliError> {
+    let budget = args.budget.budget()?;
+    let deadline = Deadline::new(start, budget);
     let seed = args.seed.unwrap_or(world.planner.seed);
-    let start = Instant::now();
     let mut layer = PathLayer::new(world, seed).map_err(|e| CliError::failure(e.to_string()))?;
-    let connected_at = grow(&mut layer, PlanBudget::from_secs(args.time, args.wall_clock), start);
-    let best = layer.planner.best_paths(&layer.space);
+    let seen = grow(&mut layer, budget, deadline.at(GROW_SHARE), start);
+    let best = pair_paths(&mut layer, deadline.at(PAIRS_SHARE), deadline.at(RAW_SHARE));
     let pairs = best
         .iter()
-        .map(|pp| {
-            let (from, to) = (
-                &world.landmarks[pp.pair.0.index()].name,
-                &world.landmarks[pp.pair.1.index()].name,
-            );
-            PairOut {
-                from,
-                to,
-                cost: pp.path.as_ref().map(|p| p.cost),
-                length: pp.path.as_ref().map(|p| p.length),
-                path: pp.path.as_ref().map(|p| p.points.iter().map(|q| [q.x, q.y]).collect()),
-            }
+        .map(|(a, b, path)| PairOut {
+            from: &world.landmarks[*a].name,
+            to: &world.landmarks[*b].name,
+            cost: path.as_ref().map(|p| p.cost),
+            length: path.as_ref().map(|p| p.length),
+            path: path.as_ref().map(|p| p.points.iter().map(|q| [q.x, q.y]).collect()),
         })
         .collect();
     let out = PathsOut {
         world: &world.name,
         seed,
-        time_budget_s: args.time,
+        time_budget_s: args.budget.time_s(),
+        iterations_budget: args.budget.iterations,
         connected: layer.planner.is_connected(),
-        time_to_connected_s: connected_at.map(|d| d.as_secs_f64()),
+        time_to_connected_s: seen.connected.map(|d| d.as_secs_f64()),
+        time_to_all_pairs_s: seen.all_pairs.map(|d| d.as_secs_f64()),
         iterations: layer.planner.iterations(),
         vertices: layer.planner.vertex_count(),
         pairs,
@@ -196,8 +234,9 @@ fn paths_output(world: &World, args: &PathsArgs) -> Result<String, CliError> {
 
 /// Runs `da-tpp paths`.
 pub fn run(args: &PathsArgs) -> CliResult {
+    let start = Instant::now();
     let world = load_world_arg(&args.world)?;
-    let text = paths_output(&world, args)?;
+    let text = paths_output(&world, args, start)?;
     print_stdout(&text)?;
     Ok(EXIT_OK)
 }

@@ -1,10 +1,11 @@
-//! `da-tpp plan WORLD [--time SECS] [--seed K] [--task-planner native|lpg|enhsp|metric-ff] [--json]
-//! [--svg FILE] [--pddl DIR] [--wall-clock]`: the base planner (`CONTRACTS.md` sections 2 and 3).
+//! `da-tpp plan WORLD [--time SECS | --iterations N] [--seed K] [--task-planner native|lpg|enhsp|metric-ff]
+//! [--json] [--svg FILE] [--pddl DIR]`: the base planner (`CONTRACTS.md` sections 2 and 3).
 //!
 //! Without `--json` it prints a readable summary; with it, the JSON of section 3. `--svg FILE` draws the plan
 //! over the world; `--pddl DIR` writes `domain.pddl` and `problem.pddl`, the task problem as the PDDL planners
 //! are given it. When a task landmark (or the goal) cannot be reached the rest is planned, the landmark is
-//! listed in `unreachable`, `feasible` is false, and the exit code is 3. An external task planner that fails
+//! listed in `unreachable` when that is proven (exit 3), else in `unconnected` (exit 4); `feasible` is then
+//! false. `--time` is a deadline from the start of the command (loading included). An external task planner that fails
 //! is reported on stderr in one sentence and the native solver answers instead (`task_planner_note`).
 
 use std::fmt::Write as _;
@@ -14,9 +15,9 @@ use clap::Args;
 use tpp_geom::World;
 
 use super::common::load_world_arg;
-use super::planning::{print_stdout, write_output, PlanningArgs};
+use super::planning::{print_stdout, write_output, PlanningArgs, EXIT_UNCONNECTED};
 use super::{CliError, CliResult, EXIT_NO_PLAN, EXIT_OK};
-use crate::base::{plan, BasePlan};
+use crate::base::{plan_from, BasePlan};
 use crate::plan::{Action, ActionSequence, PlanJson};
 use crate::solver::TaskSolver;
 use crate::svg::plan::{draw_moves, MovePath};
@@ -43,10 +44,11 @@ pub struct PlanArgs {
 
 /// Runs `da-tpp plan`.
 pub fn run(args: &PlanArgs) -> CliResult {
+    let started = std::time::Instant::now();
     let world = load_world_arg(&args.world)?;
     let config = args.planning.config(&world)?;
     let solver = TaskSolver::new(args.planning.task_planner.into(), config.seed);
-    let out = plan(&world, &config, &solver).map_err(|e| CliError::failure(e.to_string()))?;
+    let out = plan_from(&world, &config, &solver, started).map_err(|e| CliError::failure(e.to_string()))?;
     if let Some(note) = &out.meta.task_planner_note {
         eprintln!("da-tpp: {note}; the native solver planned the tasks instead");
     }
@@ -65,6 +67,8 @@ pub fn run(args: &PlanArgs) -> CliResult {
     print_stdout(&text)?;
     Ok(if out.sequence.is_feasible() {
         EXIT_OK
+    } else if json.unreachable.is_empty() {
+        EXIT_UNCONNECTED
     } else {
         EXIT_NO_PLAN
     })
@@ -133,6 +137,9 @@ fn summary(world: &World, out: &BasePlan, json: &PlanJson) -> String {
     }
     if !json.unreachable.is_empty() {
         let _ = writeln!(s, "unreachable: {}", json.unreachable.join(", "));
+    }
+    if !json.unconnected.is_empty() {
+        let _ = writeln!(s, "not connected within the budget: {}", json.unconnected.join(", "));
     }
     s
 }

@@ -77,6 +77,7 @@ pub struct MultiTree {
     next_tree: usize,
     iterations: u64,
     iterations_to_connected: Option<u64>,
+    connected_pairs: usize,
 }
 
 impl MultiTree {
@@ -95,6 +96,7 @@ impl MultiTree {
             next_tree: 0,
             iterations: 0,
             iterations_to_connected: None,
+            connected_pairs: 0,
         };
         for &q in landmarks {
             planner.add_landmark(q, space)?;
@@ -174,6 +176,11 @@ impl MultiTree {
     /// The iteration count at which the landmark graph became connected, if it is.
     pub fn iterations_to_connected(&self) -> Option<u64> {
         self.iterations_to_connected
+    }
+
+    /// Number of pairs with a finite cost (a path found).
+    pub fn connected_pair_count(&self) -> usize {
+        self.connected_pairs
     }
 
     /// True when the pairs with a finite cost join every landmark into one graph (always for 0 or 1).
@@ -324,6 +331,7 @@ impl MultiTree {
                 pair.epochs = (lo.cost_epoch(), hi.cost_epoch());
             }
             if !was_connected && pair.best.is_finite() {
+                self.connected_pairs += 1;
                 self.components.union(i, j);
                 if self.components.connected() && self.iterations_to_connected.is_none() {
                     self.iterations_to_connected = Some(self.iterations);
@@ -431,7 +439,8 @@ impl MultiTree {
         let (keep, cap) = (self.config.link_keep_factor, self.config.links_per_pair);
         pair.recompute(|x| t_lo.cost(x), |x| t_hi.cost(x), keep, cap, true);
         pair.epochs = (t_lo.cost_epoch(), t_hi.cost_epoch());
-        if pair.best.is_finite() {
+        self.connected_pairs = self.pairs.iter().filter(|p| p.best.is_finite()).count();
+        if self.pairs[s].best.is_finite() {
             self.components.union(lo, hi);
             if self.components.connected() && self.iterations_to_connected.is_none() {
                 self.iterations_to_connected = Some(self.iterations);
@@ -479,6 +488,7 @@ impl MultiTree {
                 pair.recompute(|x| lo.cost(x), |x| hi.cost(x), keep, cap, false);
             }
         }
+        self.connected_pairs = self.pairs.iter().filter(|p| p.best.is_finite()).count();
         dropped
     }
 }

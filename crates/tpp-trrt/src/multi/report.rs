@@ -218,6 +218,7 @@ impl MultiTree {
             .filter(|p| p.best.is_finite())
             .map(|p| (p.lo, p.hi))
             .collect();
+        self.connected_pairs = joined.len();
         self.components = Components::from_pairs(self.trees.len(), joined.into_iter());
         if !self.components.connected() {
             self.iterations_to_connected = None;
