@@ -65,10 +65,13 @@ pub const SEAL_SHARE: Real = 0.1;
 pub const GROW_SHARE: Real = 0.55;
 
 /// Share of a wall-clock budget after which post-processing and task re-planning stop.
-pub const POST_SHARE: Real = 0.85;
+pub const POST_SHARE: Real = 0.75;
 
 /// Rounds of task planning and post-processing of the pairs its order uses.
 pub const POST_ROUNDS: usize = 4;
+
+/// Milliseconds the task planner always gets, even when post-processing used its share.
+pub const TASK_MIN_MS: u64 = 20;
 
 /// Seconds a wall-clock run grows once a required landmark is proven sealed (the plan cannot be feasible).
 pub const SEALED_GROWTH_S: Real = 0.05;
@@ -434,11 +437,13 @@ fn plan_tasks(
 ) -> Result<(PairPaths, TaskProblem, Solved), BaseError> {
     let n = layer.landmark_count();
     let mut pairs = layer.pair_estimates();
+    let task_until = until.map(|u| u.max(Instant::now() + Duration::from_millis(TASK_MIN_MS)));
     let mut round = 0;
     loop {
         let began = Instant::now();
         let problem = task_problem(world, &pairs, book, at)?;
-        let solved = solver.solve(&problem, None)?;
+        // The task planner may use the time up to the final share; later rounds only what is left.
+        let solved = solver.solve_by(&problem, None, task_until)?;
         let used = used_pairs(&solved.plan, n);
         round += 1;
         // Another round needs time for post-processing and one more solve like this one.

@@ -113,6 +113,21 @@ impl TaskSolver {
     /// # Errors
     /// The native solver's [`TaskError`] (it fails only when no finite route serves the reachable tasks).
     pub fn solve(&self, problem: &TaskProblem, warm: Option<&[Node]>) -> Result<Solved, TaskError> {
+        self.solve_by(problem, warm, None)
+    }
+
+    /// [`TaskSolver::solve`] with the native solver stopped at `deadline` when one is given (it then
+    /// answers with the best order found so far; without one it runs on its iteration budgets alone and
+    /// stays reproducible).
+    ///
+    /// # Errors
+    /// As [`TaskSolver::solve`].
+    pub fn solve_by(
+        &self,
+        problem: &TaskProblem,
+        warm: Option<&[Node]>,
+        deadline: Option<std::time::Instant>,
+    ) -> Result<Solved, TaskError> {
         let mut note = None;
         if let Some(external) = &self.external {
             match external.solve_warm(problem, &Budget::unlimited(), warm) {
@@ -127,7 +142,11 @@ impl TaskSolver {
             }
         }
         // The native solvers stop on their own iteration budgets, so no time limit keeps them reproducible.
-        let plan = self.native.solve_warm(problem, &Budget::unlimited(), warm)?;
+        let budget = match deadline {
+            Some(d) => Budget::with_time_limit(d.saturating_duration_since(std::time::Instant::now())),
+            None => Budget::unlimited(),
+        };
+        let plan = self.native.solve_warm(problem, &budget, warm)?;
         Ok(Solved {
             plan,
             planner: TaskPlannerKind::Native.name(),
