@@ -246,7 +246,7 @@ fn segment_hits_box(a: Point, b: Point, lo: Point, hi: Point) -> bool {
 }
 
 /// Splits a simple polygon into triangles by ear clipping; the result is counter-clockwise. Fast on
-/// large polygons: only reflex vertices near an ear are tested (see [`crate::ear_clip`]).
+/// large polygons: only reflex vertices near an ear are tested (a grid of them, walked as a ring).
 pub fn triangulate(points: &[Point]) -> Vec<[Point; 3]> {
     let mut poly: Vec<Point> = points.to_vec();
     if signed_area(&poly) < 0.0 {
