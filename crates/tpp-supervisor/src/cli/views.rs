@@ -8,7 +8,7 @@ use tpp_geom::World;
 
 use super::CliError;
 use crate::sim::SimOutcome;
-use crate::views::output::{check_output, write_atomic};
+use super::output::{check_outputs, write_atomic};
 use crate::views::{html::html_page, mcap::mcap_bytes, Replay};
 
 /// The views asked for, with paths already checked.
@@ -24,19 +24,8 @@ impl ViewArgs {
     /// # Errors
     /// Bad input (exit 2), one sentence naming the path, when a path cannot take the view.
     pub fn checked(html: Option<&Path>, mcap: Option<&Path>, world_file: &Path) -> Result<Self, CliError> {
-        for (path, what) in [(html, "HTML"), (mcap, "MCAP")] {
-            if let Some(path) = path {
-                check_output(path, world_file, what).map_err(CliError::bad_input)?;
-            }
-        }
-        if let (Some(a), Some(b)) = (html, mcap) {
-            if a == b {
-                return Err(CliError::bad_input(format!(
-                    "--html and --mcap name the same file {}",
-                    a.display()
-                )));
-            }
-        }
+        let outputs: Vec<&Path> = [html, mcap].into_iter().flatten().collect();
+        check_outputs(&[world_file], &outputs)?;
         Ok(Self {
             html: html.map(Path::to_path_buf),
             mcap: mcap.map(Path::to_path_buf),
@@ -65,6 +54,8 @@ impl ViewArgs {
 }
 
 fn write_view(path: &Path, bytes: &[u8], what: &str) -> Result<(), CliError> {
-    write_atomic(path, bytes)
-        .map_err(|e| CliError::failure(format!("cannot write the {what} to {}: {e}", path.display())))
+    write_atomic(path, bytes).map_err(|e| CliError {
+        message: format!("{what}: {}", e.message),
+        ..e
+    })
 }

@@ -8,7 +8,6 @@
 
 pub mod html;
 pub mod mcap;
-pub mod output;
 pub mod schemas;
 
 use tpp_geom::{ObstacleSet, Point, Real, Space, World};
