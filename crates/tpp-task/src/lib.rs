@@ -10,10 +10,11 @@
 //!   typed [`ProblemError`].
 //! - [`Closure`]: all-pairs shortest paths, so a move may pass other landmarks, and the expansion of a closed
 //!   move back into direct moves. Plans always list direct moves.
-//! - Solvers behind one [`TaskPlanner`] trait: [`Exact`] (Held-Karp, proven optimal, refuses rather than
-//!   allocating past a memory limit), [`Heuristic`] (construction plus chained Or-opt / 2-opt / Or-3opt, all
-//!   correct for asymmetric costs, deterministic for a seed), [`Auto`] (the default: exact when it fits,
-//!   heuristic beyond), and the external PDDL planners [`Lpg`] (the paper's LPG-td), [`Enhsp`] and [`MetricFf`].
+//! - Solvers behind one [`TaskPlanner`] trait: [`Exact`] (proven optimal: Held-Karp for few task landmarks,
+//!   branch and bound with the Held-Karp Lagrangian bound (symmetric) or the assignment bound (asymmetric)
+//!   beyond; see [`bnb`]), [`Heuristic`] (construction plus chained Or-opt / 2-opt / Or-3opt, all correct for
+//!   asymmetric costs, with neighbour lists and don't-look bits beyond 30 task landmarks, deterministic for a
+//!   seed), [`Auto`] (the default: exact up to 25 task landmarks while the budget lasts, heuristic beyond), and the external PDDL planners [`Lpg`] (the paper's LPG-td), [`Enhsp`] and [`MetricFf`].
 //!   Re-planning starts from a warm start ([`TaskPlanner::solve_warm`]).
 //! - [`pddl`]: the paper's encoding (typing, numeric fluents, `:metric minimize (total-cost)`), parsers for
 //!   the three planners' outputs, and the checked way back to a [`TaskPlan`].
@@ -59,9 +60,11 @@
 //! - Held and Karp, "A dynamic programming approach to sequencing problems", J. SIAM 10(1), 1962.
 //! - Or, "Traveling salesman-type combinatorial problems and their relation to the logistics of regional
 //!   blood banking", PhD thesis, Northwestern University, 1976.
+//! - Held and Karp, "The traveling-salesman problem and minimum spanning trees", Operations Research 18, 1970.
 //! - Martin, Otto and Felten, "Large-step Markov chains for the traveling salesman problem", Complex Systems
 //!   5(3), 1991.
 
+pub mod bnb;
 pub mod budget;
 pub mod closure;
 pub mod exact;

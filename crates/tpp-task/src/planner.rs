@@ -7,6 +7,7 @@
 
 use thiserror::Error;
 
+use crate::bnb::{branch_and_bound, MAX_INTERIOR};
 use crate::budget::Budget;
 use crate::exact::{held_karp, held_karp_memory_bytes, ExactConfig, ExactError, Route};
 use crate::external::ExternalError;
@@ -103,7 +104,8 @@ impl<T: TaskPlanner + ?Sized> TaskPlanner for &T {
     }
 }
 
-/// The proven optimal planner: Held-Karp over the task landmarks (see [`crate::exact`]).
+/// The proven optimal planner: Held-Karp over up to [`HELD_KARP_UP_TO`] task landmarks (see [`crate::exact`]),
+/// branch and bound beyond, from the heuristic's route (see [`crate::bnb`]; up to [`MAX_INTERIOR`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Exact {
     /// Its settings.
@@ -120,11 +122,32 @@ impl TaskPlanner for Exact {
         EXACT_NAME
     }
 
-    fn solve_warm(&self, problem: &TaskProblem, budget: &Budget, _: Option<&[Node]>) -> Result<TaskPlan, TaskError> {
+    fn solve_warm(&self, problem: &TaskProblem, budget: &Budget, warm: Option<&[Node]>) -> Result<TaskPlan, TaskError> {
         let prepared = PreparedProblem::new(problem);
-        let route = held_karp(&prepared.instance(), &self.config, budget)?;
+        let route = exact_route(&prepared, &self.config, &HeuristicConfig::default(), budget, warm)?;
         finish(&prepared, route, true, EXACT_NAME)
     }
+}
+
+/// Held-Karp solves up to this many task landmarks (its table is small and it beats the search there);
+/// branch and bound beyond.
+pub const HELD_KARP_UP_TO: usize = 14;
+
+/// The proven optimal route: Held-Karp when small, else branch and bound from the heuristic's route.
+fn exact_route(
+    prepared: &PreparedProblem<'_>,
+    exact: &ExactConfig,
+    heuristic: &HeuristicConfig,
+    budget: &Budget,
+    warm: Option<&[Node]>,
+) -> Result<Option<Route>, ExactError> {
+    let m = prepared.required().len();
+    let instance = prepared.instance();
+    if m <= HELD_KARP_UP_TO {
+        return held_karp(&instance, exact, budget);
+    }
+    let upper = heuristic_route(prepared, heuristic, budget, warm);
+    branch_and_bound(&instance, upper.as_ref(), budget)
 }
 
 /// The heuristic planner: construction plus chained Or-opt / 2-opt / Or-3opt local search (see
@@ -152,6 +175,18 @@ fn heuristic_plan(
     budget: &Budget,
     warm: Option<&[Node]>,
 ) -> Result<TaskPlan, TaskError> {
+    let route = heuristic_route(prepared, config, budget, warm);
+    // A route with no interior is optimal whatever solver found it.
+    let optimal = prepared.required().is_empty();
+    finish(prepared, route, optimal, HEURISTIC_NAME)
+}
+
+fn heuristic_route(
+    prepared: &PreparedProblem<'_>,
+    config: &HeuristicConfig,
+    budget: &Budget,
+    warm: Option<&[Node]>,
+) -> Option<Route> {
     let instance = prepared.instance();
     let warm_route: Option<Vec<u32>> = warm.map(|nodes| {
         nodes
@@ -161,10 +196,7 @@ fn heuristic_plan(
             .collect()
     });
     let mut rng = rng_from_seed(config.seed);
-    let route = solve_path(&instance, config, warm_route.as_deref(), &mut rng, budget);
-    // A route with no interior is optimal whatever solver found it.
-    let optimal = instance.interior() == 0;
-    finish(prepared, route, optimal, HEURISTIC_NAME)
+    solve_path(&instance, config, warm_route.as_deref(), &mut rng, budget)
 }
 
 fn finish(
@@ -182,18 +214,18 @@ fn finish(
 }
 
 /// Default of [`Auto::max_exact`].
-pub const DEFAULT_MAX_EXACT: usize = 18;
+pub const DEFAULT_MAX_EXACT: usize = 25;
 
-/// The default planner: [`Exact`] when the task landmarks are few enough (at most `max_exact`, and the table
-/// fits the memory limit), [`Heuristic`] beyond, or when the exact solver runs out of time.
+/// The default planner: [`Exact`] when the task landmarks are few enough (at most `max_exact`), [`Heuristic`]
+/// beyond, or when the exact solver runs out of time (then the heuristic's route, not proven).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Auto {
     /// Settings of the exact solver.
     pub exact: ExactConfig,
     /// Settings of the heuristic solver.
     pub heuristic: HeuristicConfig,
-    /// The most task landmarks to solve exactly. Default [`DEFAULT_MAX_EXACT`] (18: about 50 ms and 42 MB on the
-    /// 2-core reference machine; beyond, the heuristic is as good on the benchmarks and far faster).
+    /// The most task landmarks to try to solve exactly. Default [`DEFAULT_MAX_EXACT`] (25: Held-Karp up to
+    /// [`HELD_KARP_UP_TO`], branch and bound beyond; see `docs/PERFORMANCE.md` for the times).
     pub max_exact: usize,
 }
 
@@ -215,8 +247,9 @@ impl TaskPlanner for Auto {
     fn solve_warm(&self, problem: &TaskProblem, budget: &Budget, warm: Option<&[Node]>) -> Result<TaskPlan, TaskError> {
         let prepared = PreparedProblem::new(problem);
         let m = prepared.required().len();
-        if m <= self.max_exact && held_karp_memory_bytes(m) <= self.exact.memory_limit_bytes {
-            match held_karp(&prepared.instance(), &self.exact, budget) {
+        let fits = m <= MAX_INTERIOR || held_karp_memory_bytes(m) <= self.exact.memory_limit_bytes;
+        if m <= self.max_exact && fits {
+            match exact_route(&prepared, &self.exact, &self.heuristic, budget, warm) {
                 Ok(route) => return finish(&prepared, route, true, EXACT_NAME),
                 Err(ExactError::OutOfTime) => {
                     // Fall through: the heuristic always returns a route, checking the clock only between kicks.

@@ -122,7 +122,7 @@ pub(crate) struct Prefix {
 }
 
 impl Prefix {
-    fn build(&mut self, inst: &PathInstance, route: &[u32]) {
+    pub(crate) fn build(&mut self, inst: &PathInstance, route: &[u32]) {
         for v in [&mut self.fwd, &mut self.rev] {
             v.clear();
             v.push(0.0);
@@ -138,12 +138,12 @@ impl Prefix {
     }
 
     /// Cost of the route's edges from position `i` to position `j` (forwards).
-    fn forward(&self, i: usize, j: usize) -> f64 {
+    pub(crate) fn forward(&self, i: usize, j: usize) -> f64 {
         span(&self.fwd, &self.fwd_inf, i, j)
     }
 
     /// Cost of the same edges walked backwards.
-    fn backward(&self, i: usize, j: usize) -> f64 {
+    pub(crate) fn backward(&self, i: usize, j: usize) -> f64 {
         span(&self.rev, &self.rev_inf, i, j)
     }
 }

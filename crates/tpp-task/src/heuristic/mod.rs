@@ -14,6 +14,7 @@
 //! Complexity per local search pass: O(m^2) for Or-opt and 2-opt, O(m^3) for Or-3opt.
 
 pub(crate) mod construct;
+pub(crate) mod fast;
 pub(crate) mod local;
 
 use rand::Rng;
@@ -50,11 +51,17 @@ impl Default for HeuristicConfig {
 pub fn default_kicks(m: usize) -> u32 {
     match m {
         0..=3 => 0,
-        4..=30 => 300,
-        31..=60 => 150,
-        _ => 60,
+        4..=FULL_UP_TO => 300,
+        _ => u32::try_from(m.saturating_mul(40)).unwrap_or(u32::MAX),
     }
 }
+
+/// The most task landmarks searched with the full neighbourhoods of the `local` module; larger instances use
+/// the neighbour-list search of the `fast` module, whose kicks cost about O(m) instead of O(m^3).
+pub const FULL_UP_TO: usize = 30;
+
+/// Up to this many task landmarks the cheapest insertion (O(m^3)) competes with nearest neighbour.
+const INSERTION_UP_TO: usize = 200;
 
 /// A good route of `instance`; `None` when no finite route was found. `warm` is an optional previous order of
 /// interior indices (`1..=m`; unknown or repeated entries are ignored, missing ones inserted).
@@ -79,6 +86,9 @@ pub fn solve_path(
     budget: &Budget,
 ) -> Option<Route> {
     let m = instance.interior();
+    if m > FULL_UP_TO {
+        return solve_large(instance, config, warm, rng, budget);
+    }
     let mut scratch = local::Prefix::default();
     let mut starts = vec![
         construct::nearest_neighbour(instance),
@@ -115,10 +125,50 @@ pub fn solve_path(
             }
         }
     }
+    finite_route(instance, cost, &route)
+}
+
+fn finite_route(instance: &PathInstance, cost: f64, route: &[u32]) -> Option<Route> {
     cost.is_finite().then(|| Route {
         interior: route[1..route.len() - 1].to_vec(),
-        cost: instance.route_cost(&route),
+        cost: instance.route_cost(route),
     })
+}
+
+/// [`solve_path`] beyond [`FULL_UP_TO`] task landmarks: nearest neighbour (and cheapest insertion up to
+/// [`INSERTION_UP_TO`]), neighbour-list local search, then chained local kicks.
+fn solve_large(
+    instance: &PathInstance,
+    config: &HeuristicConfig,
+    warm: Option<&[u32]>,
+    rng: &mut ChaCha8Rng,
+    budget: &Budget,
+) -> Option<Route> {
+    let m = instance.interior();
+    let mut starts = Vec::new();
+    if let Some(w) = warm {
+        starts.push(construct::complete(instance, w));
+    }
+    starts.push(construct::nearest_neighbour(instance));
+    if m <= INSERTION_UP_TO && warm.is_none() {
+        starts.push(construct::cheapest_insertion(instance));
+    }
+    let mut best: Option<(f64, Vec<u32>)> = None;
+    for route in starts {
+        let mut search = fast::Search::new(instance, route);
+        let cost = search.optimise_all();
+        if best.as_ref().is_none_or(|(bc, _)| cost < *bc) {
+            best = Some((cost, search.route().to_vec()));
+        }
+        if warm.is_some() && cost.is_finite() {
+            break;
+        }
+    }
+    let (_, route) = best?;
+    let mut search = fast::Search::new(instance, route);
+    let kicks = config.kicks.unwrap_or_else(|| default_kicks(m));
+    let cost = search.chain(kicks, rng, budget);
+    finite_route(instance, cost, search.route())
 }
 
 /// A double-bridge kick on the interior: three random cut points `a < b < c` and `A B C D -> A C B D`.

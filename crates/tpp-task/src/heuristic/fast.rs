@@ -1,0 +1,352 @@
+//! Local search at scale: 2-opt, Or-opt and segment exchange (Or-3opt) restricted to neighbour lists, driven by
+//! a queue of nodes with don't-look bits, and chained with local double-bridge kicks.
+//!
+//! The full neighbourhoods of the `local` module cost O(m^2) (Or-opt, 2-opt) and O(m^3) (Or-3opt) per pass,
+//! which is what kept 1,000 task landmarks from answering. Here every move must create at least one edge from a
+//! node to one of its `K` nearest neighbours (Bentley 1992; Johnson and McGeoch 1997), so evaluating the moves
+//! around one node costs O(K) (O(K^2) for the segment exchange). Applying a move costs O(m) (the route is an
+//! array: positions and prefix sums are rebuilt), which is cheap next to the evaluations it saves.
+//!
+//! After a kick only the nodes at the kick's cut points are queued, so one kick costs about O(m) instead of a
+//! full local search. All moves use directed costs, so asymmetric instances are handled as in `local`.
+
+use rand::Rng;
+
+use super::local::{tolerance, Prefix};
+use super::ChaCha8Rng;
+use crate::budget::Budget;
+use crate::prepared::PathInstance;
+
+/// Neighbours per node.
+const K: usize = 10;
+/// Longest segment a kick moves.
+const KICK_SPAN: usize = 8;
+
+/// A route under neighbour-list local search.
+pub(crate) struct Search<'a> {
+    inst: &'a PathInstance,
+    /// `nb[v * K..][..K]`: the nodes nearest to `v` (by the cheaper direction), nearest first.
+    nb: Vec<u32>,
+    route: Vec<u32>,
+    pos: Vec<u32>,
+    pre: Prefix,
+    queued: Vec<bool>,
+    queue: std::collections::VecDeque<u32>,
+}
+
+impl<'a> Search<'a> {
+    /// A search starting from `route` (`[0, ..., n - 1]`).
+    pub(crate) fn new(inst: &'a PathInstance, route: Vec<u32>) -> Self {
+        let n = inst.len();
+        let mut s = Self {
+            inst,
+            nb: neighbour_lists(inst),
+            route,
+            pos: vec![0; n],
+            pre: Prefix::default(),
+            queued: vec![false; n],
+            queue: std::collections::VecDeque::with_capacity(n),
+        };
+        s.refresh();
+        s
+    }
+
+    /// The current route.
+    pub(crate) fn route(&self) -> &[u32] {
+        &self.route
+    }
+
+    fn refresh(&mut self) {
+        for (t, &v) in self.route.iter().enumerate() {
+            self.pos[v as usize] = t as u32;
+        }
+        self.pre.build(self.inst, &self.route);
+    }
+
+    #[inline]
+    fn d(&self, a: u32, b: u32) -> f64 {
+        self.inst.cost(a as usize, b as usize)
+    }
+
+    fn push(&mut self, v: u32) {
+        if !std::mem::replace(&mut self.queued[v as usize], true) {
+            self.queue.push_back(v);
+        }
+    }
+
+    /// Queues the nodes at positions `ts` and their route neighbours.
+    fn push_around(&mut self, ts: &[usize]) {
+        let len = self.route.len();
+        for &t in ts {
+            for u in t.saturating_sub(1)..(t + 2).min(len) {
+                self.push(self.route[u]);
+            }
+        }
+    }
+
+    /// Runs the moves until no queued node improves. Returns the route's cost.
+    pub(crate) fn optimise_all(&mut self) -> f64 {
+        for t in 0..self.route.len() {
+            self.push(self.route[t]);
+        }
+        self.drain()
+    }
+
+    fn drain(&mut self) -> f64 {
+        let eps = tolerance(self.inst.route_cost(&self.route));
+        while let Some(v) = self.queue.pop_front() {
+            self.queued[v as usize] = false;
+            let changed = self
+                .two_opt(v, eps)
+                .or_else(|| self.or_opt(v, eps))
+                .or_else(|| self.exchange(v, eps));
+            if let Some(ts) = changed {
+                self.refresh();
+                self.push_around(&ts);
+                self.push(v);
+            }
+        }
+        self.inst.route_cost(&self.route)
+    }
+
+    /// The change in cost of reversing `route[x..=y]` (`1 <= x < y <= len - 2`): `(old, new)`.
+    fn reversal(&self, x: usize, y: usize) -> (f64, f64) {
+        let r = &self.route;
+        let old = self.d(r[x - 1], r[x]) + self.pre.forward(x, y) + self.d(r[y], r[y + 1]);
+        let new = self.d(r[x - 1], r[y]) + self.pre.backward(x, y) + self.d(r[x], r[y + 1]);
+        (old, new)
+    }
+
+    /// 2-opt: a reversal that creates an edge between `v` and one of its neighbours.
+    fn two_opt(&mut self, v: u32, eps: f64) -> Option<Vec<usize>> {
+        let len = self.route.len();
+        let i = self.pos[v as usize] as usize;
+        for &c in &self.nb[v as usize * K..][..K] {
+            let j = self.pos[c as usize] as usize;
+            let spans = if j > i {
+                [(i + 1, j), (i, j - 1)]
+            } else {
+                [(j + 1, i), (j, i - 1)]
+            };
+            for (x, y) in spans {
+                if x < 1 || y + 2 > len || x >= y {
+                    continue;
+                }
+                let (old, new) = self.reversal(x, y);
+                if new < old - eps {
+                    self.route[x..=y].reverse();
+                    return Some(vec![x, y]);
+                }
+            }
+        }
+        None
+    }
+
+    /// Or-opt: moves a segment of 1 to 3 nodes that starts or ends at `v` next to a neighbour of its ends,
+    /// forwards or reversed.
+    fn or_opt(&mut self, v: u32, eps: f64) -> Option<Vec<usize>> {
+        let len = self.route.len();
+        let at = self.pos[v as usize] as usize;
+        for seg in 1..=3usize {
+            for i in [at, (at + 1).saturating_sub(seg)] {
+                if i < 1 || i + seg + 1 > len {
+                    continue;
+                }
+                if let Some(ts) = self.or_opt_segment(i, seg, eps) {
+                    return Some(ts);
+                }
+            }
+        }
+        None
+    }
+
+    fn or_opt_segment(&mut self, i: usize, seg: usize, eps: f64) -> Option<Vec<usize>> {
+        let r = &self.route;
+        let (p, f, l, q) = (r[i - 1], r[i], r[i + seg - 1], r[i + seg]);
+        let inner_fwd = self.pre.forward(i, i + seg - 1);
+        let inner_rev = self.pre.backward(i, i + seg - 1);
+        let removed = self.d(p, f) + self.d(l, q);
+        let bridged = self.d(p, q);
+        let len = r.len();
+        for &end in &[f, l] {
+            for &c in &self.nb[end as usize * K..][..K] {
+                let pc = self.pos[c as usize] as usize;
+                for j in [pc, pc.wrapping_sub(1)] {
+                    // Insert between route[j] and route[j + 1], an edge outside the segment and its two cuts.
+                    if j >= len - 1 || (j + 1 >= i && j < i + seg) {
+                        continue;
+                    }
+                    let (a, b) = (r[j], r[j + 1]);
+                    let old = removed + self.d(a, b) + inner_fwd;
+                    let fwd = bridged + self.d(a, f) + self.d(l, b) + inner_fwd;
+                    let rev = bridged + self.d(a, l) + self.d(f, b) + inner_rev;
+                    let reversed = if fwd < old - eps {
+                        false
+                    } else if seg > 1 && rev < old - eps {
+                        true
+                    } else {
+                        continue;
+                    };
+                    let mut moved: Vec<u32> = self.route.drain(i..i + seg).collect();
+                    if reversed {
+                        moved.reverse();
+                    }
+                    let to = if j < i { j + 1 } else { j + 1 - seg };
+                    self.route.splice(to..to, moved);
+                    return Some(vec![i - 1, i, to, to + seg - 1]);
+                }
+            }
+        }
+        None
+    }
+
+    /// Segment exchange `p A B q -> p B A q` with `p = v`, where `p -> first(B)` and `last(B) -> first(A)` are
+    /// both neighbour edges.
+    fn exchange(&mut self, v: u32, eps: f64) -> Option<Vec<usize>> {
+        let r = &self.route;
+        let len = r.len();
+        let i = self.pos[v as usize] as usize + 1;
+        if i + 2 > len - 1 {
+            return None;
+        }
+        let a_first = r[i];
+        let cut_p = self.d(v, a_first);
+        for &b_first in &self.nb[v as usize * K..][..K] {
+            let j1 = self.pos[b_first as usize] as usize;
+            if j1 <= i || j1 >= len - 1 {
+                continue;
+            }
+            let a_last = r[j1 - 1];
+            let cut = cut_p + self.d(a_last, b_first);
+            let join = self.d(v, b_first);
+            for &b_last in &self.nb[a_first as usize * K..][..K] {
+                let k = self.pos[b_last as usize] as usize;
+                if k < j1 || k >= len - 1 {
+                    continue;
+                }
+                let q = r[k + 1];
+                let old = cut + self.d(b_last, q);
+                let new = join + self.d(b_last, a_first) + self.d(a_last, q);
+                if new < old - eps {
+                    self.route[i..=k].rotate_left(j1 - i);
+                    return Some(vec![i - 1, i, k - (j1 - i), k]);
+                }
+            }
+        }
+        None
+    }
+
+    /// Chained local search: `kicks` local double-bridge kicks (two adjacent segments of at most
+    /// [`KICK_SPAN`] nodes swapped), each followed by local search around its cut points; a result no worse is
+    /// kept. Returns the best cost.
+    pub(crate) fn chain(&mut self, kicks: u32, rng: &mut ChaCha8Rng, budget: &Budget) -> f64 {
+        let mut cost = self.optimise_all();
+        let len = self.route.len();
+        if len < 5 || !cost.is_finite() {
+            return cost;
+        }
+        let mut best = self.route.clone();
+        for kick in 0..kicks {
+            if kick % 16 == 0 && budget.is_exhausted() {
+                break;
+            }
+            // 1 <= a < b < c <= len - 1: the start and the end stay put.
+            let a = rng.random_range(1..len - 2);
+            let b = a + rng.random_range(1..=KICK_SPAN.min(len - 2 - a));
+            let c = b + rng.random_range(1..=KICK_SPAN.min(len - 1 - b));
+            self.route[a..c].rotate_left(b - a);
+            self.refresh();
+            self.push_around(&[a, b - 1, b, c - 1]);
+            let new = self.drain();
+            if new <= cost {
+                cost = new;
+                best.clone_from(&self.route);
+            } else {
+                self.route.clone_from(&best);
+                self.refresh();
+            }
+        }
+        cost
+    }
+}
+
+/// The `K` nearest nodes of every node (by the cheaper of the two directions, ties by index), padded with the
+/// nearest when there are fewer than `K` others.
+fn neighbour_lists(inst: &PathInstance) -> Vec<u32> {
+    let n = inst.len();
+    let mut nb = Vec::with_capacity(n * K);
+    let mut cand: Vec<(f64, u32)> = Vec::with_capacity(n);
+    for v in 0..n {
+        cand.clear();
+        cand.extend(
+            (0..n)
+                .filter(|&u| u != v)
+                .map(|u| (inst.cost(v, u).min(inst.cost(u, v)), u as u32)),
+        );
+        let by = |x: &(f64, u32), y: &(f64, u32)| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1));
+        if cand.len() > K {
+            cand.select_nth_unstable_by(K - 1, by);
+            cand.truncate(K);
+        }
+        cand.sort_unstable_by(by);
+        for t in 0..K {
+            nb.push(cand.get(t).or(cand.first()).map_or(v as u32, |c| c.1));
+        }
+    }
+    nb
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::heuristic::rng_from_seed;
+
+    fn euclid(m: usize, seed: u64, skew: f64) -> PathInstance {
+        let mut rng = rng_from_seed(seed);
+        let pts: Vec<(f64, f64)> = (0..m + 2)
+            .map(|_| (rng.random::<f64>() * 100.0, rng.random::<f64>() * 100.0))
+            .collect();
+        PathInstance::new(m, |i, j| {
+            let d = (pts[i].0 - pts[j].0).hypot(pts[i].1 - pts[j].1);
+            if i < j {
+                d * (1.0 + skew)
+            } else {
+                d
+            }
+        })
+    }
+
+    fn is_route(r: &[u32], n: usize) -> bool {
+        let mut s = r.to_vec();
+        s.sort_unstable();
+        r[0] == 0 && r[n - 1] == n as u32 - 1 && s == (0..n as u32).collect::<Vec<_>>()
+    }
+
+    #[test]
+    fn improves_and_keeps_a_permutation() {
+        for skew in [0.0, 0.3] {
+            let inst = euclid(120, 4, skew);
+            let start: Vec<u32> = (0..122).collect();
+            let before = inst.route_cost(&start);
+            let mut s = Search::new(&inst, start);
+            let after = s.optimise_all();
+            assert!(is_route(s.route(), 122));
+            assert!(after < before * 0.5, "{after} vs {before}");
+            assert!((inst.route_cost(s.route()) - after).abs() < 1e-9);
+            let chained = s.chain(500, &mut rng_from_seed(1), &Budget::unlimited());
+            assert!(chained <= after);
+            assert!(is_route(s.route(), 122));
+            assert!((inst.route_cost(s.route()) - chained).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn tiny_routes() {
+        for m in 0..4 {
+            let inst = euclid(m, 1, 0.1);
+            let mut s = Search::new(&inst, (0..m as u32 + 2).collect());
+            s.chain(20, &mut rng_from_seed(2), &Budget::unlimited());
+            assert!(is_route(s.route(), m + 2));
+        }
+    }
+}
