@@ -89,9 +89,49 @@ fn bad_input_exits_2_naming_the_file_and_field() {
             "tasks[\"q\"]",
         ),
         (
-            "nan.json",
+            "string.json",
             r#"{"landmarks": ["a", "b"], "costs": [[0, "x"], [1, 0]], "start": "a"}"#,
             "costs[0][1]",
+        ),
+        (
+            "nan.json",
+            r#"{"landmarks": ["a", "b", "c"], "costs": [[0, 1, 1], [1, 0, 1], [1, NaN, 0]], "start": "a"}"#,
+            "costs[2][1]",
+        ),
+        (
+            "infinity.json",
+            r#"{"landmarks": ["a", "b"], "costs": [[0, Infinity], [1, 0]], "start": "a"}"#,
+            "costs[0][1]",
+        ),
+        (
+            "negative.json",
+            r#"{"landmarks": ["a", "b"], "costs": [[0, 1], [-0.5, 0]], "start": "a"}"#,
+            "costs[1][0]",
+        ),
+        (
+            "long_row.json",
+            r#"{"landmarks": ["a", "b"], "costs": [[0, 1, 2], [1, 0]], "start": "a"}"#,
+            "costs[0]",
+        ),
+        (
+            "not_square.json",
+            r#"{"landmarks": ["a", "b", "c"], "costs": [[0, 1, 1], [1, 0, 1]], "start": "a"}"#,
+            "\"costs\" has 2 rows",
+        ),
+        (
+            "duplicate.json",
+            r#"{"landmarks": ["a", "b", "a"], "costs": [[0, 1, 1], [1, 0, 1], [1, 1, 0]], "start": "a"}"#,
+            "landmarks[2]",
+        ),
+        (
+            "start.json",
+            r#"{"landmarks": ["a", "b"], "costs": [[0, 1], [1, 0]], "start": "nowhere"}"#,
+            "start names landmark \"nowhere\"",
+        ),
+        (
+            "goal.json",
+            r#"{"landmarks": ["a", "b"], "costs": [[0, 1], [1, 0]], "start": "a", "goal": "nowhere"}"#,
+            "goal names landmark \"nowhere\"",
         ),
     ];
     for (name, text, want) in cases {
@@ -106,8 +146,76 @@ fn bad_input_exits_2_naming_the_file_and_field() {
     let missing = task(&dir.path().join("absent.json"), &[]);
     assert_eq!(missing.status.code(), Some(2));
     let file = write(dir.path(), "ok.json", CONTRACT_EXAMPLE);
-    assert_eq!(task(&file, &["--time", "-1"]).status.code(), Some(2));
+    for bad in ["0", "-1", "nan", "inf"] {
+        let out = task(&file, &["--time", bad]);
+        assert_eq!(out.status.code(), Some(2), "--time {bad}");
+        let err = stderr(&out);
+        assert!(err.contains("--time"), "--time {bad}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "--time {bad}: one sentence: {err}");
+    }
     assert_eq!(task(&file, &["--solver", "magic"]).status.code(), Some(2));
+}
+
+#[test]
+fn asymmetric_costs_are_valid() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = r#"{"landmarks": ["a", "b", "c"], "costs": [[0, 1, 9], [9, 0, 1], [1, 9, 0]],
+        "start": "a", "goal": "a", "tasks": {"b": ["x"], "c": ["y"]}}"#;
+    let file = write(dir.path(), "asym.json", text);
+    let out = task(&file, &[]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let v = json(&out);
+    assert_eq!(v["order"], serde_json::json!(["a", "b", "c", "a"]));
+    assert_eq!(v["cost"], 3.0);
+    assert_eq!(v["optimal"], true);
+}
+
+/// 1,000 landmarks uniform in a 1 km square, Euclidean costs, a task at each: an answer at the default
+/// deadline (1 s), where the old heuristic did not answer within 60 s. The bound allows for a debug build on a
+/// loaded machine, since timing assertions must not be flaky; `cargo xtask task-bench` measures the figure.
+#[test]
+fn a_thousand_landmarks_answer_within_the_deadline() {
+    let n = 1000;
+    let mut seed = 5u64;
+    let mut next = || {
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64 * 1000.0
+    };
+    let pts: Vec<(f64, f64)> = (0..n).map(|_| (next(), next())).collect();
+    let names: Vec<String> = (0..n).map(|i| format!("L{i}")).collect();
+    let costs: Vec<Vec<f64>> = pts
+        .iter()
+        .map(|a| {
+            pts.iter()
+                .map(|b| ((a.0 - b.0).hypot(a.1 - b.1) * 1000.0).round() / 1000.0)
+                .collect()
+        })
+        .collect();
+    let tasks: serde_json::Map<String, Value> = names[1..]
+        .iter()
+        .map(|l| (l.clone(), serde_json::json!(["visit"])))
+        .collect();
+    let problem = serde_json::json!({"landmarks": names, "costs": costs, "start": "L0", "goal": "L0", "tasks": tasks});
+    let dir = tempfile::tempdir().unwrap();
+    let file = write(dir.path(), "big.json", &problem.to_string());
+    let started = std::time::Instant::now();
+    let out = task(&file, &[]);
+    let wall = started.elapsed().as_secs_f64();
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let v = json(&out);
+    assert_eq!(v["optimal"], false);
+    assert!(wall < 30.0, "took {wall} s with --time 1");
+    // The cost is the sum along the order.
+    let index = |name: &Value| name.as_str().unwrap()[1..].parse::<usize>().unwrap();
+    let order: Vec<usize> = v["order"].as_array().unwrap().iter().map(index).collect();
+    // Rounded costs may break the triangle inequality, so a leg may pass another landmark.
+    let mut seen = order.clone();
+    seen.sort_unstable();
+    seen.dedup();
+    assert_eq!(seen.len(), n);
+    assert_eq!((order[0], order[order.len() - 1]), (0, 0));
+    let sum: f64 = order.windows(2).map(|w| costs[w[0]][w[1]]).sum();
+    assert!((sum - v["cost"].as_f64().unwrap()).abs() < 1e-6 * sum);
 }
 
 #[test]

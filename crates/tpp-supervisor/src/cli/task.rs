@@ -48,22 +48,24 @@ pub struct TaskArgs {
     /// The task planner.
     #[arg(long, value_enum, default_value_t = SolverChoice::Auto)]
     pub solver: SolverChoice,
-    /// Time limit for the solver, in seconds.
-    #[arg(long, value_name = "SECS")]
-    pub time: Option<f64>,
+    /// Deadline in seconds from the start of the command (reading the file, the closure and the solver all
+    /// count); a positive finite number. The exact solver proves what it can within it, the heuristic stops.
+    #[arg(long, value_name = "SECS", default_value_t = DEFAULT_TIME_S, allow_hyphen_values = true)]
+    pub time: f64,
     /// Seed of the heuristic solver.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
 }
 
+/// Default of `--time`, in seconds (CONTRACTS.md section 2).
+pub const DEFAULT_TIME_S: f64 = 1.0;
+
 /// Runs `da-tpp task`.
 pub fn run(args: TaskArgs) -> CliResult {
     let file = args.problem.display().to_string();
-    let budget = match args.time {
-        None => Budget::unlimited(),
-        Some(t) => Budget::from_secs_f64(t)
-            .ok_or_else(|| CliError::bad_input(format!("--time must be a positive number of seconds, got {t}")))?,
-    };
+    let t = args.time;
+    let budget = Budget::from_secs_f64(t)
+        .ok_or_else(|| CliError::bad_input(format!("--time must be a positive finite number of seconds, got {t}")))?;
     let text = std::fs::read_to_string(&args.problem)
         .map_err(|e| CliError::bad_input(format!("{file}: cannot read the problem file: {e}")))?;
     let problem = parse_problem(&text).map_err(|e| CliError::bad_input(format!("{file}: {e}")))?;
@@ -142,9 +144,14 @@ impl<'a> TaskOutput<'a> {
     }
 }
 
+/// A JSON stand-in for the non-standard literals `NaN`, `Infinity` and `-Infinity`, so that a cost written that
+/// way is refused naming its field instead of as invalid JSON.
+const NON_FINITE: &str = "\u{1}non-finite:";
+
 /// Reads a problem; the error is one sentence naming the field.
 pub fn parse_problem(text: &str) -> Result<TaskProblem, String> {
-    let value: Value = serde_json::from_str(text).map_err(|e| {
+    let text = quote_non_finite(text);
+    let value: Value = serde_json::from_str(&text).map_err(|e| {
         format!(
             "invalid JSON at line {} column {}: {}",
             e.line(),
@@ -157,30 +164,8 @@ pub fn parse_problem(text: &str) -> Result<TaskProblem, String> {
     if let Some(k) = obj.keys().find(|k| !KEYS.contains(&k.as_str())) {
         return Err(format!("unknown field \"{k}\"; the fields are {}", KEYS.join(", ")));
     }
-    let landmarks: Vec<String> = array(obj.get("landmarks"), "landmarks")?
-        .iter()
-        .enumerate()
-        .map(|(i, v)| string(v, &format!("landmarks[{i}]")).map(str::to_string))
-        .collect::<Result<_, _>>()?;
-    let rows = array(obj.get("costs"), "costs")?
-        .iter()
-        .enumerate()
-        .map(|(i, row)| {
-            let row = row
-                .as_array()
-                .ok_or_else(|| format!("field \"costs[{i}]\" must be an array of numbers or null"))?;
-            row.iter()
-                .enumerate()
-                .map(|(j, c)| match c {
-                    Value::Null => Ok(f64::INFINITY),
-                    Value::Number(n) => n
-                        .as_f64()
-                        .ok_or_else(|| format!("field \"costs[{i}][{j}]\" is not a number")),
-                    _ => Err(format!("field \"costs[{i}][{j}]\" must be a number or null, found {c}")),
-                })
-                .collect::<Result<Vec<f64>, String>>()
-        })
-        .collect::<Result<Vec<_>, _>>()?;
+    let landmarks = parse_landmarks(obj.get("landmarks"))?;
+    let rows = parse_costs(obj.get("costs"), landmarks.len())?;
     let costs = CostMatrix::from_rows(rows).map_err(|e| e.to_string())?;
     let start = string(obj.get("start").ok_or("missing field \"start\"")?, "start")?;
     let mut problem = TaskProblem::new(landmarks, costs, start).map_err(|e| e.to_string())?;
@@ -205,6 +190,104 @@ pub fn parse_problem(text: &str) -> Result<TaskProblem, String> {
         problem.set_progress(progress).map_err(|e| e.to_string())?;
     }
     Ok(problem)
+}
+
+/// `landmarks`: distinct strings.
+fn parse_landmarks(value: Option<&Value>) -> Result<Vec<String>, String> {
+    let mut seen = std::collections::BTreeMap::new();
+    let mut names = Vec::new();
+    for (i, v) in array(value, "landmarks")?.iter().enumerate() {
+        let name = string(v, &format!("landmarks[{i}]"))?;
+        if let Some(first) = seen.insert(name, i) {
+            return Err(format!(
+                "field \"landmarks[{i}]\" repeats the name \"{name}\" of landmarks[{first}]; names must be unique"
+            ));
+        }
+        names.push(name.to_string());
+    }
+    Ok(names)
+}
+
+/// `costs`: one row per landmark, each with one number >= 0 or null per landmark.
+fn parse_costs(value: Option<&Value>, landmarks: usize) -> Result<Vec<Vec<f64>>, String> {
+    let rows = array(value, "costs")?;
+    if rows.len() != landmarks {
+        return Err(format!(
+            "field \"costs\" has {} rows, expected {landmarks} (one per landmark)",
+            rows.len()
+        ));
+    }
+    rows.iter()
+        .enumerate()
+        .map(|(i, row)| {
+            let row = row
+                .as_array()
+                .ok_or_else(|| format!("field \"costs[{i}]\" must be an array of numbers or null"))?;
+            if row.len() != landmarks {
+                return Err(format!(
+                    "field \"costs[{i}]\" has {} entries, expected {landmarks} (one per landmark)",
+                    row.len()
+                ));
+            }
+            row.iter().enumerate().map(|(j, c)| cost_entry(c, i, j)).collect()
+        })
+        .collect()
+}
+
+fn cost_entry(c: &Value, i: usize, j: usize) -> Result<f64, String> {
+    match c {
+        Value::Null => Ok(f64::INFINITY),
+        Value::Number(n) => match n.as_f64() {
+            Some(x) if x < 0.0 => Err(format!(
+                "field \"costs[{i}][{j}]\" is {x}; a cost is a number >= 0, or null for no direct move"
+            )),
+            Some(x) => Ok(x),
+            None => Err(format!("field \"costs[{i}][{j}]\" is not a number")),
+        },
+        Value::String(s) if s.starts_with(NON_FINITE) => Err(format!(
+            "field \"costs[{i}][{j}]\" is {}; a cost is a number >= 0, or null for no direct move",
+            &s[NON_FINITE.len()..]
+        )),
+        _ => Err(format!("field \"costs[{i}][{j}]\" must be a number or null, found {c}")),
+    }
+}
+
+/// Replaces the bare literals `NaN`, `Infinity` and `-Infinity` outside strings by [`NON_FINITE`] strings.
+fn quote_non_finite(text: &str) -> std::borrow::Cow<'_, str> {
+    const WORDS: [&str; 3] = ["-Infinity", "Infinity", "NaN"];
+    if !WORDS.iter().any(|w| text.contains(w)) {
+        return std::borrow::Cow::Borrowed(text);
+    }
+    let mut out = String::with_capacity(text.len() + 16);
+    let (mut in_string, mut escaped) = (false, false);
+    let mut rest = text;
+    while let Some(ch) = rest.chars().next() {
+        if !in_string {
+            if let Some(w) = WORDS.iter().find(|w| rest.starts_with(**w)) {
+                // The JSON escape of NON_FINITE's first character.
+                out.push_str("\"\\u0001");
+                out.push_str(&NON_FINITE[1..]);
+                out.push_str(w);
+                out.push('"');
+                rest = &rest[w.len()..];
+                continue;
+            }
+        }
+        if in_string {
+            if escaped {
+                escaped = false;
+            } else if ch == '\\' {
+                escaped = true;
+            } else if ch == '"' {
+                in_string = false;
+            }
+        } else if ch == '"' {
+            in_string = true;
+        }
+        out.push(ch);
+        rest = &rest[ch.len_utf8()..];
+    }
+    std::borrow::Cow::Owned(out)
 }
 
 fn parse_progress(problem: &TaskProblem, value: &Value) -> Result<Progress, String> {
@@ -330,7 +413,7 @@ mod tests {
             ),
             (
                 r#"{"landmarks": ["a", "b"], "costs": [[0, 1], [1]], "start": "a"}"#,
-                "costs[1] has 1 entries",
+                "\"costs[1]\" has 1 entries",
             ),
             (r#"{"landmarks": ["a"], "costs": [["x"]], "start": "a"}"#, "costs[0][0]"),
             (
@@ -343,9 +426,21 @@ mod tests {
             ),
             (
                 r#"{"landmarks": ["a", "b"], "costs": [[0, -1], [1, 0]], "start": "a"}"#,
-                "costs[0][1] is -1",
+                "\"costs[0][1]\" is -1",
             ),
             (r#"{"landmarks": ["a"], "costs": [[0]]}"#, "missing field \"start\""),
+            (
+                r#"{"landmarks": ["a", "b"], "costs": [[0, NaN], [1, 0]], "start": "a"}"#,
+                "\"costs[0][1]\" is NaN",
+            ),
+            (
+                r#"{"landmarks": ["a", "a"], "costs": [[0, 1], [1, 0]], "start": "a"}"#,
+                "\"landmarks[1]\" repeats",
+            ),
+            (
+                r#"{"landmarks": ["a", "b"], "costs": [[0, 1]], "start": "a"}"#,
+                "\"costs\" has 1 rows",
+            ),
             (
                 r#"{"landmarks": ["a"], "costs": [[0]], "start": "a", "tasks": {"a": [{"name": "t", "cost": -2}]}}"#,
                 "has cost -2",
@@ -359,6 +454,9 @@ mod tests {
             let err = parse_problem(text).unwrap_err();
             assert!(err.contains(want), "{text}: {err}");
         }
+        // NaN inside a string is a string, not a cost literal.
+        let quoted = r#"{"landmarks": ["NaN", "b"], "costs": [[0, 1], [1, 0]], "start": "NaN"}"#;
+        assert_eq!(parse_problem(quoted).unwrap().name(tpp_task::Node(0)), "NaN");
         let err = parse_problem("{\"landmarks\": [").unwrap_err();
         assert!(err.starts_with("invalid JSON at line 1"), "{err}");
     }

@@ -84,17 +84,24 @@ impl<'a> Search<'a> {
         }
     }
 
-    /// Runs the moves until no queued node improves. Returns the route's cost.
-    pub(crate) fn optimise_all(&mut self) -> f64 {
+    /// Runs the moves until no queued node improves, or the budget runs out. Returns the route's cost.
+    pub(crate) fn optimise_all(&mut self, budget: &Budget) -> f64 {
         for t in 0..self.route.len() {
             self.push(self.route[t]);
         }
-        self.drain()
+        self.drain(budget)
     }
 
-    fn drain(&mut self) -> f64 {
+    fn drain(&mut self, budget: &Budget) -> f64 {
         let eps = tolerance(self.inst.route_cost(&self.route));
+        let mut pops = 0u32;
         while let Some(v) = self.queue.pop_front() {
+            pops = pops.wrapping_add(1);
+            if pops % 256 == 0 && budget.is_exhausted() {
+                self.queue.iter().for_each(|&u| self.queued[u as usize] = false);
+                self.queue.clear();
+                break;
+            }
             self.queued[v as usize] = false;
             let changed = self
                 .two_opt(v, eps)
@@ -240,7 +247,7 @@ impl<'a> Search<'a> {
     /// [`KICK_SPAN`] nodes swapped), each followed by local search around its cut points; a result no worse is
     /// kept. Returns the best cost.
     pub(crate) fn chain(&mut self, kicks: u32, rng: &mut ChaCha8Rng, budget: &Budget) -> f64 {
-        let mut cost = self.optimise_all();
+        let mut cost = self.optimise_all(budget);
         let len = self.route.len();
         if len < 5 || !cost.is_finite() {
             return cost;
@@ -257,7 +264,7 @@ impl<'a> Search<'a> {
             self.route[a..c].rotate_left(b - a);
             self.refresh();
             self.push_around(&[a, b - 1, b, c - 1]);
-            let new = self.drain();
+            let new = self.drain(budget);
             if new <= cost {
                 cost = new;
                 best.clone_from(&self.route);
@@ -329,7 +336,7 @@ mod tests {
             let start: Vec<u32> = (0..122).collect();
             let before = inst.route_cost(&start);
             let mut s = Search::new(&inst, start);
-            let after = s.optimise_all();
+            let after = s.optimise_all(&Budget::unlimited());
             assert!(is_route(s.route(), 122));
             assert!(after < before * 0.5, "{after} vs {before}");
             assert!((inst.route_cost(s.route()) - after).abs() < 1e-9);

@@ -156,7 +156,7 @@ fn solve_large(
     let mut best: Option<(f64, Vec<u32>)> = None;
     for route in starts {
         let mut search = fast::Search::new(instance, route);
-        let cost = search.optimise_all();
+        let cost = search.optimise_all(budget);
         if best.as_ref().is_none_or(|(bc, _)| cost < *bc) {
             best = Some((cost, search.route().to_vec()));
         }
