@@ -8,6 +8,10 @@
 //! optimum where it was computed, else the best cost any solver found. Trials run one after another so the
 //! times do not disturb each other. The report (Markdown, on stdout) gives per size and solver the median
 //! time, the mean and worst cost ratio to the reference, and failures; `--json FILE` keeps every trial.
+//!
+//! `--versus-lkh` runs the other table instead: the native planner against LKH-3 through the Python package
+//! `elkai` on symmetric, skewed and uniform random problems of 10 to 1,000 task landmarks (see the `lkh`
+//! module).
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -16,6 +20,8 @@ use std::time::{Duration, Instant};
 use anyhow::Context as _;
 use clap::Args;
 use serde::Serialize;
+mod lkh;
+
 use tpp_task::generate::{random_problem, GeneratorConfig};
 use tpp_task::heuristic::rng_from_seed;
 use tpp_task::{
@@ -51,6 +57,18 @@ pub struct TaskBenchArgs {
     /// Write every trial as JSON to this file.
     #[arg(long)]
     pub json: Option<PathBuf>,
+    /// Instead: the native planner against LKH-3 (Python package `elkai`; skipped with a message when absent).
+    #[arg(long)]
+    pub versus_lkh: bool,
+    /// Sizes (task landmarks) of `--versus-lkh`.
+    #[arg(long, value_delimiter = ',', default_value = "10,15,20,25,50,100,200,1000")]
+    pub lkh_sizes: Vec<usize>,
+    /// Problems per size and kind of `--versus-lkh`.
+    #[arg(long, default_value_t = 3)]
+    pub lkh_seeds: u64,
+    /// The native planner's deadline in `--versus-lkh`, in seconds.
+    #[arg(long, default_value_t = 1.0)]
+    pub native_time: f64,
 }
 
 /// One solver on one problem.
@@ -67,6 +85,16 @@ struct Trial {
 
 /// Runs the benchmark and prints the report.
 pub fn run(args: &TaskBenchArgs) -> anyhow::Result<()> {
+    if args.versus_lkh {
+        let time = Duration::try_from_secs_f64(args.native_time).context("--native-time must be a positive number")?;
+        let rows = lkh::run(&args.lkh_sizes, args.lkh_seeds, time)?;
+        if let Some(path) = &args.json {
+            std::fs::write(path, serde_json::to_string_pretty(&rows)?)
+                .with_context(|| format!("{}", path.display()))?;
+        }
+        print!("{}", lkh::report(&rows));
+        return Ok(());
+    }
     let limit = Duration::try_from_secs_f64(args.external_time).context("--external-time must be a positive number")?;
     let mut trials = Vec::new();
     let small: Vec<(usize, bool)> = args.sizes.iter().map(|&s| (s, true)).collect();

@@ -44,77 +44,12 @@ pub(crate) fn select(closure: &Closure, origin: Node, goal: Option<Node>, candid
             unreachable.push(c);
         }
     }
-
-    // Mutual-reachability classes of the origin, the usable candidates and the goal. Class 0 holds the origin.
-    let mut members: Vec<Node> = vec![origin];
-    members.extend(&usable);
-    members.extend(goal);
-    let mutual = |a: Node, b: Node| closure.reaches(a, b) && closure.reaches(b, a);
-    let mut class_of = vec![usize::MAX; members.len()];
-    let mut reps: Vec<Node> = Vec::new();
-    for (i, &m) in members.iter().enumerate() {
-        class_of[i] = match reps.iter().position(|&r| mutual(r, m)) {
-            Some(c) => c,
-            None => {
-                reps.push(m);
-                reps.len() - 1
-            }
-        };
-    }
-    let k = reps.len();
-    let mut weight = vec![0usize; k];
-    for i in 1..=usable.len() {
-        weight[class_of[i]] += 1;
-    }
-    // Reachability between classes is transitive, so "reaches more classes" is a topological order.
-    let reach_count: Vec<usize> = (0..k)
-        .map(|a| (0..k).filter(|&b| closure.reaches(reps[a], reps[b])).count())
-        .collect();
-    let mut topo: Vec<usize> = (0..k).collect();
-    topo.sort_by(|&a, &b| reach_count[b].cmp(&reach_count[a]).then(reps[a].cmp(&reps[b])));
-
-    // Longest chain from the origin's class, weighted by task landmarks served.
-    let mut best: Vec<Option<usize>> = vec![None; k];
-    let mut parent = vec![usize::MAX; k];
-    best[0] = Some(weight[0]);
-    for (pos, &c) in topo.iter().enumerate() {
-        if c == 0 {
-            continue;
-        }
-        for &p in &topo[..pos] {
-            if let Some(bp) = best[p] {
-                if closure.reaches(reps[p], reps[c]) && best[c].is_none_or(|bc| bp + weight[c] > bc) {
-                    best[c] = Some(bp + weight[c]);
-                    parent[c] = p;
-                }
-            }
-        }
-    }
-    let end = match goal {
-        Some(_) => class_of[members.len() - 1],
-        None => {
-            let mut end = 0;
-            for &c in &topo {
-                if best[c] > best[end] {
-                    end = c;
-                }
-            }
-            end
-        }
-    };
-    let mut chain = vec![end];
-    while let Some(&last) = chain.last() {
-        if last == 0 || parent[last] == usize::MAX {
-            break;
-        }
-        chain.push(parent[last]);
-    }
-    chain.reverse();
-
+    let classes = Classes::new(closure, origin, &usable, goal);
+    let chain = classes.longest_chain(closure, goal.is_some());
     let mut required = Vec::new();
     let mut ranks = Vec::new();
     for (i, &c) in usable.iter().enumerate() {
-        match chain.iter().position(|&x| x == class_of[i + 1]) {
+        match chain.iter().position(|&x| x == classes.class_of[i + 1]) {
             Some(rank) => {
                 required.push(c);
                 ranks.push(rank as u32);
@@ -128,6 +63,87 @@ pub(crate) fn select(closure: &Closure, origin: Node, goal: Option<Node>, candid
         ranks,
         unreachable,
         goal,
+    }
+}
+
+/// Mutual-reachability classes of the origin (member 0, class 0), the usable candidates and the goal (the last
+/// member, when set), with the number of candidates in each class.
+struct Classes {
+    class_of: Vec<usize>,
+    reps: Vec<Node>,
+    weight: Vec<usize>,
+}
+
+impl Classes {
+    fn new(closure: &Closure, origin: Node, usable: &[Node], goal: Option<Node>) -> Self {
+        let mut members: Vec<Node> = vec![origin];
+        members.extend(usable);
+        members.extend(goal);
+        let mutual = |a: Node, b: Node| closure.reaches(a, b) && closure.reaches(b, a);
+        let mut class_of = vec![usize::MAX; members.len()];
+        let mut reps: Vec<Node> = Vec::new();
+        for (i, &m) in members.iter().enumerate() {
+            class_of[i] = match reps.iter().position(|&r| mutual(r, m)) {
+                Some(c) => c,
+                None => {
+                    reps.push(m);
+                    reps.len() - 1
+                }
+            };
+        }
+        let mut weight = vec![0usize; reps.len()];
+        for i in 1..=usable.len() {
+            weight[class_of[i]] += 1;
+        }
+        Self { class_of, reps, weight }
+    }
+
+    /// The chain of classes from the origin's (to the goal's, when `to_goal`) that serves the most candidates.
+    fn longest_chain(&self, closure: &Closure, to_goal: bool) -> Vec<usize> {
+        let (reps, weight) = (&self.reps, &self.weight);
+        let k = reps.len();
+        // Reachability between classes is transitive, so "reaches more classes" is a topological order.
+        let reach_count: Vec<usize> = (0..k)
+            .map(|a| (0..k).filter(|&b| closure.reaches(reps[a], reps[b])).count())
+            .collect();
+        let mut topo: Vec<usize> = (0..k).collect();
+        topo.sort_by(|&a, &b| reach_count[b].cmp(&reach_count[a]).then(reps[a].cmp(&reps[b])));
+        let mut best: Vec<Option<usize>> = vec![None; k];
+        let mut parent = vec![usize::MAX; k];
+        best[0] = Some(weight[0]);
+        for (pos, &c) in topo.iter().enumerate() {
+            if c == 0 {
+                continue;
+            }
+            for &p in &topo[..pos] {
+                if let Some(bp) = best[p] {
+                    if closure.reaches(reps[p], reps[c]) && best[c].is_none_or(|bc| bp + weight[c] > bc) {
+                        best[c] = Some(bp + weight[c]);
+                        parent[c] = p;
+                    }
+                }
+            }
+        }
+        let end = if to_goal {
+            self.class_of[self.class_of.len() - 1]
+        } else {
+            let mut end = 0;
+            for &c in &topo {
+                if best[c] > best[end] {
+                    end = c;
+                }
+            }
+            end
+        };
+        let mut chain = vec![end];
+        while let Some(&last) = chain.last() {
+            if last == 0 || parent[last] == usize::MAX {
+                break;
+            }
+            chain.push(parent[last]);
+        }
+        chain.reverse();
+        chain
     }
 }
 

@@ -33,104 +33,148 @@ pub fn decode(
     actions: &[RawAction],
     solver: &str,
 ) -> Result<TaskPlan, DecodeError> {
-    let problem = prepared.problem();
-    let mut at = prepared.origin();
-    let mut order = vec![at];
-    let mut visits: Vec<Visit> = Vec::new();
-    let mut done = vec![false; problem.tasks().len()];
+    let mut replay = Replay {
+        prepared,
+        task,
+        at: prepared.origin(),
+        order: vec![prepared.origin()],
+        visits: Vec::new(),
+        done: vec![false; prepared.problem().tasks().len()],
+    };
     for (step, action) in actions.iter().enumerate() {
-        let fail = |reason: String| DecodeError { step, reason };
-        let node = |name: &str| {
-            task.landmarks
-                .key(name)
-                .ok_or_else(|| fail(format!("unknown landmark object {name:?}")))
-        };
-        let name_of = |n: Node| problem.name(n).to_string();
+        replay.step(action).map_err(|reason| DecodeError { step, reason })?;
+    }
+    replay.check_end().map_err(|reason| DecodeError {
+        step: actions.len(),
+        reason,
+    })?;
+    Ok(prepared.finish(replay.order, replay.visits, false, solver))
+}
+
+/// The simulation of a plan: where the robot is, the direct moves so far, the visits and the tasks done.
+struct Replay<'a, 'p> {
+    prepared: &'a PreparedProblem<'p>,
+    task: &'a PddlTask,
+    at: Node,
+    order: Vec<Node>,
+    visits: Vec<Visit>,
+    done: Vec<bool>,
+}
+
+impl Replay<'_, '_> {
+    fn node(&self, name: &str) -> Result<Node, String> {
+        self.task
+            .landmarks
+            .key(name)
+            .ok_or_else(|| format!("unknown landmark object {name:?}"))
+    }
+
+    fn name_of(&self, n: Node) -> String {
+        self.prepared.problem().name(n).to_string()
+    }
+
+    /// One action; the error is the reason it is wrong.
+    fn step(&mut self, action: &RawAction) -> Result<(), String> {
+        let grouping = self.task.options.tasks;
         match (action.name.as_str(), action.args.as_slice()) {
-            ("move", [from, to]) => {
-                let (from, to) = (node(from)?, node(to)?);
-                if from != at {
-                    return Err(fail(format!(
-                        "moves from \"{}\" but the robot is at \"{}\"",
-                        name_of(from),
-                        name_of(at)
-                    )));
-                }
-                if from == to {
-                    continue;
-                }
-                let leg = match task.options.moves {
-                    MoveGraph::Closure => prepared.closure().expand(from, to),
-                    MoveGraph::Direct => problem.cost(from, to).is_finite().then(|| vec![from, to]),
-                };
-                let leg =
-                    leg.ok_or_else(|| fail(format!("no move from \"{}\" to \"{}\"", name_of(from), name_of(to))))?;
-                order.extend_from_slice(&leg[1..]);
-                at = to;
-            }
-            ("do-tasks", [l]) if task.options.tasks == TaskGrouping::PerLandmark => {
-                let l = node(l)?;
-                if l != at {
-                    return Err(fail(format!(
-                        "does the tasks of \"{}\" at \"{}\"",
-                        name_of(l),
-                        name_of(at)
-                    )));
-                }
-                let tasks: Vec<TaskId> = task
-                    .goal_tasks
-                    .iter()
-                    .copied()
-                    .filter(|t| problem.tasks()[t.index()].at == l && !done[t.index()])
-                    .collect();
-                for t in &tasks {
-                    done[t.index()] = true;
-                }
-                push_visit(&mut visits, order.len() - 1, tasks);
-            }
-            ("do-task", [t, l]) if task.options.tasks == TaskGrouping::PerTask => {
-                let id = task
-                    .tasks
-                    .key(t)
-                    .ok_or_else(|| fail(format!("unknown task object {t:?}")))?;
-                let (l, owner) = (node(l)?, problem.tasks()[id.index()].at);
-                if l != owner || l != at {
-                    return Err(fail(format!(
-                        "does task \"{}\" of \"{}\" at \"{}\"",
-                        problem.tasks()[id.index()].name,
-                        name_of(owner),
-                        name_of(at)
-                    )));
-                }
-                if !std::mem::replace(&mut done[id.index()], true) {
-                    push_visit(&mut visits, order.len() - 1, vec![id]);
-                }
-            }
-            (name, args) => {
-                return Err(fail(format!(
-                    "unexpected action ({name} {}) for this domain",
-                    args.join(" ")
-                )));
-            }
+            ("move", [from, to]) => self.move_to(from, to),
+            ("do-tasks", [l]) if grouping == TaskGrouping::PerLandmark => self.do_tasks(l),
+            ("do-task", [t, l]) if grouping == TaskGrouping::PerTask => self.do_task(t, l),
+            (name, args) => Err(format!("unexpected action ({name} {}) for this domain", args.join(" "))),
         }
     }
-    let end = actions.len();
-    if let Some(&t) = task.goal_tasks.iter().find(|t| !done[t.index()]) {
-        let task = &problem.tasks()[t.index()];
-        return Err(DecodeError {
-            step: end,
-            reason: format!("task \"{}\" at \"{}\" is never done", task.name, problem.name(task.at)),
-        });
+
+    fn move_to(&mut self, from: &str, to: &str) -> Result<(), String> {
+        let (from, to) = (self.node(from)?, self.node(to)?);
+        if from != self.at {
+            return Err(format!(
+                "moves from \"{}\" but the robot is at \"{}\"",
+                self.name_of(from),
+                self.name_of(self.at)
+            ));
+        }
+        if from == to {
+            return Ok(());
+        }
+        let leg = match self.task.options.moves {
+            MoveGraph::Closure => self.prepared.closure().expand(from, to),
+            MoveGraph::Direct => self
+                .prepared
+                .problem()
+                .cost(from, to)
+                .is_finite()
+                .then(|| vec![from, to]),
+        };
+        let leg = leg.ok_or_else(|| format!("no move from \"{}\" to \"{}\"", self.name_of(from), self.name_of(to)))?;
+        self.order.extend_from_slice(&leg[1..]);
+        self.at = to;
+        Ok(())
     }
-    if let Some(goal) = prepared.goal() {
-        if at != goal {
-            return Err(DecodeError {
-                step: end,
-                reason: format!("the plan ends away from the goal \"{}\"", problem.name(goal)),
-            });
+
+    fn do_tasks(&mut self, l: &str) -> Result<(), String> {
+        let l = self.node(l)?;
+        if l != self.at {
+            return Err(format!(
+                "does the tasks of \"{}\" at \"{}\"",
+                self.name_of(l),
+                self.name_of(self.at)
+            ));
+        }
+        let problem = self.prepared.problem();
+        let tasks: Vec<TaskId> = self
+            .task
+            .goal_tasks
+            .iter()
+            .copied()
+            .filter(|t| problem.tasks()[t.index()].at == l && !self.done[t.index()])
+            .collect();
+        for t in &tasks {
+            self.done[t.index()] = true;
+        }
+        push_visit(&mut self.visits, self.order.len() - 1, tasks);
+        Ok(())
+    }
+
+    fn do_task(&mut self, t: &str, l: &str) -> Result<(), String> {
+        let id = self
+            .task
+            .tasks
+            .key(t)
+            .ok_or_else(|| format!("unknown task object {t:?}"))?;
+        let problem = self.prepared.problem();
+        let (l, owner) = (self.node(l)?, problem.tasks()[id.index()].at);
+        if l != owner || l != self.at {
+            return Err(format!(
+                "does task \"{}\" of \"{}\" at \"{}\"",
+                problem.tasks()[id.index()].name,
+                self.name_of(owner),
+                self.name_of(self.at)
+            ));
+        }
+        if !std::mem::replace(&mut self.done[id.index()], true) {
+            push_visit(&mut self.visits, self.order.len() - 1, vec![id]);
+        }
+        Ok(())
+    }
+
+    /// Every task done and the robot at the goal.
+    fn check_end(&self) -> Result<(), String> {
+        let problem = self.prepared.problem();
+        if let Some(&t) = self.task.goal_tasks.iter().find(|t| !self.done[t.index()]) {
+            let task = &problem.tasks()[t.index()];
+            return Err(format!(
+                "task \"{}\" at \"{}\" is never done",
+                task.name,
+                problem.name(task.at)
+            ));
+        }
+        match self.prepared.goal() {
+            Some(goal) if self.at != goal => {
+                Err(format!("the plan ends away from the goal \"{}\"", problem.name(goal)))
+            }
+            _ => Ok(()),
         }
     }
-    Ok(prepared.finish(order, visits, false, solver))
 }
 
 fn push_visit(visits: &mut Vec<Visit>, index: usize, tasks: Vec<TaskId>) {

@@ -223,7 +223,6 @@ fn problem_text(
     task_costs: bool,
     guarded: bool,
 ) -> String {
-    let problem = prepared.problem();
     let name = |n: Node| task.landmarks.pddl(n).unwrap_or("?");
     let mut s = String::from("(define (problem da-tpp-task) (:domain da-tpp)\n (:objects");
     for &n in objects {
@@ -241,42 +240,8 @@ fn problem_text(
         ")\n (:init\n  (at {})\n  (= (total-cost) 0)\n",
         name(prepared.origin())
     );
-    match task.options.tasks {
-        TaskGrouping::PerLandmark => {
-            for &l in served {
-                let _ = writeln!(s, "  (pending {})", name(l));
-                if task_costs {
-                    let cost: f64 = problem
-                        .pending_at(l)
-                        .iter()
-                        .map(|t| problem.tasks()[t.index()].cost)
-                        .sum();
-                    let _ = writeln!(s, "  (= (task-cost {}) {})", name(l), num(cost));
-                }
-            }
-        }
-        TaskGrouping::PerTask => {
-            for &t in &task.goal_tasks {
-                let (tn, at) = (task.tasks.pddl(t).unwrap_or("?"), problem.tasks()[t.index()].at);
-                let _ = writeln!(s, "  (task-at {tn} {})\n  (pending {tn})", name(at));
-                if task_costs {
-                    let _ = writeln!(s, "  (= (task-cost {tn}) {})", num(problem.tasks()[t.index()].cost));
-                }
-            }
-        }
-    }
-    for &a in objects {
-        for &b in objects {
-            let c = move_cost(prepared, task.options.moves, a, b);
-            if a != b && c.is_finite() {
-                let (na, nb) = (name(a), name(b));
-                if guarded {
-                    let _ = write!(s, "  (connected {na} {nb})");
-                }
-                let _ = writeln!(s, "  (= (path-cost {na} {nb}) {})", num(c));
-            }
-        }
-    }
+    init_tasks(&mut s, prepared, task, served, task_costs);
+    init_moves(&mut s, prepared, task, objects, guarded);
     s.push_str(" )\n (:goal (and");
     match task.options.tasks {
         TaskGrouping::PerLandmark => {
@@ -295,6 +260,53 @@ fn problem_text(
     }
     s.push_str("))\n (:metric minimize (total-cost)))\n");
     s
+}
+
+/// The initial facts of the tasks: what is pending where, and the task costs.
+fn init_tasks(s: &mut String, prepared: &PreparedProblem<'_>, task: &PddlTask, served: &[Node], task_costs: bool) {
+    let problem = prepared.problem();
+    let name = |n: Node| task.landmarks.pddl(n).unwrap_or("?");
+    match task.options.tasks {
+        TaskGrouping::PerLandmark => {
+            for &l in served {
+                let _ = writeln!(*s, "  (pending {})", name(l));
+                if task_costs {
+                    let cost: f64 = problem
+                        .pending_at(l)
+                        .iter()
+                        .map(|t| problem.tasks()[t.index()].cost)
+                        .sum();
+                    let _ = writeln!(*s, "  (= (task-cost {}) {})", name(l), num(cost));
+                }
+            }
+        }
+        TaskGrouping::PerTask => {
+            for &t in &task.goal_tasks {
+                let (tn, at) = (task.tasks.pddl(t).unwrap_or("?"), problem.tasks()[t.index()].at);
+                let _ = writeln!(*s, "  (task-at {tn} {})\n  (pending {tn})", name(at));
+                if task_costs {
+                    let _ = writeln!(*s, "  (= (task-cost {tn}) {})", num(problem.tasks()[t.index()].cost));
+                }
+            }
+        }
+    }
+}
+
+/// The initial facts of the moves: `connected` (when guarded) and `path-cost` of every finite move.
+fn init_moves(s: &mut String, prepared: &PreparedProblem<'_>, task: &PddlTask, objects: &[Node], guarded: bool) {
+    let name = |n: Node| task.landmarks.pddl(n).unwrap_or("?");
+    for &a in objects {
+        for &b in objects {
+            let c = move_cost(prepared, task.options.moves, a, b);
+            if a != b && c.is_finite() {
+                let (na, nb) = (name(a), name(b));
+                if guarded {
+                    let _ = write!(*s, "  (connected {na} {nb})");
+                }
+                let _ = writeln!(*s, "  (= (path-cost {na} {nb}) {})", num(c));
+            }
+        }
+    }
 }
 
 /// A cost as a PDDL number: plain decimal notation (no exponent, which not every planner reads).
