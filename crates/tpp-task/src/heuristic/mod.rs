@@ -241,6 +241,35 @@ mod tests {
         assert_eq!(run(), run());
     }
 
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(24))]
+
+        /// On both sides of FULL_UP_TO: never worse than either construction, and a permutation.
+        #[test]
+        fn never_worse_than_its_construction(m in 2usize..70, seed in 0u64..1000, kicks in 0u32..50) {
+            let inst = random_instance(m, seed);
+            let config = HeuristicConfig { seed, kicks: Some(kicks) };
+            let r = solve_path(&inst, &config, None, &mut rng_from_seed(seed), &Budget::unlimited()).unwrap();
+            let nn = inst.route_cost(&construct::nearest_neighbour(&inst));
+            let ci = inst.route_cost(&construct::cheapest_insertion(&inst));
+            proptest::prop_assert!(r.cost <= nn.min(ci) + 1e-9, "{} vs {nn} / {ci}", r.cost);
+            let mut s = r.interior.clone();
+            s.sort_unstable();
+            proptest::prop_assert_eq!(s, (1..=m as u32).collect::<Vec<_>>());
+        }
+    }
+
+    #[test]
+    fn deterministic_for_a_seed_at_scale() {
+        let inst = random_instance(300, 2);
+        let config = HeuristicConfig {
+            seed: 4,
+            kicks: Some(200),
+        };
+        let run = || solve_path(&inst, &config, None, &mut rng_from_seed(4), &Budget::unlimited()).unwrap();
+        assert_eq!(run(), run());
+    }
+
     #[test]
     fn double_bridge_keeps_ends_and_nodes() {
         let mut rng = rng_from_seed(9);
