@@ -248,14 +248,22 @@ impl TaskPlanner for Auto {
         let prepared = PreparedProblem::new(problem);
         let m = prepared.required().len();
         let fits = m <= MAX_INTERIOR || held_karp_memory_bytes(m) <= self.exact.memory_limit_bytes;
-        if m <= self.max_exact && fits {
-            match exact_route(&prepared, &self.exact, &self.heuristic, budget, warm) {
+        if m <= self.max_exact && fits && m <= HELD_KARP_UP_TO {
+            match held_karp(&prepared.instance(), &self.exact, budget) {
                 Ok(route) => return finish(&prepared, route, true, EXACT_NAME),
                 Err(ExactError::OutOfTime) => {
                     // Fall through: the heuristic always returns a route, checking the clock only between kicks.
                 }
                 Err(e) => return Err(e.into()),
             }
+        } else if m <= self.max_exact && fits {
+            // The heuristic's route is the search's incumbent, and the answer when time runs out.
+            let upper = heuristic_route(&prepared, &self.heuristic, budget, warm);
+            return match branch_and_bound(&prepared.instance(), upper.as_ref(), budget) {
+                Ok(route) => finish(&prepared, route, true, EXACT_NAME),
+                Err(ExactError::OutOfTime) => finish(&prepared, upper, false, HEURISTIC_NAME),
+                Err(e) => Err(e.into()),
+            };
         }
         heuristic_plan(&prepared, &self.heuristic, budget, warm)
     }
