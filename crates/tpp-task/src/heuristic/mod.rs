@@ -14,6 +14,7 @@
 //! Complexity per local search pass: O(m^2) for Or-opt and 2-opt, O(m^3) for Or-3opt.
 
 pub(crate) mod construct;
+pub(crate) mod fast;
 pub(crate) mod local;
 
 use rand::Rng;
@@ -50,11 +51,17 @@ impl Default for HeuristicConfig {
 pub fn default_kicks(m: usize) -> u32 {
     match m {
         0..=3 => 0,
-        4..=30 => 300,
-        31..=60 => 150,
-        _ => 60,
+        4..=FULL_UP_TO => 300,
+        _ => u32::try_from(m.saturating_mul(40)).unwrap_or(u32::MAX),
     }
 }
+
+/// The most task landmarks searched with the full neighbourhoods of the `local` module; larger instances use
+/// the neighbour-list search of the `fast` module, whose kicks cost about O(m) instead of O(m^3).
+pub const FULL_UP_TO: usize = 30;
+
+/// Up to this many task landmarks the cheapest insertion (O(m^3)) competes with nearest neighbour.
+const INSERTION_UP_TO: usize = 200;
 
 /// A good route of `instance`; `None` when no finite route was found. `warm` is an optional previous order of
 /// interior indices (`1..=m`; unknown or repeated entries are ignored, missing ones inserted).
@@ -79,6 +86,9 @@ pub fn solve_path(
     budget: &Budget,
 ) -> Option<Route> {
     let m = instance.interior();
+    if m > FULL_UP_TO {
+        return solve_large(instance, config, warm, rng, budget);
+    }
     let mut scratch = local::Prefix::default();
     let mut starts = vec![
         construct::nearest_neighbour(instance),
@@ -115,10 +125,50 @@ pub fn solve_path(
             }
         }
     }
+    finite_route(instance, cost, &route)
+}
+
+fn finite_route(instance: &PathInstance, cost: f64, route: &[u32]) -> Option<Route> {
     cost.is_finite().then(|| Route {
         interior: route[1..route.len() - 1].to_vec(),
-        cost: instance.route_cost(&route),
+        cost: instance.route_cost(route),
     })
+}
+
+/// [`solve_path`] beyond [`FULL_UP_TO`] task landmarks: nearest neighbour (and cheapest insertion up to
+/// [`INSERTION_UP_TO`]), neighbour-list local search, then chained local kicks.
+fn solve_large(
+    instance: &PathInstance,
+    config: &HeuristicConfig,
+    warm: Option<&[u32]>,
+    rng: &mut ChaCha8Rng,
+    budget: &Budget,
+) -> Option<Route> {
+    let m = instance.interior();
+    let mut starts = Vec::new();
+    if let Some(w) = warm {
+        starts.push(construct::complete(instance, w));
+    }
+    starts.push(construct::nearest_neighbour(instance));
+    if m <= INSERTION_UP_TO && warm.is_none() {
+        starts.push(construct::cheapest_insertion(instance));
+    }
+    let mut best: Option<(f64, Vec<u32>)> = None;
+    for route in starts {
+        let mut search = fast::Search::new(instance, route);
+        let cost = search.optimise_all(budget);
+        if best.as_ref().is_none_or(|(bc, _)| cost < *bc) {
+            best = Some((cost, search.route().to_vec()));
+        }
+        if warm.is_some() && cost.is_finite() {
+            break;
+        }
+    }
+    let (_, route) = best?;
+    let mut search = fast::Search::new(instance, route);
+    let kicks = config.kicks.unwrap_or_else(|| default_kicks(m));
+    let cost = search.chain(kicks, rng, budget);
+    finite_route(instance, cost, search.route())
 }
 
 /// A double-bridge kick on the interior: three random cut points `a < b < c` and `A B C D -> A C B D`.
@@ -188,6 +238,35 @@ mod tests {
             kicks: Some(30),
         };
         let run = || solve_path(&inst, &config, None, &mut rng_from_seed(5), &Budget::unlimited()).unwrap();
+        assert_eq!(run(), run());
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(24))]
+
+        /// On both sides of FULL_UP_TO: never worse than either construction, and a permutation.
+        #[test]
+        fn never_worse_than_its_construction(m in 2usize..70, seed in 0u64..1000, kicks in 0u32..50) {
+            let inst = random_instance(m, seed);
+            let config = HeuristicConfig { seed, kicks: Some(kicks) };
+            let r = solve_path(&inst, &config, None, &mut rng_from_seed(seed), &Budget::unlimited()).unwrap();
+            let nn = inst.route_cost(&construct::nearest_neighbour(&inst));
+            let ci = inst.route_cost(&construct::cheapest_insertion(&inst));
+            proptest::prop_assert!(r.cost <= nn.min(ci) + 1e-9, "{} vs {nn} / {ci}", r.cost);
+            let mut s = r.interior.clone();
+            s.sort_unstable();
+            proptest::prop_assert_eq!(s, (1..=m as u32).collect::<Vec<_>>());
+        }
+    }
+
+    #[test]
+    fn deterministic_for_a_seed_at_scale() {
+        let inst = random_instance(300, 2);
+        let config = HeuristicConfig {
+            seed: 4,
+            kicks: Some(200),
+        };
+        let run = || solve_path(&inst, &config, None, &mut rng_from_seed(4), &Budget::unlimited()).unwrap();
         assert_eq!(run(), run());
     }
 
