@@ -11,6 +11,7 @@
 //! - [`World`]: checked world data (bounds, robot, cost weights, obstacles, landmarks, mission).
 //! - [`Space`]: the obstacles in one R-tree (parry2d shapes) with exact queries, obstacles added and
 //!   removed at run time; [`ClearanceField`] a fast interpolated clearance with a proven error bound.
+//! - [`TrueWorld`]: where everything truly is at time `t` (transient and moving obstacles), with ray casts.
 //! - [`cost`]: eq. (1) for segments and paths.
 //! - [`io`]: world files in and out ([`load_world`], [`parse_world`], [`world_to_toml`]) with errors that name
 //!   the file, the field and its line ([`WorldError`]), and ROS map_server import ([`io::ros`]).
@@ -45,6 +46,7 @@ pub mod math;
 pub mod order;
 pub mod shape;
 pub mod space;
+pub mod timed;
 pub mod world;
 
 pub use field::ClearanceField;
@@ -53,4 +55,7 @@ pub use io::{load_world, parse_world, world_to_toml, WorldError};
 pub use math::{point, Point, Real, Vector};
 pub use shape::{PlacedShape, Shape};
 pub use space::{CostSpace, FastSpace, ObstacleSet, PathScore, Space};
-pub use world::{Bounds, CostParams, Landmark, Mission, Obstacle, ObstacleSource, PlannerParams, Robot, World};
+pub use timed::TrueWorld;
+pub use world::{
+    Bounds, CostParams, Landmark, Mission, Obstacle, ObstacleSource, PlannerParams, Presence, Robot, Route, World,
+};

@@ -75,6 +75,10 @@ pub struct Robot {
     pub sensor_range: Real,
     /// Beams per laser scan (>= 1).
     pub sensor_rays: u32,
+    /// Side of the square cells that laser returns become in the robot's map, in metres (> 0).
+    pub sensor_cell: Real,
+    /// Standard deviation of each return's range, in metres (>= 0).
+    pub sensor_noise: Real,
 }
 
 impl Default for Robot {
@@ -84,6 +88,8 @@ impl Default for Robot {
             speed: 1.0,
             sensor_range: 30.0,
             sensor_rays: 360,
+            sensor_cell: 0.1,
+            sensor_noise: 0.0,
         }
     }
 }
@@ -150,6 +156,124 @@ pub struct Obstacle {
     pub known: bool,
     /// Where it came from.
     pub source: ObstacleSource,
+    /// When it exists (`present`); `None` = always.
+    pub present: Option<Presence>,
+    /// How it moves (`route` and `speed`); `None` = it stands still. Only unknown obstacles move.
+    pub route: Option<Route>,
+}
+
+impl Obstacle {
+    /// A standing obstacle that is always there.
+    pub fn fixed(shape: Shape, known: bool, source: ObstacleSource) -> Self {
+        Self {
+            shape,
+            known,
+            source,
+            present: None,
+            route: None,
+        }
+    }
+
+    /// True when it neither moves nor comes and goes: part of the true world at every time.
+    pub fn is_static(&self) -> bool {
+        self.present.is_none() && self.route.is_none()
+    }
+
+    /// The point of the shape that a route moves: a rect's centre, a circle's centre, a polygon's first point.
+    pub fn anchor(&self) -> Point {
+        match &self.shape {
+            Shape::Rect { min, max } => nalgebra::center(min, max),
+            Shape::Circle { center, .. } => *center,
+            Shape::Polygon { points } => points.first().copied().unwrap_or(Point::origin()),
+        }
+    }
+
+    /// Its shape in the true world at time `t` (seconds from the start of the mission), or `None` when it is
+    /// not present then. A moving obstacle is translated so that its [`Obstacle::anchor`] sits on its route.
+    pub fn shape_at(&self, t: Real) -> Option<Shape> {
+        if self.present.is_some_and(|p| !p.contains(t)) {
+            return None;
+        }
+        Some(match &self.route {
+            None => self.shape.clone(),
+            Some(r) => self.shape.translated(r.position_at(t) - self.anchor()),
+        })
+    }
+}
+
+/// When an obstacle exists: from `from` on, until `until` (exclusive) when given (`present = [t0, t1]` or
+/// `[t0]`, simulated seconds from the start of the mission).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Presence {
+    /// The first moment it is there (>= 0).
+    pub from: Real,
+    /// The moment it is gone (> `from`); `None` = it stays.
+    pub until: Option<Real>,
+}
+
+impl Presence {
+    /// True when the obstacle exists at time `t`: `from <= t < until`.
+    #[inline]
+    pub fn contains(&self, t: Real) -> bool {
+        t >= self.from && self.until.is_none_or(|u| t < u)
+    }
+}
+
+/// The route of a moving obstacle: its anchor walks the polyline `points` at `speed`, back and forth, from
+/// `t = 0` (arc length `speed * t`, reflected at the ends).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Route {
+    /// The polyline, >= 2 points inside the bounds.
+    pub points: Vec<Point>,
+    /// Speed along it in m/s (> 0).
+    pub speed: Real,
+}
+
+impl Route {
+    /// Polyline length.
+    pub fn length(&self) -> Real {
+        crate::math::polyline_length(&self.points)
+    }
+
+    /// Arc length along the polyline at time `t`: `speed * t` folded back and forth into `[0, length]`.
+    pub fn arc_at(&self, t: Real) -> Real {
+        fold_arc(self.speed * t.max(0.0), self.length())
+    }
+
+    /// Where the anchor is at time `t`.
+    pub fn position_at(&self, t: Real) -> Point {
+        point_at_arc(&self.points, self.arc_at(t))
+    }
+}
+
+/// `s` folded into `[0, len]` by reflection at both ends (period `2 len`).
+pub(crate) fn fold_arc(s: Real, len: Real) -> Real {
+    if len <= 0.0 {
+        return 0.0;
+    }
+    let m = s.rem_euclid(2.0 * len);
+    if m > len {
+        2.0 * len - m
+    } else {
+        m
+    }
+}
+
+/// The point at arc length `s` along the polyline `points` (clamped to its ends).
+pub(crate) fn point_at_arc(points: &[Point], s: Real) -> Point {
+    let mut left = s;
+    for w in points.windows(2) {
+        let l = (w[1] - w[0]).norm();
+        if left <= l {
+            return if l > 0.0 {
+                w[0] + (w[1] - w[0]) * (left / l)
+            } else {
+                w[0]
+            };
+        }
+        left -= l;
+    }
+    points.last().copied().unwrap_or(Point::origin())
 }
 
 /// A place the robot may have to visit.

@@ -158,13 +158,13 @@ prop_compose! {
         World {
             name,
             bounds: Bounds::new(point(-1.0, -2.0), point(100.0, 100.0)),
-            robot: Robot { radius, speed, sensor_range, sensor_rays },
+            robot: Robot { radius, speed, sensor_range, sensor_rays, ..Robot::default() },
             cost: CostParams { w_a, w_b, resolution },
             planner: PlannerParams { seed, eta_a, eta_d },
             obstacles: shapes
                 .into_iter()
                 .enumerate()
-                .map(|(i, (shape, known))| Obstacle { shape, known, source: ObstacleSource::Listed(i) })
+                .map(|(i, (shape, known))| Obstacle::fixed(shape, known, ObstacleSource::Listed(i)))
                 .collect(),
             landmarks,
             mission: Mission { start: LandmarkId::from_index(0), goal },

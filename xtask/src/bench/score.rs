@@ -88,14 +88,14 @@ mod tests {
             robot: Default::default(),
             cost: Default::default(),
             planner: Default::default(),
-            obstacles: vec![Obstacle {
-                shape: Shape::Rect {
+            obstacles: vec![Obstacle::fixed(
+                Shape::Rect {
                     min: point(9.0, 0.0),
                     max: point(11.0, 12.0),
                 },
-                known: true,
-                source: ObstacleSource::Generated,
-            }],
+                true,
+                ObstacleSource::Generated,
+            )],
             landmarks: vec![
                 Landmark {
                     name: "base".into(),

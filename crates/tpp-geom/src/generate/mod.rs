@@ -343,11 +343,7 @@ fn attempt_world(config: &GeneratorConfig, rng: &mut ChaCha8Rng) -> Result<World
     let obstacles = shapes
         .into_iter()
         .zip(known)
-        .map(|(shape, known)| Obstacle {
-            shape,
-            known,
-            source: ObstacleSource::Generated,
-        })
+        .map(|(shape, known)| Obstacle::fixed(shape, known, ObstacleSource::Generated))
         .collect();
     let landmarks = points
         .into_iter()

@@ -18,6 +18,8 @@ use crate::shape::{check_polygon, PolygonDefect, Shape};
 use crate::space::{ObstacleSet, Space};
 use crate::world::{Bounds, CostParams, Landmark, Mission, Obstacle, ObstacleSource, PlannerParams, Robot, World};
 
+mod motion;
+
 type Result<T> = std::result::Result<T, WorldError>;
 
 /// The largest magnitude of a coordinate or size, in metres (`CONTRACTS.md` section 1).
@@ -42,11 +44,11 @@ pub(crate) fn check(raw: &RawWorld, origin: &Path, lines: &LineIndex<'_>) -> Res
     for (k, occ) in raw.occupancy.iter().enumerate() {
         let (shapes, extent) = c.occupancy(k, occ, origin)?;
         let known = occ.get_ref().known;
-        obstacles.extend(shapes.into_iter().map(|shape| Obstacle {
-            shape,
-            known,
-            source: ObstacleSource::Occupancy(k),
-        }));
+        obstacles.extend(
+            shapes
+                .into_iter()
+                .map(|shape| Obstacle::fixed(shape, known, ObstacleSource::Occupancy(k))),
+        );
         map_extent = Some(match map_extent {
             None => extent,
             Some(b) => Bounds::new(
@@ -66,6 +68,7 @@ pub(crate) fn check(raw: &RawWorld, origin: &Path, lines: &LineIndex<'_>) -> Res
             })
         }
     };
+    c.routes_inside(raw, &obstacles, &bounds)?;
     let landmarks = c.landmarks(raw, &bounds)?;
     let mission = c.mission(&raw.mission, &landmarks)?;
     let world = World {
@@ -123,6 +126,8 @@ impl Checker<'_> {
                     }
                 },
             },
+            sensor_cell: self.positive(&r.sensor_cell, "robot.sensor_cell", d.sensor_cell)?,
+            sensor_noise: self.non_negative(&r.sensor_noise, "robot.sensor_noise", d.sensor_noise)?,
         })
     }
 
@@ -197,6 +202,8 @@ impl Checker<'_> {
             shape,
             known: o.get_ref().known,
             source: ObstacleSource::Listed(i),
+            present: self.present(o.get_ref(), &path)?,
+            route: self.route(o.get_ref(), &path)?,
         })
     }
 

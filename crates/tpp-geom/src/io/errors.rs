@@ -237,6 +237,16 @@ pub enum WorldError {
         /// What is wrong with it.
         defect: String,
     },
+    /// A `present`, `route` or `speed` that breaks a rule of moving and transient obstacles.
+    #[error("{at}: {field} {reason}")]
+    BadMotion {
+        /// The value.
+        at: Place,
+        /// Its TOML path: `obstacles[2].route`.
+        field: String,
+        /// What is wrong, e.g. "must have at least 2 points, found 1".
+        reason: String,
+    },
     /// The world has no landmark.
     #[error("{at}: the world has no landmarks; add at least one [[landmarks]] entry")]
     NoLandmarks {
@@ -356,6 +366,7 @@ impl WorldError {
             | WorldError::ZeroWeights { at }
             | WorldError::EmptyBox { at, .. }
             | WorldError::BadPolygon { at, .. }
+            | WorldError::BadMotion { at, .. }
             | WorldError::NoLandmarks { at }
             | WorldError::EmptyName { at, .. }
             | WorldError::DuplicateLandmark { at, .. }

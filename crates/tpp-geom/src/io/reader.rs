@@ -147,6 +147,8 @@ impl Reader<'_> {
             speed: self.opt(t, "speed", Self::num)?,
             sensor_range: self.opt(t, "sensor_range", Self::num)?,
             sensor_rays: self.opt(t, "sensor_rays", Self::whole)?,
+            sensor_cell: self.opt(t, "sensor_cell", Self::num)?,
+            sensor_noise: self.opt(t, "sensor_noise", Self::num)?,
         })
     }
 
@@ -202,8 +204,19 @@ impl Reader<'_> {
                 points: self.points(self.require(tab, "points")?, &tab.field("points"))?,
             },
         };
-        let known = self.opt(tab, "known", Self::boolean)?.is_none_or(|b| *b.get_ref());
-        Ok(Spanned::new(t.span(), RawObstacle { shape, known }))
+        let known_v = self.opt(tab, "known", Self::boolean)?;
+        let known = known_v.as_ref().is_none_or(|b| *b.get_ref());
+        Ok(Spanned::new(
+            t.span(),
+            RawObstacle {
+                shape,
+                known,
+                known_span: known_v.map(|b| b.span()),
+                present: self.opt(tab, "present", Self::nums)?,
+                route: self.opt(tab, "route", Self::points)?,
+                speed: self.opt(tab, "speed", Self::num)?,
+            },
+        ))
     }
 
     fn occupancy(&self, t: &Spanned<Tab<'_, '_>>) -> Result<Spanned<RawOccupancy>> {
@@ -399,6 +412,20 @@ impl Reader<'_> {
                 Ok(Spanned::new(v.span(), pts))
             }
             _ => Err(self.wrong_type(v, field, "an array of [x, y] points")),
+        }
+    }
+
+    fn nums(&self, v: &Value<'_>, field: &str) -> Result<Spanned<Vec<Spanned<Num>>>> {
+        match v.get_ref() {
+            DeValue::Array(items) => {
+                let xs = items
+                    .iter()
+                    .enumerate()
+                    .map(|(i, x)| self.num(x, &format!("{field}[{i}]")))
+                    .collect::<Result<_>>()?;
+                Ok(Spanned::new(v.span(), xs))
+            }
+            _ => Err(self.wrong_type(v, field, "an array of one or two times ([t0] or [t0, t1])")),
         }
     }
 

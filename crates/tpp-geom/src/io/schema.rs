@@ -44,7 +44,14 @@ pub(crate) const TOP_KEYS: &[&str] = &[
 /// The keys of `[bounds]`.
 pub(crate) const BOUNDS_KEYS: &[&str] = &["min", "max"];
 /// The keys of `[robot]`.
-pub(crate) const ROBOT_KEYS: &[&str] = &["radius", "speed", "sensor_range", "sensor_rays"];
+pub(crate) const ROBOT_KEYS: &[&str] = &[
+    "radius",
+    "speed",
+    "sensor_range",
+    "sensor_rays",
+    "sensor_cell",
+    "sensor_noise",
+];
 /// The keys of `[cost]`.
 pub(crate) const COST_KEYS: &[&str] = &["w_a", "w_b", "resolution"];
 /// The keys of `[planner]`.
@@ -56,11 +63,11 @@ pub(crate) const LANDMARK_KEYS: &[&str] = &["name", "at", "tasks"];
 /// The keys of `[mission]`.
 pub(crate) const MISSION_KEYS: &[&str] = &["start", "goal"];
 /// The keys of a `shape = "rect"` obstacle.
-pub(crate) const RECT_KEYS: &[&str] = &["shape", "known", "min", "max"];
+pub(crate) const RECT_KEYS: &[&str] = &["shape", "known", "min", "max", "present", "route", "speed"];
 /// The keys of a `shape = "circle"` obstacle.
-pub(crate) const CIRCLE_KEYS: &[&str] = &["shape", "known", "center", "radius"];
+pub(crate) const CIRCLE_KEYS: &[&str] = &["shape", "known", "center", "radius", "present", "route", "speed"];
 /// The keys of a `shape = "polygon"` obstacle.
-pub(crate) const POLYGON_KEYS: &[&str] = &["shape", "known", "points"];
+pub(crate) const POLYGON_KEYS: &[&str] = &["shape", "known", "points", "present", "route", "speed"];
 /// The shape names of `[[obstacles]]`.
 pub(crate) const SHAPES: &[&str] = &["rect", "circle", "polygon"];
 
@@ -96,6 +103,8 @@ pub(crate) struct RawRobot {
     pub speed: Option<Spanned<Num>>,
     pub sensor_range: Option<Spanned<Num>>,
     pub sensor_rays: Option<Spanned<Whole>>,
+    pub sensor_cell: Option<Spanned<Num>>,
+    pub sensor_noise: Option<Spanned<Num>>,
 }
 
 /// `[cost]`; absent fields take the defaults.
@@ -119,6 +128,14 @@ pub(crate) struct RawPlanner {
 pub(crate) struct RawObstacle {
     pub shape: RawShape,
     pub known: bool,
+    /// The span of `known = true` when written, for "route on a known obstacle".
+    pub known_span: Option<Range<usize>>,
+    /// `present = [t0]` or `[t0, t1]`, as written.
+    pub present: Option<Spanned<Vec<Spanned<Num>>>>,
+    /// `route = [[x, y], ...]`.
+    pub route: Option<Spanned<Vec<Spanned<RawPoint>>>>,
+    /// `speed`, of a moving obstacle.
+    pub speed: Option<Spanned<Num>>,
 }
 
 /// The geometry of an obstacle, by its `shape` key.

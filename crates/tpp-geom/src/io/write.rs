@@ -36,6 +36,12 @@ pub fn world_to_toml(world: &World) -> String {
         num(r.sensor_range),
         r.sensor_rays
     );
+    let _ = writeln!(
+        out,
+        "sensor_cell = {}\nsensor_noise = {}",
+        num(r.sensor_cell),
+        num(r.sensor_noise)
+    );
     let c = &world.cost;
     let _ = writeln!(
         out,
@@ -74,6 +80,7 @@ pub fn world_to_toml(world: &World) -> String {
         if !o.known {
             out.push_str("known = false\n");
         }
+        write_motion(&mut out, o);
     }
     for l in &world.landmarks {
         let _ = writeln!(out, "\n[[landmarks]]\nname = {}\nat = {}", quote(&l.name), pair(l.at));
@@ -90,6 +97,24 @@ pub fn world_to_toml(world: &World) -> String {
         let _ = writeln!(out, "goal = {}", quote(name_of(goal)));
     }
     out
+}
+
+/// The `present`, `route` and `speed` keys of an obstacle, when it has them.
+fn write_motion(out: &mut String, o: &Obstacle) {
+    if let Some(p) = o.present {
+        match p.until {
+            Some(u) => {
+                let _ = writeln!(out, "present = [{}, {}]", num(p.from), num(u));
+            }
+            None => {
+                let _ = writeln!(out, "present = [{}]", num(p.from));
+            }
+        }
+    }
+    if let Some(r) = &o.route {
+        let pts: Vec<String> = r.points.iter().map(|q| pair(*q)).collect();
+        let _ = writeln!(out, "route = [{}]\nspeed = {}", pts.join(", "), num(r.speed));
+    }
 }
 
 /// `world` as [`world_to_toml`] writes it and [`crate::io::parse_world`] reads it back: every obstacle's
