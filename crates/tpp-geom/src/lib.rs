@@ -12,6 +12,7 @@
 //! - [`Space`]: the obstacles in one R-tree (parry2d shapes) with exact queries, obstacles added and
 //!   removed at run time; [`ClearanceField`] a fast interpolated clearance with a proven error bound.
 //! - [`TrueWorld`]: where everything truly is at time `t` (transient and moving obstacles), with ray casts.
+//! - [`laser`] and [`sensed`]: the simulated laser and the robot's sparse map of sensed cells.
 //! - [`cost`]: eq. (1) for segments and paths.
 //! - [`io`]: world files in and out ([`load_world`], [`parse_world`], [`world_to_toml`]) with errors that name
 //!   the file, the field and its line ([`WorldError`]), and ROS map_server import ([`io::ros`]).
@@ -42,8 +43,10 @@ pub mod field;
 pub mod generate;
 pub mod ids;
 pub mod io;
+pub mod laser;
 pub mod math;
 pub mod order;
+pub mod sensed;
 pub mod shape;
 pub mod space;
 pub mod timed;
@@ -52,7 +55,9 @@ pub mod world;
 pub use field::ClearanceField;
 pub use ids::{LandmarkId, ObstacleId};
 pub use io::{load_world, parse_world, world_to_toml, WorldError};
+pub use laser::Laser;
 pub use math::{point, Point, Real, Vector};
+pub use sensed::{CellRect, MapChange, SensedMap, SensedObstacles};
 pub use shape::{PlacedShape, Shape};
 pub use space::{CostSpace, FastSpace, ObstacleSet, PathScore, Space};
 pub use timed::TrueWorld;

@@ -316,6 +316,14 @@ impl Space {
             .all(|e| e.shape.distance_to_segment(a, b) > r)
     }
 
+    /// True when some obstacle (walls not counted) comes within `margin` of `p`.
+    pub fn obstacle_within(&self, p: Point, margin: Real) -> bool {
+        let env = AABB::from_corners([p.x - margin, p.y - margin], [p.x + margin, p.y + margin]);
+        self.index
+            .locate_in_envelope_intersecting(&env)
+            .any(|e| e.shape.distance_to_point(p) <= margin)
+    }
+
     /// The obstacles whose shape comes within `margin` of the segment `a`-`b`, in id order.
     pub fn obstacles_near_segment(&self, a: Point, b: Point, margin: Real) -> Vec<ObstacleId> {
         let env = AABB::from_corners(

@@ -1,0 +1,323 @@
+//! The robot's map of sensed cells (`CONTRACTS.md` section 1): what its laser taught it, on top of the static
+//! map (known obstacles, occupancy maps), which is never changed.
+//!
+//! [`SensedMap`] keeps the occupied cells of side `sensor_cell`, sparsely: in tiles of 16 x 16 cells (one bit
+//! each) that exist only while one of their cells is occupied, so memory grows with what was seen, not with the
+//! world. [`SensedMap::integrate`] takes one scan:
+//! 1. a return marks the cell holding its hit point occupied, unless the hit point lies within one cell
+//!    diagonal of the static map or of a wall (then the return is the static map's);
+//! 2. every cell a beam passes through before the cell of its return (or up to the range when it returns
+//!    nothing) is seen free, by an exact grid traversal ([`traverse`]); a sensed cell seen free is cleared,
+//!    unless a return of the same scan marks it (a return wins over a pass-through);
+//! 3. the changes come out as one [`MapChange`]: cell counts, and rectangles to remove from and add to the
+//!    robot's [`Space`]. Each tile's occupied cells are covered by the greedy run merge of [`tile_rects`]; a
+//!    tile that changed has its old cover replaced by its new one, rectangles common to both kept. So the
+//!    rectangles in the space always cover exactly the sensed cells, even when a cleared cell lay inside a
+//!    bigger rectangle.
+//!
+//! [`SensedObstacles`] applies such changes to a [`Space`] (and thereby to its [`crate::ClearanceField`]),
+//! remembering which obstacle id holds which rectangle.
+
+mod rects;
+mod traverse;
+
+use std::collections::{BTreeMap, HashMap};
+
+pub use rects::{tile_rects, CellRect, TILE};
+pub use traverse::traverse;
+
+use crate::ids::ObstacleId;
+use crate::math::{point, Point, Real, Vector};
+use crate::shape::Shape;
+use crate::space::Space;
+use crate::world::Bounds;
+
+/// The changes one scan made to the robot's map.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct MapChange {
+    /// Cells newly marked occupied.
+    pub added: usize,
+    /// Sensed cells cleared.
+    pub removed: usize,
+    /// Rectangles to add to the robot's space (disjoint, in order).
+    pub added_rects: Vec<CellRect>,
+    /// Rectangles (added by earlier changes) to remove from it.
+    pub removed_rects: Vec<CellRect>,
+}
+
+impl MapChange {
+    /// True when the scan changed nothing.
+    pub fn is_empty(&self) -> bool {
+        self.added == 0 && self.removed == 0
+    }
+}
+
+/// The sensed cells of the robot's map; see the module docs.
+#[derive(Clone, Debug)]
+pub struct SensedMap {
+    origin: Point,
+    bounds: Bounds,
+    cell: Real,
+    /// Occupied bits by tile; a tile with no occupied cell is dropped.
+    tiles: HashMap<(i64, i64), [u16; 16]>,
+    /// Scratch of one scan: the cells returns mark, and the occupied cells seen free.
+    hits: Vec<(i64, i64)>,
+    seen_free: Vec<(i64, i64)>,
+}
+
+/// A tile's key: its column and row of tiles.
+type TileKey = (i64, i64);
+/// A tile's cells: one bit row per cell row.
+type Rows = [u16; 16];
+
+/// The tile of cell `(i, j)` and the cell's column and row in it.
+#[inline]
+fn split(i: i64, j: i64) -> ((i64, i64), usize, usize) {
+    (
+        (i.div_euclid(TILE), j.div_euclid(TILE)),
+        i.rem_euclid(TILE) as usize,
+        j.rem_euclid(TILE) as usize,
+    )
+}
+
+impl SensedMap {
+    /// An empty map of cells of side `cell` over `bounds` (the grid is anchored at `bounds.min`).
+    pub fn new(bounds: Bounds, cell: Real) -> Self {
+        Self {
+            origin: bounds.min,
+            bounds,
+            cell,
+            tiles: HashMap::new(),
+            hits: Vec::new(),
+            seen_free: Vec::new(),
+        }
+    }
+
+    /// The side of a cell.
+    pub fn cell(&self) -> Real {
+        self.cell
+    }
+
+    /// The cell holding `p`.
+    #[inline]
+    pub fn cell_of(&self, p: Point) -> (i64, i64) {
+        (
+            ((p.x - self.origin.x) / self.cell).floor() as i64,
+            ((p.y - self.origin.y) / self.cell).floor() as i64,
+        )
+    }
+
+    /// True when cell `(i, j)` is sensed occupied.
+    pub fn is_occupied(&self, i: i64, j: i64) -> bool {
+        let (t, x, y) = split(i, j);
+        self.tiles.get(&t).is_some_and(|rows| rows[y] >> x & 1 == 1)
+    }
+
+    /// Number of occupied cells.
+    pub fn occupied_count(&self) -> usize {
+        self.tiles.values().flatten().map(|r| r.count_ones() as usize).sum()
+    }
+
+    /// Every occupied cell, sorted.
+    pub fn occupied_cells(&self) -> Vec<(i64, i64)> {
+        let mut out = Vec::new();
+        for (&(tx, ty), rows) in &self.tiles {
+            for (y, row) in rows.iter().enumerate() {
+                for x in 0..16 {
+                    if row >> x & 1 == 1 {
+                        out.push((tx * TILE + x, ty * TILE + y as i64));
+                    }
+                }
+            }
+        }
+        out.sort_unstable();
+        out
+    }
+
+    /// Bytes held by the tiles (memory grows with what was seen).
+    pub fn memory_bytes(&self) -> usize {
+        self.tiles.capacity() * (std::mem::size_of::<((i64, i64), [u16; 16])>() + 8)
+    }
+
+    /// The rectangles that cover the occupied cells now (the cover [`SensedObstacles`] keeps in a space), sorted.
+    pub fn cover(&self) -> Vec<CellRect> {
+        let mut out = Vec::new();
+        for (&(tx, ty), rows) in &self.tiles {
+            tile_rects(rows, tx, ty, &mut out);
+        }
+        out.sort_unstable();
+        out
+    }
+
+    /// The rectangle `r` as a rect shape in world coordinates.
+    pub fn rect_shape(&self, r: &CellRect) -> Shape {
+        let at = |i: i64, j: i64| {
+            point(
+                self.origin.x + i as Real * self.cell,
+                self.origin.y + j as Real * self.cell,
+            )
+        };
+        Shape::Rect {
+            min: at(r.x0, r.y0),
+            max: at(r.x1, r.y1),
+        }
+    }
+
+    /// Takes one scan from `origin`: `ranges[k]` is beam `k`'s measured range along `dirs[k]` (`None`: no
+    /// return within `max_range`). `static_map` is the robot's static map (known obstacles only). Returns the
+    /// scan's changes; see the module docs for the rules.
+    pub fn integrate(
+        &mut self,
+        origin: Point,
+        dirs: &[Vector],
+        ranges: &[Option<Real>],
+        max_range: Real,
+        static_map: &Space,
+    ) -> MapChange {
+        let diag = self.cell * std::f64::consts::SQRT_2;
+        self.hits.clear();
+        self.seen_free.clear();
+        for (dir, range) in dirs.iter().zip(ranges) {
+            let Some(r) = *range else { continue };
+            let p = origin + dir * r;
+            let is_static = self.bounds.wall_distance(p) <= diag || static_map.obstacle_within(p, diag);
+            if !is_static {
+                self.hits.push(self.cell_of(p));
+            }
+        }
+        self.hits.sort_unstable();
+        self.hits.dedup();
+        for (dir, range) in dirs.iter().zip(ranges) {
+            let end = origin + dir * range.unwrap_or(max_range);
+            self.pass_through(origin, end, range.is_some());
+        }
+        self.seen_free.sort_unstable();
+        self.seen_free.dedup();
+        self.apply_scan()
+    }
+
+    /// Records the occupied cells that the beam from `a` to `b` passes through (all but the cell of `b` when
+    /// the beam returned there), looking each tile up once.
+    fn pass_through(&mut self, a: Point, b: Point, returned: bool) {
+        let end = self.cell_of(b);
+        let tiles = &self.tiles;
+        let seen_free = &mut self.seen_free;
+        let mut current: Option<(TileKey, Option<&Rows>)> = None;
+        traverse(a, b, self.origin, self.cell, |i, j| {
+            if returned && (i, j) == end {
+                return;
+            }
+            let (t, x, y) = split(i, j);
+            let rows = match current {
+                Some((ct, rows)) if ct == t => rows,
+                _ => {
+                    let rows = tiles.get(&t);
+                    current = Some((t, rows));
+                    rows
+                }
+            };
+            if rows.is_some_and(|rows| rows[y] >> x & 1 == 1) {
+                seen_free.push((i, j));
+            }
+        });
+    }
+
+    /// Marks the scan's hits, clears the cells seen free that no hit marks, and re-derives the cover of every
+    /// tile that changed.
+    fn apply_scan(&mut self) -> MapChange {
+        let mut before: BTreeMap<(i64, i64), [u16; 16]> = BTreeMap::new();
+        let mut change = MapChange::default();
+        for &(i, j) in &self.hits {
+            let (t, x, y) = split(i, j);
+            let rows = self.tiles.entry(t).or_insert([0; 16]);
+            if rows[y] >> x & 1 == 0 {
+                before.entry(t).or_insert(*rows);
+                rows[y] |= 1 << x;
+                change.added += 1;
+            }
+        }
+        for &(i, j) in &self.seen_free {
+            if self.hits.binary_search(&(i, j)).is_ok() {
+                continue;
+            }
+            let (t, x, y) = split(i, j);
+            if let Some(rows) = self.tiles.get_mut(&t) {
+                if rows[y] >> x & 1 == 1 {
+                    before.entry(t).or_insert(*rows);
+                    rows[y] &= !(1 << x);
+                    change.removed += 1;
+                }
+            }
+        }
+        let (mut old, mut new) = (Vec::new(), Vec::new());
+        for (&t, was) in &before {
+            let now = self.tiles.get(&t).copied().unwrap_or([0; 16]);
+            if now == [0; 16] {
+                self.tiles.remove(&t);
+            }
+            old.clear();
+            new.clear();
+            tile_rects(was, t.0, t.1, &mut old);
+            tile_rects(&now, t.0, t.1, &mut new);
+            change.removed_rects.extend(old.iter().filter(|r| !new.contains(r)));
+            change.added_rects.extend(new.iter().filter(|r| !old.contains(r)));
+        }
+        change
+    }
+}
+
+/// The sensed rectangles held in a robot's [`Space`], by obstacle id.
+#[derive(Clone, Debug, Default)]
+pub struct SensedObstacles {
+    ids: BTreeMap<CellRect, ObstacleId>,
+}
+
+impl SensedObstacles {
+    /// Nothing added yet.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Applies `change` (made by `map`) to `space`: removes the obstacles of its removed rectangles, then adds
+    /// its added ones as rect obstacles. The space's clearance field, when built, is patched by the space.
+    /// Returns the ids removed and added, in that order.
+    pub fn apply(
+        &mut self,
+        change: &MapChange,
+        map: &SensedMap,
+        space: &mut Space,
+    ) -> (Vec<ObstacleId>, Vec<ObstacleId>) {
+        let mut removed = Vec::with_capacity(change.removed_rects.len());
+        for r in &change.removed_rects {
+            if let Some(id) = self.ids.remove(r) {
+                space.remove_obstacle(id);
+                removed.push(id);
+            }
+        }
+        let mut added = Vec::with_capacity(change.added_rects.len());
+        for r in &change.added_rects {
+            let id = space.add_obstacle(&map.rect_shape(r));
+            self.ids.insert(*r, id);
+            added.push(id);
+        }
+        (removed, added)
+    }
+
+    /// The rectangles held now, sorted.
+    pub fn rects(&self) -> impl Iterator<Item = &CellRect> + '_ {
+        self.ids.keys()
+    }
+
+    /// Number of rectangles held.
+    pub fn len(&self) -> usize {
+        self.ids.len()
+    }
+
+    /// True when none is held.
+    pub fn is_empty(&self) -> bool {
+        self.ids.is_empty()
+    }
+}
+
+#[cfg(test)]
+mod tests;
