@@ -1,14 +1,122 @@
-//! A simulated 2-D laser scanner: `sensor_rays` beams spread evenly over a full turn, each ray-cast out to
-//! `sensor_range` against the true world (known and unknown obstacles).
+//! The robot's perception (`CONTRACTS.md` section 1): [`Perception`] scans the true world at time `t` with the
+//! laser of `tpp_geom::laser` and folds the returns into the sparse map of sensed cells of `tpp_geom::sensed`;
+//! each scan's changes come out as one [`ScanUpdate`] (cell counts and the rectangles to remove from and add to
+//! the robot's map), which [`Perception::apply`] makes in a `Space` (and its clearance field). Nothing here
+//! tells the robot which obstacle a return came from, or its shape.
 //!
-//! What the laser reports becomes knowledge of the robot's map as **whole obstacles**: when any beam hits an
-//! obstacle the robot did not know, the whole obstacle enters the map (the simulator knows the true shapes, and a
-//! real robot would fit a shape to the returns). This is the simpler of the two choices and it is conservative for
-//! planning: a partly seen wall is not assumed to end where the beams stop.
+//! [`Laser`] below is the old whole-shape oracle (a beam that touches an unknown obstacle puts its true shape
+//! in the map), kept only until the simulator's loop calls [`Perception`] instead.
 
-use tpp_geom::{ObstacleId, Point, Real, Space, Vector};
+use rand_chacha::ChaCha8Rng;
+use tpp_geom::{
+    CellRect, Laser as Scanner, MapChange, ObstacleId, Point, Real, SensedMap, SensedObstacles, Shape, Space,
+    TrueWorld, Vector, World,
+};
 
-/// The scanner of a robot.
+/// What one scan did: the measured ranges and the changes to the robot's map.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ScanUpdate {
+    /// Time of the scan, simulated seconds.
+    pub t: Real,
+    /// Where the scan was taken.
+    pub origin: Point,
+    /// Per beam (beam `k` at angle `2 pi k / rays`), the measured range, `None` for no return.
+    pub ranges: Vec<Option<Real>>,
+    /// Rect obstacles to add to the robot's map.
+    pub added_rects: Vec<Shape>,
+    /// Rect obstacles (added by earlier scans) to remove from it.
+    pub removed_rects: Vec<Shape>,
+    /// Sensed cells newly occupied.
+    pub added: usize,
+    /// Sensed cells cleared.
+    pub removed: usize,
+    /// The same changes in cell units, for [`Perception::apply`].
+    pub change: MapChange,
+}
+
+impl ScanUpdate {
+    /// True when the scan changed the robot's map (then the trace gets one `obstacle_detected` event).
+    pub fn changed(&self) -> bool {
+        !self.change.is_empty()
+    }
+
+    /// True when an added rectangle comes within `radius` of the polyline `path` (`blocks_path`).
+    pub fn blocks(&self, path: &[Point], radius: Real) -> bool {
+        self.added_rects.iter().any(|s| {
+            let placed = tpp_geom::PlacedShape::new(s);
+            path.windows(2)
+                .any(|w| placed.distance_to_segment(w[0], w[1]) <= radius)
+                || (path.len() == 1 && placed.distance_to_point(path[0]) <= radius)
+        })
+    }
+}
+
+/// The robot's laser and its map of sensed cells, scanning a true world.
+#[derive(Clone, Debug)]
+pub struct Perception {
+    truth: TrueWorld,
+    scanner: Scanner,
+    statics: Space,
+    map: SensedMap,
+    held: SensedObstacles,
+}
+
+impl Perception {
+    /// Perception in `world`: its true world, the robot's laser (`sensor_rays`, `sensor_range`,
+    /// `sensor_noise`), cells of `sensor_cell`, and the static map (the known obstacles).
+    pub fn new(world: &World) -> Self {
+        Self {
+            truth: TrueWorld::new(world),
+            scanner: Scanner::of_robot(&world.robot),
+            statics: Space::from_world(world, tpp_geom::ObstacleSet::Known),
+            map: SensedMap::new(world.bounds, world.robot.sensor_cell),
+            held: SensedObstacles::new(),
+        }
+    }
+
+    /// The true world being scanned (for collision checks of the simulator, never for the robot's map).
+    pub fn truth(&self) -> &TrueWorld {
+        &self.truth
+    }
+
+    /// The sensed cells.
+    pub fn map(&self) -> &SensedMap {
+        &self.map
+    }
+
+    /// One scan at time `t` from `pose` (the robot centre; the laser turns a full circle, so heading does not
+    /// matter): ranges with noise from `rng`, sensed cells marked and cleared, the changes as one batch.
+    pub fn scan(&mut self, t: Real, pose: Point, rng: &mut ChaCha8Rng) -> ScanUpdate {
+        let ranges = self.scanner.scan(&self.truth, pose, t, rng);
+        let change = self.map.integrate(
+            pose,
+            self.scanner.directions(),
+            &ranges,
+            self.scanner.range(),
+            &self.statics,
+        );
+        let shapes = |rects: &[CellRect]| rects.iter().map(|r| self.map.rect_shape(r)).collect();
+        ScanUpdate {
+            t,
+            origin: pose,
+            added_rects: shapes(&change.added_rects),
+            removed_rects: shapes(&change.removed_rects),
+            added: change.added,
+            removed: change.removed,
+            ranges,
+            change,
+        }
+    }
+
+    /// Makes `update` in the robot's map `space` (and its clearance field when built): the removed rectangles'
+    /// obstacles go, the added ones come. Returns the obstacle ids removed and added, for RRT^X's one
+    /// remove/add event.
+    pub fn apply(&mut self, update: &ScanUpdate, space: &mut Space) -> (Vec<ObstacleId>, Vec<ObstacleId>) {
+        self.held.apply(&update.change, &self.map, space)
+    }
+}
+
+/// The old whole-shape oracle scanner (see the module docs).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Laser {
     /// Beams per scan (>= 1).
@@ -60,7 +168,30 @@ impl Laser {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use tpp_geom::{point, Bounds, CostParams, Shape};
+    use rand::SeedableRng;
+    use tpp_geom::{point, Bounds, CostParams};
+
+    #[test]
+    fn perception_marks_what_it_sees_and_clears_a_pallet_once_gone() {
+        let text = "[bounds]\nmin = [0, 0]\nmax = [40, 20]\n[[obstacles]]\nshape = \"rect\"\nmin = [20, 8]\nmax = [22, 12]\nknown = false\npresent = [0, 60]\n[[landmarks]]\nname = \"a\"\nat = [10, 10]\n[mission]\nstart = \"a\"\n";
+        let world = tpp_geom::parse_world(text, std::path::Path::new("p.toml")).unwrap();
+        let mut p = Perception::new(&world);
+        let mut space = Space::from_world(&world, tpp_geom::ObstacleSet::Known);
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let first = p.scan(0.0, point(10.0, 10.0), &mut rng);
+        assert!(first.changed() && first.added > 0 && first.removed == 0);
+        assert!(first.blocks(&[point(10.0, 10.0), point(30.0, 10.0)], 0.5));
+        assert!(!first.blocks(&[point(10.0, 2.0), point(30.0, 2.0)], 0.5));
+        p.apply(&first, &mut space);
+        assert!(!space.segment_valid(point(10.0, 10.0), point(30.0, 10.0)));
+        let again = p.scan(1.0, point(10.0, 10.0), &mut rng);
+        assert!(!again.changed(), "nothing new: {again:?}");
+        let gone = p.scan(61.0, point(10.0, 10.0), &mut rng);
+        assert_eq!(gone.removed, first.added);
+        p.apply(&gone, &mut space);
+        assert!(space.segment_valid(point(10.0, 10.0), point(30.0, 10.0)));
+        assert_eq!(space.obstacle_count(), 0);
+    }
 
     #[test]
     fn sees_what_is_in_range_and_not_what_is_hidden() {
