@@ -338,3 +338,48 @@ fn the_reachability_oracle_sees_a_sealed_room() {
     assert_eq!(reached_from_base(&wall(false)), [true, false]);
     assert_eq!(reached_from_base(&wall(true)), [true, true]);
 }
+
+/// Movers and transients: both kinds, seeded, every one placed, written and read back, and no landmark ever
+/// covered by a mover or a transient at any time.
+#[test]
+fn movers_and_transients_in_both_kinds() {
+    for kind in [
+        WorldKind::Cluttered,
+        WorldKind::Structured(Layout::Rooms),
+        WorldKind::Structured(Layout::Blocks),
+    ] {
+        let mut c = GeneratorConfig::for_size(kind, 80.0);
+        c.seed = 3;
+        c.movers = 4;
+        c.transients = 4;
+        let w = generate(&c).unwrap();
+        assert_eq!(generate(&c).unwrap(), w, "same seed, same world");
+        let movers: Vec<_> = w.obstacles.iter().filter(|o| o.route.is_some()).collect();
+        let transients: Vec<_> = w.obstacles.iter().filter(|o| o.present.is_some()).collect();
+        assert_eq!((movers.len(), transients.len()), (4, 4), "{kind:?}");
+        assert!(movers.iter().chain(&transients).all(|o| !o.known));
+        let mut plain = c.clone();
+        plain.movers = 0;
+        plain.transients = 0;
+        let standing = generate(&plain).unwrap();
+        assert_eq!(
+            standing.obstacles[..],
+            w.obstacles[..standing.obstacles.len()],
+            "the standing world is unchanged"
+        );
+        let text = tpp_geom::world_to_toml(&w);
+        let back = tpp_geom::parse_world(&text, std::path::Path::new("gen.toml")).unwrap();
+        assert_eq!(back, tpp_geom::io::as_written(&w));
+        let truth = tpp_geom::TrueWorld::new(&w);
+        for k in 0..200 {
+            let t = k as f64 * 0.75;
+            for l in &w.landmarks {
+                assert!(
+                    !truth.disc_hits(l.at, w.robot.radius, t),
+                    "{kind:?}: landmark {} covered at t = {t}",
+                    l.name
+                );
+            }
+        }
+    }
+}

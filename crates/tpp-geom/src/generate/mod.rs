@@ -39,6 +39,7 @@
 mod blocks;
 mod cluttered;
 pub mod defaults;
+mod dynamic;
 mod grid;
 mod landmarks;
 mod rooms;
@@ -167,6 +168,10 @@ pub struct GeneratorConfig {
     pub structure: StructureParams,
     /// The world's name; `None` for `KIND-SIZE-seedSEED`, for example `cluttered-100-seed1`.
     pub name: Option<String>,
+    /// Moving obstacles (people and forklifts on routes; see `dynamic.rs`), at most 10,000. Default 0.
+    pub movers: usize,
+    /// Transient obstacles (pallets and doors with `present` intervals), at most 10,000. Default 0.
+    pub transients: usize,
 }
 
 impl GeneratorConfig {
@@ -191,6 +196,8 @@ impl GeneratorConfig {
             max_attempts: defaults::MAX_ATTEMPTS,
             structure: StructureParams::for_size(size),
             name: None,
+            movers: 0,
+            transients: 0,
         }
     }
 
@@ -340,11 +347,13 @@ fn attempt_world(config: &GeneratorConfig, rng: &mut ChaCha8Rng) -> Result<World
         space.add_obstacle(shape);
     }
     let points = landmarks::place(config, &grid, &space, rng)?;
-    let obstacles = shapes
+    let dynamic = dynamic::obstacles(config, bounds, &shapes, &points);
+    let mut obstacles: Vec<Obstacle> = shapes
         .into_iter()
         .zip(known)
         .map(|(shape, known)| Obstacle::fixed(shape, known, ObstacleSource::Generated))
         .collect();
+    obstacles.extend(dynamic);
     let landmarks = points
         .into_iter()
         .enumerate()
@@ -478,6 +487,8 @@ fn validate(c: &GeneratorConfig) -> Result<(), GenerateError> {
         return Err(invalid("obstacle_size", format!("[{small}, {large}]"), allowed));
     }
     check_range("unknown_fraction", c.unknown_fraction, 0.0, 1.0)?;
+    check_range("movers", c.movers as Real, 0.0, 10_000.0)?;
+    check_range("transients", c.transients as Real, 0.0, 10_000.0)?;
     check_above("robot.radius", c.robot.radius, 0.0)?;
     if c.robot.radius > 0.125 * c.size {
         return Err(invalid(

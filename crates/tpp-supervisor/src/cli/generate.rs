@@ -2,7 +2,8 @@
 //! (`CONTRACTS.md` section 2) as world TOML on stdout.
 //!
 //! `KIND` is `cluttered` or `structured`; `--layout rooms|blocks` picks the structured layout (default
-//! rooms), `--unknown FRACTION` marks that share of the obstacles unknown, `--density D` overrides the
+//! rooms), `--unknown FRACTION` marks that share of the obstacles unknown, `--movers N` adds people and forklifts on
+//! routes, `--transient N` pallets and doors with `present` intervals, `--density D` overrides the
 //! covered fraction of the area. The first line is a comment with the command that makes the same world.
 //! Out-of-range values exit 2; a world that cannot be made (too many landmarks, too dense) exits 1.
 
@@ -60,6 +61,12 @@ pub struct GenerateArgs {
     /// The world's name (default KIND-SIZE-seedK).
     #[arg(long)]
     pub name: Option<String>,
+    /// Moving obstacles: people and forklifts shuttling on routes through the aisles (unknown, `route` + `speed`).
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub movers: usize,
+    /// Transient obstacles: pallets taken away and doors closed for a while (unknown, `present`).
+    #[arg(long = "transient", value_name = "N", default_value_t = 0)]
+    pub transients: usize,
 }
 
 impl GenerateArgs {
@@ -83,6 +90,8 @@ impl GenerateArgs {
             config.obstacle_density = d;
         }
         config.name.clone_from(&self.name);
+        config.movers = self.movers;
+        config.transients = self.transients;
         Ok(config)
     }
 
@@ -107,6 +116,12 @@ impl GenerateArgs {
         }
         if let Some(d) = self.density {
             let _ = write!(s, " --density {d}");
+        }
+        if self.movers > 0 {
+            let _ = write!(s, " --movers {}", self.movers);
+        }
+        if self.transients > 0 {
+            let _ = write!(s, " --transient {}", self.transients);
         }
         if let Some(name) = &self.name {
             let plain = !name.is_empty() && name.chars().all(|c| c.is_ascii_alphanumeric() || "._-".contains(c));
