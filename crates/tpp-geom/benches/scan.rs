@@ -2,7 +2,7 @@
 //! the middle of the generated 300 m cluttered world (`fixtures/cluttered-300.toml`), `sensor_range` 30 m,
 //! `sensor_cell` 0.1 m, at 360 and 3,600 rays. Targets (issue 12): <= 0.5 ms at 360 rays, <= 5 ms at 3,600.
 //!
-//! Two maps: `first` scans into an empty sensed map (everything it sees is new), `next` scans 0.2 m further
+//! `rays-only` is the ray casting alone. Two maps: `first` scans into an empty sensed map (everything it sees is new), `next` scans 0.2 m further
 //! on into the map the first scan left (the steady state while driving). In `unknown` every obstacle is
 //! unknown (every return marks a cell); in `as-generated` the world's known obstacles are the static map.
 
@@ -56,6 +56,9 @@ fn bench_scan(c: &mut Criterion) {
             let mut after_first = empty.clone();
             let first = scan(&mut after_first, at);
             assert!(first.added > 0 || !all_unknown, "the scan sees something");
+            group.bench_function(format!("rays-only-{variant}-{rays}"), |b| {
+                b.iter(|| laser.scan(&truth, at, 0.0, &mut ChaCha8Rng::seed_from_u64(1)))
+            });
             group.bench_function(format!("first-{variant}-{rays}"), |b| {
                 b.iter_batched_ref(|| empty.clone(), |map| scan(map, at), BatchSize::SmallInput)
             });

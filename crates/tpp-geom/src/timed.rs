@@ -44,7 +44,7 @@ use crate::world::{fold_arc, Bounds, CostParams, Presence, World};
 /// The length of the pieces a ray is walked in: each piece queries the R-tree for its own box, so a long
 /// diagonal ray does not fetch every obstacle of its (large) bounding box, and the walk stops at the first
 /// piece that holds a hit.
-const RAY_PIECE: Real = 4.0;
+const RAY_PIECE: Real = 8.0;
 
 /// A standing obstacle in the R-tree, with when it exists.
 #[derive(Clone, Debug)]

@@ -22,6 +22,7 @@ mod rects;
 mod traverse;
 
 use std::collections::{BTreeMap, HashMap};
+use std::hash::{BuildHasherDefault, Hasher};
 
 pub use rects::{tile_rects, CellRect, TILE};
 pub use traverse::traverse;
@@ -59,11 +60,36 @@ pub struct SensedMap {
     bounds: Bounds,
     cell: Real,
     /// Occupied bits by tile; a tile with no occupied cell is dropped.
-    tiles: HashMap<(i64, i64), [u16; 16]>,
+    tiles: HashMap<(i64, i64), [u16; 16], BuildHasherDefault<TileHasher>>,
     /// Scratch of one scan: the cells returns mark, and the occupied cells seen free.
     hits: Vec<(i64, i64)>,
     seen_free: Vec<(i64, i64)>,
 }
+
+/// A multiply-rotate hasher for tile keys (lookups only: no iteration order depends on it, since every
+/// output is sorted). SipHash costs more than the rest of a tile visit.
+#[derive(Default)]
+struct TileHasher(u64);
+
+impl Hasher for TileHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(u64::from(b));
+        }
+    }
+    fn write_i64(&mut self, x: i64) {
+        self.write_u64(x as u64);
+    }
+    fn write_u64(&mut self, x: u64) {
+        self.0 = (self.0.rotate_left(5) ^ x).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+}
+
+// `split` relies on it.
+const _: () = assert!(TILE == 16);
 
 /// A tile's key: its column and row of tiles.
 type TileKey = (i64, i64);
@@ -73,11 +99,8 @@ type Rows = [u16; 16];
 /// The tile of cell `(i, j)` and the cell's column and row in it.
 #[inline]
 fn split(i: i64, j: i64) -> ((i64, i64), usize, usize) {
-    (
-        (i.div_euclid(TILE), j.div_euclid(TILE)),
-        i.rem_euclid(TILE) as usize,
-        j.rem_euclid(TILE) as usize,
-    )
+    // TILE is 16: an arithmetic shift is the floor division, the mask the Euclidean remainder.
+    ((i >> 4, j >> 4), (i & 15) as usize, (j & 15) as usize)
 }
 
 impl SensedMap {
@@ -87,7 +110,7 @@ impl SensedMap {
             origin: bounds.min,
             bounds,
             cell,
-            tiles: HashMap::new(),
+            tiles: HashMap::default(),
             hits: Vec::new(),
             seen_free: Vec::new(),
         }
