@@ -75,6 +75,10 @@ pub struct Robot {
     pub sensor_range: Real,
     /// Beams per laser scan (>= 1).
     pub sensor_rays: u32,
+    /// Laser scans per simulated second (> 0, at most 100).
+    pub scan_rate: Real,
+    /// Deceleration the robot can always apply to stop, m/s^2 (> 0).
+    pub braking: Real,
 }
 
 impl Default for Robot {
@@ -84,6 +88,8 @@ impl Default for Robot {
             speed: 1.0,
             sensor_range: 30.0,
             sensor_rays: 360,
+            scan_rate: 5.0,
+            braking: 1.0,
         }
     }
 }

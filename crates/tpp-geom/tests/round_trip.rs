@@ -158,7 +158,7 @@ prop_compose! {
         World {
             name,
             bounds: Bounds::new(point(-1.0, -2.0), point(100.0, 100.0)),
-            robot: Robot { radius, speed, sensor_range, sensor_rays },
+            robot: Robot { radius, speed, sensor_range, sensor_rays, ..Robot::default() },
             cost: CostParams { w_a, w_b, resolution },
             planner: PlannerParams { seed, eta_a, eta_d },
             obstacles: shapes

@@ -82,6 +82,9 @@ pub(crate) fn check(raw: &RawWorld, origin: &Path, lines: &LineIndex<'_>) -> Res
     Ok(world)
 }
 
+/// The most laser scans per simulated second a world may ask for (`robot.scan_rate`).
+const MAX_SCAN_RATE: Real = 100.0;
+
 struct Checker<'a> {
     lines: &'a LineIndex<'a>,
 }
@@ -123,7 +126,20 @@ impl Checker<'_> {
                     }
                 },
             },
+            scan_rate: self.scan_rate(&r.scan_rate, d.scan_rate)?,
+            braking: self.positive(&r.braking, "robot.braking", d.braking)?,
         })
+    }
+
+    /// `robot.scan_rate`: > 0 and at most [`MAX_SCAN_RATE`].
+    fn scan_rate(&self, n: &Option<Spanned<Num>>, default: Real) -> Result<Real> {
+        let v = self.positive(n, "robot.scan_rate", default)?;
+        match n {
+            Some(n) if v > MAX_SCAN_RATE => {
+                Err(self.out_of_range(n.span(), "robot.scan_rate", "> 0 and at most 100", &n.get_ref().literal))
+            }
+            _ => Ok(v),
+        }
     }
 
     fn cost(&self, raw: &RawWorld) -> Result<CostParams> {

@@ -147,6 +147,8 @@ impl Reader<'_> {
             speed: self.opt(t, "speed", Self::num)?,
             sensor_range: self.opt(t, "sensor_range", Self::num)?,
             sensor_rays: self.opt(t, "sensor_rays", Self::whole)?,
+            scan_rate: self.opt(t, "scan_rate", Self::num)?,
+            braking: self.opt(t, "braking", Self::num)?,
         })
     }
 

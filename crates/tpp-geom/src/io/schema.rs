@@ -44,7 +44,7 @@ pub(crate) const TOP_KEYS: &[&str] = &[
 /// The keys of `[bounds]`.
 pub(crate) const BOUNDS_KEYS: &[&str] = &["min", "max"];
 /// The keys of `[robot]`.
-pub(crate) const ROBOT_KEYS: &[&str] = &["radius", "speed", "sensor_range", "sensor_rays"];
+pub(crate) const ROBOT_KEYS: &[&str] = &["radius", "speed", "sensor_range", "sensor_rays", "scan_rate", "braking"];
 /// The keys of `[cost]`.
 pub(crate) const COST_KEYS: &[&str] = &["w_a", "w_b", "resolution"];
 /// The keys of `[planner]`.
@@ -96,6 +96,8 @@ pub(crate) struct RawRobot {
     pub speed: Option<Spanned<Num>>,
     pub sensor_range: Option<Spanned<Num>>,
     pub sensor_rays: Option<Spanned<Whole>>,
+    pub scan_rate: Option<Spanned<Num>>,
+    pub braking: Option<Spanned<Num>>,
 }
 
 /// `[cost]`; absent fields take the defaults.

@@ -30,11 +30,13 @@ pub fn world_to_toml(world: &World) -> String {
     let r = &world.robot;
     let _ = writeln!(
         out,
-        "\n[robot]\nradius = {}\nspeed = {}\nsensor_range = {}\nsensor_rays = {}",
+        "\n[robot]\nradius = {}\nspeed = {}\nsensor_range = {}\nsensor_rays = {}\nscan_rate = {}\nbraking = {}",
         num(r.radius),
         num(r.speed),
         num(r.sensor_range),
-        r.sensor_rays
+        r.sensor_rays,
+        num(r.scan_rate),
+        num(r.braking)
     );
     let c = &world.cost;
     let _ = writeln!(
