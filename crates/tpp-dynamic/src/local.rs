@@ -93,6 +93,8 @@ pub struct LocalCorrector {
     path: Vec<Point>,
     target: Option<VertexId>,
     early_stop: bool,
+    /// Units of work done since the last [`LocalCorrector::take_work`].
+    work: u64,
 }
 
 /// Gives the valid vertices of `source` ids in `T_new`: that of a vertex of `goal` closer than
@@ -235,6 +237,8 @@ impl LocalCorrector {
             }
         }
         let (points, sources, extra, start) = along_the_curve(points, sources, extra, start);
+        // Assembly: one unit per vertex and per edge carried over.
+        let work = (points.len() + extra.len()) as u64;
         let mut tree = Tree::with_detached(root, &points);
         let rrtx = Rrtx::with_edges(&mut tree, config, space, &extra)?;
         Ok(Self {
@@ -248,7 +252,14 @@ impl LocalCorrector {
             path: Vec::new(),
             target: None,
             early_stop: true,
+            work,
         })
+    }
+
+    /// The units of work done since the last call (assembly, then every repair; `docs/CONTRACTS.md`,
+    /// "Units of work"), and starts counting again.
+    pub fn take_work(&mut self) -> u64 {
+        std::mem::take(&mut self.work)
     }
 
     /// The move's start landmark.
@@ -364,6 +375,7 @@ impl LocalCorrector {
     ) -> Result<Correction, DynamicError> {
         self.pending.extend_from_slice(changes);
         let remaining = remaining_path(&self.path, q_rob);
+        self.work += remaining.len() as u64;
         if remaining.len() >= 2 && remaining.windows(2).all(|w| space.segment_valid(w[0], w[1])) {
             let cost = polyline_cost(&remaining, space);
             self.path = remaining.clone();
@@ -378,9 +390,11 @@ impl LocalCorrector {
                 point: q_rob,
                 radius: self.start_radius(q_rob),
             };
-            self.rrtx.apply_toward(&mut self.tree, space, &self.pending, &target)?;
+            let stats = self.rrtx.apply_toward(&mut self.tree, space, &self.pending, &target)?;
+            self.work += stats.work_units();
         } else {
-            self.rrtx.apply(&mut self.tree, space, &self.pending)?;
+            let stats = self.rrtx.apply(&mut self.tree, space, &self.pending)?;
+            self.work += stats.work_units();
         }
         self.pending.clear();
         // The repair just reduced as far as this position needs.

@@ -33,9 +33,13 @@ use crate::base::PathLayer;
 use crate::defaults::TEMPORARY_LANDMARK_NAME;
 use crate::mission::{temporary_name, RobotAt};
 use crate::plan::Place;
+use crate::sim::motion::{blocked_at, prefix, HOLD_MARGIN};
 use crate::sim::robot::{remainder_from, Follower};
-use crate::sim::trace::{Event, EventKind};
-use crate::sim::{names, Sim};
+use crate::sim::Sim;
+
+mod deliver;
+
+pub(crate) use deliver::{FixKind, PendingFix};
 
 /// The local repair state of one move: `T_new` and the temporary map it is repaired in.
 #[derive(Clone, Debug)]
@@ -66,16 +70,10 @@ impl LocalRepair {
     }
 
     /// Adds the obstacles `obstacles` (world indices; those already applied are skipped) to the temporary map
-    /// and asks `T_new` for a path from `q_rob` to the goal, post-processed in the temporary map (exact costs,
-    /// as every path that leaves the planner). Returns the corrected path, valid in the temporary map, or
-    /// `None` when none exists.
-    pub fn correct(
-        &mut self,
-        world: &World,
-        obstacles: &[usize],
-        q_rob: Point,
-        layer: &PathLayer,
-    ) -> Option<Vec<Point>> {
+    /// and asks `T_new` for a path from `q_rob` to the goal: the tree path as it is, handed to the robot at
+    /// once (no post-processing between the scan and the robot). Returns the corrected path, valid in the
+    /// temporary map, or `None` when none exists.
+    pub fn correct(&mut self, world: &World, obstacles: &[usize], q_rob: Point) -> Option<Vec<Point>> {
         let mut changes: Vec<ObstacleChange> = Vec::new();
         for &k in obstacles {
             if self.applied.contains(&k) {
@@ -89,7 +87,12 @@ impl LocalRepair {
         let correction = self.corrector.apply_obstacles(&fast, &changes, q_rob).ok()?;
         let path = correction.path;
         let valid = path.len() >= 2 && path.windows(2).all(|w| self.temp.segment_valid(w[0], w[1]));
-        valid.then(|| optimize_path(&path, &self.temp, &layer.planner.config().path))
+        valid.then_some(path)
+    }
+
+    /// Units of work done since the last call (`docs/CONTRACTS.md`, "Units of work").
+    pub fn take_work(&mut self) -> u64 {
+        self.corrector.take_work()
     }
 
     /// The temporary map (for exact scoring of the correction).
@@ -104,6 +107,57 @@ pub fn needs_global_replan(c_corr: Real, c_prime: Real, eta_d: Real) -> bool {
     !c_corr.is_finite() || c_corr > (1.0 + eta_d) * c_prime
 }
 
+/// Joins `bridge` (the robot's way to the point a result was planned from) and `path` (planned from that
+/// point) into one polyline.
+pub(crate) fn splice(bridge: &[Point], path: &[Point]) -> Vec<Point> {
+    let mut out = bridge.to_vec();
+    let rest = if out.last() == path.first() {
+        &path[1.min(path.len())..]
+    } else {
+        path
+    };
+    out.extend_from_slice(rest);
+    out.dedup();
+    out
+}
+
+/// A cheap shortcut of a fresh correction: from each vertex, the farthest of the next
+/// [`SHORTCUT_WINDOW`] vertices it sees in `space`. Returns the path and its work in units (one per segment
+/// tested).
+fn quick_shortcut(path: &[Point], space: &Space) -> (Vec<Point>, u64) {
+    let mut out = Vec::with_capacity(path.len());
+    let mut work = 0;
+    let mut i = 0;
+    if path.is_empty() {
+        return (out, 0);
+    }
+    out.push(path[0]);
+    while i + 1 < path.len() {
+        let far = (i + SHORTCUT_WINDOW).min(path.len() - 1);
+        let mut next = i + 1;
+        for j in (i + 2..=far).rev() {
+            work += 1;
+            if space.segment_valid(path[i], path[j]) {
+                next = j;
+                break;
+            }
+        }
+        out.push(path[next]);
+        i = next;
+    }
+    (out, work)
+}
+
+/// Vertices ahead a fresh correction's shortcut looks at from each vertex.
+const SHORTCUT_WINDOW: usize = 12;
+
+/// Units of work of scoring `path` exactly: one per eq. (1) sample.
+pub(crate) fn scoring_work(path: &[Point], resolution: Real) -> u64 {
+    path.windows(2)
+        .map(|w| ((w[1] - w[0]).norm() / resolution).ceil().max(1.0) as u64)
+        .sum()
+}
+
 impl Sim<'_> {
     /// The obstacles on the robot's map that the trees do not hold yet (world indices, in the order found).
     pub(crate) fn temporary_obstacles(&self) -> Vec<usize> {
@@ -114,16 +168,52 @@ impl Sim<'_> {
             .collect()
     }
 
-    /// The path ahead is blocked in the robot's map: corrects it locally, then applies eq. (3).
-    pub(crate) fn obstruction(&mut self) {
+    /// The path ahead is blocked in the robot's map (found by the scan at `scan_t`): with a result pending,
+    /// the robot's hold moves before the new block (the result is checked on delivery); otherwise a local
+    /// correction starts.
+    pub(crate) fn obstructed(&mut self, scan_t: Real) {
+        if self.fix.is_some() {
+            self.hold_at(0.0);
+            return;
+        }
+        self.start_local(scan_t);
+    }
+
+    /// Cuts the robot's path at a hold `lookahead` metres ahead (but before the first point its map shows
+    /// blocked, and no nearer than it can stop) and returns the hold point, from which the planner plans.
+    pub(crate) fn hold_at(&mut self, lookahead: Real) -> Point {
+        let stop = self.stopping_distance();
+        let memory = &self.memory;
+        let Some(active) = self.current.as_mut() else {
+            return self.position;
+        };
+        let ahead = active.follower.remaining();
+        let length = tpp_geom::math::polyline_length(&ahead);
+        let blocked = blocked_at(&ahead, memory);
+        let limit = blocked.map_or(length, |b| (b - HOLD_MARGIN).max(stop).min(length));
+        let cut = lookahead.max(stop).min(limit);
+        let was_held = active.held;
+        if cut + 1e-9 < length || blocked.is_some() || was_held {
+            active.follower = Follower::new(prefix(&ahead, cut));
+            active.held = true;
+        }
+        *active.follower.path().last().unwrap_or(&self.position)
+    }
+
+    /// Starts a local correction for the scan at `scan_t`: holds the robot a little ahead, repairs `T_new`
+    /// toward the move's goal from the hold, and schedules the result after its charge.
+    fn start_local(&mut self, scan_t: Real) {
+        let (v, b) = (self.world.robot.speed, self.world.robot.braking);
+        let q = self.hold_at(v * self.expect_local + v * v / (2.0 * b));
         let started = Instant::now();
-        let q = self.position;
         let temporary = self.temporary_obstacles();
-        let eta_d = self.world.planner.eta_d;
+        let resolution = self.world.cost.resolution;
         let Some(active) = self.current.as_mut() else {
             return;
         };
-        let c_prime = self.layer.space.score_path(&remainder_from(&active.mv.path, q)).cost;
+        let remainder = remainder_from(&active.mv.path, q);
+        let c_prime = self.layer.space.score_path(&remainder).cost;
+        let mut work = scoring_work(&remainder, resolution);
         if active.repair.is_none() {
             let from = match &active.mv.from {
                 Place::Landmark(a) => Some(a.index()),
@@ -131,55 +221,90 @@ impl Sim<'_> {
             };
             active.repair = LocalRepair::new(&self.layer, from, active.mv.to.index());
         }
-        let layer = &self.layer;
-        let corrected = active
-            .repair
-            .as_mut()
-            .and_then(|r| r.correct(self.world, &temporary, q, layer).map(|p| (p, r)));
-        let (path, c_corr) = match corrected {
-            Some((path, repair)) => {
-                let cost = repair.space().score_path(&path).cost;
-                (Some(path), cost)
+        let (path, c_corr) = match active.repair.as_mut() {
+            Some(repair) => {
+                let found = repair.correct(self.world, &temporary, q);
+                work += repair.take_work();
+                match found {
+                    Some(raw) => {
+                        let (path, w) = quick_shortcut(&raw, repair.space());
+                        work += w + scoring_work(&path, resolution);
+                        let cost = repair.space().score_path(&path).cost;
+                        (Some(path), cost)
+                    }
+                    None => (None, Real::INFINITY),
+                }
             }
             None => (None, Real::INFINITY),
         };
-        let threshold = (1.0 + eta_d) * c_prime;
-        let from_name = active.mv.from.name(self.world).to_string();
-        let to_name = self.world.landmark(active.mv.to).name.clone();
-        let goal = active.mv.to;
-        let mut e = Event::new(self.now(), EventKind::LocalCorrection)
-            .between(&from_name, &to_name)
-            .at_position(q)
-            .costs(Some(c_prime), Some(c_corr))
-            .latency(started.elapsed().as_secs_f64());
-        e.threshold = Some(threshold);
-        self.events.push(e);
-        match path {
-            Some(path) if !needs_global_replan(c_corr, c_prime, eta_d) => {
-                if let Some(active) = self.current.as_mut() {
-                    active.follower = Follower::new(path);
-                }
-                self.record(self.now(), q);
-            }
-            path => self.global_replan(c_corr, path.map(|p| (goal, p))),
-        }
+        let wall = started.elapsed().as_secs_f64();
+        let eta_d = self.world.planner.eta_d;
+        self.fix = Some(PendingFix {
+            ready_at: self.now() + self.charge.seconds(wall, work),
+            scan_t,
+            wall_s: wall,
+            kind: FixKind::Local {
+                path,
+                c_prime,
+                c_corr,
+                threshold: (1.0 + eta_d) * c_prime,
+            },
+        });
     }
-}
 
-impl Sim<'_> {
-    /// Global re-planning (see the module docs) with the robot where it stands; `c_before` is the cost that
-    /// called for it (the local correction's, `+inf` when there was none) and `correction` the corrected path
-    /// to the current move's goal, if any, which the new plan may use when it is the cheapest way there.
-    pub(crate) fn global_replan(&mut self, c_before: Real, correction: Option<(LandmarkId, Vec<Point>)>) {
+    /// Starts a global re-plan (see the module docs) for the scan at `scan_t` (`prior_wall` seconds of wall
+    /// time already spent on it): holds the robot ahead, makes the obstacles permanent, and schedules the new
+    /// plan from the hold after its charge. `c_before` is the cost that called for it (`+inf`: none) and
+    /// `correction` the corrected path to the current move's goal, which the new plan may use.
+    pub(crate) fn start_global(
+        &mut self,
+        scan_t: Real,
+        c_before: Real,
+        correction: Option<(LandmarkId, Vec<Point>)>,
+        prior_wall: Real,
+    ) {
+        let (v, b) = (self.world.robot.speed, self.world.robot.braking);
+        let q = self.hold_at(v * self.expect_global + v * v / (2.0 * b));
         let started = Instant::now();
-        let q = self.position;
         let made_permanent = self.temporary_obstacles();
-        let mut temporary = self.make_permanent(&made_permanent, q);
+        let (temporary, mut work) = self.make_permanent(&made_permanent, q);
         self.pairs = self.layer.pair_paths();
+        let at = self.robot_at(q, temporary, correction);
+        let solve_start = Instant::now();
+        let plan = self.plan_from(&at);
+        let n = self.world.landmarks.len() as u64 + 1;
+        work += n * n + plan.as_ref().map_or(0, |p| p.steps.len() as u64);
+        let solve = solve_start.elapsed().as_secs_f64();
+        self.monitor.reset(&self.pairs, &mut self.layer);
+        let order = plan.as_ref().map(|p| p.order_names(self.world, &at.place()));
+        let wall = started.elapsed().as_secs_f64();
+        self.fix = Some(PendingFix {
+            ready_at: self.now() + self.charge.seconds(wall, work),
+            scan_t,
+            wall_s: prior_wall + wall,
+            kind: FixKind::Global {
+                plan,
+                order,
+                c_before,
+                made_permanent,
+                solve_wall: solve,
+            },
+        });
+    }
+
+    /// Where the robot stands for the task planner: at a landmark, or at a temporary one with a path to every
+    /// landmark (the correction among them when it is the cheapest way to its goal).
+    fn robot_at(
+        &mut self,
+        q: Point,
+        mut temporary: Vec<Option<PlannedPath>>,
+        correction: Option<(LandmarkId, Vec<Point>)>,
+    ) -> RobotAt {
         let here = self.world.landmark_ids().find(|&id| self.world.landmark(id).at == q);
         if let Some((goal, path)) = correction {
+            let from_q = remainder_from(&path, q);
             // The correction was planned with the obstacles just made permanent, so it is valid in the new map.
-            if let Some(corrected) = PlannedPath::score(path, &self.layer.space) {
+            if let Some(corrected) = PlannedPath::score(from_q, &self.layer.space) {
                 match here {
                     Some(a) if corrected.cost < self.pairs.cost(a.index(), goal.index()) => {
                         self.pairs.set(a.index(), goal.index(), Some(corrected));
@@ -194,71 +319,21 @@ impl Sim<'_> {
                 }
             }
         }
-        let at = match here {
+        match here {
             Some(id) => RobotAt::Landmark(id),
             None => RobotAt::Temporary {
                 name: temporary_name(self.world, TEMPORARY_LANDMARK_NAME),
                 at: q,
                 paths: temporary,
             },
-        };
-        let repaired = started.elapsed().as_secs_f64();
-        let solve_start = Instant::now();
-        let plan = self.plan_from(&at);
-        let solve = solve_start.elapsed().as_secs_f64();
-        self.monitor.reset(&self.pairs, &mut self.layer);
-        let after = plan.as_ref().map_or(Real::INFINITY, |p| p.total_cost());
-        let mut e = Event::new(self.now(), EventKind::GlobalReplan)
-            .at_position(q)
-            .costs(Some(c_before), Some(after))
-            .latency(repaired + solve);
-        e.obstacles = Some(made_permanent);
-        self.events.push(e);
-        self.pending = None;
-        self.current = None;
-        self.record(self.now(), q);
-        let Some(plan) = plan else {
-            self.start_waiting();
-            return;
-        };
-        let mut e = Event::new(self.now(), EventKind::TaskReplan)
-            .at_position(q)
-            .costs(Some(c_before), Some(after))
-            .latency(solve);
-        e.reason = Some("global");
-        e.order = Some(plan.order_names(self.world, &at.place()));
-        e.unreachable = Some(names(self.world, &plan.unreachable));
-        self.events.push(e);
-        let lost = self.loses_work(&plan.unreachable);
-        self.adopt(plan);
-        if lost {
-            // Something the mission needs has no path yet: wait while the trees grow (see `wait_tick`).
-            self.start_waiting();
-        } else {
-            self.waiting_since = None;
-            self.start_next_action();
         }
-    }
-
-    /// Starts waiting (or goes on waiting): the next re-plan is one period away.
-    fn start_waiting(&mut self) {
-        if self.waiting_since.is_none() {
-            self.waiting_since = Some(self.now());
-            self.next_retry = self.now() + crate::defaults::SIM_RETRY_PERIOD_S;
-        }
-    }
-
-    /// True when `unreachable` holds a landmark with tasks still to do, or the goal.
-    fn loses_work(&self, unreachable: &[LandmarkId]) -> bool {
-        unreachable
-            .iter()
-            .any(|&id| !self.book.pending_at(id).is_empty() || Some(id) == self.world.mission.goal)
     }
 
     /// Adds the obstacles `obstacles` (world indices) to the trees' map, repairs every tree and re-links the
     /// pairs (building the repair states at the first call), and returns the path from `q` to every world
-    /// landmark (the temporary landmark's paths), post-processed and scored exactly in the new map.
-    fn make_permanent(&mut self, obstacles: &[usize], q: Point) -> Vec<Option<PlannedPath>> {
+    /// landmark (the temporary landmark's paths), post-processed and scored exactly in the new map, with the
+    /// work it took in units.
+    fn make_permanent(&mut self, obstacles: &[usize], q: Point) -> (Vec<Option<PlannedPath>>, u64) {
         let n = self.world.landmarks.len();
         if self.global.is_none() {
             let fast = self.layer.space.fast();
@@ -281,10 +356,12 @@ impl Sim<'_> {
             }
         };
         let Some(replan) = replan else {
-            return vec![None; n];
+            return (vec![None; n], layer.planner.landmark_count() as u64);
         };
+        let mut work: u64 = replan.repairs.iter().map(|r| r.work_units()).sum();
         let config = layer.planner.config().path;
-        (0..n)
+        let resolution = self.world.cost.resolution;
+        let paths = (0..n)
             .map(|i| {
                 let rp = replan.temporary.paths.get(i)?;
                 if rp.points.len() < 2 || !rp.cost.is_finite() {
@@ -292,12 +369,14 @@ impl Sim<'_> {
                 }
                 let mut points = rp.points.clone();
                 points.reverse();
+                let k = points.len() as u64;
+                work += k * k + 2 * scoring_work(&points, resolution);
                 PlannedPath::score(optimize_path(&points, &layer.space, &config), &layer.space)
             })
-            .collect()
+            .collect();
+        (paths, work)
     }
 }
-
 #[cfg(test)]
 mod tests {
     use super::*;

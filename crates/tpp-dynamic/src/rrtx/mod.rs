@@ -81,6 +81,16 @@ pub struct RepairStats {
     pub edges_evaluated: usize,
 }
 
+impl RepairStats {
+    /// The repair's work in units (`docs/CONTRACTS.md`, "Units of work"): one per vertex examined in the
+    /// changed region, invalidated, revalidated or orphaned, one per queue pop and one per edge cost
+    /// evaluated.
+    pub fn work_units(&self) -> u64 {
+        (self.region_vertices + self.invalidated + self.revalidated + self.orphans + self.popped + self.edges_evaluated)
+            as u64
+    }
+}
+
 /// Epoch-stamped marks over vertices (scratch, reused without clearing).
 #[derive(Clone, Debug, Default)]
 struct Marks {

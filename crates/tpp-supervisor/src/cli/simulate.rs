@@ -5,9 +5,10 @@
 //! summary goes to stderr); `--svg FILE` draws the run over the world: the initial plan, the driven path,
 //! the unknown obstacles, and where local corrections and global re-plans happened. Simulated time runs as
 //! fast as the machine allows and the run replays exactly for the same world, flags and seed (time fields
-//! aside); `--realtime` paces it to the wall clock instead (not reproducible). Exit code 0 when the mission
-//! was completed with every task done, 3 when it could not be (a task landmark no path reaches, or a robot
-//! with no way forward); the trace is written either way.
+//! aside, under `--iterations`); `--realtime` paces it to the wall clock. `--anytime-rate UNITS` is the
+//! anytime growth's budget per simulated second (default [`SIM_ITERATIONS_PER_SECOND`]). Exit code 0 when
+//! the trace says `completed` (landmarks found sealed are excused), 3 otherwise; the trace is written either
+//! way.
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -26,6 +27,9 @@ use crate::svg::plan::MovePath;
 use crate::svg::run::{draw_run, RunOverlay};
 use crate::svg::{render_world, RenderOptions};
 
+/// The largest `--anytime-rate`, units per simulated second.
+const MAX_ANYTIME_RATE: f64 = 10_000_000.0;
+
 /// Arguments of `da-tpp simulate`.
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
@@ -40,13 +44,13 @@ pub struct SimulateArgs {
     /// Draw the run over the world into this SVG file.
     #[arg(long, value_name = "FILE")]
     pub svg: Option<PathBuf>,
-    /// Pace simulated time to the wall clock; the path layer grows for whatever time each tick leaves (NOT
-    /// reproducible).
+    /// Pace simulated time to the wall clock.
     #[arg(long)]
     pub realtime: bool,
-    /// Multi-tree iterations granted per simulated second (the anytime loop's work rate).
-    #[arg(long, value_name = "N", default_value_t = SIM_ITERATIONS_PER_SECOND)]
-    pub iterations_per_second: u64,
+    /// Units of work (multi-tree iterations) the anytime growth gets per simulated second, beside the robot.
+    #[arg(long, value_name = "UNITS", default_value_t = SIM_ITERATIONS_PER_SECOND as f64,
+          alias = "iterations-per-second", allow_negative_numbers = true)]
+    pub anytime_rate: f64,
     /// Simulated seconds between two looks of the anytime loop at the path layer's improvements.
     #[arg(long, value_name = "SECS", default_value_t = ANYTIME_PERIOD_S)]
     pub anytime_period: f64,
@@ -56,10 +60,10 @@ pub struct SimulateArgs {
 pub fn run(args: &SimulateArgs) -> CliResult {
     let world = load_world_arg(&args.world)?;
     let base = args.planning.config(&world)?;
-    if args.iterations_per_second > 10_000_000 {
+    let rate = args.anytime_rate;
+    if !(rate.is_finite() && (0.0..=MAX_ANYTIME_RATE).contains(&rate) && rate.fract() == 0.0) {
         return Err(CliError::bad_input(format!(
-            "--iterations-per-second {} is out of range: allowed 0 to 10000000",
-            args.iterations_per_second
+            "--anytime-rate {rate} is out of range: allowed a whole number of units per second from 0 to 10000000"
         )));
     }
     if !(args.anytime_period.is_finite() && (0.01..=3600.0).contains(&args.anytime_period)) {
@@ -70,7 +74,7 @@ pub fn run(args: &SimulateArgs) -> CliResult {
     }
     let solver = TaskSolver::new(args.planning.task_planner.into(), base.seed);
     let config = SimConfig {
-        iterations_per_second: args.iterations_per_second,
+        iterations_per_second: rate as u64,
         anytime_period_s: args.anytime_period,
         realtime: args.realtime,
         ..SimConfig::new(base)
@@ -95,8 +99,7 @@ pub fn run(args: &SimulateArgs) -> CliResult {
         }
         None => print_stdout(&text)?,
     }
-    let done = out.trace.completed && out.trace.unreachable.is_empty();
-    Ok(if done { EXIT_OK } else { EXIT_NO_PLAN })
+    Ok(if out.trace.completed { EXIT_OK } else { EXIT_NO_PLAN })
 }
 
 /// The SVG of a run over `world`.

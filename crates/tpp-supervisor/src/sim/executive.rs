@@ -4,7 +4,7 @@
 
 use std::time::Instant;
 
-use tpp_geom::{PlacedShape, Point, Real};
+use tpp_geom::{LandmarkId, Point, Real};
 
 use super::robot::Follower;
 use super::trace::{Event, EventKind};
@@ -56,13 +56,18 @@ impl Sim<'_> {
                 }
             }
         }
-        let follower = Follower::new(mv.path.clone());
+        let path = match self.bridge.take() {
+            Some(bridge) => crate::dynamic_loop::splice(&bridge, &mv.path),
+            None => mv.path.clone(),
+        };
         self.current = Some(Active {
             mv,
-            follower,
+            follower: Follower::new(path),
+            held: false,
             repair: None,
             started_at: self.executed.len().saturating_sub(1),
         });
+        self.log_path();
         self.check_path();
     }
 
@@ -96,78 +101,76 @@ impl Sim<'_> {
         self.steps = plan.steps.into();
     }
 
-    /// Every action is done: the run ends, completed when every task is done (but those at landmarks the
-    /// initial plan could not reach) and the robot stands at the goal.
+    /// Every action is done. Landmarks with tasks left (or the goal, when the robot is not there) that the
+    /// robot's map shows sealed are given up (`landmark_sealed`); the run ends completed when nothing else
+    /// is left, and otherwise the robot waits for the trees to connect what is left (see
+    /// [`Sim::give_up`]).
     fn finish_plan(&mut self) {
         self.current = None;
-        self.finished = true;
-        let goal = self.world.mission.goal;
-        let at_goal = goal.is_none_or(|g| self.position == self.world.landmark(g).at);
-        let excused = &self.initially_unreachable;
-        let tasks_done = self
-            .world
-            .landmark_ids()
-            .all(|id| excused.contains(&id) || self.book.pending_at(id).is_empty());
-        self.completed = at_goal && tasks_done;
-        if self.completed {
-            let first = self.events.first().and_then(|e| e.cost_after);
-            let driven: Vec<Point> = self.executed.iter().map(|&(_, p)| p).collect();
-            let mut e = Event::new(self.now(), EventKind::GoalReached)
-                .at_position(self.position)
-                .costs(first, Some(self.memory.score_path(&driven).cost));
-            e.at = goal.map(|g| self.world.landmark(g).name.clone());
-            self.events.push(e);
+        self.seal_what_is_sealed();
+        let left = self.work_left();
+        if left.is_empty() {
+            self.finished = true;
+            self.completed = true;
+            self.goal_event();
+        } else if self.gave_up {
+            self.finished = true;
+            self.end_reason = Some(format!(
+                "no path found to {} within the wait limit",
+                names(self.world, &left).join(", ")
+            ));
+            self.goal_event();
+        } else {
+            self.start_waiting();
         }
     }
 
-    /// Scans from the robot's position; every unknown obstacle a beam hits enters the robot's map whole.
-    /// Returns the world indices of the obstacles found now.
-    pub(crate) fn sense(&mut self) -> Vec<usize> {
-        let started = Instant::now();
-        let seen = self.laser.seen_obstacles(&self.truth, self.position);
-        let new: Vec<usize> = seen
-            .into_iter()
-            .map(|id| id.index())
-            .filter(|&k| !self.in_memory[k])
+    /// The landmarks with tasks left, then the goal when the robot is not there, leaving out those given up.
+    pub(crate) fn work_left(&self) -> Vec<LandmarkId> {
+        let mut left: Vec<LandmarkId> = self
+            .world
+            .landmark_ids()
+            .filter(|&id| !self.book.pending_at(id).is_empty() && !self.sealed.contains(&id))
             .collect();
-        if new.is_empty() {
-            return new;
+        if let Some(g) = self.world.mission.goal {
+            if self.position != self.world.landmark(g).at && !left.contains(&g) {
+                left.push(g);
+            }
         }
-        let ahead = self
-            .current
-            .as_ref()
-            .map(|a| a.follower.remaining())
-            .unwrap_or_default();
-        let radius = self.world.robot.radius;
-        for &k in &new {
-            let shape = &self.world.obstacles[k].shape;
-            self.memory.add_obstacle(shape);
-            self.in_memory[k] = true;
-            self.discovered.push(k);
-            let placed = PlacedShape::new(shape);
-            let blocks = ahead
-                .windows(2)
-                .any(|w| placed.distance_to_segment(w[0], w[1]) <= radius);
-            let mut e = Event::new(self.now(), EventKind::ObstacleDetected)
-                .at_position(self.position)
-                .latency(started.elapsed().as_secs_f64());
-            e.obstacle = Some(k);
-            e.blocks_path = Some(blocks);
-            self.events.push(e);
+        left
+    }
+
+    /// Gives up, once each, the landmarks with work left that the robot's map shows sealed from where it
+    /// stands ([`super::seal::sealed_off`]); the goal is never excused.
+    fn seal_what_is_sealed(&mut self) {
+        let goal = self.world.mission.goal;
+        for id in self.work_left() {
+            if Some(id) == goal || self.sealed.contains(&id) {
+                continue;
+            }
+            if super::seal::sealed_off(&self.memory, self.position, self.world.landmark(id).at) {
+                self.sealed.push(id);
+                let mut e = Event::new(self.now(), EventKind::LandmarkSealed).at_position(self.position);
+                e.landmark = Some(self.world.landmark(id).name.clone());
+                self.events.push(e);
+            }
         }
-        new
+    }
+
+    /// The wait limit passed: the run ends with what is done.
+    pub(crate) fn give_up(&mut self) {
+        self.gave_up = true;
+        self.current = None;
+        self.steps.clear();
+        self.finish_plan();
     }
 
     /// When the path ahead is no longer valid in the robot's map, runs the dynamic loop.
     pub(crate) fn check_path(&mut self) {
-        let Some(active) = &self.current else {
-            return;
-        };
-        let ahead = active.follower.remaining();
-        if ahead.windows(2).all(|w| self.memory.segment_valid(w[0], w[1])) {
-            return;
+        let ahead = self.path_ahead();
+        if ahead.len() >= 2 && super::motion::blocked_at(&ahead, &self.memory).is_some() {
+            self.obstructed(self.now());
         }
-        self.obstruction();
     }
 
     /// The anytime loop (eq. 2): takes the path layer's improvements, and when one beats its bound re-plans

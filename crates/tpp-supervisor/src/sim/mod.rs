@@ -2,70 +2,76 @@
 //! simulated time, its laser finds the obstacles its map did not show, the dynamic loop repairs its path or
 //! re-plans the mission, and the anytime loop keeps improving the plan while it drives.
 //!
-//! # Time and work
-//! Simulated time advances in ticks of [`SIM_TICK_S`] (shorter for fast robots, so a tick never drives more
-//! than [`SIM_MAX_TICK_DISTANCE`]). Each tick, in this order:
-//! 1. the laser scans from the robot's true position against the true world (`sensor_rays` beams out to
-//!    `sensor_range`); an unknown obstacle hit by any beam enters the robot's map *whole*
-//!    (see [`crate::sensor`]) and an `obstacle_detected` event is written;
-//! 2. when the path ahead is no longer valid in the robot's map, the dynamic loop runs
-//!    ([`crate::dynamic_loop`]: local correction, and global re-planning by eq. 3);
-//! 3. the path layer grows by a fixed number of iterations ([`SIM_ITERATIONS_PER_SECOND`] per simulated
-//!    second), and every [`SimConfig::anytime_period_s`] the anytime loop looks at the improvements
-//!    ([`crate::anytime`]);
-//! 4. the robot drives along its path; every straight piece of motion is checked against the true world
-//!    ([`tpp_geom::Space::segment_valid`] on all obstacles) and each invalid piece counts as a collision.
+//! # Time is honest
+//! Simulated time advances in ticks of at most 0.1 s, 0.1 m of driving and one scan period. Every planning
+//! step the robot waits for costs simulated time ([`Charge`]): its measured wall time under a wall-clock
+//! budget (`--time`), or its work in units at [`NOMINAL_ITERATIONS_PER_SECOND`] under an iteration budget
+//! (`--iterations`, reproducible byte for byte); `docs/CONTRACTS.md` ("Units of work") says how each step
+//! counts its work. The robot stands still for the initial plan (from `t = 0`). While a correction or a
+//! re-plan is being computed its result is *pending*: it arrives `charge` seconds after it started, and
+//! meanwhile the robot keeps following the last valid path up to a *hold*, the point the planner plans from
+//! (a look-ahead of the expected latency plus a stopping distance, never past the first point its map shows
+//! blocked). It brakes toward the hold (at most `robot.braking`) and stands there when the result is late;
+//! it never drives into what its map shows.
 //!
-//! Planning work takes no simulated time and is fixed per tick, so the same world, flags and seed replay
-//! exactly; `latency_s` fields measure the wall time the work took. In [`SimConfig::realtime`] mode a
-//! simulated second lasts a wall second and the path layer grows for whatever wall time each tick leaves
-//! (not reproducible).
+//! The states of Fig. 2, each tick: *follow* (no pending result), *correct* (a local correction pending),
+//! *re-plan* (a global re-plan pending), *brake* (nearing a hold with the result still pending), *wait* (no
+//! way forward: re-planned when the map changes or the trees connect more pairs). In order each tick:
+//! 1. a scan, when one is due (`robot.scan_rate` per second): the perception step ([`Sim::perceive`]) returns
+//!    what changed in the map; a change that blocks the path ahead starts a local correction;
+//! 2. pending results whose time has come are delivered ([`crate::dynamic_loop`]): a local correction is
+//!    followed at once, then eq. (3) may start a global re-plan; a global re-plan switches the robot to the
+//!    new plan, even mid-move;
+//! 3. the path layer grows by `--anytime-rate` units per simulated second, and every
+//!    [`SimConfig::anytime_period_s`] the anytime loop looks at the improvements ([`crate::anytime`]); its
+//!    task re-plans never delay the robot and are adopted when the current move ends;
+//! 4. the robot drives ([`motion`]); every straight piece of motion is checked against the true world and
+//!    each invalid piece counts as a collision.
 //!
-//! Tasks take no time. A move ends when the robot stands on its target landmark (events carry the exact
-//! moment of arrival within the tick); the next action starts at once, the next move's driving on the next
-//! tick. At the start of a move from a landmark the robot takes the pair's current best path when the
-//! anytime loop has found a cheaper one than the plan's (path quality improves without a task re-plan).
-//!
-//! When the robot has no valid way forward, or a global re-plan leaves a landmark with tasks (or the goal)
-//! without a path, it waits: the trees keep growing and the mission is re-planned from its position every
-//! [`SIM_RETRY_PERIOD_S`]; after [`SIM_WAIT_LIMIT_S`] it follows what the last plan can still do, and the run
-//! ends with `completed: false` when that leaves tasks undone. It never drives through an obstacle of its
-//! map. `completed` is true when every task is done, except those at landmarks the initial plan could not
-//! reach, and the robot stands at the goal.
+//! Tasks take no time. `completed` is true when the robot stands at the goal with every task done except at
+//! landmarks given up (`landmark_sealed`). `--realtime` paces simulated time to the wall clock.
 
 mod executive;
+pub mod log;
+pub mod motion;
+mod perceive;
 pub mod robot;
+mod seal;
+mod setup;
 pub mod trace;
 
 use std::collections::VecDeque;
 use std::time::Instant;
 
-use tpp_geom::{LandmarkId, ObstacleSet, Point, Real, Space, World};
+use tpp_geom::{LandmarkId, Point, Real, Space, World};
 
 use crate::anytime::AnytimeMonitor;
-use crate::base::{plan, BaseConfig, BaseError, PathLayer};
+use crate::base::{BaseConfig, BaseError, PathLayer, PlanBudget};
 use crate::defaults::{
-    ANYTIME_PERIOD_S, SIM_ITERATIONS_PER_SECOND, SIM_MAX_TICK_DISTANCE, SIM_RETRY_PERIOD_S, SIM_TICK_S,
+    ANYTIME_PERIOD_S, NOMINAL_ITERATIONS_PER_SECOND, SIM_ITERATIONS_PER_SECOND, SIM_RETRY_PERIOD_S,
     SIM_TIME_LIMIT_PER_METRE, SIM_WAIT_LIMIT_S,
 };
-use crate::dynamic_loop::LocalRepair;
+use crate::dynamic_loop::{LocalRepair, PendingFix};
 use crate::mission::{PairPaths, TaskBook};
 use crate::plan::{Action, ActionSequence, Move};
 use crate::sensor::Laser;
 use crate::solver::TaskSolver;
+pub use log::RunLog;
 use robot::Follower;
-use trace::{Event, EventKind, Trace};
+use trace::{Event, Trace};
 
 /// Settings of a simulation.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SimConfig {
-    /// The base planner's budget and seed (the initial plan).
+    /// The base planner's budget and seed (the initial plan). Its variant also sets how planning steps are
+    /// charged in simulated time ([`Charge`]).
     pub base: BaseConfig,
-    /// Multi-tree iterations granted per simulated second. Default [`SIM_ITERATIONS_PER_SECOND`].
+    /// The anytime growth's budget: multi-tree iterations per simulated second (`--anytime-rate`). Default
+    /// [`SIM_ITERATIONS_PER_SECOND`].
     pub iterations_per_second: u64,
     /// Simulated seconds between two looks of the anytime loop. Default [`ANYTIME_PERIOD_S`].
     pub anytime_period_s: Real,
-    /// Pace simulated time to the wall clock, the path layer growing for the wall time each tick leaves.
+    /// Pace simulated time to the wall clock.
     pub realtime: bool,
 }
 
@@ -77,6 +83,42 @@ impl SimConfig {
             iterations_per_second: SIM_ITERATIONS_PER_SECOND,
             anytime_period_s: ANYTIME_PERIOD_S,
             realtime: false,
+        }
+    }
+}
+
+/// What the caller may hook into a run.
+#[derive(Clone, Copy, Default)]
+pub struct SimHooks<'a> {
+    /// Asked once per tick; `true` ends the run early (the trace then says `"interrupted": true`).
+    pub should_stop: Option<&'a dyn Fn() -> bool>,
+    /// Record a [`RunLog`] (scans, map changes, followed paths) for replays.
+    pub record: bool,
+}
+
+/// How a planning step the robot waits for is charged in simulated time.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Charge {
+    /// Its measured wall time (a wall-clock budget; not reproducible).
+    Wall,
+    /// Its work in units at [`NOMINAL_ITERATIONS_PER_SECOND`] (an iteration budget; reproducible).
+    Work,
+}
+
+impl Charge {
+    /// The charge that goes with a base-planner budget.
+    pub fn for_budget(budget: PlanBudget) -> Self {
+        match budget {
+            PlanBudget::Iterations(_) => Charge::Work,
+            PlanBudget::WallClock(_) => Charge::Wall,
+        }
+    }
+
+    /// Simulated seconds of a step that took `wall` seconds and did `units` of work.
+    pub fn seconds(self, wall: Real, units: u64) -> Real {
+        match self {
+            Charge::Wall => wall,
+            Charge::Work => units as Real / NOMINAL_ITERATIONS_PER_SECOND as Real,
         }
     }
 }
@@ -99,6 +141,8 @@ pub struct SimOutcome {
     pub initial: ActionSequence,
     /// The driven path (the points of `trace.executed_path`).
     pub executed: Vec<Point>,
+    /// The recording, when [`SimHooks::record`] asked for one.
+    pub log: Option<RunLog>,
 }
 
 /// The move in progress.
@@ -107,8 +151,10 @@ pub(crate) struct Active {
     /// The move as planned (its path is the *original* path of eq. 3, its cost that path's exact cost in
     /// the trees' map).
     pub mv: Move,
-    /// What the robot follows: the original path or a correction.
+    /// What the robot follows: the original path, a correction, or either cut at a hold.
     pub follower: Follower,
+    /// True when the follower ends at a hold (not at the move's target): the robot brakes toward it.
+    pub held: bool,
     /// The local repair state `T_new` of this move, built at its first obstruction.
     pub repair: Option<LocalRepair>,
     /// Index in the driven path where this move began.
@@ -120,10 +166,16 @@ pub(crate) struct Sim<'w> {
     pub world: &'w World,
     pub config: SimConfig,
     pub solver: &'w TaskSolver,
+    pub hooks: SimHooks<'w>,
+    pub charge: Charge,
     /// The true world (every obstacle; ids are indices into `world.obstacles`).
     pub truth: Space,
-    /// The robot's map: the known obstacles and every one discovered so far (whole).
+    /// The robot's map: the known obstacles and every one discovered so far.
     pub memory: Space,
+    /// Bumped at every change of the robot's map.
+    pub map_version: u64,
+    /// The map version when eq. (3) last fired (it fires again only on a newer map).
+    pub eq3_version: Option<u64>,
     /// Obstacles discovered, by world index, in the order found.
     pub discovered: Vec<usize>,
     /// Per world obstacle: on the robot's map.
@@ -140,25 +192,46 @@ pub(crate) struct Sim<'w> {
     pub steps: VecDeque<Action>,
     /// A plan made by the anytime loop, adopted when the current move ends.
     pub pending: Option<ActionSequence>,
+    /// A correction or re-plan being computed, and when it arrives.
+    pub fix: Option<PendingFix>,
+    /// The robot's way to the point a delivered re-plan starts from (prepended to its first move).
+    pub bridge: Option<Vec<Point>>,
     pub current: Option<Active>,
     pub unreachable: Vec<LandmarkId>,
-    /// What the initial plan could not reach: the only tasks a completed run may leave undone.
-    pub initially_unreachable: Vec<LandmarkId>,
+    /// Landmarks given up (`landmark_sealed`): the only tasks a completed run may leave undone.
+    pub sealed: Vec<LandmarkId>,
     pub position: Point,
+    pub speed_now: Real,
     pub laser: Laser,
     pub tick: Real,
-    pub ticks: u64,
+    pub time: Real,
+    pub scan_period: Real,
+    pub next_scan: Real,
+    /// Expected simulated latency of a local correction and of a global re-plan (for the hold's look-ahead).
+    pub expect_local: Real,
+    pub expect_global: Real,
     /// The exact moment of the arrival being handled (within the current tick).
     pub arrival: Option<Real>,
     pub waiting_since: Option<Real>,
+    /// What the last wait retry saw: the map version and the connected pairs of the path layer.
+    pub retry_seen: (u64, usize),
     pub next_anytime: Real,
     pub next_retry: Real,
     pub finished: bool,
+    /// The wait limit passed once: what is left is given up.
+    pub gave_up: bool,
     pub completed: bool,
+    pub interrupted: bool,
+    pub end_reason: Option<String>,
     pub collisions: u64,
+    pub stopped_s: Real,
     pub executed: Vec<(Real, Point)>,
     pub events: Vec<Event>,
-    /// When execution began (after the initial plan): simulated time 0 on the wall clock, for `realtime`.
+    pub log: Option<RunLog>,
+    /// Cost of the driven path so far, each piece scored against the map of its moment.
+    pub driven_cost: Real,
+    /// When execution began: the initial plan's simulated time, and that moment on the wall clock.
+    pub exec_offset: Real,
     pub exec_start: Instant,
 }
 
@@ -167,92 +240,28 @@ pub(crate) struct Sim<'w> {
 /// # Errors
 /// [`SimError::Base`] when the initial plan cannot be made at all.
 pub fn simulate(world: &World, config: &SimConfig, solver: &TaskSolver) -> Result<SimOutcome, SimError> {
+    simulate_with(world, config, solver, SimHooks::default())
+}
+
+/// [`simulate`] with hooks: an early stop and a recording.
+///
+/// # Errors
+/// [`SimError::Base`] when the initial plan cannot be made at all.
+pub fn simulate_with(
+    world: &World,
+    config: &SimConfig,
+    solver: &TaskSolver,
+    hooks: SimHooks<'_>,
+) -> Result<SimOutcome, SimError> {
     let wall_start = Instant::now();
-    let base = plan(world, &config.base, solver)?;
-    let truth = Space::from_world(world, ObstacleSet::All);
-    let memory = Space::from_world(world, ObstacleSet::Known);
-    let start = world.landmark(world.mission.start).at;
-    let base_planner = base.meta.task_planner.clone();
-    let base_note = base.meta.task_planner_note.clone();
-    let mut layer = base.layer;
-    let monitor = AnytimeMonitor::new(&base.pairs, &mut layer, world.planner.eta_a);
-    let tick = SIM_TICK_S.min(SIM_MAX_TICK_DISTANCE / world.robot.speed);
-    let in_memory = world.obstacles.iter().map(|o| o.known).collect();
-    let mut sim = Sim {
-        world,
-        config: *config,
-        solver,
-        truth,
-        memory,
-        discovered: Vec::new(),
-        in_memory,
-        permanent: vec![false; world.obstacles.len()],
-        layer,
-        global: None,
-        pairs: base.pairs,
-        monitor,
-        book: TaskBook::new(world),
-        steps: base.sequence.steps.iter().cloned().collect(),
-        pending: None,
-        current: None,
-        unreachable: base.sequence.unreachable.clone(),
-        initially_unreachable: base.sequence.unreachable.clone(),
-        position: start,
-        laser: Laser {
-            rays: world.robot.sensor_rays,
-            range: world.robot.sensor_range,
-        },
-        tick,
-        ticks: 0,
-        arrival: None,
-        waiting_since: None,
-        next_anytime: config.anytime_period_s,
-        next_retry: 0.0,
-        finished: false,
-        completed: false,
-        collisions: 0,
-        executed: vec![(0.0, start)],
-        events: Vec::new(),
-        exec_start: Instant::now(),
-    };
-    let mut first = Event::new(0.0, EventKind::InitialPlan)
-        .at_position(start)
-        .costs(None, Some(base.sequence.total_cost()))
-        .latency(base.meta.planning_time_s);
-    first.order = Some(
-        base.sequence
-            .order_names(world, &crate::plan::Place::Landmark(world.mission.start)),
-    );
-    first.unreachable = Some(names(world, &base.sequence.unreachable));
-    first.iterations = Some(base.meta.iterations);
-    sim.events.push(first);
+    let (mut sim, base) = setup::start(world, config, solver, hooks)?;
     sim.run();
-    let executed: Vec<Point> = sim.executed.iter().map(|&(_, p)| p).collect();
-    let score = sim.memory.score_path(&executed);
-    let trace = Trace {
-        world: world.name.clone(),
-        seed: config.base.seed,
-        task_planner: base_planner,
-        task_planner_note: base_note,
-        completed: sim.completed,
-        collisions: sim.collisions,
-        // `+ 0.0` turns the -0.0 of an empty sum into 0.0.
-        executed_cost: score.cost + 0.0,
-        executed_length: score.length + 0.0,
-        mission_duration: sim.now(),
-        tasks_done: sim.book.done_count(),
-        tasks_total: sim.book.len(),
-        unreachable: names(world, &sim.unreachable),
-        discovered: sim.discovered.clone(),
-        iterations: sim.layer.planner.iterations(),
-        wall_time_s: wall_start.elapsed().as_secs_f64(),
-        executed_path: sim.executed.iter().map(|&(t, p)| [t, p.x, p.y]).collect(),
-        events: std::mem::take(&mut sim.events),
-    };
+    let trace = sim.trace(&base, wall_start.elapsed().as_secs_f64());
     Ok(SimOutcome {
         trace,
         initial: base.sequence,
-        executed,
+        executed: sim.executed.iter().map(|&(_, p)| p).collect(),
+        log: sim.log.take(),
     })
 }
 
@@ -265,11 +274,11 @@ impl Sim<'_> {
     /// Simulated time now: the start of the current tick, or the moment of an arrival within it while the
     /// arrival is handled.
     pub fn now(&self) -> Real {
-        self.arrival.unwrap_or(self.ticks as Real * self.tick)
+        self.arrival.unwrap_or(self.time)
     }
 
     fn time_limit(&self) -> Real {
-        SIM_TIME_LIMIT_PER_METRE * self.world.bounds.diagonal()
+        SIM_TIME_LIMIT_PER_METRE * self.world.bounds.diagonal() + self.exec_offset
     }
 
     /// The tick loop.
@@ -277,12 +286,19 @@ impl Sim<'_> {
         self.start_next_action();
         while !self.finished {
             if self.now() >= self.time_limit() {
+                self.end_reason = Some("time limit reached".to_string());
                 break;
             }
-            let new = self.sense();
-            if !new.is_empty() {
-                self.check_path();
+            if self.hooks.should_stop.is_some_and(|f| f()) {
+                self.interrupted = true;
+                self.end_reason = Some("interrupted".to_string());
+                break;
             }
+            if self.now() + 1e-9 >= self.next_scan {
+                self.next_scan += self.scan_period;
+                self.scan();
+            }
+            self.deliver_due();
             self.plan_work();
             self.anytime_tick();
             self.wait_tick();
@@ -290,7 +306,7 @@ impl Sim<'_> {
                 break;
             }
             self.drive();
-            self.ticks += 1;
+            self.time += self.tick;
             if self.config.realtime {
                 self.pace();
             }
@@ -298,33 +314,25 @@ impl Sim<'_> {
         self.record(self.now(), self.position);
     }
 
-    /// Grows the path layer for one tick.
+    /// Grows the path layer for one tick on the anytime budget.
     fn plan_work(&mut self) {
-        if self.config.realtime {
-            let deadline = (self.now() + self.tick).max(0.0);
-            let left = deadline - self.exec_start.elapsed().as_secs_f64();
-            if left > 0.0 {
-                let fast = self.layer.space.fast();
-                let d = std::time::Duration::from_secs_f64(left * 0.8);
-                self.layer.planner.run_for(d, &fast, &mut self.layer.rng);
-            }
-            return;
-        }
         let per_tick = (self.config.iterations_per_second as Real * self.tick).round() as u64;
-        self.layer.grow(per_tick.max(1));
+        if per_tick > 0 {
+            self.layer.grow(per_tick);
+        }
     }
 
     /// Sleeps until the wall clock catches up with simulated time.
     fn pace(&self) {
-        let left = self.now() - self.exec_start.elapsed().as_secs_f64();
+        let left = self.now() - self.exec_offset - self.exec_start.elapsed().as_secs_f64();
         if left > 0.0 {
             std::thread::sleep(std::time::Duration::from_secs_f64(left));
         }
     }
 
-    /// The anytime loop's periodic look (skipped while the robot waits or has no move).
+    /// The anytime loop's periodic look (skipped while the robot waits or a fix is pending).
     fn anytime_tick(&mut self) {
-        if self.now() + 1e-9 < self.next_anytime || self.waiting_since.is_some() {
+        if self.now() + 1e-9 < self.next_anytime || self.waiting_since.is_some() || self.fix.is_some() {
             return;
         }
         self.next_anytime = self.now() + self.config.anytime_period_s;
@@ -332,59 +340,35 @@ impl Sim<'_> {
     }
 
     /// While the robot waits for a way forward (or for a path to a landmark the mission needs): re-plans from
-    /// its position every period; after the wait limit it follows what the last plan can still do, or ends
-    /// the run when that is nothing.
+    /// its position when its map changed or the trees connected more pairs since the last try (at most once
+    /// a period); after the wait limit it gives up what it cannot reach (see [`Sim::give_up`]).
     fn wait_tick(&mut self) {
         let Some(since) = self.waiting_since else {
             return;
         };
+        if self.fix.is_some() || self.speed_now > 0.0 {
+            return;
+        }
         if self.now() - since > SIM_WAIT_LIMIT_S {
             self.waiting_since = None;
-            self.start_next_action();
+            self.give_up();
             return;
         }
         if self.now() + 1e-9 >= self.next_retry {
             self.next_retry = self.now() + SIM_RETRY_PERIOD_S;
-            self.global_replan(Real::INFINITY, None);
-        }
-    }
-
-    /// Appends a point to the driven path (skipping repeats).
-    pub fn record(&mut self, t: Real, p: Point) {
-        if self.executed.last().map(|&(_, q)| q) != Some(p) {
-            self.executed.push((t, p));
-        }
-    }
-
-    /// Drives the robot for one tick along its path, counting collisions with the true world.
-    fn drive(&mut self) {
-        let t0 = self.now();
-        let speed = self.world.robot.speed;
-        let Some(active) = self.current.as_mut() else {
-            return;
-        };
-        let mut from = active.follower.position();
-        let waypoints = active.follower.advance(speed * self.tick);
-        let done = active.follower.is_done();
-        let arrival = t0 + waypoints.last().map_or(0.0, |w| w.driven) / speed;
-        let mut points = Vec::with_capacity(waypoints.len());
-        for w in waypoints {
-            if !self.truth.segment_valid(from, w.at) {
-                self.collisions += 1;
+            let seen = (
+                self.map_version,
+                self.layer
+                    .planner
+                    .best_costs()
+                    .iter()
+                    .filter(|c| c.cost.is_some())
+                    .count(),
+            );
+            if seen != self.retry_seen {
+                self.retry_seen = seen;
+                self.start_global(self.now(), Real::INFINITY, None, 0.0);
             }
-            from = w.at;
-            if w.vertex {
-                points.push((t0 + w.driven / speed, w.at));
-            }
-        }
-        for (t, p) in points {
-            self.record(t, p);
-        }
-        self.position = from;
-        if done {
-            self.arrival = Some(arrival);
-            self.arrive();
-            self.arrival = None;
         }
     }
 }

@@ -3,8 +3,10 @@
 //! Every event has `t` (simulated seconds) and `kind`; the figures that explain it follow, each present only
 //! where it means something: `cost_before` / `cost_after` (a cost that leaves the program is exact; `null`
 //! stands for infinite), `threshold` (the bound of eq. 2 or eq. 3 that was tested), `latency_s` (wall-clock
-//! seconds the supervisor spent on it: a time field, not reproducible), and names and positions. Fields
-//! that measure wall time end in `_s`; everything else replays exactly for the same world, flags and seed.
+//! seconds the supervisor spent on it: a time field, not reproducible), `reaction_s` (simulated seconds from
+//! the scan to the robot moving on a valid path again), and names and positions. Under `--iterations`
+//! everything but the wall-clock fields (`latency_s`, `wall_time_s`) replays exactly for the same world,
+//! flags and seed.
 
 use serde::Serialize;
 use tpp_geom::{Point, Real};
@@ -28,7 +30,9 @@ pub enum EventKind {
     GlobalReplan,
     /// An action (a move or a task) was completed.
     ActionDone,
-    /// The mission ended: every reachable task done and the goal reached.
+    /// A landmark the robot's map shows sealed was given up.
+    LandmarkSealed,
+    /// The robot ended at the goal (complete or not).
     GoalReached,
 }
 
@@ -58,6 +62,15 @@ pub struct Event {
     /// then occupancy maps).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub obstacle: Option<usize>,
+    /// For `obstacle_detected`: cells (here: obstacles) that entered the robot's map.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub added: Option<usize>,
+    /// For `obstacle_detected`: cells (here: obstacles) that left the robot's map.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub removed: Option<usize>,
+    /// For `landmark_sealed`: the landmark given up.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub landmark: Option<String>,
     /// For `obstacle_detected`: true when it blocks the path the robot follows.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub blocks_path: Option<bool>,
@@ -88,6 +101,10 @@ pub struct Event {
     /// Wall-clock seconds spent on it (a time field).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub latency_s: Option<Real>,
+    /// For `local_correction` and `global_replan`: simulated seconds from the scan that called for it to
+    /// the robot moving on a valid path again (waits included).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reaction_s: Option<Real>,
 }
 
 impl Event {
@@ -102,6 +119,9 @@ impl Event {
             at: None,
             position: None,
             obstacle: None,
+            added: None,
+            removed: None,
+            landmark: None,
             blocks_path: None,
             obstacles: None,
             reason: None,
@@ -112,6 +132,7 @@ impl Event {
             unreachable: None,
             iterations: None,
             latency_s: None,
+            reaction_s: None,
         }
     }
 
@@ -154,31 +175,42 @@ pub struct Trace {
     /// Present when the requested task planner failed and the native solver planned instead: why.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub task_planner_note: Option<String>,
-    /// True when every reachable task was done and the goal reached ("reachable": every task but those at
-    /// landmarks the initial plan listed as unreachable).
+    /// True when the robot ended at the goal with every task done, except at landmarks it gave up
+    /// (`landmark_sealed`).
     pub completed: bool,
+    /// True when the robot ended at the goal (a mission without a goal: when it completed).
+    pub goal_reached: bool,
     /// Moments the true robot disc overlapped a true obstacle (pieces of motion that were not valid in the
     /// true world). Must be 0.
     pub collisions: u64,
-    /// Section-1 cost of the path driven, against the known obstacles plus those discovered.
+    /// Section-1 cost of the path driven, each piece against the robot's map at the moment it was driven.
     pub executed_cost: Real,
     /// Length of the path driven, metres.
     pub executed_length: Real,
-    /// Simulated seconds from the start of execution to the end of the run.
+    /// Simulated seconds from `t = 0` (the start of the initial plan) to the end of the run.
     pub mission_duration: Real,
+    /// Simulated seconds the robot stood still waiting (the initial plan, a blocked path).
+    pub stopped_s: Real,
     /// Tasks done.
     pub tasks_done: usize,
     /// Tasks in the world.
     pub tasks_total: usize,
-    /// Landmarks no path reached when the run ended.
+    /// Landmarks given up (`landmark_sealed`), then those no path reached when the run ended.
     pub unreachable: Vec<String>,
+    /// Why the mission ended incomplete (absent when completed).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub end_reason: Option<String>,
+    /// `true` when the run was interrupted (absent otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub interrupted: Option<bool>,
     /// Indices of the obstacles the laser discovered, in the order found.
     pub discovered: Vec<usize>,
     /// Multi-tree iterations over the whole run.
     pub iterations: u64,
     /// Wall-clock seconds of the whole run (a time field).
     pub wall_time_s: Real,
-    /// The driven path: `[t, x, y]` at the start, at every corner and wherever the robot switched paths.
+    /// The driven path: `[t, x, y]`, consecutive points at most 0.1 s and 0.1 m apart, stops included (a
+    /// run of equal positions).
     pub executed_path: Vec<[Real; 3]>,
     /// What happened, in time order.
     pub events: Vec<Event>,

@@ -1,0 +1,181 @@
+//! Setting a simulation up (the initial plan, charged in simulated time while the robot stands) and
+//! writing its trace at the end.
+
+use std::time::Instant;
+
+use tpp_geom::{ObstacleSet, Real, Space, World};
+
+use super::trace::{Event, EventKind, Trace};
+use super::{names, Charge, Sim, SimConfig, SimError, SimHooks};
+use crate::anytime::AnytimeMonitor;
+use crate::base::{plan, BasePlan};
+use crate::defaults::SIM_MAX_TICK_DISTANCE;
+use crate::mission::TaskBook;
+use crate::plan::{ActionSequence, PlanMeta};
+use crate::sensor::Laser;
+use crate::solver::TaskSolver;
+
+/// The longest tick, simulated seconds (the trace's `executed_path` needs a point every 0.1 s).
+const MAX_TICK_S: Real = 0.1;
+
+/// What the trace needs of the initial plan.
+pub(super) struct Initial {
+    pub sequence: ActionSequence,
+    pub meta: PlanMeta,
+}
+
+/// Plans the mission and builds the simulation at the moment the initial plan is ready.
+pub(super) fn start<'w>(
+    world: &'w World,
+    config: &SimConfig,
+    solver: &'w TaskSolver,
+    hooks: SimHooks<'w>,
+) -> Result<(Sim<'w>, Initial), SimError> {
+    let BasePlan {
+        sequence,
+        pairs,
+        mut layer,
+        meta,
+        ..
+    } = plan(world, &config.base, solver)?;
+    let base = Initial { sequence, meta };
+    let charge = Charge::for_budget(config.base.budget);
+    let start = world.landmark(world.mission.start).at;
+    let monitor = AnytimeMonitor::new(&pairs, &mut layer, world.planner.eta_a);
+    let robot = &world.robot;
+    let scan_period = 1.0 / robot.scan_rate;
+    let tick = MAX_TICK_S
+        .min(SIM_MAX_TICK_DISTANCE.min(0.1) / robot.speed)
+        .min(scan_period);
+    let mut sim = Sim {
+        world,
+        config: *config,
+        solver,
+        hooks,
+        charge,
+        truth: Space::from_world(world, ObstacleSet::All),
+        memory: Space::from_world(world, ObstacleSet::Known),
+        map_version: 0,
+        eq3_version: None,
+        discovered: Vec::new(),
+        in_memory: world.obstacles.iter().map(|o| o.known).collect(),
+        permanent: vec![false; world.obstacles.len()],
+        layer,
+        global: None,
+        pairs,
+        monitor,
+        book: TaskBook::new(world),
+        steps: base.sequence.steps.iter().cloned().collect(),
+        pending: None,
+        fix: None,
+        bridge: None,
+        current: None,
+        unreachable: base.sequence.unreachable.clone(),
+        sealed: Vec::new(),
+        position: start,
+        speed_now: 0.0,
+        laser: Laser {
+            rays: robot.sensor_rays,
+            range: robot.sensor_range,
+        },
+        tick,
+        time: 0.0,
+        scan_period,
+        next_scan: 0.0,
+        expect_local: 0.05,
+        expect_global: 0.5,
+        arrival: None,
+        waiting_since: None,
+        retry_seen: (0, 0),
+        next_anytime: 0.0,
+        next_retry: 0.0,
+        finished: false,
+        gave_up: false,
+        completed: false,
+        interrupted: false,
+        end_reason: None,
+        collisions: 0,
+        stopped_s: 0.0,
+        executed: vec![(0.0, start)],
+        events: Vec::new(),
+        log: hooks.record.then(super::RunLog::default),
+        driven_cost: 0.0,
+        exec_offset: 0.0,
+        exec_start: Instant::now(),
+    };
+    let ready = charge.seconds(base.meta.planning_time_s, base.meta.iterations);
+    let mut first = Event::new(ready, EventKind::InitialPlan)
+        .at_position(start)
+        .costs(None, Some(base.sequence.total_cost()))
+        .latency(base.meta.planning_time_s);
+    first.order = Some(
+        base.sequence
+            .order_names(world, &crate::plan::Place::Landmark(world.mission.start)),
+    );
+    first.unreachable = Some(names(world, &base.sequence.unreachable));
+    first.iterations = Some(base.meta.iterations);
+    sim.events.push(first);
+    sim.wait_for_initial_plan(ready);
+    sim.exec_offset = ready;
+    sim.next_scan = ready;
+    sim.next_anytime = ready + config.anytime_period_s;
+    sim.exec_start = Instant::now();
+    Ok((sim, base))
+}
+
+impl Sim<'_> {
+    /// The exact cost of the driven path so far, each piece against the map of its moment.
+    pub(crate) fn executed_cost(&self) -> Real {
+        self.driven_cost + 0.0
+    }
+
+    /// The trace of the run.
+    pub(super) fn trace(&mut self, base: &Initial, wall_time_s: Real) -> Trace {
+        let executed: Vec<_> = self.executed.iter().map(|&(_, p)| p).collect();
+        let length = tpp_geom::math::polyline_length(&executed);
+        let goal_reached = self
+            .world
+            .mission
+            .goal
+            .is_none_or(|g| self.position == self.world.landmark(g).at)
+            && (self.world.mission.goal.is_some() || self.completed);
+        if !self.completed && self.end_reason.is_none() {
+            self.end_reason = Some("the plan ended with tasks undone or away from the goal".to_string());
+        }
+        Trace {
+            world: self.world.name.clone(),
+            seed: self.config.base.seed,
+            task_planner: base.meta.task_planner.clone(),
+            task_planner_note: base.meta.task_planner_note.clone(),
+            completed: self.completed,
+            goal_reached,
+            collisions: self.collisions,
+            executed_cost: self.executed_cost(),
+            // `+ 0.0` turns the -0.0 of an empty sum into 0.0.
+            executed_length: length + 0.0,
+            mission_duration: self.now(),
+            stopped_s: self.stopped_s,
+            tasks_done: self.book.done_count(),
+            tasks_total: self.book.len(),
+            unreachable: names(self.world, &self.unreachable_now()),
+            end_reason: if self.completed { None } else { self.end_reason.clone() },
+            interrupted: self.interrupted.then_some(true),
+            discovered: self.discovered.clone(),
+            iterations: self.layer.planner.iterations(),
+            wall_time_s,
+            executed_path: self.executed.iter().map(|&(t, p)| [t, p.x, p.y]).collect(),
+            events: std::mem::take(&mut self.events),
+        }
+    }
+
+    /// The landmarks to list as unreachable: those given up, then those the current plan cannot reach.
+    fn unreachable_now(&self) -> Vec<tpp_geom::LandmarkId> {
+        let mut out = self.sealed.clone();
+        for &id in &self.unreachable {
+            if !out.contains(&id) {
+                out.push(id);
+            }
+        }
+        out
+    }
+}
