@@ -49,6 +49,8 @@ pub struct LocalRepair {
     temp: Space,
     /// World indices of the obstacles in `temp` beyond the trees' map.
     applied: Vec<usize>,
+    /// True until the first correction (the assembly's work is not charged to it).
+    pub(crate) fresh: bool,
 }
 
 impl LocalRepair {
@@ -66,6 +68,7 @@ impl LocalRepair {
             corrector,
             temp: layer.space.clone(),
             applied: Vec::new(),
+            fresh: true,
         })
     }
 
@@ -220,6 +223,13 @@ impl Sim<'_> {
                 Place::Temporary { .. } => None,
             };
             active.repair = LocalRepair::new(&self.layer, from, active.mv.to.index());
+        }
+        if let Some(r) = active.repair.as_mut() {
+            // Only what this correction does counts; `T_new`'s assembly was background work.
+            if r.fresh {
+                r.fresh = false;
+                r.take_work();
+            }
         }
         let (path, c_corr) = match active.repair.as_mut() {
             Some(repair) => {

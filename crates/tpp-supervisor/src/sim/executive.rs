@@ -9,6 +9,7 @@ use tpp_geom::{LandmarkId, Point, Real};
 use super::robot::Follower;
 use super::trace::{Event, EventKind};
 use super::{names, Active, Sim};
+use crate::dynamic_loop::LocalRepair;
 use crate::mission::{expand, task_problem, RobotAt};
 use crate::plan::{Action, ActionSequence, Move, Place};
 
@@ -60,11 +61,17 @@ impl Sim<'_> {
             Some(bridge) => crate::dynamic_loop::splice(&bridge, &mv.path),
             None => mv.path.clone(),
         };
+        // `T_new` is prepared now, in the background budget, so that a correction is only the repair.
+        let from = match &mv.from {
+            Place::Landmark(a) => Some(a.index()),
+            Place::Temporary { .. } => None,
+        };
+        let repair = LocalRepair::new(&self.layer, from, mv.to.index());
         self.current = Some(Active {
             mv,
             follower: Follower::new(path),
             held: false,
-            repair: None,
+            repair,
             started_at: self.executed.len().saturating_sub(1),
         });
         self.log_path();

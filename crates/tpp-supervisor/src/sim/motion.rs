@@ -131,6 +131,8 @@ impl Sim<'_> {
             self.arrival = Some(arrival);
             self.arrive();
             self.arrival = None;
+            // The rest of the tick at the landmark (keeps the driven path's points 0.1 s apart).
+            self.record(t0 + dt, self.position);
         } else if distance <= 1e-12 {
             self.stood(t0 + dt);
         }

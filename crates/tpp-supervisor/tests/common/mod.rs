@@ -250,10 +250,18 @@ pub fn validate_trace(world: &World, trace: &Value) -> Result<(), String> {
         "obstacle_detected",
         "local_correction",
         "global_replan",
+        "landmark_sealed",
         "action_done",
         "goal_reached",
     ];
-    let mut discovered: Vec<usize> = Vec::new();
+    // Obstacles in the order found; `obstacle_detected` events say how many entered the map, and when.
+    let found: Vec<usize> = trace["discovered"]
+        .as_array()
+        .ok_or("discovered is not a list")?
+        .iter()
+        .map(|k| k.as_u64().map(|k| k as usize).ok_or("discovered holds a non-index"))
+        .collect::<Result<_, _>>()?;
+    let mut arrivals: Vec<(Real, usize)> = Vec::new();
     let mut last_t = Real::NEG_INFINITY;
     for (i, e) in events.iter().enumerate() {
         let kind = text(&e["kind"], &format!("events[{i}].kind"))?;
@@ -266,14 +274,8 @@ pub fn validate_trace(world: &World, trace: &Value) -> Result<(), String> {
         }
         last_t = t;
         if kind == "obstacle_detected" {
-            let k = e["obstacle"]
-                .as_u64()
-                .ok_or("obstacle_detected without an obstacle index")? as usize;
-            let o = world.obstacles.get(k).ok_or("obstacle index out of range")?;
-            if o.known {
-                return Err(format!("events[{i}] detects obstacle {k}, which was known"));
-            }
-            discovered.push(k);
+            let added = e["added"].as_u64().ok_or("obstacle_detected without added")? as usize;
+            arrivals.push((t, added));
         }
     }
     if trace["completed"].as_bool() == Some(true) {
@@ -286,11 +288,35 @@ pub fn validate_trace(world: &World, trace: &Value) -> Result<(), String> {
             }
         }
     }
-    let mut map = Space::from_world(world, ObstacleSet::Known);
-    for &k in &discovered {
-        map.add_obstacle(&world.obstacles[k].shape);
+    for &k in &found {
+        let o = world.obstacles.get(k).ok_or("discovered index out of range")?;
+        if o.known {
+            return Err(format!("obstacle {k} was discovered but known"));
+        }
     }
-    let score = map.score_path(&path);
+    if arrivals.iter().map(|a| a.1).sum::<usize>() != found.len() {
+        return Err("obstacle_detected counts do not add up to discovered".into());
+    }
+    // Each step against the map of its moment: the obstacles detected strictly before its end.
+    let times: Vec<Real> = rows.iter().map(|r| r[0].as_f64().unwrap_or(0.0)).collect();
+    let mut map = Space::from_world(world, ObstacleSet::Known);
+    let (mut next, mut in_map, mut expected) = (0, 0, 0.0);
+    for (i, w) in path.windows(2).enumerate() {
+        while next < arrivals.len() && arrivals[next].0 < times[i + 1] {
+            for &k in &found[in_map..in_map + arrivals[next].1] {
+                map.add_obstacle(&world.obstacles[k].shape);
+            }
+            in_map += arrivals[next].1;
+            next += 1;
+        }
+        if w[0] != w[1] {
+            expected += map.segment_cost(w[0], w[1]);
+        }
+    }
+    let score = tpp_geom::PathScore {
+        cost: expected,
+        ..map.score_path(&path)
+    };
     let cost = num(&trace["executed_cost"], "executed_cost")?;
     let length = num(&trace["executed_length"], "executed_length")?;
     if !close(length, score.length) {
