@@ -10,6 +10,7 @@ mod bench;
 mod grid_optimum;
 mod host;
 mod paths_bench;
+mod realtime;
 mod task_bench;
 
 /// `cargo xtask`: benchmarks and reports for DA-TPP.
@@ -28,6 +29,8 @@ enum Command {
     TaskBench(task_bench::TaskBenchArgs),
     /// The path layer against a fine-grid optimum and one bidirectional T-RRT* per pair (docs/PERFORMANCE.md).
     PathsBench(paths_bench::PathsBenchArgs),
+    /// Real-time execution: local-correction and re-plan latency, time stood still, collisions (issue 11).
+    Realtime(realtime::RealtimeArgs),
 }
 
 fn main() -> ExitCode {
@@ -36,6 +39,7 @@ fn main() -> ExitCode {
         Command::Bench(args) => bench::run(&args),
         Command::TaskBench(args) => task_bench::run(&args),
         Command::PathsBench(args) => paths_bench::run(&args),
+        Command::Realtime(args) => realtime::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

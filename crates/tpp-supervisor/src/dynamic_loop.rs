@@ -1,26 +1,30 @@
 //! The dynamic loop of section III-B and IV (the paper's Fig. 2): local path correction, the eq. (3) test,
 //! and global re-planning.
 //!
+//! Every step here is charged in simulated time ([`crate::sim::Charge`]): it starts from a *hold*, a point
+//! a little ahead on the robot's path (the expected latency's travel plus a stopping distance, never past
+//! the first blocked point), and its result is pending ([`PendingFix`]) until its charge has passed; the robot
+//! drives to the hold meanwhile, braking when the result is late.
+//!
 //! # Local correction (temporary)
-//! When the path ahead of the robot is no longer valid in its map, the move's `T_new` is assembled from the
-//! trees of its start and goal landmarks, rooted at the goal ([`tpp_dynamic::LocalCorrector`]), in a
-//! *temporary* copy of the trees' map to which the sensed obstacles not yet made permanent are added. It is
-//! built at the first obstruction of the move (not at its start: the result is the same, and moves that meet
-//! nothing pay nothing) and kept for the rest of the move, so later obstructions repair it further. The
-//! corrected path runs from the robot to the goal; its exact cost in the temporary map is `c_corr`.
-//! Corrections are per move: the next move starts from the landmark trees again, and meets (and corrects
-//! around) the same obstruction again if its path crosses it.
+//! The move's `T_new` is assembled from the trees of its start and goal landmarks, rooted at the goal
+//! ([`tpp_dynamic::LocalCorrector`]), at the start of every move, in the background (not charged), in a
+//! *temporary* copy of the trees' map. When the path ahead is blocked in the robot's map, the sensed
+//! obstacles not yet made permanent are added and `T_new` is repaired (RRT^X, early stop at the robot); the
+//! tree path from the hold, cut short by a quick shortcut, is handed over at once: no full post-processing
+//! sits between a scan and the robot. Its exact cost in the temporary map is `c_corr`.
 //!
 //! # Eq. (3)
 //! `c_p'` is the exact cost, in the trees' map before the obstruction, of the rest of the move's original
-//! path from the robot's projection onto it. When `c_corr > C_s^- = (1 + eta_d) c_p'` (an infinite `c_corr`
-//! always is) the loop re-plans globally; otherwise the robot follows the correction.
+//! path from the hold. When `c_corr > C_s^- = (1 + eta_d) c_p'` (an infinite `c_corr` always is) the loop
+//! re-plans globally, but only when the robot's map changed since eq. (3) last fired; meanwhile the robot
+//! follows the correction.
 //!
 //! # Global re-planning (permanent)
 //! Every discovered obstacle not yet permanent is added to the trees' map and every landmark tree is
-//! repaired (`tpp-dynamic`), pairs are re-linked, and a temporary landmark at the robot's position gets a
-//! path from every landmark tree (a lazy connection, no growth). A new task plan is made from there with the
-//! tasks already done, and the robot follows it at once, even part-way through a move.
+//! repaired (`tpp-dynamic`), pairs are re-linked, and a temporary landmark at the hold gets a path from every
+//! landmark tree. A new task plan is made from there with the tasks already done; when it arrives the robot
+//! drives to the hold and on along the new plan, even part-way through a move.
 
 use std::time::Instant;
 

@@ -39,15 +39,51 @@ pub(super) fn start<'w>(
         ..
     } = plan(world, &config.base, solver)?;
     let base = Initial { sequence, meta };
+    let monitor = AnytimeMonitor::new(&pairs, &mut layer, world.planner.eta_a);
+    let mut sim = fresh(world, config, solver, hooks, (layer, pairs, monitor), &base.sequence);
+    let ready = sim.charge.seconds(base.meta.planning_time_s, base.meta.iterations);
+    sim.events.push(initial_event(world, &base, ready));
+    sim.wait_for_initial_plan(ready);
+    sim.exec_offset = ready;
+    sim.next_scan = ready;
+    sim.next_anytime = ready + config.anytime_period_s;
+    sim.exec_start = Instant::now();
+    Ok((sim, base))
+}
+
+/// The `initial_plan` event, at the moment the plan is ready.
+fn initial_event(world: &World, base: &Initial, ready: Real) -> Event {
+    let start = world.landmark(world.mission.start).at;
+    let mut first = Event::new(ready, EventKind::InitialPlan)
+        .at_position(start)
+        .costs(None, Some(base.sequence.total_cost()))
+        .latency(base.meta.planning_time_s);
+    first.order = Some(
+        base.sequence
+            .order_names(world, &crate::plan::Place::Landmark(world.mission.start)),
+    );
+    first.unreachable = Some(names(world, &base.sequence.unreachable));
+    first.iterations = Some(base.meta.iterations);
+    first
+}
+
+/// A simulation at `t = 0` with the robot at the start and the initial plan's steps to do.
+fn fresh<'w>(
+    world: &'w World,
+    config: &SimConfig,
+    solver: &'w TaskSolver,
+    hooks: SimHooks<'w>,
+    (layer, pairs, monitor): (crate::base::PathLayer, crate::mission::PairPaths, AnytimeMonitor),
+    sequence: &ActionSequence,
+) -> Sim<'w> {
     let charge = Charge::for_budget(config.base.budget);
     let start = world.landmark(world.mission.start).at;
-    let monitor = AnytimeMonitor::new(&pairs, &mut layer, world.planner.eta_a);
     let robot = &world.robot;
     let scan_period = 1.0 / robot.scan_rate;
     let tick = MAX_TICK_S
         .min(SIM_MAX_TICK_DISTANCE.min(0.1) / robot.speed)
         .min(scan_period);
-    let mut sim = Sim {
+    Sim {
         world,
         config: *config,
         solver,
@@ -65,12 +101,12 @@ pub(super) fn start<'w>(
         pairs,
         monitor,
         book: TaskBook::new(world),
-        steps: base.sequence.steps.iter().cloned().collect(),
+        steps: sequence.steps.iter().cloned().collect(),
         pending: None,
         fix: None,
         bridge: None,
         current: None,
-        unreachable: base.sequence.unreachable.clone(),
+        unreachable: sequence.unreachable.clone(),
         sealed: Vec::new(),
         position: start,
         speed_now: 0.0,
@@ -102,25 +138,7 @@ pub(super) fn start<'w>(
         driven_cost: 0.0,
         exec_offset: 0.0,
         exec_start: Instant::now(),
-    };
-    let ready = charge.seconds(base.meta.planning_time_s, base.meta.iterations);
-    let mut first = Event::new(ready, EventKind::InitialPlan)
-        .at_position(start)
-        .costs(None, Some(base.sequence.total_cost()))
-        .latency(base.meta.planning_time_s);
-    first.order = Some(
-        base.sequence
-            .order_names(world, &crate::plan::Place::Landmark(world.mission.start)),
-    );
-    first.unreachable = Some(names(world, &base.sequence.unreachable));
-    first.iterations = Some(base.meta.iterations);
-    sim.events.push(first);
-    sim.wait_for_initial_plan(ready);
-    sim.exec_offset = ready;
-    sim.next_scan = ready;
-    sim.next_anytime = ready + config.anytime_period_s;
-    sim.exec_start = Instant::now();
-    Ok((sim, base))
+    }
 }
 
 impl Sim<'_> {
