@@ -213,7 +213,7 @@ pub(crate) struct Sim<'w> {
     /// The exact moment of the arrival being handled (within the current tick).
     pub arrival: Option<Real>,
     pub waiting_since: Option<Real>,
-    /// What the last wait retry saw: the map version and the connected pairs of the path layer.
+    /// What the last wait retry saw: the map version and the path layer's iterations.
     pub retry_seen: (u64, usize),
     pub next_anytime: Real,
     pub next_retry: Real,
@@ -340,8 +340,8 @@ impl Sim<'_> {
     }
 
     /// While the robot waits for a way forward (or for a path to a landmark the mission needs): re-plans from
-    /// its position when its map changed or the trees connected more pairs since the last try (at most once
-    /// a period); after the wait limit it gives up what it cannot reach (see [`Sim::give_up`]).
+    /// its position when its map changed or the trees grew since the last try (at most once a period); after
+    /// the wait limit it gives up what it cannot reach (see [`Sim::give_up`]).
     fn wait_tick(&mut self) {
         let Some(since) = self.waiting_since else {
             return;
@@ -356,15 +356,7 @@ impl Sim<'_> {
         }
         if self.now() + 1e-9 >= self.next_retry {
             self.next_retry = self.now() + SIM_RETRY_PERIOD_S;
-            let seen = (
-                self.map_version,
-                self.layer
-                    .planner
-                    .best_costs()
-                    .iter()
-                    .filter(|c| c.cost.is_some())
-                    .count(),
-            );
+            let seen = (self.map_version, self.layer.planner.iterations() as usize);
             if seen != self.retry_seen {
                 self.retry_seen = seen;
                 self.start_global(self.now(), Real::INFINITY, None, 0.0);
