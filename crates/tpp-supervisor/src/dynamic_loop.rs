@@ -3,7 +3,7 @@
 //!
 //! Every step here is charged in simulated time ([`crate::sim::Charge`]): it starts from a *hold*, a point
 //! a little ahead on the robot's path (the expected latency's travel plus a stopping distance, never past
-//! the first blocked point), and its result is pending ([`PendingFix`]) until its charge has passed; the robot
+//! the first blocked point), and its result is pending (`PendingFix`) until its charge has passed; the robot
 //! drives to the hold meanwhile, braking when the result is late.
 //!
 //! # Local correction (temporary)

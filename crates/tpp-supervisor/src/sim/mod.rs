@@ -17,7 +17,7 @@
 //! The states of Fig. 2, each tick: *follow* (no pending result), *correct* (a local correction pending),
 //! *re-plan* (a global re-plan pending), *brake* (nearing a hold with the result still pending), *wait* (no
 //! way forward: re-planned when the map changes or the trees connect more pairs). In order each tick:
-//! 1. a scan, when one is due (`robot.scan_rate` per second): the perception step ([`Sim::perceive`]) returns
+//! 1. a scan, when one is due (`robot.scan_rate` per second): the perception step (`Sim::perceive`) returns
 //!    what changed in the map; a change that blocks the path ahead starts a local correction;
 //! 2. pending results whose time has come are delivered ([`crate::dynamic_loop`]): a local correction is
 //!    followed at once, then eq. (3) may start a global re-plan; a global re-plan switches the robot to the
