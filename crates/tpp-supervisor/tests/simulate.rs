@@ -239,7 +239,7 @@ fn cli_writes_the_trace_and_the_run_svg() {
         world_path.to_str().unwrap(),
         "--time",
         "0.05",
-        "--iterations-per-second",
+        "--anytime-rate",
         "100",
         "--seed",
         "3",
