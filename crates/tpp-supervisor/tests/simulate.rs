@@ -40,9 +40,14 @@ fn run(world: &World, seed: u64) -> Trace {
 
 /// Runs every seed, checks each trace, and returns them.
 fn over_seeds(world: &World) -> Vec<Trace> {
+    over_seeds_at(world, 100)
+}
+
+/// [`over_seeds`] with the anytime growth at `rate` iterations per simulated second.
+fn over_seeds_at(world: &World, rate: u64) -> Vec<Trace> {
     SEEDS
         .map(|seed| {
-            let trace = run(world, seed);
+            let trace = run_with(world, seed, NOMINAL_ITERATIONS_PER_SECOND / 20, rate, 30.0);
             let json: serde_json::Value = serde_json::from_str(&trace.to_json_string()).unwrap();
             validate_trace(world, &json).unwrap_or_else(|e| panic!("{} seed {seed}: {e}", world.name));
             assert_eq!(trace.collisions, 0, "{} seed {seed}", world.name);
@@ -68,7 +73,11 @@ fn warehouse_runs_without_collision_over_20_seeds() {
 
 #[test]
 fn blocked_corridor_runs_without_collision_over_20_seeds() {
-    over_seeds(&load(&fixture("blocked-corridor.toml")));
+    // The robot waits at the base while the trees grow around the wall: at the default anytime rate.
+    over_seeds_at(
+        &load(&fixture("blocked-corridor.toml")),
+        tpp_supervisor::defaults::SIM_ITERATIONS_PER_SECOND,
+    );
 }
 
 #[test]
