@@ -10,6 +10,7 @@ mod bench;
 mod grid_optimum;
 mod host;
 mod paths_bench;
+mod realtime;
 mod scale_bench;
 mod task_bench;
 
@@ -31,6 +32,8 @@ enum Command {
     PathsBench(paths_bench::PathsBenchArgs),
     /// Deadlines and costs as worlds and landmark counts grow, and unreachable latency (issue #13).
     Scale(scale_bench::ScaleArgs),
+    /// Real-time execution: local-correction and re-plan latency, time stood still, collisions (issue 11).
+    Realtime(realtime::RealtimeArgs),
 }
 
 fn main() -> ExitCode {
@@ -40,6 +43,7 @@ fn main() -> ExitCode {
         Command::TaskBench(args) => task_bench::run(&args),
         Command::PathsBench(args) => paths_bench::run(&args),
         Command::Scale(args) => scale_bench::run(&args),
+        Command::Realtime(args) => realtime::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

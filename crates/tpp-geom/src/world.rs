@@ -79,6 +79,10 @@ pub struct Robot {
     pub sensor_cell: Real,
     /// Standard deviation of each return's range, in metres (>= 0).
     pub sensor_noise: Real,
+    /// Laser scans per simulated second (> 0, at most 100).
+    pub scan_rate: Real,
+    /// Deceleration the robot can always apply to stop, m/s^2 (> 0).
+    pub braking: Real,
 }
 
 impl Default for Robot {
@@ -90,6 +94,8 @@ impl Default for Robot {
             sensor_rays: 360,
             sensor_cell: 0.1,
             sensor_noise: 0.0,
+            scan_rate: 5.0,
+            braking: 1.0,
         }
     }
 }

@@ -149,6 +149,8 @@ impl Reader<'_> {
             sensor_rays: self.opt(t, "sensor_rays", Self::whole)?,
             sensor_cell: self.opt(t, "sensor_cell", Self::num)?,
             sensor_noise: self.opt(t, "sensor_noise", Self::num)?,
+            scan_rate: self.opt(t, "scan_rate", Self::num)?,
+            braking: self.opt(t, "braking", Self::num)?,
         })
     }
 

@@ -49,8 +49,10 @@ pub(crate) const ROBOT_KEYS: &[&str] = &[
     "speed",
     "sensor_range",
     "sensor_rays",
+    "scan_rate",
     "sensor_cell",
     "sensor_noise",
+    "braking",
 ];
 /// The keys of `[cost]`.
 pub(crate) const COST_KEYS: &[&str] = &["w_a", "w_b", "resolution"];
@@ -105,6 +107,8 @@ pub(crate) struct RawRobot {
     pub sensor_rays: Option<Spanned<Whole>>,
     pub sensor_cell: Option<Spanned<Num>>,
     pub sensor_noise: Option<Spanned<Num>>,
+    pub scan_rate: Option<Spanned<Num>>,
+    pub braking: Option<Spanned<Num>>,
 }
 
 /// `[cost]`; absent fields take the defaults.

@@ -198,7 +198,10 @@ fn paths_output(world: &World, args: &PathsArgs, start: Instant) -> Result<Strin
     let deadline = Deadline::new(start, budget);
     let seed = args.seed.unwrap_or(world.planner.seed);
     let mut layer = PathLayer::new(world, seed).map_err(|e| CliError::failure(e.to_string()))?;
-    let progress = args.budget.time_s().map(|s| crate::progress::Reporter::deadline("paths", s));
+    let progress = args
+        .budget
+        .time_s()
+        .map(|s| crate::progress::Reporter::deadline("paths", s));
     let seen = grow(&mut layer, budget, deadline.at(GROW_SHARE), start);
     let best = pair_paths(&mut layer, deadline.at(PAIRS_SHARE), deadline.at(RAW_SHARE));
     drop(progress);

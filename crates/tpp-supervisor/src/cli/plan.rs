@@ -48,7 +48,11 @@ pub fn run(args: &PlanArgs) -> CliResult {
     let world = load_world_arg(&args.world)?;
     let config = args.planning.config(&world)?;
     let solver = TaskSolver::new(args.planning.task_planner.into(), config.seed);
-    let progress = args.planning.budget.time_s().map(|s| crate::progress::Reporter::deadline("plan", s));
+    let progress = args
+        .planning
+        .budget
+        .time_s()
+        .map(|s| crate::progress::Reporter::deadline("plan", s));
     let out = plan_from(&world, &config, &solver, started).map_err(|e| CliError::failure(e.to_string()))?;
     drop(progress);
     if let Some(note) = &out.meta.task_planner_note {

@@ -6,9 +6,9 @@ use std::path::{Path, PathBuf};
 
 use tpp_geom::World;
 
+use super::output::{check_outputs, write_atomic};
 use super::CliError;
 use crate::sim::SimOutcome;
-use super::output::{check_outputs, write_atomic};
 use crate::views::{html::html_page, mcap::mcap_bytes, Replay};
 
 /// The views asked for, with paths already checked.
@@ -30,6 +30,11 @@ impl ViewArgs {
             html: html.map(Path::to_path_buf),
             mcap: mcap.map(Path::to_path_buf),
         })
+    }
+
+    /// True when any view is asked for (the run must then record its scans, map changes and paths).
+    pub fn wanted(&self) -> bool {
+        self.html.is_some() || self.mcap.is_some()
     }
 
     /// Writes the views of a run.

@@ -13,7 +13,7 @@ pub mod schemas;
 use tpp_geom::{ObstacleSet, Point, Real, Space, World};
 
 use crate::sensor::Laser;
-use crate::sim::trace::{EventKind, Trace};
+use crate::sim::trace::Trace;
 use crate::sim::SimOutcome;
 
 /// Simulated seconds between two scans that [`Replay::from_outcome`] reconstructs (the simulator's tick).
@@ -89,28 +89,57 @@ impl<'a> Replay<'a> {
     /// the laser saw).
     pub fn from_outcome(world: &'a World, out: &'a SimOutcome) -> Self {
         let trace = &out.trace;
-        let map_changes = trace
-            .events_of(EventKind::ObstacleDetected)
-            .filter_map(|e| {
-                e.obstacle.map(|i| MapChange {
-                    t: e.t,
-                    obstacles: vec![i],
-                    ..MapChange::default()
-                })
+        let Some(log) = &out.log else {
+            return Self {
+                world,
+                trace,
+                scans: recast_scans(world, &trace.executed_path, SCAN_PERIOD_S),
+                map_changes: Vec::new(),
+                plans: Vec::new(),
+            };
+        };
+        let rays = world.robot.sensor_rays.max(1) as usize;
+        let increment = std::f64::consts::TAU / rays as Real;
+        let scans = log
+            .scans
+            .iter()
+            .map(|s| Scan {
+                t: s.t,
+                origin: s.pose,
+                angle_min: 0.0,
+                angle_increment: increment,
+                range_max: world.robot.sensor_range,
+                // The recording marks "no return" with NaN; the views use infinity for it.
+                ranges: s
+                    .ranges
+                    .iter()
+                    .map(|&r| if r.is_nan() { f32::INFINITY } else { r })
+                    .collect(),
             })
             .collect();
-        let plans = out
-            .followed
+        let rects = |list: &[(Point, Point)]| list.iter().map(|&(min, max)| Rect { min, max }).collect();
+        let map_changes = log
+            .map_changes
             .iter()
-            .map(|(t, path)| PlanChange {
-                t: *t,
-                path: path.clone(),
+            .map(|c| MapChange {
+                t: c.t,
+                obstacles: Vec::new(),
+                added: rects(&c.added),
+                removed: rects(&c.removed),
+            })
+            .collect();
+        let plans = log
+            .paths
+            .iter()
+            .map(|p| PlanChange {
+                t: p.t,
+                path: p.path.clone(),
             })
             .collect();
         Self {
             world,
             trace,
-            scans: recast_scans(world, &trace.executed_path, SCAN_PERIOD_S),
+            scans,
             map_changes,
             plans,
         }
