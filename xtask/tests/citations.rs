@@ -8,7 +8,8 @@
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
-/// Files that cargo xtask writes at run time: cited by name, never in the repository.
+/// Files that cargo xtask writes at run time: cited by name, never in the repository (so is anything cited
+/// under `target/`, where every bench writes its results).
 const GENERATED: [&str; 1] = ["REPORT.md"];
 
 fn root() -> PathBuf {
@@ -184,7 +185,7 @@ fn problems(root: &Path, origin: &str, text: &str) -> Vec<String> {
             .file_name()
             .and_then(|n| n.to_str())
             .unwrap_or_default();
-        if GENERATED.contains(&base) {
+        if GENERATED.contains(&base) || c.file.starts_with("target/") {
             continue;
         }
         let Some(path) = resolve(root, &c.file) else {
