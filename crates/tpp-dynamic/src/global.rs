@@ -19,7 +19,7 @@
 
 use rayon::prelude::*;
 use tpp_geom::{CostSpace, Point, Real, Space};
-use tpp_trrt::{LandmarkIndex, MultiTree, PairCost};
+use tpp_trrt::{LandmarkId, MultiTree, PairCost};
 
 use crate::config::RrtxConfig;
 use crate::error::DynamicError;
@@ -30,7 +30,7 @@ use crate::rrtx::{ChangeKind, ObstacleChange, RepairStats, Rrtx, RrtxDefect};
 #[derive(Clone, Debug, PartialEq)]
 pub struct RobotPath {
     /// The landmark the path starts from.
-    pub landmark: LandmarkIndex,
+    pub landmark: LandmarkId,
     /// The polyline from the landmark to the robot (empty when there is none); re-score it exactly before
     /// reporting it.
     pub points: Vec<Point>,
@@ -49,7 +49,7 @@ pub struct TemporaryLandmark {
 
 impl TemporaryLandmark {
     /// The search cost from landmark `l` to the robot (`+inf` when unreachable or out of range).
-    pub fn cost(&self, l: LandmarkIndex) -> Real {
+    pub fn cost(&self, l: LandmarkId) -> Real {
         self.paths.get(l.index()).map_or(Real::INFINITY, |p| p.cost)
     }
 }
@@ -129,7 +129,7 @@ impl GlobalReplanner {
     }
 
     /// The repair state of landmark `l`'s tree.
-    pub fn state(&self, l: LandmarkIndex) -> Option<&Rrtx> {
+    pub fn state(&self, l: LandmarkId) -> Option<&Rrtx> {
         self.states.get(l.index())
     }
 
@@ -183,7 +183,7 @@ impl GlobalReplanner {
     pub fn temporary_landmark(&self, multi: &MultiTree, q_rob: Point, space: &impl CostSpace) -> TemporaryLandmark {
         let paths = (0..multi.landmark_count())
             .map(|i| {
-                let l = LandmarkIndex::from_index(i);
+                let l = LandmarkId::from_index(i);
                 let tree = multi.tree(l);
                 let radius = self
                     .states
@@ -215,9 +215,9 @@ impl GlobalReplanner {
     }
 
     /// Checks every tree against its repair state ([`Rrtx::validate`]); the first defect with its landmark.
-    pub fn validate(&self, multi: &MultiTree, space: &impl CostSpace) -> Result<(), (LandmarkIndex, RrtxDefect)> {
+    pub fn validate(&self, multi: &MultiTree, space: &impl CostSpace) -> Result<(), (LandmarkId, RrtxDefect)> {
         for (i, state) in self.states.iter().enumerate() {
-            let l = LandmarkIndex::from_index(i);
+            let l = LandmarkId::from_index(i);
             state.validate(multi.tree(l), space).map_err(|d| (l, d))?;
         }
         Ok(())

@@ -33,7 +33,7 @@
 //! faster than in growth order).
 
 use tpp_geom::{CostSpace, Point, Real};
-use tpp_trrt::{LandmarkIndex, MultiTree, Tree, VertexId};
+use tpp_trrt::{LandmarkId, MultiTree, Tree, VertexId};
 
 use crate::config::RrtxConfig;
 use crate::defaults::MIN_SEPARATION;
@@ -83,11 +83,11 @@ impl Correction {
 /// The local path corrector of one move; see the module docs.
 #[derive(Clone, Debug)]
 pub struct LocalCorrector {
-    from: LandmarkIndex,
-    to: LandmarkIndex,
+    from: LandmarkId,
+    to: LandmarkId,
     tree: Tree,
     rrtx: Rrtx,
-    sources: Vec<(LandmarkIndex, VertexId)>,
+    sources: Vec<(LandmarkId, VertexId)>,
     start: VertexId,
     pending: Vec<ObstacleChange>,
     path: Vec<Point>,
@@ -103,11 +103,11 @@ pub struct LocalCorrector {
 /// rejects such samples), so only the other tree is searched. Returns the map from `source` ids.
 fn merge_vertices(
     source: &Tree,
-    landmark: LandmarkIndex,
+    landmark: LandmarkId,
     goal: &Tree,
     goal_map: &[Option<VertexId>],
     points: &mut Vec<Point>,
-    sources: &mut Vec<(LandmarkIndex, VertexId)>,
+    sources: &mut Vec<(LandmarkId, VertexId)>,
 ) -> Vec<Option<VertexId>> {
     let mut map = vec![None; source.len()];
     let near = &mut Vec::new();
@@ -148,7 +148,7 @@ fn tree_edges(source: &Tree, map: &[Option<VertexId>], out: &mut Vec<(VertexId, 
 /// `N0` edges, and the start landmark's vertex.
 type Assembled = (
     Vec<Point>,
-    Vec<(LandmarkIndex, VertexId)>,
+    Vec<(LandmarkId, VertexId)>,
     Vec<(VertexId, VertexId, Real)>,
     VertexId,
 );
@@ -159,7 +159,7 @@ type Assembled = (
 /// difference).
 fn along_the_curve(
     points: Vec<Point>,
-    sources: Vec<(LandmarkIndex, VertexId)>,
+    sources: Vec<(LandmarkId, VertexId)>,
     mut extra: Vec<(VertexId, VertexId, Real)>,
     start: VertexId,
 ) -> Assembled {
@@ -185,8 +185,8 @@ impl LocalCorrector {
     /// landmark to itself uses that landmark's tree alone.
     pub fn new(
         multi: &MultiTree,
-        from: LandmarkIndex,
-        to: LandmarkIndex,
+        from: LandmarkId,
+        to: LandmarkId,
         config: RrtxConfig,
         space: &impl CostSpace,
     ) -> Result<Self, DynamicError> {
@@ -263,12 +263,12 @@ impl LocalCorrector {
     }
 
     /// The move's start landmark.
-    pub fn from(&self) -> LandmarkIndex {
+    pub fn from(&self) -> LandmarkId {
         self.from
     }
 
     /// The move's goal landmark (the root of `T_new`).
-    pub fn to(&self) -> LandmarkIndex {
+    pub fn to(&self) -> LandmarkId {
         self.to
     }
 
@@ -288,7 +288,7 @@ impl LocalCorrector {
     }
 
     /// Where vertex `v` of `T_new` came from: a landmark tree and its id there. `None` for a foreign id.
-    pub fn source(&self, v: VertexId) -> Option<(LandmarkIndex, VertexId)> {
+    pub fn source(&self, v: VertexId) -> Option<(LandmarkId, VertexId)> {
         self.sources.get(v.index()).copied()
     }
 

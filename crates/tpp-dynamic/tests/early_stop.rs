@@ -14,7 +14,7 @@ use tpp_dynamic::{
     add_obstacle, connect_point, remove_obstacle, CorrectionOutcome, LocalCorrector, RobotTarget, Rrtx, RrtxConfig,
 };
 use tpp_geom::{point, ObstacleId, Point, Real, Space};
-use tpp_trrt::{LandmarkIndex, Tree};
+use tpp_trrt::{LandmarkId, Tree};
 
 const START: (Real, Real) = (1.5, 1.5);
 const GOAL: (Real, Real) = (18.5, 18.5);
@@ -197,7 +197,7 @@ fn corrector_lockstep(seed: u64, specs: &[(ObstacleSpec, Real)]) {
     let space = world(seed, 2, &[l0, l1, l2]);
     let multi = grown_forest(&space, &[l0, l1, l2], 900, seed);
     let config = RrtxConfig::new(1.5);
-    let mut early = LocalCorrector::new(&multi, LandmarkIndex(0), LandmarkIndex(1), config, &space).unwrap();
+    let mut early = LocalCorrector::new(&multi, LandmarkId(0), LandmarkId(1), config, &space).unwrap();
     assert!(early.early_stop());
     let mut full = early.clone();
     full.set_early_stop(false);

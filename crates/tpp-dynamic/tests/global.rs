@@ -13,7 +13,7 @@ use proptest::prelude::*;
 use rand::SeedableRng;
 use tpp_dynamic::{add_obstacle, polyline_cost, remove_obstacle, GlobalReplanner};
 use tpp_geom::{point, ObstacleId, Real, Space};
-use tpp_trrt::{ChaCha8Rng, LandmarkIndex, MultiTree};
+use tpp_trrt::{ChaCha8Rng, LandmarkId, MultiTree};
 
 const LANDMARKS: [(Real, Real); 3] = [(2.0, 2.0), (18.0, 18.0), (2.0, 18.0)];
 
@@ -35,7 +35,7 @@ fn op() -> impl Strategy<Value = Op> {
 
 fn record_n0(multi: &MultiTree, n0: &mut [BTreeSet<(u32, u32)>]) {
     for (i, set) in n0.iter_mut().enumerate() {
-        set.extend(parent_edges(multi.tree(LandmarkIndex::from_index(i))));
+        set.extend(parent_edges(multi.tree(LandmarkId::from_index(i))));
     }
 }
 
@@ -43,7 +43,7 @@ fn check(replanner: &GlobalReplanner, multi: &mut MultiTree, n0: &[BTreeSet<(u32
     replanner.validate(multi, space).unwrap();
     multi.validate(space).unwrap();
     for (i, set) in n0.iter().enumerate() {
-        let l = LandmarkIndex::from_index(i);
+        let l = LandmarkId::from_index(i);
         let state = replanner.state(l).expect("a state per tree");
         check_oracle(
             multi.tree(l),
@@ -54,7 +54,7 @@ fn check(replanner: &GlobalReplanner, multi: &mut MultiTree, n0: &[BTreeSet<(u32
     }
     for a in 0..LANDMARKS.len() {
         for b in a + 1..LANDMARKS.len() {
-            let (la, lb) = (LandmarkIndex::from_index(a), LandmarkIndex::from_index(b));
+            let (la, lb) = (LandmarkId::from_index(a), LandmarkId::from_index(b));
             if let Some(p) = multi.search_path(la, lb) {
                 assert!(space.score_path(&p.points).valid, "pair ({a}, {b}) has a blocked path");
                 assert!(
@@ -87,7 +87,7 @@ fn scenario(seed: u64, ops: &[Op]) {
             }
             Op::Add(spec, robot) => {
                 let path = multi
-                    .search_path(LandmarkIndex(0), LandmarkIndex(1))
+                    .search_path(LandmarkId(0), LandmarkId(1))
                     .map(|p| p.points)
                     .unwrap_or_default();
                 let shape = spec.shape(&path);
@@ -117,7 +117,7 @@ fn scenario(seed: u64, ops: &[Op]) {
         check(&replanner, &mut multi, &n0, &space);
         assert_eq!(result.temporary.paths.len(), landmarks.len());
         for (i, p) in result.temporary.paths.iter().enumerate() {
-            assert_eq!(p.landmark, LandmarkIndex::from_index(i));
+            assert_eq!(p.landmark, LandmarkId::from_index(i));
             if p.cost.is_finite() {
                 assert_eq!(p.points.first(), Some(&landmarks[i]));
                 assert_eq!(p.points.last(), Some(&robot));
@@ -149,7 +149,7 @@ fn a_wall_between_two_landmarks_raises_their_pair_cost() {
     let mut space = world(3, 0, &landmarks);
     let mut multi = grown_forest(&space, &landmarks, 1500, 3);
     let mut replanner = GlobalReplanner::new(&mut multi, 0.0, &space).unwrap();
-    let (a, b) = (LandmarkIndex(0), LandmarkIndex(1));
+    let (a, b) = (LandmarkId(0), LandmarkId(1));
     let before = multi.pair_cost(a, b).expect("connected in an empty world");
     let wall = tpp_geom::Shape::Rect {
         min: point(6.0, 9.0),
@@ -187,7 +187,7 @@ fn replanning_gives_the_same_forest_on_any_number_of_threads() {
             replanner.validate(&multi, &space).unwrap();
             let mut bits = Vec::new();
             for i in 0..multi.landmark_count() {
-                let tree = multi.tree(LandmarkIndex::from_index(i));
+                let tree = multi.tree(LandmarkId::from_index(i));
                 bits.extend(
                     tree.ids()
                         .map(|v| (tree.cost(v).to_bits(), tree.parent(v).map(|p| p.0))),
@@ -213,13 +213,13 @@ fn the_replanner_numbers_the_trees_along_the_curve() {
     let mut multi = grown_forest(&space, &landmarks, 900, 5);
     let before = format!("{:?}", multi.best_costs());
     let grown_in_order = (0..multi.landmark_count()).all(|i| {
-        let (_, map) = multi.tree(LandmarkIndex::from_index(i)).spatially_ordered();
+        let (_, map) = multi.tree(LandmarkId::from_index(i)).spatially_ordered();
         map.iter().enumerate().all(|(k, v)| v.index() == k)
     });
     assert!(!grown_in_order, "a grown forest is not in curve order yet");
     let _replanner = GlobalReplanner::new(&mut multi, 0.0, &space).unwrap();
     for i in 0..multi.landmark_count() {
-        let (_, map) = multi.tree(LandmarkIndex::from_index(i)).spatially_ordered();
+        let (_, map) = multi.tree(LandmarkId::from_index(i)).spatially_ordered();
         assert!(
             map.iter().enumerate().all(|(k, v)| v.index() == k),
             "tree {i} is not in curve order"

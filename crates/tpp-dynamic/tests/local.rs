@@ -14,7 +14,7 @@ use tpp_dynamic::{
     RrtxConfig,
 };
 use tpp_geom::{point, CostSpace, Point, Real, Space};
-use tpp_trrt::{LandmarkIndex, MultiTree, Tree, VertexId};
+use tpp_trrt::{LandmarkId, MultiTree, Tree, VertexId};
 
 const L0: (Real, Real) = (2.0, 2.0);
 const L1: (Real, Real) = (18.0, 18.0);
@@ -33,7 +33,7 @@ fn op() -> impl Strategy<Value = Op> {
 
 /// The `N0` edges of `T_new`, found independently: the two landmark trees' edges and their links, mapped to
 /// `T_new` ids by position.
-fn n0_of(multi: &MultiTree, a: LandmarkIndex, b: LandmarkIndex, t_new: &Tree) -> BTreeSet<(u32, u32)> {
+fn n0_of(multi: &MultiTree, a: LandmarkId, b: LandmarkId, t_new: &Tree) -> BTreeSet<(u32, u32)> {
     let id = |p: Point| t_new.nearest(p).filter(|n| n.distance < 1e-9).map(|n| n.id.0);
     let mut out = BTreeSet::new();
     let mut add = |p: Point, q: Point| {
@@ -127,7 +127,7 @@ fn scenario(seed: u64, ops: &[Op]) {
     let (l0, l1, l2) = (point(L0.0, L0.1), point(L1.0, L1.1), point(L2.0, L2.1));
     let space = world(seed, 2, &[l0, l1, l2]);
     let multi = grown_forest(&space, &[l0, l1, l2], 900, seed);
-    let (a, b) = (LandmarkIndex(0), LandmarkIndex(1));
+    let (a, b) = (LandmarkId(0), LandmarkId(1));
     let config = RrtxConfig {
         eager_costs: seed % 2 == 0,
         ..RrtxConfig::new(1.5)
@@ -212,7 +212,7 @@ fn a_wall_across_the_path_is_corrected_and_a_far_obstacle_is_not() {
     let (l0, l1, l2) = (point(L0.0, L0.1), point(L1.0, L1.1), point(L2.0, L2.1));
     let space = world(11, 1, &[l0, l1, l2]);
     let multi = grown_forest(&space, &[l0, l1, l2], 1500, 11);
-    let mut lc = LocalCorrector::new(&multi, LandmarkIndex(0), LandmarkIndex(1), RrtxConfig::new(1.5), &space).unwrap();
+    let mut lc = LocalCorrector::new(&multi, LandmarkId(0), LandmarkId(1), RrtxConfig::new(1.5), &space).unwrap();
     let mut temp = space.clone();
     let first = lc.current_path(l0, &temp);
     assert_eq!(first.outcome, CorrectionOutcome::Unchanged);
@@ -249,7 +249,7 @@ fn a_wall_across_the_path_is_corrected_and_a_far_obstacle_is_not() {
 fn unknown_landmarks_are_refused() {
     let space = world(1, 0, &[]);
     let multi = grown_forest(&space, &[point(2.0, 2.0), point(5.0, 5.0)], 50, 1);
-    let e = LocalCorrector::new(&multi, LandmarkIndex(0), LandmarkIndex(7), RrtxConfig::new(1.0), &space).unwrap_err();
+    let e = LocalCorrector::new(&multi, LandmarkId(0), LandmarkId(7), RrtxConfig::new(1.0), &space).unwrap_err();
     assert_eq!(e.to_string(), "landmark 7 does not exist: the planner has 2 landmarks");
 }
 

@@ -34,7 +34,7 @@ use std::time::{Duration, Instant};
 use rand::SeedableRng;
 use tpp_geom::{LandmarkId, ObstacleSet, Point, Real, Space, World};
 use tpp_task::{ProblemError, TaskError, TaskPlan, TaskProblem};
-use tpp_trrt::{field_spacing, ChaCha8Rng, Config, ConfigError, LandmarkIndex, MultiTree, PlannedPath};
+use tpp_trrt::{field_spacing, ChaCha8Rng, Config, ConfigError, MultiTree, PlannedPath};
 
 use crate::mission::{expand, task_problem, ExpandError, PairPaths, RobotAt, TaskBook};
 use crate::plan::{ActionSequence, PlanMeta};
@@ -248,9 +248,9 @@ impl PathLayer {
         let targets: Vec<usize> = self.required.iter().copied().filter(|&i| i != start).collect();
         let points: Vec<Point> = targets
             .iter()
-            .map(|&i| self.planner.landmark(LandmarkIndex::from_index(i)))
+            .map(|&i| self.planner.landmark(LandmarkId::from_index(i)))
             .collect();
-        let at = self.planner.landmark(LandmarkIndex::from_index(start));
+        let at = self.planner.landmark(LandmarkId::from_index(start));
         let sealed = tpp_geom::sealed_targets(&self.space, at, &points, SEAL_CELL_CAP, until);
         targets
             .into_iter()
@@ -267,7 +267,7 @@ impl PathLayer {
         let mut pairs = PairPaths::new(n);
         for a in 0..n {
             for b in a + 1..n {
-                let (la, lb) = (LandmarkIndex::from_index(a), LandmarkIndex::from_index(b));
+                let (la, lb) = (LandmarkId::from_index(a), LandmarkId::from_index(b));
                 let path = self.planner.processed_path(la, lb).or_else(|| {
                     self.planner.search_path(la, lb).map(|sp| PlannedPath {
                         length: sp.points.windows(2).map(|w| (w[1] - w[0]).norm()).sum(),
@@ -284,9 +284,9 @@ impl PathLayer {
     /// Post-processes `used` pairs (see [`MultiTree::best_paths_of`]) and stores them in `pairs`; returns
     /// how many were not yet current.
     pub fn process_pairs(&mut self, used: &[(usize, usize)], pairs: &mut PairPaths, until: Option<Instant>) -> usize {
-        let idx: Vec<(LandmarkIndex, LandmarkIndex)> = used
+        let idx: Vec<(LandmarkId, LandmarkId)> = used
             .iter()
-            .map(|&(a, b)| (LandmarkIndex::from_index(a), LandmarkIndex::from_index(b)))
+            .map(|&(a, b)| (LandmarkId::from_index(a), LandmarkId::from_index(b)))
             .filter(|&(a, b)| !self.planner.path_is_current(a, b))
             .collect();
         if idx.is_empty() {
@@ -320,7 +320,7 @@ impl PathLayer {
             return None;
         }
         self.planner
-            .best_path(LandmarkIndex::from_index(a), LandmarkIndex::from_index(b), &self.space)
+            .best_path(LandmarkId::from_index(a), LandmarkId::from_index(b), &self.space)
     }
 }
 

@@ -31,7 +31,7 @@ use std::time::Instant;
 use tpp_dynamic::{add_obstacle, GlobalReplanner, LocalCorrector, ObstacleChange, RrtxConfig};
 use tpp_geom::{LandmarkId, Point, Real, Space, World};
 use tpp_trrt::path::optimize_path;
-use tpp_trrt::{LandmarkIndex, PlannedPath};
+use tpp_trrt::PlannedPath;
 
 use crate::base::PathLayer;
 use crate::defaults::TEMPORARY_LANDMARK_NAME;
@@ -62,8 +62,8 @@ impl LocalRepair {
     /// no tree uses the goal tree alone). `None` when the repair layer refuses (a landmark index out of range).
     pub fn new(layer: &PathLayer, from: Option<usize>, to: usize) -> Option<Self> {
         let multi = &layer.planner;
-        let to_index = LandmarkIndex::from_index(to);
-        let from_index = from.map_or(to_index, LandmarkIndex::from_index);
+        let to_index = LandmarkId::from_index(to);
+        let from_index = from.map_or(to_index, LandmarkId::from_index);
         let vertices = multi.tree(from_index).len() + multi.tree(to_index).len();
         let config = RrtxConfig::for_tree(multi.config(), vertices);
         let fast = layer.space.fast();

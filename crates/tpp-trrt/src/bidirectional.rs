@@ -37,12 +37,12 @@ use rand_chacha::ChaCha8Rng;
 use tpp_geom::{CostSpace, Point, Real, Space};
 
 use crate::config::{Config, ConfigError};
-use crate::multi::{ForestDefect, LandmarkIndex, MultiTree, Step};
+use crate::multi::{ForestDefect, LandmarkId, MultiTree, Step};
 use crate::path::PlannedPath;
 use crate::tree::Tree;
 
-const START: LandmarkIndex = LandmarkIndex(0);
-const GOAL: LandmarkIndex = LandmarkIndex(1);
+const START: LandmarkId = LandmarkId(0);
+const GOAL: LandmarkId = LandmarkId(1);
 
 /// Bidirectional T-RRT*; see the module docs.
 #[derive(Clone, Debug)]

@@ -26,7 +26,7 @@
 //! ```
 //! use rand::SeedableRng;
 //! use tpp_geom::{point, Bounds, CostParams, Shape, Space};
-//! use tpp_trrt::{ChaCha8Rng, Config, LandmarkIndex, MultiTree};
+//! use tpp_trrt::{ChaCha8Rng, Config, LandmarkId, MultiTree};
 //!
 //! let mut space = Space::new(Bounds::new(point(0.0, 0.0), point(30.0, 20.0)), 0.4, CostParams::default());
 //! space.add_obstacle(&Shape::Rect { min: point(14.0, 4.0), max: point(16.0, 20.0) });
@@ -43,7 +43,7 @@
 //!     assert!(score.valid && (score.cost - path.cost).abs() <= 1e-9 * path.cost);
 //! }
 //! // The wall forces the pair (0, 1) below it.
-//! assert!(planner.best_path(LandmarkIndex(0), LandmarkIndex(1), &space).unwrap().length > 24.0);
+//! assert!(planner.best_path(LandmarkId(0), LandmarkId(1), &space).unwrap().length > 24.0);
 //! ```
 //!
 //! References: Jaillet, Cortés and Siméon, "Sampling-based path planning on configuration-space costmaps",
@@ -69,7 +69,7 @@ pub mod trrt_star;
 pub use bidirectional::BiTrrtStar;
 pub use config::{field_spacing, Config, ConfigError, NeighbourRule, PathConfig, TransitionConfig};
 pub use extend::{Extension, GrowingTree, Rejection};
-pub use multi::{ForestDefect, Improvement, LandmarkIndex, Link, MultiTree, PairCost, PairPath, SearchPath, Step};
+pub use multi::{ForestDefect, Improvement, LandmarkId, Link, MultiTree, PairCost, PairPath, SearchPath, Step};
 pub use path::PlannedPath;
 pub use rand_chacha::ChaCha8Rng;
 pub use transition::TransitionTest;

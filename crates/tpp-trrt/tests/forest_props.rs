@@ -11,7 +11,7 @@ use rand::SeedableRng;
 use tpp_geom::cost::path_cost_with;
 use tpp_geom::{point, Bounds, CostParams, CostSpace, Point, Real, Shape, Space};
 use tpp_trrt::path::{optimize_path, shortcut};
-use tpp_trrt::{ChaCha8Rng, Config, LandmarkIndex, MultiTree, NeighbourRule, Tree};
+use tpp_trrt::{ChaCha8Rng, Config, LandmarkId, MultiTree, NeighbourRule, Tree};
 
 #[derive(Clone, Debug)]
 struct Scenario {
@@ -115,12 +115,9 @@ fn run(s: &Scenario, search: &impl CostSpace, exact: &Space) -> Result<(), TestC
     }
     let params = search.cost_params();
     for i in 0..landmarks.len() {
-        let tree = planner.tree(LandmarkIndex::from_index(i));
+        let tree = planner.tree(LandmarkId::from_index(i));
         check_edges(tree, config.step_size)?;
-        let t = planner
-            .growing_tree(LandmarkIndex::from_index(i))
-            .transition
-            .temperature();
+        let t = planner.growing_tree(LandmarkId::from_index(i)).transition.temperature();
         prop_assert!(t.is_finite() && t >= config.transition.init_temperature * (1.0 - 1e-12));
     }
     let first = planner.best_paths(exact);

@@ -3,7 +3,7 @@
 
 use rand::SeedableRng;
 use tpp_geom::{point, Bounds, CostParams, CostSpace, Point, Real, Shape, Space};
-use tpp_trrt::{BiTrrtStar, ChaCha8Rng, Config, ConfigError, LandmarkIndex, MultiTree, TrrtStar};
+use tpp_trrt::{BiTrrtStar, ChaCha8Rng, Config, ConfigError, LandmarkId, MultiTree, TrrtStar};
 
 /// A 30 x 20 map with a wall that leaves a 2.4 m gap at the top and a few discs.
 fn map() -> Space {
@@ -80,9 +80,9 @@ fn connects_every_landmark_for_every_seed() {
             assert_eq!(*path.points.last().unwrap(), landmarks()[pair.pair.1.index()]);
         }
         // Going around the wall through the gap: at least the detour up to y = 17.6 and back down.
-        let across = planner.best_path(LandmarkIndex(0), LandmarkIndex(1), &space).unwrap();
+        let across = planner.best_path(LandmarkId(0), LandmarkId(1), &space).unwrap();
         assert!(across.length > 2.0 * 16.0, "seed {seed}: length {}", across.length);
-        let back = planner.best_path(LandmarkIndex(1), LandmarkIndex(0), &space).unwrap();
+        let back = planner.best_path(LandmarkId(1), LandmarkId(0), &space).unwrap();
         assert_eq!(back.points.first(), across.points.last(), "reversed on request");
     }
 }
@@ -146,8 +146,8 @@ fn trivial_forests() {
     // Two landmarks at one point: joined at once, at cost 0.
     let mut twin = MultiTree::new(Config::for_space(&space), &[point(2.0, 2.0), point(2.0, 2.0)], &space).unwrap();
     assert!(twin.is_connected());
-    assert_eq!(twin.pair_cost(LandmarkIndex(0), LandmarkIndex(1)), Some(0.0));
-    let p = twin.best_path(LandmarkIndex(0), LandmarkIndex(1), &space).unwrap();
+    assert_eq!(twin.pair_cost(LandmarkId(0), LandmarkId(1)), Some(0.0));
+    let p = twin.best_path(LandmarkId(0), LandmarkId(1), &space).unwrap();
     assert_eq!(p.cost, 0.0);
 }
 
@@ -157,12 +157,12 @@ fn landmarks_added_later_join_the_graph() {
     let fast = space.fast();
     assert!(planner.is_connected());
     let k = planner.add_landmark(point(20.0, 10.0), &fast).unwrap();
-    assert_eq!(k, LandmarkIndex(4));
+    assert_eq!(k, LandmarkId(4));
     assert_eq!(planner.best_costs().len(), 10);
     planner.run_iterations(2000, &fast, &mut ChaCha8Rng::seed_from_u64(9));
     assert!(planner.is_connected());
     planner.validate(&fast).unwrap();
-    assert!(planner.best_path(k, LandmarkIndex(0), &space).is_some());
+    assert!(planner.best_path(k, LandmarkId(0), &space).is_some());
 }
 
 #[test]
@@ -194,14 +194,14 @@ fn bidirectional_and_single_tree_find_the_gap() {
 #[test]
 fn a_new_obstacle_raises_costs_after_repair() {
     let (mut space, mut planner) = grown(1, 3000);
-    let before = planner.best_path(LandmarkIndex(2), LandmarkIndex(3), &space).unwrap();
+    let before = planner.best_path(LandmarkId(2), LandmarkId(3), &space).unwrap();
     // Close the gap: the two sides are now apart.
     space.add_obstacle(&Shape::Rect {
         min: point(14.0, 17.0),
         max: point(16.0, 20.0),
     });
     for i in 0..planner.landmark_count() {
-        let i = LandmarkIndex::from_index(i);
+        let i = LandmarkId::from_index(i);
         // The simplest repair: drop vertices that are no longer free and block edges that cross the obstacle.
         let ids: Vec<_> = planner.tree(i).ids().collect();
         for v in ids {
@@ -222,10 +222,10 @@ fn a_new_obstacle_raises_costs_after_repair() {
     planner.space_changed(&space.fast(), &space);
     planner.validate(&space.fast()).unwrap();
     assert!(!planner.is_connected());
-    assert_eq!(planner.pair_cost(LandmarkIndex(0), LandmarkIndex(1)), None);
-    assert!(planner.best_path(LandmarkIndex(0), LandmarkIndex(1), &space).is_none());
+    assert_eq!(planner.pair_cost(LandmarkId(0), LandmarkId(1)), None);
+    assert!(planner.best_path(LandmarkId(0), LandmarkId(1), &space).is_none());
     // A pair on one side keeps a valid path.
-    let after = planner.best_path(LandmarkIndex(2), LandmarkIndex(0), &space);
+    let after = planner.best_path(LandmarkId(2), LandmarkId(0), &space);
     assert!(after.is_some_and(|p| space.score_path(&p.points).valid));
     assert!(before.cost.is_finite());
 }
@@ -241,7 +241,7 @@ fn spatially_ordered_forest_keeps_its_costs_and_links_and_grows_on() {
     let n = a.landmark_count();
     for i in 0..n {
         for j in i + 1..n {
-            let (li, lj) = (LandmarkIndex::from_index(i), LandmarkIndex::from_index(j));
+            let (li, lj) = (LandmarkId::from_index(i), LandmarkId::from_index(j));
             let ends = |p: &MultiTree| -> Vec<(Point, Point, u64)> {
                 p.links(li, lj)
                     .iter()

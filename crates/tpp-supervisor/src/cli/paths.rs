@@ -20,7 +20,7 @@ use std::time::{Duration, Instant};
 use clap::Args;
 use serde::Serialize;
 use tpp_geom::World;
-use tpp_trrt::{LandmarkIndex, PlannedPath};
+use tpp_trrt::{LandmarkId, PlannedPath};
 
 use super::common::load_world_arg;
 use super::planning::{print_stdout, BudgetArgs};
@@ -126,8 +126,8 @@ fn pair_paths(
     raw_until: Option<Instant>,
 ) -> Vec<(usize, usize, Option<PlannedPath>)> {
     let m = layer.landmark_count();
-    let pairs: Vec<(LandmarkIndex, LandmarkIndex)> = (0..m)
-        .flat_map(|a| (a + 1..m).map(move |b| (LandmarkIndex::from_index(a), LandmarkIndex::from_index(b))))
+    let pairs: Vec<(LandmarkId, LandmarkId)> = (0..m)
+        .flat_map(|a| (a + 1..m).map(move |b| (LandmarkId::from_index(a), LandmarkId::from_index(b))))
         .collect();
     let paths = layer.planner.best_paths_of(&pairs, &layer.space, until);
     pairs

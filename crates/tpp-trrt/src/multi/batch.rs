@@ -12,7 +12,7 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use tpp_geom::{CostSpace, Point, Real, Space};
 
-use super::pairs::LandmarkIndex;
+use super::pairs::LandmarkId;
 use super::MultiTree;
 use crate::path::{joined_path_points, optimize_path_until, PlannedPath};
 
@@ -26,7 +26,7 @@ impl MultiTree {
 
     /// The post-processed path of pair `(a, b)` as it stands, oriented from `a` to `b`, without doing any
     /// work: `None` when the pair was never post-processed. It may be older than the pair's search cost.
-    pub fn processed_path(&self, a: LandmarkIndex, b: LandmarkIndex) -> Option<PlannedPath> {
+    pub fn processed_path(&self, a: LandmarkId, b: LandmarkId) -> Option<PlannedPath> {
         let mut path = self.pairs[self.pair_slot(a, b)].path.clone()?;
         if a.index() > b.index() {
             path.points.reverse();
@@ -36,7 +36,7 @@ impl MultiTree {
 
     /// True when pair `(a, b)` has a post-processed path that is up to date with its search cost (the
     /// rule of [`MultiTree::best_paths`]): asking for it again does no work.
-    pub fn path_is_current(&mut self, a: LandmarkIndex, b: LandmarkIndex) -> bool {
+    pub fn path_is_current(&mut self, a: LandmarkId, b: LandmarkId) -> bool {
         self.refresh();
         let p = &self.pairs[self.pair_slot(a, b)];
         p.best_link.is_none() || p.best >= p.path_search_cost * (1.0 - self.config.path.reoptimize_gain)
@@ -49,7 +49,7 @@ impl MultiTree {
     /// out of range.
     pub fn best_paths_of(
         &mut self,
-        pairs: &[(LandmarkIndex, LandmarkIndex)],
+        pairs: &[(LandmarkId, LandmarkId)],
         exact: &Space,
         deadline: Option<Instant>,
     ) -> Vec<Option<PlannedPath>> {
@@ -123,7 +123,7 @@ mod tests {
     fn batch_paths_are_the_one_by_one_paths() {
         let (mut a, space) = planner();
         let mut b = a.clone();
-        let l = LandmarkIndex::from_index;
+        let l = LandmarkId::from_index;
         let pairs = [(l(0), l(1)), (l(3), l(2)), (l(1), l(2)), (l(0), l(3))];
         let batch = a.best_paths_of(&pairs, &space, None);
         for (&(x, y), got) in pairs.iter().zip(&batch) {
@@ -138,7 +138,7 @@ mod tests {
     #[test]
     fn a_passed_deadline_does_no_post_processing() {
         let (mut a, space) = planner();
-        let l = LandmarkIndex::from_index;
+        let l = LandmarkId::from_index;
         let out = a.best_paths_of(&[(l(0), l(1))], &space, Some(Instant::now()));
         assert_eq!(out, vec![None]);
         assert!(!a.path_is_current(l(0), l(1)));

@@ -35,7 +35,7 @@ mod batch;
 mod pairs;
 mod report;
 
-pub use pairs::{Improvement, LandmarkIndex, Link, PairCost, PairPath};
+pub use pairs::{Improvement, LandmarkId, Link, PairCost, PairPath};
 pub use report::{ForestDefect, SearchPath};
 
 use std::time::Duration;
@@ -57,7 +57,7 @@ const REFRESH_PERIOD: u64 = 256;
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
 pub struct Step {
     /// The tree that grew (or tried to).
-    pub tree: LandmarkIndex,
+    pub tree: LandmarkId,
     /// The extension's outcome.
     pub extension: Extension,
     /// Links made from the new vertex to other trees.
@@ -106,7 +106,7 @@ impl MultiTree {
 
     /// Adds a tree rooted at `q` (for example a temporary landmark at the robot's position during global
     /// re-planning) and links its root to the other trees. The new landmark's index is the previous count.
-    pub fn add_landmark(&mut self, q: Point, space: &impl CostSpace) -> Result<LandmarkIndex, ConfigError> {
+    pub fn add_landmark(&mut self, q: Point, space: &impl CostSpace) -> Result<LandmarkId, ConfigError> {
         let clearance = space.clearance(q);
         if clearance.is_nan() || clearance <= 0.0 {
             return Err(ConfigError::RootNotFree {
@@ -128,7 +128,7 @@ impl MultiTree {
             self.iterations_to_connected = None;
         }
         self.connect(k, VertexId::ROOT, space);
-        Ok(LandmarkIndex::from_index(k))
+        Ok(LandmarkId::from_index(k))
     }
 
     /// The configuration in use.
@@ -142,18 +142,18 @@ impl MultiTree {
     }
 
     /// The root of landmark `i`'s tree. Panics when `i` is out of range.
-    pub fn landmark(&self, i: LandmarkIndex) -> Point {
+    pub fn landmark(&self, i: LandmarkId) -> Point {
         self.trees[i.index()].tree.point(VertexId::ROOT)
     }
 
     /// The tree of landmark `i`. Panics when `i` is out of range.
-    pub fn tree(&self, i: LandmarkIndex) -> &Tree {
+    pub fn tree(&self, i: LandmarkId) -> &Tree {
         &self.trees[i.index()].tree
     }
 
     /// The tree of landmark `i`, for repair (`tpp-dynamic`). After changing trees or the space, call
     /// [`MultiTree::space_changed`]. Panics when `i` is out of range.
-    pub fn tree_mut(&mut self, i: LandmarkIndex) -> &mut Tree {
+    pub fn tree_mut(&mut self, i: LandmarkId) -> &mut Tree {
         &mut self.trees[i.index()].tree
     }
 
@@ -164,7 +164,7 @@ impl MultiTree {
     }
 
     /// The tree of landmark `i` with its transition-test state. Panics when `i` is out of range.
-    pub fn growing_tree(&self, i: LandmarkIndex) -> &GrowingTree {
+    pub fn growing_tree(&self, i: LandmarkId) -> &GrowingTree {
         &self.trees[i.index()]
     }
 
@@ -200,11 +200,11 @@ impl MultiTree {
 
     /// The links of pair `(a, b)` (in either order), `u` in the lower-numbered tree. Panics when `a == b` or
     /// either is out of range.
-    pub fn links(&self, a: LandmarkIndex, b: LandmarkIndex) -> &[Link] {
+    pub fn links(&self, a: LandmarkId, b: LandmarkId) -> &[Link] {
         &self.pairs[self.pair_slot(a, b)].links
     }
 
-    fn pair_slot(&self, a: LandmarkIndex, b: LandmarkIndex) -> usize {
+    fn pair_slot(&self, a: LandmarkId, b: LandmarkId) -> usize {
         assert!(
             a != b && a.index() < self.trees.len() && b.index() < self.trees.len(),
             "bad pair ({a}, {b})"
@@ -229,7 +229,7 @@ impl MultiTree {
         let m = self.trees.len();
         if m == 0 {
             return Step {
-                tree: LandmarkIndex(0),
+                tree: LandmarkId(0),
                 extension: Extension::Rejected(crate::Rejection::NoVertex),
                 new_links: 0,
             };
@@ -247,7 +247,7 @@ impl MultiTree {
             self.refresh();
         }
         Step {
-            tree: LandmarkIndex::from_index(i),
+            tree: LandmarkId::from_index(i),
             extension,
             new_links,
         }
@@ -393,7 +393,7 @@ impl MultiTree {
     /// `tpp-dynamic`): every valid vertex of the smaller tree with a finite cost looks for a connection into
     /// the other tree exactly as a newly grown vertex does, and the pair's cost and the connectivity follow.
     /// Returns the links made. Panics when `a == b` or either is out of range.
-    pub fn relink_pair(&mut self, a: LandmarkIndex, b: LandmarkIndex, space: &impl CostSpace) -> usize {
+    pub fn relink_pair(&mut self, a: LandmarkId, b: LandmarkId, space: &impl CostSpace) -> usize {
         let s = self.pair_slot(a, b);
         let (lo, hi) = (a.index().min(b.index()), a.index().max(b.index()));
         let (small, other) = if self.trees[lo].tree.valid_count() <= self.trees[hi].tree.valid_count() {

@@ -6,44 +6,13 @@
 //! rewiring lowers `g` values without touching links, so the minimum is recomputed lazily, only for pairs
 //! whose trees changed a cost since the last look (each tree has a cost epoch).
 
-use tpp_geom::{LandmarkId, Real};
+/// A landmark of a [`crate::MultiTree`]: its position in the list the planner was built with (for world
+/// landmarks given in file order, its index in `World::landmarks`). The one landmark id of the workspace.
+pub use tpp_geom::LandmarkId;
+use tpp_geom::Real;
 
 use crate::path::PlannedPath;
 use crate::tree::VertexId;
-
-/// A landmark of a [`crate::MultiTree`]: its position in the list the planner was built with (for world
-/// landmarks given in file order, the same number as their [`LandmarkId`]).
-#[derive(Copy, Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub struct LandmarkIndex(pub u32);
-
-impl LandmarkIndex {
-    /// The index as a `usize`.
-    #[inline]
-    pub fn index(self) -> usize {
-        self.0 as usize
-    }
-
-    /// The landmark at position `index`.
-    ///
-    /// # Panics
-    /// When `index` does not fit in `u32`.
-    #[inline]
-    pub fn from_index(index: usize) -> Self {
-        Self(u32::try_from(index).expect("fewer than 2^32 landmarks"))
-    }
-}
-
-impl From<LandmarkId> for LandmarkIndex {
-    fn from(id: LandmarkId) -> Self {
-        Self(id.0)
-    }
-}
-
-impl std::fmt::Display for LandmarkIndex {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}", self.0)
-    }
-}
 
 /// A connection between two trees: vertex `u` of the lower-numbered tree, vertex `v` of the higher one, and
 /// the search cost of the segment `u`-`v`.
@@ -61,7 +30,7 @@ pub struct Link {
 #[derive(Copy, Clone, Debug, PartialEq)]
 pub struct Improvement {
     /// The pair, lower index first.
-    pub pair: (LandmarkIndex, LandmarkIndex),
+    pub pair: (LandmarkId, LandmarkId),
     /// The cost at the previous report (`+inf` for a first connection).
     pub old: Real,
     /// The cost now.
@@ -72,7 +41,7 @@ pub struct Improvement {
 #[derive(Copy, Clone, Debug, PartialEq)]
 pub struct PairCost {
     /// The pair, lower index first.
-    pub pair: (LandmarkIndex, LandmarkIndex),
+    pub pair: (LandmarkId, LandmarkId),
     /// Best search cost, `None` when the trees are not connected.
     pub cost: Option<Real>,
 }
@@ -81,7 +50,7 @@ pub struct PairCost {
 #[derive(Clone, Debug, PartialEq)]
 pub struct PairPath {
     /// The pair, lower index first; the path runs from the first to the second.
-    pub pair: (LandmarkIndex, LandmarkIndex),
+    pub pair: (LandmarkId, LandmarkId),
     /// The best path found, post-processed and scored exactly; `None` when none was found.
     pub path: Option<PlannedPath>,
 }
@@ -135,8 +104,8 @@ impl Pair {
         }
     }
 
-    pub(crate) fn key(&self) -> (LandmarkIndex, LandmarkIndex) {
-        (LandmarkIndex::from_index(self.lo), LandmarkIndex::from_index(self.hi))
+    pub(crate) fn key(&self) -> (LandmarkId, LandmarkId) {
+        (LandmarkId::from_index(self.lo), LandmarkId::from_index(self.hi))
     }
 
     /// Recomputes `best` from the links with current vertex costs. With `prune`, drops links costing more than

@@ -3,7 +3,7 @@
 
 use tpp_geom::{CostSpace, Point, Real, Space};
 
-use super::pairs::{Components, Improvement, LandmarkIndex, PairCost, PairPath};
+use super::pairs::{Components, Improvement, LandmarkId, PairCost, PairPath};
 use super::MultiTree;
 use crate::path::{joined_path_points, optimize_path, PlannedPath};
 use crate::tree::validate::costs_agree;
@@ -100,7 +100,7 @@ impl MultiTree {
     }
 
     /// The best search cost of pair `(a, b)` (either order). Panics when `a == b` or either is out of range.
-    pub fn pair_cost(&mut self, a: LandmarkIndex, b: LandmarkIndex) -> Option<Real> {
+    pub fn pair_cost(&mut self, a: LandmarkId, b: LandmarkId) -> Option<Real> {
         self.refresh();
         let best = self.pairs[self.pair_slot(a, b)].best;
         best.is_finite().then_some(best)
@@ -127,7 +127,7 @@ impl MultiTree {
 
     /// The raw tree path of pair `(a, b)` from `a`'s root to `b`'s, with its search cost; `None` when not
     /// connected. Panics when `a == b` or either is out of range.
-    pub fn search_path(&mut self, a: LandmarkIndex, b: LandmarkIndex) -> Option<SearchPath> {
+    pub fn search_path(&mut self, a: LandmarkId, b: LandmarkId) -> Option<SearchPath> {
         self.refresh();
         let p = &self.pairs[self.pair_slot(a, b)];
         let link = p.links[p.best_link?];
@@ -159,7 +159,7 @@ impl MultiTree {
 
     /// The best path of pair `(a, b)`, running from `a` to `b`; see [`MultiTree::best_paths`]. Panics when
     /// `a == b` or either is out of range.
-    pub fn best_path(&mut self, a: LandmarkIndex, b: LandmarkIndex, exact: &Space) -> Option<PlannedPath> {
+    pub fn best_path(&mut self, a: LandmarkId, b: LandmarkId, exact: &Space) -> Option<PlannedPath> {
         self.refresh();
         let s = self.pair_slot(a, b);
         self.update_path(s, exact);
