@@ -308,4 +308,41 @@ mod tests {
             }
         }
     }
+
+    #[test]
+    fn matches_petgraphs_shortest_paths() {
+        use petgraph::graph::{DiGraph, NodeIndex};
+        let n = 40;
+        let mut seed = 5u64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 33) as f64 / (1u64 << 31) as f64
+        };
+        let cost: Vec<f64> = (0..n * n)
+            .map(|_| {
+                if next() < 0.6 {
+                    f64::INFINITY
+                } else {
+                    (next() * 50.0).floor() + 1.0
+                }
+            })
+            .collect();
+        let mut g = DiGraph::<(), f64>::new();
+        let nodes: Vec<NodeIndex> = (0..n).map(|_| g.add_node(())).collect();
+        for i in 0..n {
+            for j in 0..n {
+                if i != j && cost[i * n + j].is_finite() {
+                    g.add_edge(nodes[i], nodes[j], cost[i * n + j]);
+                }
+            }
+        }
+        let c = Closure::from_fn(n, |i, j| cost[i * n + j]);
+        for i in 0..n {
+            let reference = petgraph::algo::dijkstra(&g, nodes[i], None, |e| *e.weight());
+            for j in 0..n {
+                let expected = reference.get(&nodes[j]).copied().unwrap_or(f64::INFINITY);
+                assert_eq!(c.cost(Node::from_index(i), Node::from_index(j)), expected, "{i} -> {j}");
+            }
+        }
+    }
 }
