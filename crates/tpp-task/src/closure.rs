@@ -339,8 +339,8 @@ mod tests {
         let c = Closure::from_fn(n, |i, j| cost[i * n + j]);
         for i in 0..n {
             let reference = petgraph::algo::dijkstra(&g, nodes[i], None, |e| *e.weight());
-            for j in 0..n {
-                let expected = reference.get(&nodes[j]).copied().unwrap_or(f64::INFINITY);
+            for (j, node) in nodes.iter().enumerate() {
+                let expected = reference.get(node).copied().unwrap_or(f64::INFINITY);
                 assert_eq!(c.cost(Node::from_index(i), Node::from_index(j)), expected, "{i} -> {j}");
             }
         }
