@@ -230,15 +230,20 @@ mod tests {
         assert!(total_gap / 6.0 < 0.01, "mean gap {}", total_gap / 6.0);
     }
 
+    /// Two runs with the same seed give the same route.
+    fn assert_deterministic(m: usize, instance_seed: u64, seed: u64, kicks: u32) {
+        let inst = random_instance(m, instance_seed);
+        let config = HeuristicConfig {
+            seed,
+            kicks: Some(kicks),
+        };
+        let run = || solve_path(&inst, &config, None, &mut rng_from_seed(seed), &Budget::unlimited()).unwrap();
+        assert_eq!(run(), run());
+    }
+
     #[test]
     fn deterministic_for_a_seed() {
-        let inst = random_instance(25, 11);
-        let config = HeuristicConfig {
-            seed: 5,
-            kicks: Some(30),
-        };
-        let run = || solve_path(&inst, &config, None, &mut rng_from_seed(5), &Budget::unlimited()).unwrap();
-        assert_eq!(run(), run());
+        assert_deterministic(25, 11, 5, 30);
     }
 
     proptest::proptest! {
@@ -261,13 +266,7 @@ mod tests {
 
     #[test]
     fn deterministic_for_a_seed_at_scale() {
-        let inst = random_instance(300, 2);
-        let config = HeuristicConfig {
-            seed: 4,
-            kicks: Some(200),
-        };
-        let run = || solve_path(&inst, &config, None, &mut rng_from_seed(4), &Budget::unlimited()).unwrap();
-        assert_eq!(run(), run());
+        assert_deterministic(300, 2, 4, 200);
     }
 
     #[test]
