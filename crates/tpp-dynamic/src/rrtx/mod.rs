@@ -32,6 +32,8 @@
 //! [`Rrtx::validate`] and the property tests).
 
 mod events;
+mod scan;
+mod steps;
 mod target;
 mod validate;
 
