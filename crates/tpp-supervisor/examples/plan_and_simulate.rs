@@ -55,10 +55,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     let run = simulate(&world, &sim, &solver)?;
     println!(
-        "simulation: completed {}, collisions {}, obstacles discovered {:?}, local corrections {}",
+        "simulation: completed {}, collisions {}, scans that changed the map {}, local corrections {}",
         run.trace.completed,
         run.trace.collisions,
-        run.trace.discovered,
+        run.trace.events_of(EventKind::ObstacleDetected).count(),
         run.trace.events_of(EventKind::LocalCorrection).count()
     );
     Ok(())

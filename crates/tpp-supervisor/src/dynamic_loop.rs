@@ -10,7 +10,8 @@
 //! The move's `T_new` is assembled from the trees of its start and goal landmarks, rooted at the goal
 //! ([`tpp_dynamic::LocalCorrector`]), at the start of every move, in the background (not charged), in a
 //! *temporary* copy of the trees' map. When the path ahead is blocked in the robot's map, the sensed
-//! obstacles not yet made permanent are added and `T_new` is repaired (RRT^X, early stop at the robot); the
+//! rectangles not yet made permanent are added, those cleared since they were added are removed, and
+//! `T_new` is repaired (RRT^X, early stop at the robot); the
 //! tree path from the hold, cut short by a quick shortcut, is handed over at once: no full post-processing
 //! sits between a scan and the robot. Its exact cost in the temporary map is `c_corr`.
 //!
@@ -21,15 +22,18 @@
 //! follows the correction.
 //!
 //! # Global re-planning (permanent)
-//! Every discovered obstacle not yet permanent is added to the trees' map and every landmark tree is
+//! Every sensed rectangle not yet permanent is added to the trees' map, every permanent one the scans have
+//! cleared since is removed from it (one add/remove event), and every landmark tree is
 //! repaired (`tpp-dynamic`), pairs are re-linked, and a temporary landmark at the hold gets a path from every
 //! landmark tree. A new task plan is made from there with the tasks already done; when it arrives the robot
 //! drives to the hold and on along the new plan, even part-way through a move.
 
 use std::time::Instant;
 
-use tpp_dynamic::{add_obstacle, GlobalReplanner, LocalCorrector, ObstacleChange, RrtxConfig};
-use tpp_geom::{LandmarkId, Point, Real, Space, World};
+use std::collections::BTreeMap;
+
+use tpp_dynamic::{add_obstacle, remove_obstacle, GlobalReplanner, LocalCorrector, ObstacleChange, RrtxConfig};
+use tpp_geom::{LandmarkId, ObstacleId, Point, Real, Space};
 use tpp_trrt::path::optimize_path;
 use tpp_trrt::{LandmarkIndex, PlannedPath};
 
@@ -39,7 +43,7 @@ use crate::mission::{temporary_name, RobotAt};
 use crate::plan::Place;
 use crate::sim::motion::{blocked_at, prefix, HOLD_MARGIN};
 use crate::sim::robot::{remainder_from, Follower};
-use crate::sim::Sim;
+use crate::sim::{Sensed, Sim};
 
 mod deliver;
 
@@ -51,8 +55,8 @@ pub struct LocalRepair {
     corrector: LocalCorrector,
     /// The trees' map plus the sensed obstacles applied to `T_new` so far.
     temp: Space,
-    /// World indices of the obstacles in `temp` beyond the trees' map.
-    applied: Vec<usize>,
+    /// The sensed rectangles in `temp` beyond the trees' map: number -> id in `temp`.
+    applied: BTreeMap<usize, ObstacleId>,
     /// True until the first correction (the assembly's work is not charged to it).
     pub(crate) fresh: bool,
 }
@@ -71,24 +75,34 @@ impl LocalRepair {
         Some(Self {
             corrector,
             temp: layer.space.clone(),
-            applied: Vec::new(),
+            applied: BTreeMap::new(),
             fresh: true,
         })
     }
 
-    /// Adds the obstacles `obstacles` (world indices; those already applied are skipped) to the temporary map
-    /// and asks `T_new` for a path from `q_rob` to the goal: the tree path as it is, handed to the robot at
-    /// once (no post-processing between the scan and the robot). Returns the corrected path, valid in the
-    /// temporary map, or `None` when none exists.
-    pub fn correct(&mut self, world: &World, obstacles: &[usize], q_rob: Point) -> Option<Vec<Point>> {
+    /// Brings the temporary map up to the robot's map (the sensed rectangles `sensed` that are on it and not
+    /// in the trees' map are added, those applied earlier and cleared since are removed: one add/remove event
+    /// for RRT^X) and asks `T_new` for a path from `q_rob` to the goal: the tree path as it is, handed to the
+    /// robot at once (no post-processing between the scan and the robot). Returns the corrected path, valid
+    /// in the temporary map, or `None` when none exists.
+    pub(crate) fn correct(&mut self, sensed: &[Sensed], q_rob: Point) -> Option<Vec<Point>> {
         let mut changes: Vec<ObstacleChange> = Vec::new();
-        for &k in obstacles {
-            if self.applied.contains(&k) {
-                continue;
+        let gone: Vec<usize> = self.applied.keys().copied().filter(|&k| !sensed[k].alive).collect();
+        for k in gone {
+            if let Some(change) = self
+                .applied
+                .remove(&k)
+                .and_then(|id| remove_obstacle(&mut self.temp, id))
+            {
+                changes.push(change);
             }
-            let (_, change) = add_obstacle(&mut self.temp, &world.obstacles[k].shape);
-            changes.push(change);
-            self.applied.push(k);
+        }
+        for (k, s) in sensed.iter().enumerate() {
+            if s.alive && s.layer.is_none() && !self.applied.contains_key(&k) {
+                let (id, change) = add_obstacle(&mut self.temp, &s.shape);
+                changes.push(change);
+                self.applied.insert(k, id);
+            }
         }
         let fast = self.temp.fast();
         let correction = self.corrector.apply_obstacles(&fast, &changes, q_rob).ok()?;
@@ -166,12 +180,13 @@ pub(crate) fn scoring_work(path: &[Point], resolution: Real) -> u64 {
 }
 
 impl Sim<'_> {
-    /// The obstacles on the robot's map that the trees do not hold yet (world indices, in the order found).
+    /// The sensed rectangles on the robot's map that the trees do not hold yet (numbers, in the order sensed).
     pub(crate) fn temporary_obstacles(&self) -> Vec<usize> {
-        self.discovered
+        self.sensed
             .iter()
-            .copied()
-            .filter(|&k| !self.permanent[k])
+            .enumerate()
+            .filter(|(_, s)| s.alive && s.layer.is_none())
+            .map(|(k, _)| k)
             .collect()
     }
 
@@ -213,7 +228,6 @@ impl Sim<'_> {
         let (v, b) = (self.world.robot.speed, self.world.robot.braking);
         let q = self.hold_at(v * self.expect_local + v * v / (2.0 * b));
         let started = Instant::now();
-        let temporary = self.temporary_obstacles();
         let resolution = self.world.cost.resolution;
         let Some(active) = self.current.as_mut() else {
             return;
@@ -237,7 +251,7 @@ impl Sim<'_> {
         }
         let (path, c_corr) = match active.repair.as_mut() {
             Some(repair) => {
-                let found = repair.correct(self.world, &temporary, q);
+                let found = repair.correct(&self.sensed, q);
                 work += repair.take_work();
                 match found {
                     Some(raw) => {
@@ -343,7 +357,8 @@ impl Sim<'_> {
         }
     }
 
-    /// Adds the obstacles `obstacles` (world indices) to the trees' map, repairs every tree and re-links the
+    /// Adds the sensed rectangles `obstacles` (numbers) to the trees' map and removes those made permanent
+    /// earlier that left the robot's map since (one add/remove event), repairs every tree and re-links the
     /// pairs (building the repair states at the first call), and returns the path from `q` to every world
     /// landmark (the temporary landmark's paths), post-processed and scored exactly in the new map, with the
     /// work it took in units.
@@ -354,10 +369,15 @@ impl Sim<'_> {
             self.global = GlobalReplanner::new(&mut self.layer.planner, tpp_dynamic::defaults::EPSILON, &fast).ok();
         }
         let mut changes = Vec::with_capacity(obstacles.len());
+        for s in self.sensed.iter_mut().filter(|s| !s.alive) {
+            if let Some(change) = s.layer.take().and_then(|id| remove_obstacle(&mut self.layer.space, id)) {
+                changes.push(change);
+            }
+        }
         for &k in obstacles {
-            let (_, change) = add_obstacle(&mut self.layer.space, &self.world.obstacles[k].shape);
+            let (id, change) = add_obstacle(&mut self.layer.space, &self.sensed[k].shape);
             changes.push(change);
-            self.permanent[k] = true;
+            self.sensed[k].layer = Some(id);
         }
         let layer = &mut self.layer;
         let fast = layer.space.fast();

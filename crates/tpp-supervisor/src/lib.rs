@@ -57,7 +57,7 @@
 //! let run = simulate(&world, &sim, &solver)?;
 //! assert!(run.trace.completed);
 //! assert_eq!(run.trace.collisions, 0);
-//! assert_eq!(run.trace.discovered, vec![0]);
+//! assert!(run.trace.events_of(EventKind::ObstacleDetected).count() >= 1);
 //! assert!(run.trace.events_of(EventKind::LocalCorrection).count() >= 1);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```

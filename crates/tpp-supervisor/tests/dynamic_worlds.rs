@@ -118,3 +118,51 @@ fn pallet_taken_away_is_seen_through_and_the_straight_aisle_reopens() {
     let east = Vector::new(1.0, 0.0);
     assert_eq!(perception.truth().cast_ray(at, east, 30.0, 61.0), Some(30.0));
 }
+
+#[test]
+fn pallet_removed_mission_runs_on_sensed_cells_without_collision() {
+    use tpp_supervisor::base::{BaseConfig, PlanBudget};
+    use tpp_supervisor::sim::trace::EventKind;
+    use tpp_supervisor::sim::{simulate_with, SimConfig, SimHooks};
+    use tpp_supervisor::solver::{TaskPlannerKind, TaskSolver};
+
+    let w = fixture("pallet-removed.toml");
+    let seed = 1;
+    let base = BaseConfig {
+        budget: PlanBudget::Iterations(20_000),
+        seed,
+    };
+    let config = SimConfig {
+        iterations_per_second: 100,
+        anytime_period_s: 10.0,
+        ..SimConfig::new(base)
+    };
+    let hooks = SimHooks {
+        record: true,
+        ..SimHooks::default()
+    };
+    let solver = TaskSolver::new(TaskPlannerKind::Native, seed);
+    let out = simulate_with(&w, &config, &solver, hooks).expect("the simulation runs");
+    let trace = &out.trace;
+    assert_eq!(trace.collisions, 0);
+    assert!(trace.completed, "{:?}", trace.end_reason);
+    let detected: Vec<_> = trace.events_of(EventKind::ObstacleDetected).collect();
+    assert!(
+        detected
+            .iter()
+            .any(|e| e.added > Some(0) && e.blocks_path == Some(true)),
+        "the pallet's face is sensed across the planned aisle"
+    );
+    // The shelf sees the pallet's place after t = 60: the scans clear its cells.
+    assert!(
+        detected.iter().any(|e| e.t >= 60.0 && e.removed > Some(0)),
+        "the pallet's cells are cleared once it is gone"
+    );
+    let json = trace.to_json_string();
+    assert!(!json.contains("\"discovered\"") && !json.contains("\"obstacle\""));
+    // The recording holds every scan's ranges and the rectangles of every map change.
+    let log = out.log.expect("recorded");
+    assert_eq!(log.map_changes.len(), detected.len());
+    assert!(log.map_changes.iter().any(|c| !c.removed.is_empty()));
+    assert!(log.scans.iter().all(|s| s.ranges.len() == w.robot.sensor_rays as usize));
+}

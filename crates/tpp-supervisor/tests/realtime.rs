@@ -6,10 +6,10 @@ mod common;
 
 use common::{da_tpp, fixture, load, strip_time_fields, validate_trace};
 use proptest::prelude::*;
-use tpp_geom::{ObstacleSet, Real, Space, World};
+use tpp_geom::{ObstacleSet, Point, Real, Shape, Space, World};
 use tpp_supervisor::base::{BaseConfig, PlanBudget};
 use tpp_supervisor::sim::trace::{EventKind, Trace};
-use tpp_supervisor::sim::{simulate, SimConfig};
+use tpp_supervisor::sim::{simulate_with, RunLog, SimConfig, SimHooks};
 use tpp_supervisor::solver::{TaskPlannerKind, TaskSolver};
 
 fn parse(text: &str) -> World {
@@ -17,6 +17,11 @@ fn parse(text: &str) -> World {
 }
 
 fn run(world: &World, seed: u64, initial: u64) -> Trace {
+    run_logged(world, seed, initial).0
+}
+
+/// [`run`] with the run's log.
+fn run_logged(world: &World, seed: u64, initial: u64) -> (Trace, RunLog) {
     let base = BaseConfig {
         budget: PlanBudget::Iterations(initial),
         seed,
@@ -26,9 +31,13 @@ fn run(world: &World, seed: u64, initial: u64) -> Trace {
         anytime_period_s: 30.0,
         ..SimConfig::new(base)
     };
-    simulate(world, &config, &TaskSolver::new(TaskPlannerKind::Native, seed))
-        .expect("the simulation runs")
-        .trace
+    let hooks = SimHooks {
+        record: true,
+        ..SimHooks::default()
+    };
+    let out = simulate_with(world, &config, &TaskSolver::new(TaskPlannerKind::Native, seed), hooks)
+        .expect("the simulation runs");
+    (out.trace, out.log.expect("recorded"))
 }
 
 /// A corridor with an unknown obstacle `[x0, x1] x [y0, y1]`; the laser reaches `range` metres.
@@ -63,21 +72,23 @@ goal = "target"
     ))
 }
 
-/// Checks that every driven point is free in the robot's map of its moment (the known obstacles and those
-/// detected strictly before it), rebuilt from the trace.
-fn never_enters_the_map(world: &World, trace: &Trace) {
+/// Checks that every driven point is free in the robot's map of its moment (the static map and the sensed
+/// rectangles of the map changes strictly before it), rebuilt from the run's log.
+fn never_enters_the_map(world: &World, trace: &Trace, log: &RunLog) {
     let mut map = Space::from_world(world, ObstacleSet::Known);
-    let arrivals: Vec<(Real, usize)> = trace
-        .events_of(EventKind::ObstacleDetected)
-        .map(|e| (e.t, e.added.unwrap_or(0)))
-        .collect();
-    let (mut next, mut in_map) = (0, 0);
+    let mut held: Vec<((Point, Point), tpp_geom::ObstacleId)> = Vec::new();
+    let mut next = 0;
     for row in &trace.executed_path {
-        while next < arrivals.len() && arrivals[next].0 < row[0] {
-            for &k in &trace.discovered[in_map..in_map + arrivals[next].1] {
-                map.add_obstacle(&world.obstacles[k].shape);
+        while next < log.map_changes.len() && log.map_changes[next].t < row[0] {
+            let change = &log.map_changes[next];
+            for r in &change.removed {
+                if let Some(i) = held.iter().position(|(h, _)| h == r) {
+                    map.remove_obstacle(held.swap_remove(i).1);
+                }
             }
-            in_map += arrivals[next].1;
+            for &(min, max) in &change.added {
+                held.push(((min, max), map.add_obstacle(&Shape::Rect { min, max })));
+            }
             next += 1;
         }
         let q = tpp_geom::point(row[1], row[2]);
@@ -94,7 +105,7 @@ fn the_robot_brakes_before_a_wall_it_finds_late_and_never_touches_it() {
     // The wall seals the corridor; the laser sees 3 m ahead: farther than one stopping distance (0.5 m) plus
     // one scan period of travel (0.2 m).
     let world = corridor(3.0, (20.0, 21.0, 0.0, 10.0));
-    let trace = run(&world, 1, 5000);
+    let (trace, log) = run_logged(&world, 1, 5000);
     assert_eq!(trace.collisions, 0);
     assert!(!trace.completed, "the goal is sealed off");
     assert!(trace.end_reason.is_some());
@@ -104,9 +115,9 @@ fn the_robot_brakes_before_a_wall_it_finds_late_and_never_touches_it() {
         "stopped before the wall: reached x = {furthest}"
     );
     assert!(trace.stopped_s > 1.0, "it stood waiting: {}", trace.stopped_s);
-    never_enters_the_map(&world, &trace);
+    never_enters_the_map(&world, &trace, &log);
     let json: serde_json::Value = serde_json::from_str(&trace.to_json_string()).unwrap();
-    validate_trace(&world, &json).unwrap();
+    validate_trace(&world, &json, Some(&log)).unwrap();
 }
 
 #[test]
@@ -164,7 +175,10 @@ goal = "base"
     assert!(trace.goal_reached);
     assert_eq!(trace.unreachable, vec!["pocket".to_string()]);
     assert_eq!(trace.collisions, 0);
-    assert!(trace.events_of(EventKind::GlobalReplan).count() <= 3, "no re-plan loop");
+    // The pocket's walls are learned face by face (each global re-plan follows a scan that showed more of
+    // them), but it must not loop.
+    let replans = trace.events_of(EventKind::GlobalReplan).count();
+    assert!(replans <= 6, "no re-plan loop: {replans}");
 }
 
 #[test]
@@ -184,8 +198,8 @@ proptest! {
     #[test]
     fn the_robot_never_enters_what_its_map_shows(x in 10.0f64..28.0, y in 2.0f64..7.0, seed in 1u64..100) {
         let world = corridor(6.0, (x, x + 1.5, y, y + 1.5));
-        let trace = run(&world, seed, 5000);
+        let (trace, log) = run_logged(&world, seed, 5000);
         prop_assert_eq!(trace.collisions, 0);
-        never_enters_the_map(&world, &trace);
+        never_enters_the_map(&world, &trace, &log);
     }
 }

@@ -13,7 +13,7 @@ use tpp_geom::World;
 use tpp_supervisor::base::{BaseConfig, PlanBudget};
 use tpp_supervisor::defaults::NOMINAL_ITERATIONS_PER_SECOND;
 use tpp_supervisor::sim::trace::{EventKind, Trace};
-use tpp_supervisor::sim::{simulate, SimConfig};
+use tpp_supervisor::sim::{simulate_with, RunLog, SimConfig, SimHooks};
 use tpp_supervisor::solver::{TaskPlannerKind, TaskSolver};
 
 const SEEDS: std::ops::RangeInclusive<u64> = 1..=20;
@@ -21,6 +21,11 @@ const SEEDS: std::ops::RangeInclusive<u64> = 1..=20;
 /// A run with `initial` iterations for the initial plan, `rate` per simulated second after it, and a look of
 /// the anytime loop every `period` simulated seconds.
 fn run_with(world: &World, seed: u64, initial: u64, rate: u64, period: f64) -> Trace {
+    run_logged(world, seed, initial, rate, period).0
+}
+
+/// [`run_with`] with the run's log.
+fn run_logged(world: &World, seed: u64, initial: u64, rate: u64, period: f64) -> (Trace, RunLog) {
     let base = BaseConfig {
         budget: PlanBudget::Iterations(initial),
         seed,
@@ -30,8 +35,13 @@ fn run_with(world: &World, seed: u64, initial: u64, rate: u64, period: f64) -> T
         anytime_period_s: period,
         ..SimConfig::new(base)
     };
-    let out = simulate(world, &config, &TaskSolver::new(TaskPlannerKind::Native, seed)).expect("the simulation runs");
-    out.trace
+    let hooks = SimHooks {
+        record: true,
+        ..SimHooks::default()
+    };
+    let solver = TaskSolver::new(TaskPlannerKind::Native, seed);
+    let out = simulate_with(world, &config, &solver, hooks).expect("the simulation runs");
+    (out.trace, out.log.expect("recorded"))
 }
 
 fn run(world: &World, seed: u64) -> Trace {
@@ -47,9 +57,9 @@ fn over_seeds(world: &World) -> Vec<Trace> {
 fn over_seeds_at(world: &World, rate: u64) -> Vec<Trace> {
     SEEDS
         .map(|seed| {
-            let trace = run_with(world, seed, NOMINAL_ITERATIONS_PER_SECOND / 20, rate, 30.0);
+            let (trace, log) = run_logged(world, seed, NOMINAL_ITERATIONS_PER_SECOND / 20, rate, 30.0);
             let json: serde_json::Value = serde_json::from_str(&trace.to_json_string()).unwrap();
-            validate_trace(world, &json).unwrap_or_else(|e| panic!("{} seed {seed}: {e}", world.name));
+            validate_trace(world, &json, Some(&log)).unwrap_or_else(|e| panic!("{} seed {seed}: {e}", world.name));
             assert_eq!(trace.collisions, 0, "{} seed {seed}", world.name);
             assert!(trace.completed, "{} seed {seed}: not completed", world.name);
             assert_eq!(trace.tasks_done, trace.tasks_total, "{} seed {seed}", world.name);
@@ -67,7 +77,7 @@ fn warehouse_runs_without_collision_over_20_seeds() {
     let world = load(&fixture("warehouse.toml"));
     let traces = over_seeds(&world);
     // The laser finds every unknown obstacle the robot drives past; the aisle barrier blocks a planned path.
-    assert!(traces.iter().all(|t| !t.discovered.is_empty()));
+    assert!(traces.iter().all(|t| count(t, EventKind::ObstacleDetected) > 0));
     assert!(traces.iter().any(|t| count(t, EventKind::GlobalReplan) > 0));
 }
 
@@ -140,7 +150,10 @@ fn unknown_wall_across_the_corridor_forces_a_global_replan() {
             .expect("then re-planned globally");
         // Eq. (3): the detour costs more than (1 + eta_d) times the rest of the corridor path.
         assert!(local.cost_after.unwrap_or(f64::INFINITY) > local.threshold.unwrap());
-        assert_eq!(global.obstacles.as_deref(), Some(&[2][..]));
+        assert!(
+            global.obstacles.as_ref().is_some_and(|o| !o.is_empty()),
+            "sensed rectangles made permanent"
+        );
         assert!(trace
             .events_of(EventKind::TaskReplan)
             .any(|e| e.reason == Some("global")));
@@ -195,7 +208,7 @@ fn small_unknown_obstacle_needs_only_local_correction() {
         for c in corrections {
             assert!(c.cost_after.unwrap() <= c.threshold.unwrap());
         }
-        assert_eq!(trace.discovered, vec![2]);
+        assert!(count(&trace, EventKind::ObstacleDetected) > 0, "seed {seed}");
     }
 }
 
@@ -269,7 +282,7 @@ fn cli_writes_the_trace_and_the_run_svg() {
         "{summary}"
     );
     let trace: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&trace_path).unwrap()).unwrap();
-    validate_trace(&load(&world_path), &trace).unwrap();
+    validate_trace(&load(&world_path), &trace, None).unwrap();
     let kinds: Vec<&str> = trace["events"]
         .as_array()
         .unwrap()
@@ -286,7 +299,6 @@ fn cli_writes_the_trace_and_the_run_svg() {
         "class=\"planned\"",
         "class=\"executed\"",
         "obstacle-unknown",
-        "obstacle-discovered",
         "local-correction",
     ] {
         assert!(svg.contains(class), "{class} missing from the SVG");

@@ -134,7 +134,8 @@ pub fn run_svg(world: &World, out: &SimOutcome) -> String {
         planned: &planned,
         executed: &out.executed,
         events: &out.trace.events,
-        discovered: &out.trace.discovered,
+        // The robot learns no true obstacle, only sensed cells: none is outlined as discovered.
+        discovered: &[],
     };
     draw_run(&mut scene, world, &overlay);
     scene.to_string()

@@ -40,10 +40,11 @@ mod seal;
 mod setup;
 pub mod trace;
 
-use std::collections::VecDeque;
+use std::collections::{BTreeMap, VecDeque};
 use std::time::Instant;
 
-use tpp_geom::{LandmarkId, Point, Real, Space, World};
+use rand_chacha::ChaCha8Rng;
+use tpp_geom::{LandmarkId, ObstacleId, Point, Real, Shape, Space, World};
 
 use crate::anytime::AnytimeMonitor;
 use crate::base::{BaseConfig, BaseError, PathLayer, PlanBudget};
@@ -54,7 +55,7 @@ use crate::defaults::{
 use crate::dynamic_loop::{LocalRepair, PendingFix};
 use crate::mission::{PairPaths, TaskBook};
 use crate::plan::{Action, ActionSequence, Move};
-use crate::sensor::Laser;
+use crate::sensor::Perception;
 use crate::solver::TaskSolver;
 pub use log::RunLog;
 use robot::Follower;
@@ -161,6 +162,18 @@ pub(crate) struct Active {
     pub started_at: usize,
 }
 
+/// One rectangle of sensed cells that entered the robot's map.
+#[derive(Clone, Debug)]
+pub(crate) struct Sensed {
+    /// Its shape (a rect).
+    pub shape: Shape,
+    /// True while it is on the robot's map (a later scan may clear it).
+    pub alive: bool,
+    /// Its id in the trees' map once made permanent by a global re-plan (taken out again by the first global
+    /// re-plan after it left the robot's map).
+    pub layer: Option<ObstacleId>,
+}
+
 /// The state of a running simulation.
 pub(crate) struct Sim<'w> {
     pub world: &'w World,
@@ -168,20 +181,21 @@ pub(crate) struct Sim<'w> {
     pub solver: &'w TaskSolver,
     pub hooks: SimHooks<'w>,
     pub charge: Charge,
-    /// The true world (every obstacle; ids are indices into `world.obstacles`).
-    pub truth: Space,
-    /// The robot's map: the known obstacles and every one discovered so far.
+    /// The laser, the sensed cells and the true world at time `t` (collisions are checked against it).
+    pub perception: Perception,
+    /// The laser's noise, seeded from the run's seed.
+    pub rng: ChaCha8Rng,
+    /// The robot's map: the static map plus the sensed rectangles held now.
     pub memory: Space,
+    /// Every sensed rectangle that ever entered the robot's map, in the order sensed (its index is the
+    /// rectangle's number for the repair layer).
+    pub sensed: Vec<Sensed>,
+    /// Sensed rectangle number of each obstacle of `memory` beyond the static map, by its id's index.
+    pub memory_ids: BTreeMap<usize, usize>,
     /// Bumped at every change of the robot's map.
     pub map_version: u64,
     /// The map version when eq. (3) last fired (it fires again only on a newer map).
     pub eq3_version: Option<u64>,
-    /// Obstacles discovered, by world index, in the order found.
-    pub discovered: Vec<usize>,
-    /// Per world obstacle: on the robot's map.
-    pub in_memory: Vec<bool>,
-    /// Per world obstacle: made permanent in every tree (global re-planning).
-    pub permanent: Vec<bool>,
     pub layer: PathLayer,
     /// The repair state of every landmark tree, built at the first global re-plan.
     pub global: Option<tpp_dynamic::GlobalReplanner>,
@@ -202,7 +216,6 @@ pub(crate) struct Sim<'w> {
     pub sealed: Vec<LandmarkId>,
     pub position: Point,
     pub speed_now: Real,
-    pub laser: Laser,
     pub tick: Real,
     pub time: Real,
     pub scan_period: Real,

@@ -11,6 +11,8 @@ use super::Sim;
 const BLOCK_STEP: Real = 0.02;
 /// How far before the first blocked point a hold is placed, metres.
 pub(crate) const HOLD_MARGIN: Real = 0.05;
+/// Step between the true-world collision checks along a piece of motion, metres.
+const COLLISION_STEP: Real = 0.02;
 /// Sub-steps of one tick's braking integration.
 const SUB_STEPS: usize = 10;
 
@@ -114,12 +116,18 @@ impl Sim<'_> {
         // Time along the tick: at constant speed when not braking, else proportional to distance.
         let pace = if distance > 0.0 { dt / distance } else { 0.0 };
         let at_speed = if ahead.is_finite() { pace } else { 1.0 / v_max };
+        // Braking at the limit toward a hold is not counted (`CONTRACTS.md` section 5).
+        let braking_hard = ahead.is_finite() && speed < v;
+        let mut t_from = t0;
         for w in waypoints {
-            if !self.truth.segment_valid(from, w.at) {
+            // Within the tick (no rounding past its end, where the next scan is).
+            let t = (t0 + w.driven * at_speed).min(t0 + dt);
+            if !braking_hard && self.hits_truth((from, t_from), (w.at, t)) {
                 self.collisions += 1;
             }
             from = w.at;
-            points.push((t0 + w.driven * at_speed, w.at));
+            t_from = t;
+            points.push((t, w.at));
         }
         let arrival = points.last().map_or(t0, |&(t, _)| t);
         self.speed_now = speed;
@@ -136,6 +144,18 @@ impl Sim<'_> {
         } else if distance <= 1e-12 {
             self.stood(t0 + dt);
         }
+    }
+
+    /// True when the true robot disc, driven from `a` to `b` (each `(position, time)`, linearly between),
+    /// touches an obstacle of the true world at its moment (moving ones included) or a wall.
+    fn hits_truth(&self, (a, ta): (Point, Real), (b, tb): (Point, Real)) -> bool {
+        let truth = self.perception.truth();
+        let radius = self.world.robot.radius;
+        let steps = ((b - a).norm() / COLLISION_STEP).ceil().max(1.0) as usize;
+        (1..=steps).any(|k| {
+            let s = k as Real / steps as Real;
+            truth.disc_hits(a + (b - a) * s, radius, ta + (tb - ta) * s)
+        })
     }
 
     /// The robot stood still until `t`: counts it as waiting (tasks take no time, so all standing is).

@@ -1,31 +1,44 @@
 //! Perception, behind one call: a scan from the robot's true position, what it changed in the robot's map,
 //! and the reaction when the change blocks the path ahead.
 //!
-//! Today the laser's hits bring *whole* obstacles into the map ([`crate::sensor`]); the sensed-cell
-//! perception of `CONTRACTS.md` section 1 replaces [`Sim::perceive`] alone: the loop only needs a
-//! [`MapChange`] (what entered and left the map, and whether the path ahead is blocked).
+//! The laser and its sensed cells are those of `CONTRACTS.md` section 1 ([`crate::sensor::Perception`]):
+//! each scan's batch of cleared and marked cells (merged into rectangles) is made in the robot's map at
+//! once; the loop sees only a [`MapChange`] (cell counts) and whether the path ahead is now blocked. The
+//! repair layer sees the rectangles through [`super::Sensed`] (added, and later cleared).
 
 use std::time::Instant;
 
-use tpp_geom::{PlacedShape, Point};
+use tpp_geom::{PlacedShape, Point, Shape};
 
+use super::log::{MapChangeRecord, ScanRecord};
 use super::motion::blocked_at;
 use super::trace::{Event, EventKind};
-use super::Sim;
+use super::{Sensed, Sim};
 
 /// What one scan changed in the robot's map.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub(crate) struct MapChange {
-    /// World indices of the obstacles that entered the map.
-    pub added: Vec<usize>,
-    /// World indices of the obstacles that left it.
-    pub removed: Vec<usize>,
+    /// Sensed cells newly occupied.
+    pub added: usize,
+    /// Sensed cells cleared.
+    pub removed: usize,
 }
 
 impl MapChange {
     /// True when the map changed.
     pub fn changed(&self) -> bool {
-        !self.added.is_empty() || !self.removed.is_empty()
+        self.added > 0 || self.removed > 0
+    }
+}
+
+/// The corners `(min, max)` of a sensed rectangle (its bounding box for any other shape).
+fn corners(shape: &Shape) -> (Point, Point) {
+    match shape {
+        Shape::Rect { min, max } => (*min, *max),
+        other => {
+            let b = PlacedShape::new(other).aabb();
+            (b.mins, b.maxs)
+        }
     }
 }
 
@@ -44,8 +57,8 @@ impl Sim<'_> {
         let mut e = Event::new(self.now(), EventKind::ObstacleDetected)
             .at_position(self.position)
             .latency(started.elapsed().as_secs_f64());
-        e.added = Some(change.added.len());
-        e.removed = Some(change.removed.len());
+        e.added = Some(change.added);
+        e.removed = Some(change.removed);
         e.blocks_path = Some(blocks);
         self.events.push(e);
         if blocks {
@@ -53,48 +66,45 @@ impl Sim<'_> {
         }
     }
 
-    /// The laser's scan against the true world; every unknown obstacle a beam hits enters the map whole.
+    /// One scan of the true world at this moment ([`crate::sensor::Perception`]): its batch of cleared and
+    /// marked cells is made in the robot's map, and the rectangles are numbered for the repair layer.
     pub(crate) fn perceive(&mut self) -> MapChange {
-        let hits = self.laser.scan(&self.truth, self.position);
+        let t = self.now();
+        let update = self.perception.scan(t, self.position, &mut self.rng);
         if let Some(log) = self.log.as_mut() {
-            let rays = self.laser.rays.max(1) as usize;
-            let mut ranges = vec![f32::NAN; rays];
-            for h in &hits {
-                let k = (h.angle / std::f64::consts::TAU * rays as f64).round() as usize % rays;
-                ranges[k] = h.distance as f32;
-            }
-            log.scans.push(super::log::ScanRecord {
-                t: self.time,
+            log.scans.push(ScanRecord {
+                t,
                 pose: self.position,
-                ranges,
+                ranges: update.ranges.iter().map(|r| r.map_or(f32::NAN, |d| d as f32)).collect(),
             });
         }
-        let mut added: Vec<usize> = hits
-            .iter()
-            .map(|h| h.obstacle.index())
-            .filter(|&k| !self.in_memory[k])
-            .collect();
-        added.sort_unstable();
-        added.dedup();
-        let mut rects = Vec::new();
-        for &k in &added {
-            let shape = &self.world.obstacles[k].shape;
-            self.memory.add_obstacle(shape);
-            self.in_memory[k] = true;
-            self.discovered.push(k);
-            let b = PlacedShape::new(shape).aabb();
-            rects.push((b.mins, b.maxs));
+        if !update.changed() {
+            return MapChange::default();
         }
-        if let (Some(log), false) = (self.log.as_mut(), added.is_empty()) {
-            log.map_changes.push(super::log::MapChangeRecord {
-                t: self.time,
-                added: rects,
-                removed: Vec::new(),
+        let (removed_ids, added_ids) = self.perception.apply(&update, &mut self.memory);
+        for id in removed_ids {
+            if let Some(k) = self.memory_ids.remove(&id.index()) {
+                self.sensed[k].alive = false;
+            }
+        }
+        for (id, shape) in added_ids.iter().zip(&update.added_rects) {
+            self.memory_ids.insert(id.index(), self.sensed.len());
+            self.sensed.push(Sensed {
+                shape: shape.clone(),
+                alive: true,
+                layer: None,
+            });
+        }
+        if let Some(log) = self.log.as_mut() {
+            log.map_changes.push(MapChangeRecord {
+                t,
+                added: update.added_rects.iter().map(corners).collect(),
+                removed: update.removed_rects.iter().map(corners).collect(),
             });
         }
         MapChange {
-            added,
-            removed: Vec::new(),
+            added: update.added,
+            removed: update.removed,
         }
     }
 

@@ -3,6 +3,8 @@
 
 use std::time::Instant;
 
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
 use tpp_geom::{ObstacleSet, Real, Space, World};
 
 use super::trace::{Event, EventKind, Trace};
@@ -12,11 +14,13 @@ use crate::base::{plan, BasePlan};
 use crate::defaults::SIM_MAX_TICK_DISTANCE;
 use crate::mission::TaskBook;
 use crate::plan::{ActionSequence, PlanMeta};
-use crate::sensor::Laser;
+use crate::sensor::Perception;
 use crate::solver::TaskSolver;
 
 /// The longest tick, simulated seconds (the trace's `executed_path` needs a point every 0.1 s).
 const MAX_TICK_S: Real = 0.1;
+/// Mixed into the run's seed for the laser's noise (so it does not replay the planner's random stream).
+const LASER_SEED_SALT: u64 = 0x6c61_7365_725f_6e6f;
 
 /// What the trace needs of the initial plan.
 pub(super) struct Initial {
@@ -89,13 +93,13 @@ fn fresh<'w>(
         solver,
         hooks,
         charge,
-        truth: Space::from_world(world, ObstacleSet::All),
+        perception: Perception::new(world),
+        rng: ChaCha8Rng::seed_from_u64(config.base.seed ^ LASER_SEED_SALT),
         memory: Space::from_world(world, ObstacleSet::Known),
+        sensed: Vec::new(),
+        memory_ids: std::collections::BTreeMap::new(),
         map_version: 0,
         eq3_version: None,
-        discovered: Vec::new(),
-        in_memory: world.obstacles.iter().map(|o| o.known).collect(),
-        permanent: vec![false; world.obstacles.len()],
         layer,
         global: None,
         pairs,
@@ -110,10 +114,6 @@ fn fresh<'w>(
         sealed: Vec::new(),
         position: start,
         speed_now: 0.0,
-        laser: Laser {
-            rays: robot.sensor_rays,
-            range: robot.sensor_range,
-        },
         tick,
         time: 0.0,
         scan_period,
@@ -178,7 +178,6 @@ impl Sim<'_> {
             unreachable: names(self.world, &self.unreachable_now()),
             end_reason: if self.completed { None } else { self.end_reason.clone() },
             interrupted: self.interrupted.then_some(true),
-            discovered: self.discovered.clone(),
             iterations: self.layer.planner.iterations(),
             wall_time_s,
             executed_path: self.executed.iter().map(|&(t, p)| [t, p.x, p.y]).collect(),

@@ -21,7 +21,7 @@ pub enum EventKind {
     AnytimeImprovement,
     /// The task planner was called again (after anytime improvements, or in a global re-plan).
     TaskReplan,
-    /// The laser saw an obstacle that was not on the robot's map.
+    /// A scan changed the robot's map (sensed cells added or cleared).
     ObstacleDetected,
     /// The current path was repaired locally and the robot follows the repair.
     LocalCorrection,
@@ -58,14 +58,10 @@ pub struct Event {
     /// The robot's position, `[x, y]`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub position: Option<[Real; 2]>,
-    /// For `obstacle_detected`: the obstacle's index in the world file's obstacle list (listed ones first,
-    /// then occupancy maps).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub obstacle: Option<usize>,
-    /// For `obstacle_detected`: cells (here: obstacles) that entered the robot's map.
+    /// For `obstacle_detected`: sensed cells that entered the robot's map.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub added: Option<usize>,
-    /// For `obstacle_detected`: cells (here: obstacles) that left the robot's map.
+    /// For `obstacle_detected`: sensed cells that left the robot's map.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub removed: Option<usize>,
     /// For `landmark_sealed`: the landmark given up.
@@ -74,7 +70,8 @@ pub struct Event {
     /// For `obstacle_detected`: true when it blocks the path the robot follows.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub blocks_path: Option<bool>,
-    /// For `global_replan`: the obstacles made permanent.
+    /// For `global_replan`: the numbers of the sensed rectangles made permanent (counted in the order they
+    /// were sensed; never a true obstacle's index).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub obstacles: Option<Vec<usize>>,
     /// For `task_replan`: `anytime` or `global`.
@@ -118,7 +115,6 @@ impl Event {
             action: None,
             at: None,
             position: None,
-            obstacle: None,
             added: None,
             removed: None,
             landmark: None,
@@ -203,8 +199,6 @@ pub struct Trace {
     /// `true` when the run was interrupted (absent otherwise).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub interrupted: Option<bool>,
-    /// Indices of the obstacles the laser discovered, in the order found.
-    pub discovered: Vec<usize>,
     /// Multi-tree iterations over the whole run.
     pub iterations: u64,
     /// Wall-clock seconds of the whole run (a time field).

@@ -254,7 +254,6 @@ mod tests {
             unreachable: vec![],
             end_reason: None,
             interrupted: None,
-            discovered: vec![],
             iterations: 0,
             wall_time_s: 0.0,
             executed_path: vec![[0.0, 1.0, 1.0], [1.0, 2.0, 1.0], [2.0, 2.0, 2.0]],

@@ -10,6 +10,7 @@ use std::process::{Command, Output};
 use serde_json::Value;
 use tpp_geom::math::polyline_length;
 use tpp_geom::{point, ObstacleSet, Point, Real, Space, World};
+use tpp_supervisor::sim::RunLog;
 
 /// The workspace's `fixtures/` directory.
 pub fn fixture(name: &str) -> PathBuf {
@@ -207,8 +208,10 @@ pub fn validate_plan(world: &World, plan: &Value) -> Result<(), String> {
 
 /// Checks a trace JSON (`CONTRACTS.md` section 5) for `world`: the fields exist, no collision, the executed
 /// path is continuous in time and valid against every true obstacle, and `executed_cost` /
-/// `executed_length` are its section-1 cost and length against the known plus discovered obstacles.
-pub fn validate_trace(world: &World, trace: &Value) -> Result<(), String> {
+/// `executed_length` are its section-1 cost and length against the map of each moment (rebuilt from the
+/// run's `log` when given: the static map plus the sensed rectangles), and `obstacle_detected` events carry
+/// cell counts and never an obstacle's identity.
+pub fn validate_trace(world: &World, trace: &Value, log: Option<&RunLog>) -> Result<(), String> {
     if text(&trace["world"], "world")? != world.name {
         return Err("world name differs".into());
     }
@@ -254,14 +257,10 @@ pub fn validate_trace(world: &World, trace: &Value) -> Result<(), String> {
         "action_done",
         "goal_reached",
     ];
-    // Obstacles in the order found; `obstacle_detected` events say how many entered the map, and when.
-    let found: Vec<usize> = trace["discovered"]
-        .as_array()
-        .ok_or("discovered is not a list")?
-        .iter()
-        .map(|k| k.as_u64().map(|k| k as usize).ok_or("discovered holds a non-index"))
-        .collect::<Result<_, _>>()?;
-    let mut arrivals: Vec<(Real, usize)> = Vec::new();
+    if trace.get("discovered").is_some() {
+        return Err("the trace names true obstacles (discovered)".into());
+    }
+    let mut detections = 0;
     let mut last_t = Real::NEG_INFINITY;
     for (i, e) in events.iter().enumerate() {
         let kind = text(&e["kind"], &format!("events[{i}].kind"))?;
@@ -274,8 +273,15 @@ pub fn validate_trace(world: &World, trace: &Value) -> Result<(), String> {
         }
         last_t = t;
         if kind == "obstacle_detected" {
-            let added = e["added"].as_u64().ok_or("obstacle_detected without added")? as usize;
-            arrivals.push((t, added));
+            let added = e["added"].as_u64().ok_or("obstacle_detected without added")?;
+            let removed = e["removed"].as_u64().ok_or("obstacle_detected without removed")?;
+            e["blocks_path"]
+                .as_bool()
+                .ok_or("obstacle_detected without blocks_path")?;
+            if e.get("obstacle").is_some() || added + removed == 0 {
+                return Err(format!("events[{i}]: an obstacle's identity, or no change"));
+            }
+            detections += 1;
         }
     }
     if trace["completed"].as_bool() == Some(true) {
@@ -288,25 +294,52 @@ pub fn validate_trace(world: &World, trace: &Value) -> Result<(), String> {
             }
         }
     }
-    for &k in &found {
-        let o = world.obstacles.get(k).ok_or("discovered index out of range")?;
-        if o.known {
-            return Err(format!("obstacle {k} was discovered but known"));
+    let Some(log) = log else {
+        let length = num(&trace["executed_length"], "executed_length")?;
+        if !close(length, polyline_length(&path)) {
+            return Err(format!(
+                "executed_length {length} but the path is {} long",
+                polyline_length(&path)
+            ));
         }
+        return Ok(());
+    };
+    if log.map_changes.len() != detections {
+        return Err("one obstacle_detected event per map change of the log".into());
     }
-    if arrivals.iter().map(|a| a.1).sum::<usize>() != found.len() {
-        return Err("obstacle_detected counts do not add up to discovered".into());
+    // The log's poses are the driven path's exact points (the JSON's decimals may differ in the last bit,
+    // which matters where the path runs close by a sensed cell).
+    // (The start, at t = 0, is not a logged pose.)
+    if log.poses.len() + 1 != path.len()
+        || log
+            .poses
+            .iter()
+            .zip(&path[1..])
+            .any(|(&(_, p), &q)| (p - q).norm() > 1e-9)
+    {
+        return Err("the log's poses are not the executed path".into());
     }
-    // Each step against the map of its moment: the obstacles detected strictly before its end.
-    let times: Vec<Real> = rows.iter().map(|r| r[0].as_f64().unwrap_or(0.0)).collect();
+    let times: Vec<Real> = std::iter::once(0.0).chain(log.poses.iter().map(|&(t, _)| t)).collect();
+    let path: Vec<Point> = std::iter::once(path[0])
+        .chain(log.poses.iter().map(|&(_, p)| p))
+        .collect();
+    // Each step against the map of its moment: the sensed rectangles of the changes strictly before its end.
     let mut map = Space::from_world(world, ObstacleSet::Known);
-    let (mut next, mut in_map, mut expected) = (0, 0, 0.0);
+    let mut held: Vec<((Point, Point), tpp_geom::ObstacleId)> = Vec::new();
+    let (mut next, mut expected) = (0, 0.0);
     for (i, w) in path.windows(2).enumerate() {
-        while next < arrivals.len() && arrivals[next].0 < times[i + 1] {
-            for &k in &found[in_map..in_map + arrivals[next].1] {
-                map.add_obstacle(&world.obstacles[k].shape);
+        while next < log.map_changes.len() && log.map_changes[next].t < times[i + 1] {
+            let change = &log.map_changes[next];
+            for r in &change.removed {
+                let k = held
+                    .iter()
+                    .position(|(h, _)| h == r)
+                    .ok_or("a removed rectangle was never added")?;
+                map.remove_obstacle(held.swap_remove(k).1);
             }
-            in_map += arrivals[next].1;
+            for &(min, max) in &change.added {
+                held.push(((min, max), map.add_obstacle(&tpp_geom::Shape::Rect { min, max })));
+            }
             next += 1;
         }
         if w[0] != w[1] {
