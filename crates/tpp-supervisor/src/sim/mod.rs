@@ -1,5 +1,5 @@
 //! The simulator of the full DA-TPP (the paper's Fig. 2): a disc robot follows the plan at `robot.speed` in
-//! simulated time, its laser finds the obstacles its map did not show, the dynamic loop repairs its path or
+//! simulated time, its laser marks and clears sensed cells in its map, the dynamic loop repairs its path or
 //! re-plans the mission, and the anytime loop keeps improving the plan while it drives.
 //!
 //! # Time is honest
@@ -25,8 +25,9 @@
 //! 3. the path layer grows by `--anytime-rate` units per simulated second, and every
 //!    [`SimConfig::anytime_period_s`] the anytime loop looks at the improvements ([`crate::anytime`]); its
 //!    task re-plans never delay the robot and are adopted when the current move ends;
-//! 4. the robot drives ([`motion`]); every straight piece of motion is checked against the true world and
-//!    each invalid piece counts as a collision.
+//! 4. the robot drives ([`motion`]); every straight piece of motion is checked against the true world at
+//!    its moment (moving obstacles where they are then) and each piece that touches it counts as a collision
+//!    (not while braking at the limit toward a hold).
 //!
 //! Tasks take no time. `completed` is true when the robot stands at the goal with every task done except at
 //! landmarks given up (`landmark_sealed`). `--realtime` paces simulated time to the wall clock.

@@ -176,8 +176,8 @@ pub struct Trace {
     pub completed: bool,
     /// True when the robot ended at the goal (a mission without a goal: when it completed).
     pub goal_reached: bool,
-    /// Moments the true robot disc overlapped a true obstacle (pieces of motion that were not valid in the
-    /// true world). Must be 0.
+    /// Pieces of motion on which the true robot disc touched the true world at that moment (braking at the
+    /// limit aside). Must be 0.
     pub collisions: u64,
     /// Section-1 cost of the path driven, each piece against the robot's map at the moment it was driven.
     pub executed_cost: Real,
