@@ -2,7 +2,7 @@
 //! to (a *hold*: it may drive there and no further until the planner hands it a new path), and one tick of
 //! driving with braking toward a hold at no more than `robot.braking`.
 
-use tpp_geom::{Point, Real, Space};
+use tpp_geom::{PlacedShape, Point, Real, Space, World};
 
 use super::trace::{Event, EventKind};
 use super::Sim;
@@ -85,6 +85,31 @@ pub fn brake_advance(v: Real, v_max: Real, braking: Real, ahead: Real, dt: Real)
     (driven, speed)
 }
 
+/// True when the robot disc at `q` touches, at time `t`, a standing obstacle that came into being (its
+/// `present` start) less than one stopping time plus one scan period earlier, and no wall and no other
+/// standing obstacle: contact the robot could not have avoided, not counted as a collision (`CONTRACTS.md`
+/// section 5). Called only on contact, so it may look at every obstacle.
+fn newly_there(world: &World, q: Point, t: Real) -> bool {
+    let robot = &world.robot;
+    let grace = robot.speed / robot.braking + 1.0 / robot.scan_rate;
+    let radius = robot.radius;
+    if world.bounds.wall_distance(q) <= radius {
+        return false;
+    }
+    let mut fresh = false;
+    for o in world.obstacles.iter().filter(|o| o.route.is_none()) {
+        let there = o.present.as_ref().is_none_or(|p| p.contains(t));
+        if !there || PlacedShape::new(&o.shape).distance_to_point(q) > radius {
+            continue;
+        }
+        match o.present.as_ref() {
+            Some(p) if t - p.from < grace => fresh = true,
+            _ => return false,
+        }
+    }
+    fresh
+}
+
 impl Sim<'_> {
     /// Stopping distance at the current speed.
     pub(crate) fn stopping_distance(&self) -> Real {
@@ -154,7 +179,8 @@ impl Sim<'_> {
         let steps = ((b - a).norm() / COLLISION_STEP).ceil().max(1.0) as usize;
         (1..=steps).any(|k| {
             let s = k as Real / steps as Real;
-            truth.disc_hits(a + (b - a) * s, radius, ta + (tb - ta) * s)
+            let (q, t) = (a + (b - a) * s, ta + (tb - ta) * s);
+            truth.disc_hits(q, radius, t) && !newly_there(self.world, q, t)
         })
     }
 
@@ -245,6 +271,22 @@ mod tests {
         );
         let (d, s) = brake_advance(1.0, 1.0, 1.0, Real::INFINITY, 0.1);
         assert_eq!((d, s), (0.1, 1.0));
+    }
+
+    #[test]
+    fn contact_with_an_obstacle_that_just_appeared_is_excused_for_a_while() {
+        let text = "[bounds]\nmin = [0, 0]\nmax = [40, 20]\n[[obstacles]]\nshape = \"rect\"\nmin = [10, 0]\nmax = [11, 10]\nknown = false\npresent = [5]\n[[obstacles]]\nshape = \"rect\"\nmin = [11, 0]\nmax = [12, 3]\nknown = false\n[[landmarks]]\nname = \"a\"\nat = [2, 5]\n[mission]\nstart = \"a\"\n";
+        let world = tpp_geom::parse_world(text, std::path::Path::new("p.toml")).unwrap();
+        // Grace: 1 s to stop at 1 m/s and 1 m/s^2, plus a scan period of 0.2 s.
+        let q = point(9.8, 5.0);
+        assert!(newly_there(&world, q, 5.0) && newly_there(&world, q, 6.1));
+        assert!(!newly_there(&world, q, 6.3), "after the grace it counts");
+        assert!(!newly_there(&world, point(11.5, 3.2), 5.1), "the old box touches too");
+        assert!(!newly_there(&world, point(0.3, 5.0), 5.1), "a wall is never new");
+        assert!(
+            !newly_there(&world, point(20.0, 10.0), 5.1),
+            "no contact: nothing to excuse"
+        );
     }
 
     #[test]
