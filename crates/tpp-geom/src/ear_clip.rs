@@ -61,6 +61,19 @@ impl Grid {
     }
 }
 
+/// The first vertex from `cur` on (within `left` steps along the ring) whose corner is flat; `cur` after a
+/// lap without one.
+fn flat_vertex(poly: &[Point], prev: &[usize], next: &[usize], cur: usize, left: usize) -> usize {
+    let mut v = cur;
+    for _ in 0..left {
+        if orient(poly[prev[v]], poly[v], poly[next[v]]) == 0.0 {
+            return v;
+        }
+        v = next[v];
+    }
+    v
+}
+
 /// Triangles of the counter-clockwise simple polygon `poly` (at least 3 points), counter-clockwise.
 pub(crate) fn ear_clip(poly: &[Point]) -> Vec<[Point; 3]> {
     let n = poly.len();
@@ -104,14 +117,7 @@ pub(crate) fn ear_clip(poly: &[Point]) -> Vec<[Point; 3]> {
         };
         if !is_ear && misses > left {
             // A full lap without an ear: only collinear runs are left. Drop a flat vertex and go on.
-            let mut v = cur;
-            for _ in 0..left {
-                if orient(poly[prev[v]], poly[v], poly[next[v]]) == 0.0 {
-                    break;
-                }
-                v = next[v];
-            }
-            cur = v;
+            cur = flat_vertex(poly, &prev, &next, cur, left);
         }
         if is_ear || misses > left {
             if is_ear {

@@ -61,28 +61,7 @@ pub fn world_to_toml(world: &World) -> String {
         num(p.eta_d)
     );
     for o in &world.obstacles {
-        out.push_str("\n[[obstacles]]\n");
-        match &o.shape {
-            Shape::Rect { min, max } => {
-                let _ = writeln!(out, "shape = \"rect\"\nmin = {}\nmax = {}", pair(*min), pair(*max));
-            }
-            Shape::Circle { center, radius } => {
-                let _ = writeln!(
-                    out,
-                    "shape = \"circle\"\ncenter = {}\nradius = {}",
-                    pair(*center),
-                    num(*radius)
-                );
-            }
-            Shape::Polygon { points } => {
-                let pts: Vec<String> = points.iter().map(|q| pair(*q)).collect();
-                let _ = writeln!(out, "shape = \"polygon\"\npoints = [{}]", pts.join(", "));
-            }
-        }
-        if !o.known {
-            out.push_str("known = false\n");
-        }
-        write_motion(&mut out, o);
+        write_obstacle(&mut out, o);
     }
     for l in &world.landmarks {
         let _ = writeln!(out, "\n[[landmarks]]\nname = {}\nat = {}", quote(&l.name), pair(l.at));
@@ -99,6 +78,32 @@ pub fn world_to_toml(world: &World) -> String {
         let _ = writeln!(out, "goal = {}", quote(name_of(goal)));
     }
     out
+}
+
+/// One `[[obstacles]]` table.
+fn write_obstacle(out: &mut String, o: &Obstacle) {
+    out.push_str("\n[[obstacles]]\n");
+    match &o.shape {
+        Shape::Rect { min, max } => {
+            let _ = writeln!(out, "shape = \"rect\"\nmin = {}\nmax = {}", pair(*min), pair(*max));
+        }
+        Shape::Circle { center, radius } => {
+            let _ = writeln!(
+                out,
+                "shape = \"circle\"\ncenter = {}\nradius = {}",
+                pair(*center),
+                num(*radius)
+            );
+        }
+        Shape::Polygon { points } => {
+            let pts: Vec<String> = points.iter().map(|q| pair(*q)).collect();
+            let _ = writeln!(out, "shape = \"polygon\"\npoints = [{}]", pts.join(", "));
+        }
+    }
+    if !o.known {
+        out.push_str("known = false\n");
+    }
+    write_motion(out, o);
 }
 
 /// The `present`, `route` and `speed` keys of an obstacle, when it has them.
