@@ -265,18 +265,20 @@ impl PathLayer {
     pub fn pair_estimates(&mut self) -> PairPaths {
         let n = self.landmarks;
         let mut pairs = PairPaths::new(n);
-        for a in 0..n {
-            for b in a + 1..n {
-                let (la, lb) = (LandmarkId::from_index(a), LandmarkId::from_index(b));
-                let path = self.planner.processed_path(la, lb).or_else(|| {
-                    self.planner.search_path(la, lb).map(|sp| PlannedPath {
-                        length: sp.points.windows(2).map(|w| (w[1] - w[0]).norm()).sum(),
-                        points: sp.points,
-                        cost: sp.cost,
-                    })
-                });
-                pairs.set(a, b, path);
+        // One refresh for all pairs: asking pair by pair is quadratic in the pair count.
+        for (la, lb, raw) in self.planner.search_paths() {
+            let (a, b) = (la.index(), lb.index());
+            if a >= n || b >= n {
+                continue;
             }
+            let path = self.planner.processed_path(la, lb).or_else(|| {
+                raw.map(|sp| PlannedPath {
+                    length: sp.points.windows(2).map(|w| (w[1] - w[0]).norm()).sum(),
+                    points: sp.points,
+                    cost: sp.cost,
+                })
+            });
+            pairs.set(a, b, path);
         }
         pairs
     }
@@ -284,10 +286,16 @@ impl PathLayer {
     /// Post-processes `used` pairs (see [`MultiTree::best_paths_of`]) and stores them in `pairs`; returns
     /// how many were not yet current.
     pub fn process_pairs(&mut self, used: &[(usize, usize)], pairs: &mut PairPaths, until: Option<Instant>) -> usize {
-        let idx: Vec<(LandmarkId, LandmarkId)> = used
+        let all: Vec<(LandmarkId, LandmarkId)> = used
             .iter()
             .map(|&(a, b)| (LandmarkId::from_index(a), LandmarkId::from_index(b)))
-            .filter(|&(a, b)| !self.planner.path_is_current(a, b))
+            .collect();
+        let current = self.planner.paths_current(&all);
+        let idx: Vec<(LandmarkId, LandmarkId)> = all
+            .into_iter()
+            .zip(current)
+            .filter(|&(_, c)| !c)
+            .map(|(p, _)| p)
             .collect();
         if idx.is_empty() {
             return 0;

@@ -90,6 +90,15 @@ pub struct Config {
     /// Probability in [0, 1] that a tree samples another tree's root instead of a uniform point. Default
     /// [`defaults::LANDMARK_BIAS`].
     pub landmark_bias: Real,
+    /// Probability in [0, 1] that a tree draws its sample by the bridge test (narrow passages), with
+    /// `landmark_bias + bridge_bias <= 1`. Default [`defaults::BRIDGE_BIAS`].
+    pub bridge_bias: Real,
+    /// Spread of the bridge test's second point, metres (> 0). [`Config::for_space`] sets
+    /// [`defaults::BRIDGE_SIGMA_RADII`] robot radii, at most the step size.
+    pub bridge_sigma: Real,
+    /// Point pairs one bridge-test sample tries (>= 1) before it falls back to a uniform sample. Default
+    /// [`defaults::BRIDGE_TRIES`].
+    pub bridge_tries: usize,
     /// Links between trees are kept while below this factor (>= 1) times the pair's best cost. Default
     /// [`defaults::LINK_KEEP_FACTOR`].
     pub link_keep_factor: Real,
@@ -233,6 +242,9 @@ impl Config {
             neighbours: NeighbourRule::Radius,
             free_area: estimate_free_area(space),
             landmark_bias: defaults::LANDMARK_BIAS,
+            bridge_bias: defaults::BRIDGE_BIAS,
+            bridge_sigma: (defaults::BRIDGE_SIGMA_RADII * space.robot_radius()).min(step_size),
+            bridge_tries: defaults::BRIDGE_TRIES,
             link_keep_factor: defaults::LINK_KEEP_FACTOR,
             links_per_pair: defaults::LINKS_PER_PAIR,
             transition: TransitionConfig::default(),
@@ -258,7 +270,7 @@ impl Config {
         self.path.validate()
     }
 
-    /// The growth fields: step, rewire factor, free area, landmark bias and link limits.
+    /// The growth fields: step, rewire factor, free area, sampling biases and link limits.
     fn validate_growth(&self) -> Result<(), ConfigError> {
         let pos = "a finite number > 0";
         check(
@@ -284,6 +296,24 @@ impl Config {
             self.landmark_bias,
             (0.0..=1.0).contains(&self.landmark_bias),
             "in [0, 1]",
+        )?;
+        check(
+            "bridge_bias",
+            self.bridge_bias,
+            (0.0..=1.0).contains(&self.bridge_bias) && self.landmark_bias + self.bridge_bias <= 1.0,
+            "in [0, 1] with landmark_bias + bridge_bias <= 1",
+        )?;
+        check(
+            "bridge_sigma",
+            self.bridge_sigma,
+            self.bridge_sigma.is_finite() && self.bridge_sigma > 0.0,
+            pos,
+        )?;
+        check(
+            "bridge_tries",
+            self.bridge_tries as Real,
+            self.bridge_tries >= 1,
+            "an integer >= 1",
         )?;
         check(
             "link_keep_factor",
@@ -391,6 +421,25 @@ mod tests {
             e.to_string(),
             "config field `landmark_bias` is 1.5: it must be in [0, 1]"
         );
+        let mut c = Config::for_space(&space());
+        c.bridge_bias = 0.96;
+        assert!(matches!(
+            c.validate(),
+            Err(ConfigError::OutOfRange {
+                field: "bridge_bias",
+                ..
+            })
+        ));
+        c.bridge_bias = 0.9;
+        c.validate().unwrap();
+        c.bridge_sigma = 0.0;
+        assert!(matches!(
+            c.validate(),
+            Err(ConfigError::OutOfRange {
+                field: "bridge_sigma",
+                ..
+            })
+        ));
         let mut c = Config::for_space(&space());
         c.step_size = Real::NAN;
         assert!(matches!(

@@ -15,6 +15,19 @@ pub const REWIRE_FACTOR: Real = 1.1;
 /// point; for two trees it is the usual goal bias.
 pub const LANDMARK_BIAS: Real = 0.05;
 
+/// Probability that a tree draws its sample by the bridge test (`crate::extend::sample_bridge`) instead of
+/// uniformly: doorways and narrow aisles, where uniform samples starve, get samples of their own. Uniform
+/// sampling keeps the rest (and every bridge test that fails falls back to it), so the T-RRT* guarantees
+/// stay. Measured on structured worlds in `docs/PERFORMANCE.md`.
+pub const BRIDGE_BIAS: Real = 0.2;
+
+/// Spread `sigma` of the bridge test's second point, in robot radii (1.5 m for the default 0.5 m robot,
+/// about the width of a doorway), capped by the step size.
+pub const BRIDGE_SIGMA_RADII: Real = 3.0;
+
+/// Pairs one bridge-test sample tries before it falls back to a uniform sample.
+pub const BRIDGE_TRIES: usize = 8;
+
 /// Links between two trees are kept while their cost is below this factor times the pair's best cost (RRT*
 /// rewiring lowers link costs later, so a link slightly worse than the best may become the best).
 pub const LINK_KEEP_FACTOR: Real = 1.25;

@@ -228,6 +228,36 @@ pub fn sample_uniform(space: &impl CostSpace, rng: &mut impl rand::Rng) -> Point
     tpp_geom::point(lo_x + rng.random::<Real>() * w, lo_y + rng.random::<Real>() * h)
 }
 
+/// A bridge-test sample (Hsu et al., ICRA 2003): `a` uniform and not free, `b = a + N(0, sigma^2 I)` not free
+/// either (outside the robot's part of the bounds counts as not free), and their midpoint free. Such
+/// midpoints lie where free space is narrow between two obstacles (doorways, gaps between shelves), the
+/// places uniform sampling starves. Tries at most `tries` pairs; `None` when none passed.
+pub fn sample_bridge(space: &impl CostSpace, rng: &mut impl rand::Rng, sigma: Real, tries: usize) -> Option<Point> {
+    let b = space.bounds();
+    let r = space.robot_radius();
+    let inside = |q: Point| q.x >= b.min.x + r && q.x <= b.max.x - r && q.y >= b.min.y + r && q.y <= b.max.y - r;
+    for _ in 0..tries {
+        let a = sample_uniform(space, rng);
+        if space.clearance(a) > 0.0 {
+            continue;
+        }
+        // Box-Muller: two independent standard normal offsets.
+        let u1: Real = 1.0 - rng.random::<Real>();
+        let u2: Real = rng.random::<Real>();
+        let radius = sigma * (-2.0 * u1.ln()).sqrt();
+        let angle = std::f64::consts::TAU * u2;
+        let q = tpp_geom::point(a.x + radius * angle.cos(), a.y + radius * angle.sin());
+        if inside(q) && space.clearance(q) > 0.0 {
+            continue;
+        }
+        let mid = tpp_geom::point(0.5 * (a.x + q.x), 0.5 * (a.y + q.y));
+        if inside(mid) && space.clearance(mid) > 0.0 {
+            return Some(mid);
+        }
+    }
+    None
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -288,6 +318,47 @@ mod tests {
             .tree
             .ids()
             .any(|v| g.tree.point(v).x > 13.0 && g.tree.point(v).y < 5.0));
+    }
+
+    #[test]
+    fn bridge_samples_are_free_and_gather_in_the_doorway() {
+        // A wall across the map with a 2 m doorway at y in [9, 11]; the robot has 1 m of it to pass.
+        let mut space = Space::new(
+            Bounds::new(point(0.0, 0.0), point(20.0, 20.0)),
+            0.5,
+            CostParams::default(),
+        );
+        for (lo, hi) in [(0.0, 9.0), (11.0, 20.0)] {
+            space.add_obstacle(&Shape::Rect {
+                min: point(9.85, lo),
+                max: point(10.15, hi),
+            });
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let (mut drawn, mut in_door) = (0, 0);
+        for _ in 0..2000 {
+            if let Some(q) = sample_bridge(&space, &mut rng, 1.5, 8) {
+                assert!(space.clearance(q) > 0.0, "{q:?}");
+                drawn += 1;
+                if (q - point(10.0, 10.0)).norm() < 2.0 {
+                    in_door += 1;
+                }
+            }
+        }
+        // The 2 m disc around the doorway is 3% of the map; most bridge samples land there.
+        assert!(drawn > 100, "{drawn}");
+        assert!(in_door * 2 > drawn, "{in_door} of {drawn}");
+        // No obstacle, no bridge.
+        let open = Space::new(
+            Bounds::new(point(0.0, 0.0), point(20.0, 20.0)),
+            0.5,
+            CostParams::default(),
+        );
+        let interior = (0..200)
+            .filter_map(|_| sample_bridge(&open, &mut rng, 1.5, 8))
+            .filter(|q| open.clearance(*q) > 1.5)
+            .count();
+        assert_eq!(interior, 0);
     }
 
     #[test]

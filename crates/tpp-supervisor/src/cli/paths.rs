@@ -130,16 +130,24 @@ fn pair_paths(
         .flat_map(|a| (a + 1..m).map(move |b| (LandmarkId::from_index(a), LandmarkId::from_index(b))))
         .collect();
     let paths = layer.planner.best_paths_of(&pairs, &layer.space, until);
+    // The raw tree paths, all after one refresh (pair by pair would be quadratic in the pair count), only
+    // when some pair has no post-processed path; in the order of `pairs`.
+    let mut raws = if paths.iter().any(Option::is_none) {
+        layer.planner.search_paths()
+    } else {
+        Vec::new()
+    };
     pairs
         .iter()
         .zip(paths)
-        .map(|(&(a, b), path)| {
+        .enumerate()
+        .map(|(k, (&(a, b), path))| {
             let path = path.or_else(|| {
                 if raw_until.is_some_and(|r| Instant::now() >= r) {
                     return None;
                 }
-                let raw = layer.planner.search_path(a, b)?;
-                PlannedPath::score(raw.points, &layer.space)
+                let (_, _, raw) = raws.get_mut(k).filter(|r| (r.0, r.1) == (a, b))?;
+                PlannedPath::score(raw.take()?.points, &layer.space)
             });
             (a.index(), b.index(), path)
         })

@@ -42,6 +42,20 @@ impl MultiTree {
         p.best_link.is_none() || p.best >= p.path_search_cost * (1.0 - self.config.path.reoptimize_gain)
     }
 
+    /// [`MultiTree::path_is_current`] of each of `pairs`, after one refresh (asking pair by pair refreshes
+    /// every pair each time). Panics when a pair is `(a, a)` or out of range.
+    pub fn paths_current(&mut self, pairs: &[(LandmarkId, LandmarkId)]) -> Vec<bool> {
+        self.refresh();
+        let gain = self.config.path.reoptimize_gain;
+        pairs
+            .iter()
+            .map(|&(a, b)| {
+                let p = &self.pairs[self.pair_slot(a, b)];
+                p.best_link.is_none() || p.best >= p.path_search_cost * (1.0 - gain)
+            })
+            .collect()
+    }
+
     /// The best paths of `pairs` (each oriented from its first landmark to its second), as
     /// [`MultiTree::best_path`] gives them, post-processed side by side on rayon's pool. With a `deadline`,
     /// no post-processing starts after it and each stops at it; a pair cut short keeps its partial (valid,

@@ -3,7 +3,8 @@
 //!
 //! # Algorithm
 //! Trees take turns (round-robin: fair and deterministic; the seed is the only randomness). In its turn a
-//! tree samples a point (uniform over the map, or with probability `landmark_bias` another tree's root) and
+//! tree samples a point (uniform over the map; with probability `landmark_bias` another tree's root; with
+//! probability `bridge_bias` the midpoint of a bridge test, which lands in doorways and narrow aisles) and
 //! makes one T-RRT* extension toward it ([`crate::extend`]: transition test, choose-parent, rewire). When a
 //! vertex `q_new` is added to tree `T_i`, it looks for a connection to every other tree `T_j`: among the
 //! vertices of `T_j` in the RRT* ball around `q_new`, the one minimising `g_j(v) + c(q_new, v)` over a valid
@@ -45,7 +46,7 @@ use rand_chacha::ChaCha8Rng;
 use tpp_geom::{CostSpace, Point, Real};
 
 use crate::config::{Config, ConfigError, NeighbourRule};
-use crate::extend::{sample_uniform, Extender, Extension, GrowingTree};
+use crate::extend::{sample_bridge, sample_uniform, Extender, Extension, GrowingTree};
 use crate::tree::{Tree, VertexId};
 use pairs::{link_value, slot, Components, Pair};
 use tpp_geom::cost::segment_cost_below;
@@ -268,13 +269,26 @@ impl MultiTree {
         })
     }
 
-    /// `q_rand` for tree `i`: another root with probability `landmark_bias`, else uniform.
+    /// `q_rand` for tree `i`: another root with probability `landmark_bias`, a bridge-test sample with
+    /// probability `bridge_bias` (uniform when the test finds none), else uniform. With `bridge_bias = 0` the
+    /// random stream is the one of uniform and landmark sampling alone.
     fn sample(&self, i: usize, space: &impl CostSpace, rng: &mut ChaCha8Rng) -> Point {
         let m = self.trees.len();
-        if m > 1 && self.config.landmark_bias > 0.0 && rng.random::<Real>() < self.config.landmark_bias {
-            let k = rng.random_range(0..m - 1);
-            let j = if k >= i { k + 1 } else { k };
-            return self.trees[j].tree.point(VertexId::ROOT);
+        let landmark = if m > 1 { self.config.landmark_bias } else { 0.0 };
+        let bridge = self.config.bridge_bias;
+        if landmark + bridge > 0.0 {
+            let u = rng.random::<Real>();
+            if u < landmark {
+                let k = rng.random_range(0..m - 1);
+                let j = if k >= i { k + 1 } else { k };
+                return self.trees[j].tree.point(VertexId::ROOT);
+            }
+            if u < landmark + bridge {
+                let (sigma, tries) = (self.config.bridge_sigma, self.config.bridge_tries);
+                if let Some(q) = sample_bridge(space, rng, sigma, tries) {
+                    return q;
+                }
+            }
         }
         sample_uniform(space, rng)
     }

@@ -129,6 +129,22 @@ impl MultiTree {
     /// connected. Panics when `a == b` or either is out of range.
     pub fn search_path(&mut self, a: LandmarkId, b: LandmarkId) -> Option<SearchPath> {
         self.refresh();
+        self.search_path_fresh(a, b)
+    }
+
+    /// Every pair's raw tree path ([`MultiTree::search_path`]), pairs in the order of
+    /// [`MultiTree::best_costs`], after one refresh: `O(pairs)` work where asking pair by pair refreshes
+    /// every pair each time.
+    pub fn search_paths(&mut self) -> Vec<(LandmarkId, LandmarkId, Option<SearchPath>)> {
+        self.refresh();
+        let keys: Vec<(LandmarkId, LandmarkId)> = self.ordered_slots().map(|s| self.pairs[s].key()).collect();
+        keys.into_iter()
+            .map(|(a, b)| (a, b, self.search_path_fresh(a, b)))
+            .collect()
+    }
+
+    /// [`MultiTree::search_path`] without the refresh (the caller just did it).
+    fn search_path_fresh(&self, a: LandmarkId, b: LandmarkId) -> Option<SearchPath> {
         let p = &self.pairs[self.pair_slot(a, b)];
         let link = p.links[p.best_link?];
         let mut points = joined_path_points(&self.trees[p.lo].tree, link.u, &self.trees[p.hi].tree, link.v);
