@@ -87,6 +87,10 @@ pub struct PathsBenchArgs {
     /// a smaller value measures T-RRT* without it, `ALGORITHMS.md` section 1b).
     #[arg(long)]
     pub min_temperature: Option<f64>,
+    /// Probability of a bridge-test sample (default: the crate's; 0 measures uniform sampling alone, the
+    /// random stream of the planner before bridge sampling).
+    #[arg(long)]
+    pub bridge_bias: Option<f64>,
     /// Run on a tree with uncommitted changes, recording the revision as `HASH-dirty`.
     #[arg(long)]
     pub allow_dirty: bool,
@@ -180,6 +184,8 @@ struct Settings {
     init_temperature: Option<f64>,
     /// Temperature floor override.
     min_temperature: Option<f64>,
+    /// Bridge-test share override.
+    bridge_bias: Option<f64>,
 }
 
 impl Settings {
@@ -199,6 +205,9 @@ impl Settings {
         }
         if let Some(t) = self.min_temperature {
             config.transition.min_temperature = Some(t.min(config.transition.init_temperature));
+        }
+        if let Some(b) = self.bridge_bias {
+            config.bridge_bias = b;
         }
         config
     }
@@ -374,6 +383,9 @@ fn prepare(args: &PathsBenchArgs) -> anyhow::Result<Setup> {
     if args.min_temperature.is_some_and(|t| !(t.is_finite() && t > 0.0)) {
         bail!("--min-temperature must be a positive number");
     }
+    if args.bridge_bias.is_some_and(|b| !(0.0..=0.9).contains(&b)) {
+        bail!("--bridge-bias must be in [0, 0.9]");
+    }
     let path = resolve(&args.fixture);
     let world = tpp_geom::load_world(&path).with_context(|| format!("loading {}", path.display()))?;
     let landmarks: Vec<Point> = world.landmarks.iter().map(|l| l.at).collect();
@@ -392,6 +404,7 @@ fn prepare(args: &PathsBenchArgs) -> anyhow::Result<Setup> {
         spacing,
         init_temperature: args.init_temperature,
         min_temperature: args.min_temperature,
+        bridge_bias: args.bridge_bias,
     };
     let mut checkpoints = args.checkpoints.clone();
     checkpoints.sort_by(f64::total_cmp);

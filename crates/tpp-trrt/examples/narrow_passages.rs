@@ -7,8 +7,8 @@
 //!
 //! Iterations, not time, so the figures are reproducible on a shared machine. Run it with
 //! `cargo run --release -p tpp-trrt --example narrow_passages -- CHECKPOINTS SEEDS VARIANTS WORLD.toml...`,
-//! e.g. `-- 30000,100000 5 0:1,0.2:1 fixtures/structured-100.toml` (checkpoints in iterations, seeds
-//! 1..=SEEDS, each variant `bridge_bias:init_temperature`).
+//! e.g. `-- 30000,100000 5 0:1:0,0.2:1:1 fixtures/structured-100.toml` (checkpoints in iterations, seeds
+//! 1..=SEEDS, each variant `bridge_bias:init_temperature:skip`, skip 1 when bridge samples skip the transition test).
 //! Prints one Markdown row per world, seed and sampler: connected pairs at each checkpoint, the iteration
 //! that connected the landmark graph and the one that connected every pair.
 
@@ -48,10 +48,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let checkpoints: Vec<u64> = args[0].split(',').map(str::parse).collect::<Result<_, _>>()?;
     let seeds: u64 = args[1].parse()?;
-    let mut variants: Vec<(Real, Real)> = Vec::new();
+    let mut variants: Vec<(Real, Real, bool)> = Vec::new();
     for v in args[2].split(',') {
-        let (bias, temperature) = v.split_once(':').ok_or("a variant is BRIDGE_BIAS:T_INIT")?;
-        variants.push((bias.parse()?, temperature.parse()?));
+        let parts: Vec<&str> = v.split(':').collect();
+        let [bias, temperature, skip] = parts[..] else {
+            return Err("a variant is BRIDGE_BIAS:T_INIT:SKIP (SKIP 0 or 1)".into());
+        };
+        variants.push((bias.parse()?, temperature.parse()?, skip == "1"));
     }
     println!(
         "| world | seed | sampler | pairs connected at {} | connected at | all pairs at |",
@@ -66,10 +69,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let landmarks: Vec<Point> = world.landmarks.iter().map(|l| l.at).collect();
         let m = landmarks.len();
         for seed in 1..=seeds {
-            for &(bias, temperature) in &variants {
-                let name = format!("bridge {bias}, T_init {temperature}");
+            for &(bias, temperature, skip) in &variants {
+                let name = format!("bridge {bias}, T_init {temperature}, skip test {skip}");
                 let mut config = Config::for_space(&space);
                 config.bridge_bias = bias;
+                config.bridge_skips_transition = skip;
                 config.transition.init_temperature = temperature;
                 config.transition.max_temperature = config.transition.max_temperature.max(temperature);
                 let (found, connected, all) = run(&space, &landmarks, config, seed, &checkpoints);

@@ -99,6 +99,9 @@ pub struct Config {
     /// Point pairs one bridge-test sample tries (>= 1) before it falls back to a uniform sample. Default
     /// [`defaults::BRIDGE_TRIES`].
     pub bridge_tries: usize,
+    /// Extensions toward bridge-test samples skip the transition test (see
+    /// [`crate::extend::Extender::extend_with`]). Default [`defaults::BRIDGE_SKIPS_TRANSITION`].
+    pub bridge_skips_transition: bool,
     /// Links between trees are kept while below this factor (>= 1) times the pair's best cost. Default
     /// [`defaults::LINK_KEEP_FACTOR`].
     pub link_keep_factor: Real,
@@ -245,6 +248,7 @@ impl Config {
             bridge_bias: defaults::BRIDGE_BIAS,
             bridge_sigma: (defaults::BRIDGE_SIGMA_RADII * space.robot_radius()).min(step_size),
             bridge_tries: defaults::BRIDGE_TRIES,
+            bridge_skips_transition: defaults::BRIDGE_SKIPS_TRANSITION,
             link_keep_factor: defaults::LINK_KEEP_FACTOR,
             links_per_pair: defaults::LINKS_PER_PAIR,
             transition: TransitionConfig::default(),

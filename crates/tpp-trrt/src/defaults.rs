@@ -19,7 +19,7 @@ pub const LANDMARK_BIAS: Real = 0.05;
 /// uniformly: doorways and narrow aisles, where uniform samples starve, get samples of their own. Uniform
 /// sampling keeps the rest (and every bridge test that fails falls back to it), so the T-RRT* guarantees
 /// stay. Measured on structured worlds in `docs/PERFORMANCE.md`.
-pub const BRIDGE_BIAS: Real = 0.2;
+pub const BRIDGE_BIAS: Real = 0.1;
 
 /// Spread `sigma` of the bridge test's second point, in robot radii (1.5 m for the default 0.5 m robot,
 /// about the width of a doorway), capped by the step size.
@@ -27,6 +27,11 @@ pub const BRIDGE_SIGMA_RADII: Real = 3.0;
 
 /// Pairs one bridge-test sample tries before it falls back to a uniform sample.
 pub const BRIDGE_TRIES: usize = 8;
+
+/// Extensions toward bridge-test samples skip the transition test: a doorway is uphill in state cost
+/// (1/delta^2 with delta half its free width), and the test would turn most steps into it back while the
+/// tree's temperature is low. Measured in `docs/PERFORMANCE.md`.
+pub const BRIDGE_SKIPS_TRANSITION: bool = true;
 
 /// Links between two trees are kept while their cost is below this factor times the pair's best cost (RRT*
 /// rewiring lowers link costs later, so a link slightly worse than the best may become the best).

@@ -90,6 +90,21 @@ pub struct Extender {
 impl Extender {
     /// One T-RRT* extension of `g` toward `q_rand`; see the module docs for the numbered steps.
     pub fn extend(&mut self, g: &mut GrowingTree, q_rand: Point, config: &Config, space: &impl CostSpace) -> Extension {
+        self.extend_with(g, q_rand, config, space, true)
+    }
+
+    /// [`Extender::extend`], with step 4 (the transition test) skipped when `transition_test` is false: the
+    /// multi-tree does that toward bridge-test samples, which lie in narrow passages, uphill in state cost
+    /// by their nature (a doorway's clearance is half its free width), where the test would turn most
+    /// steps back. Choose-parent and rewiring are the same either way.
+    pub fn extend_with(
+        &mut self,
+        g: &mut GrowingTree,
+        q_rand: Point,
+        config: &Config,
+        space: &impl CostSpace,
+        transition_test: bool,
+    ) -> Extension {
         // Steps 1-2: nearest vertex and steering.
         let Some(q_near) = g.tree.nearest_approx(q_rand) else {
             return Extension::Rejected(Rejection::NoVertex);
@@ -105,7 +120,7 @@ impl Extender {
         }
         // Step 4: the transition test on q_near -> q_new only.
         let c_new = space.state_cost(q_new);
-        if !g.transition.transition_test(space.state_cost(p_near), c_new) {
+        if transition_test && !g.transition.transition_test(space.state_cost(p_near), c_new) {
             return Extension::Rejected(Rejection::Transition);
         }
         // Step 5: the near set.
@@ -359,6 +374,34 @@ mod tests {
             .filter(|q| open.clearance(*q) > 1.5)
             .count();
         assert_eq!(interior, 0);
+    }
+
+    #[test]
+    fn extend_with_skips_only_the_transition_test() {
+        let space = space();
+        let mut config = Config::for_space(&space);
+        config.step_size = 10.0;
+        config.transition.init_temperature = 1e-6;
+        config.transition.max_temperature = 1e-6;
+        // From open space toward the wall at x = 8: uphill in state cost.
+        let (root, toward) = (point(4.0, 10.0), point(7.5, 10.0));
+        let mut tested = GrowingTree::new(root, &config, &space);
+        let mut skipped = tested.clone();
+        let mut ex = Extender::default();
+        assert_eq!(
+            ex.extend(&mut tested, toward, &config, &space),
+            Extension::Rejected(Rejection::Transition)
+        );
+        assert!(matches!(
+            ex.extend_with(&mut skipped, toward, &config, &space, false),
+            Extension::Added(_)
+        ));
+        skipped.tree.validate(&space).unwrap();
+        // Validity is still checked.
+        assert_eq!(
+            ex.extend_with(&mut skipped, point(8.5, 10.0), &config, &space, false),
+            Extension::Rejected(Rejection::Invalid)
+        );
     }
 
     #[test]

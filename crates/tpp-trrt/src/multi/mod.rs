@@ -237,8 +237,11 @@ impl MultiTree {
         }
         let i = self.next_tree;
         self.next_tree = (i + 1) % m;
-        let q_rand = self.sample(i, space, rng);
-        let extension = self.extender.extend(&mut self.trees[i], q_rand, &self.config, space);
+        let (q_rand, bridge) = self.sample(i, space, rng);
+        let test = !(bridge && self.config.bridge_skips_transition);
+        let extension = self
+            .extender
+            .extend_with(&mut self.trees[i], q_rand, &self.config, space, test);
         let new_links = match extension {
             Extension::Added(v) => self.connect(i, v, space),
             Extension::Rejected(_) => 0,
@@ -271,8 +274,8 @@ impl MultiTree {
 
     /// `q_rand` for tree `i`: another root with probability `landmark_bias`, a bridge-test sample with
     /// probability `bridge_bias` (uniform when the test finds none), else uniform. With `bridge_bias = 0` the
-    /// random stream is the one of uniform and landmark sampling alone.
-    fn sample(&self, i: usize, space: &impl CostSpace, rng: &mut ChaCha8Rng) -> Point {
+    /// random stream is the one of uniform and landmark sampling alone. The flag is true for a bridge sample.
+    fn sample(&self, i: usize, space: &impl CostSpace, rng: &mut ChaCha8Rng) -> (Point, bool) {
         let m = self.trees.len();
         let landmark = if m > 1 { self.config.landmark_bias } else { 0.0 };
         let bridge = self.config.bridge_bias;
@@ -281,16 +284,16 @@ impl MultiTree {
             if u < landmark {
                 let k = rng.random_range(0..m - 1);
                 let j = if k >= i { k + 1 } else { k };
-                return self.trees[j].tree.point(VertexId::ROOT);
+                return (self.trees[j].tree.point(VertexId::ROOT), false);
             }
             if u < landmark + bridge {
                 let (sigma, tries) = (self.config.bridge_sigma, self.config.bridge_tries);
                 if let Some(q) = sample_bridge(space, rng, sigma, tries) {
-                    return q;
+                    return (q, true);
                 }
             }
         }
-        sample_uniform(space, rng)
+        (sample_uniform(space, rng), false)
     }
 
     /// Links vertex `v` of tree `i` to every other tree where a promising valid connection exists; returns
