@@ -11,7 +11,9 @@
 //!   `time_to_all_pairs_s`;
 //! - `plan --time T` on `fixtures/walled-in-*.toml`: the wall time to the exit-3 answer (target <= 0.2 s).
 //!
-//! Writes `target/bench/scale.md` and `target/bench/scale.json`.
+//! Writes `target/bench/scale.md`, `target/bench/scale.json` and the plots `scale-time.svg` (wall time against
+//! landmark count on 300 m worlds, median over seeds with min-max whiskers, one bar per kind) and
+//! `scale-cost.svg` (total cost, the same way).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -256,8 +258,60 @@ fn write_report(report: &Report) -> anyhow::Result<()> {
         );
     }
     std::fs::create_dir_all("target/bench")?;
+    let (time_svg, cost_svg) = plots(report);
+    std::fs::write("target/bench/scale-time.svg", time_svg)?;
+    std::fs::write("target/bench/scale-cost.svg", cost_svg)?;
     std::fs::write("target/bench/scale.md", &md)?;
     std::fs::write("target/bench/scale.json", serde_json::to_string_pretty(report)?)?;
     print!("{md}");
     Ok(())
+}
+
+/// Median, min and max of `values` (`None` when empty).
+fn spread(mut values: Vec<f64>) -> crate::bench::plots::Bar {
+    values.sort_by(f64::total_cmp);
+    let (first, last) = (*values.first()?, *values.last()?);
+    let n = values.len();
+    let median = if n % 2 == 1 {
+        values[n / 2]
+    } else {
+        0.5 * (values[n / 2 - 1] + values[n / 2])
+    };
+    Some((median, first, last))
+}
+
+/// The wall-time and cost plots of the 300 m rows against landmark count.
+fn plots(report: &Report) -> (String, String) {
+    let mut counts: Vec<usize> = report
+        .plans
+        .iter()
+        .filter(|r| r.size == 300)
+        .map(|r| r.landmarks)
+        .collect();
+    counts.sort_unstable();
+    counts.dedup();
+    let groups: Vec<String> = counts.iter().map(|n| format!("{n} landmarks")).collect();
+    let series = |value: fn(&PlanRow) -> Option<f64>| -> Vec<(String, Vec<crate::bench::plots::Bar>)> {
+        ["cluttered", "structured"]
+            .iter()
+            .map(|&kind| {
+                let bars = counts
+                    .iter()
+                    .map(|&n| {
+                        let rows = report
+                            .plans
+                            .iter()
+                            .filter(|r| r.size == 300 && r.kind == kind && r.landmarks == n);
+                        spread(rows.filter_map(value).collect())
+                    })
+                    .collect();
+                (kind.to_string(), bars)
+            })
+            .collect()
+    };
+    let title = format!("plan --time {} on 300 m worlds: wall time", report.time_s);
+    let time = crate::bench::plots::grouped_bars(&title, "wall time, s", &groups, &series(|r| Some(r.wall_s)), false);
+    let title = format!("plan --time {} on 300 m worlds: total cost", report.time_s);
+    let cost = crate::bench::plots::grouped_bars(&title, "total plan cost", &groups, &series(|r| r.total_cost), false);
+    (time, cost)
 }

@@ -5,9 +5,9 @@
 //! # Budget and deadline
 //! [`PlanBudget::WallClock`] (`--time SECS`) is a deadline counted from the start of the command
 //! ([`Deadline`]): the proof of sealed landmarks ([`tpp_geom::seal`]) may use the first
-//! [`SEAL_SHARE`] of it, the trees grow until [`GROW_SHARE`] of it, and post-processing of the pairs the
-//! task plan uses, alternating with the task planner, runs until [`POST_SHARE`]; the rest is the slack of
-//! expansion and output. Nothing grows past the deadline. [`PlanBudget::Iterations`] is the same work
+//! [`SEAL_SHARE`] of it, the trees grow until [`GROW_SHARE`] of it (on until [`LATE_GROW_SHARE`] while the
+//! required landmarks are not connected), and post-processing of the pairs the task plan uses, alternating
+//! with the task planner, runs until [`POST_SHARE`]; the rest is the slack of expansion and output. Nothing grows past the deadline. [`PlanBudget::Iterations`] is the same work
 //! without a clock: exactly that many iterations, then post-processing to the end, so a run is
 //! reproducible byte for byte.
 //!
@@ -63,6 +63,13 @@ pub const SEAL_SHARE: Real = 0.1;
 
 /// Share of a wall-clock budget after which the trees stop growing.
 pub const GROW_SHARE: Real = 0.55;
+
+/// Share of a wall-clock budget up to which the trees keep growing past [`GROW_SHARE`] while the required
+/// landmarks are not yet connected (post-processing then has less time, but there is something to plan).
+pub const LATE_GROW_SHARE: Real = 0.7;
+
+/// Milliseconds between two looks at the connectivity while growing past [`GROW_SHARE`].
+pub const LATE_CHECK_MS: u64 = 10;
 
 /// Share of a wall-clock budget after which post-processing and task re-planning stop.
 pub const POST_SHARE: Real = 0.75;
@@ -242,6 +249,18 @@ impl PathLayer {
         }
     }
 
+    /// Grows until the required landmarks are connected or `until`, looking every [`LATE_CHECK_MS`];
+    /// returns the iterations run.
+    pub fn grow_until_connected(&mut self, until: Instant) -> u64 {
+        let before = self.planner.iterations();
+        while !self.required_connected() && Instant::now() < until {
+            let fast = self.space.fast();
+            let end = until.min(Instant::now() + Duration::from_millis(LATE_CHECK_MS));
+            self.planner.run_until(end, &fast, &mut self.rng);
+        }
+        self.planner.iterations() - before
+    }
+
     /// The required landmarks (start, goal, task landmarks) proven unreachable from the start
     /// ([`tpp_geom::sealed_targets`] in the known map), searching until `until` at most.
     pub fn sealed_required(&self, start: usize, until: Option<Instant>) -> Vec<usize> {
@@ -386,7 +405,13 @@ pub fn plan_from(
         let soon = Instant::now() + Duration::from_secs_f64(SEALED_GROWTH_S);
         grow_until = grow_until.map(|g| g.min(soon));
     }
-    let growth = layer.grow_for_plan(config.budget, grow_until);
+    let mut growth = layer.grow_for_plan(config.budget, grow_until);
+    // The budget adapts: while the required landmarks are not connected, growth takes time from
+    // post-processing (which would have nothing to work on) up to LATE_GROW_SHARE.
+    if let (true, false, Some(late)) = (sealed.is_empty(), growth.connected, deadline.at(LATE_GROW_SHARE)) {
+        growth.iterations += layer.grow_until_connected(late);
+        growth.connected = layer.required_connected();
+    }
     let book = TaskBook::new(world);
     let at = RobotAt::Landmark(world.mission.start);
     let (pairs, problem, solved) = plan_tasks(world, &mut layer, &book, &at, solver, deadline.at(POST_SHARE))?;
