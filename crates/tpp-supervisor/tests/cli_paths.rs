@@ -8,7 +8,9 @@ use std::process::{Command, Output};
 use serde_json::Value;
 use tpp_geom::{point, ObstacleSet, Point, Space};
 
-/// A wall with a gap at the top, a disc, and four landmarks; `island` sits in a closed box (no path).
+/// A wall with a gap at the top, a disc, and four landmarks; `island` sits in a box whose slot (0.6 m) is
+/// narrower than the robot (0.8 m): no path. (With a 1 m slot there is one, 0.1 m of clearance wide, and
+/// the bridge-test samples find it.)
 const WORLD: &str = r#"
 name = "gap"
 [bounds]
@@ -28,7 +30,7 @@ center = [6.0, 10.0]
 radius = 2.0
 [[obstacles]]
 shape = "polygon"
-points = [[22.0, 2.0], [29.0, 2.0], [29.0, 9.0], [22.0, 9.0], [22.0, 6.0], [23.0, 6.0], [23.0, 8.0], [28.0, 8.0], [28.0, 3.0], [23.0, 3.0], [23.0, 5.0], [22.0, 5.0]]
+points = [[22.0, 2.0], [29.0, 2.0], [29.0, 9.0], [22.0, 9.0], [22.0, 5.6], [23.0, 5.6], [23.0, 8.0], [28.0, 8.0], [28.0, 3.0], [23.0, 3.0], [23.0, 5.0], [22.0, 5.0]]
 [[landmarks]]
 name = "base"
 at = [2.0, 2.0]

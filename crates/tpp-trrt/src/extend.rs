@@ -353,7 +353,13 @@ mod tests {
         // Where free space is narrow between two blocked regions: the doorway, the corners of the map and
         // the wall's two junctions with the bounds.
         let door = point(10.0, 10.0);
-        let narrow = [door, point(0.0, 0.0), point(20.0, 0.0), point(0.0, 20.0), point(20.0, 20.0)];
+        let narrow = [
+            door,
+            point(0.0, 0.0),
+            point(20.0, 0.0),
+            point(0.0, 20.0),
+            point(20.0, 20.0),
+        ];
         let junctions = [point(10.0, 0.0), point(10.0, 20.0)];
         let (mut drawn, mut in_door, mut near_narrow) = (0, 0, 0);
         for _ in 0..2000 {
@@ -367,7 +373,10 @@ mod tests {
         // The 2 m disc around the doorway is 3% of the map, the 2.5 m discs around every narrow place 12%.
         assert!(drawn > 50, "{drawn}");
         assert!(in_door * 5 > drawn, "{in_door} of {drawn} in the doorway");
-        assert!(near_narrow * 10 > drawn * 9, "{near_narrow} of {drawn} near narrow places");
+        assert!(
+            near_narrow * 10 > drawn * 9,
+            "{near_narrow} of {drawn} near narrow places"
+        );
         // No obstacle, no bridge.
         let open = Space::new(
             Bounds::new(point(0.0, 0.0), point(20.0, 20.0)),
