@@ -1,32 +1,40 @@
 //! `cargo xtask realtime`: the real-time figures of DA-TPP's execution (issue 11): on the fixtures with
-//! unknown obstacles and generated worlds of both kinds with unknown obstacles, a few seeds each, one run
-//! at a time (no parallel trials while latency is measured), the simulator under a wall-clock budget (so
-//! every planning step costs its measured time). Reports per world the local-correction `latency_s`
-//! median / p95 / max, the global re-plan p95, `stopped_s` against the mission's duration, collisions and
-//! completion, as markdown and JSON in `target/bench/realtime/`.
+//! unknown obstacles and generated worlds of both kinds with unknown obstacles (one world per seed), a few
+//! seeds each, one run at a time (no parallel trials while latency is measured), the simulator under a
+//! wall-clock budget (so every planning step costs its measured time). Reports per world the local-correction
+//! and global re-plan `latency_s` median / p95 / max against the targets, `stopped_s` against the mission's
+//! duration, collisions and completion, as markdown, JSON and a latency plot (SVG) in `target/bench/realtime/`.
+//!
+//! `cargo xtask bench` runs it as a section ([`section`]): in full, or, under `--quick`, the fixtures with one
+//! seed.
 
-use std::fmt::Write as _;
-use std::path::PathBuf;
-use std::time::Duration;
+mod table;
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
 
 use anyhow::Context as _;
 use clap::Args;
-use serde::Serialize;
 use tpp_geom::generate::{generate, GeneratorConfig, Layout, WorldKind};
 use tpp_geom::World;
 use tpp_supervisor::base::{BaseConfig, PlanBudget};
-use tpp_supervisor::sim::trace::{EventKind, Trace};
+use tpp_supervisor::sim::trace::Trace;
 use tpp_supervisor::sim::{simulate, SimConfig};
 use tpp_supervisor::solver::{TaskPlannerKind, TaskSolver};
+
+pub use table::Row;
+
+/// The fixtures with unknown obstacles that every run covers.
+const FIXTURES: [&str; 3] = ["small-obstacle.toml", "blocked-corridor.toml", "warehouse.toml"];
 
 /// Arguments of `cargo xtask realtime`.
 #[derive(Debug, Args)]
 pub struct RealtimeArgs {
-    /// Seeds per world.
+    /// Seeds per world (generated worlds: one world per seed).
     #[arg(long, default_value_t = 3)]
     seeds: u64,
-    /// Sides of the generated worlds, metres.
-    #[arg(long, value_delimiter = ',', default_value = "100")]
+    /// Sides of the generated worlds, metres (`--sizes` with no value: the fixtures only).
+    #[arg(long, value_delimiter = ',', num_args = 0.., default_value = "100,300")]
     sizes: Vec<f64>,
     /// Wall-clock budget of the initial plan, seconds.
     #[arg(long, default_value_t = 1.0)]
@@ -36,150 +44,172 @@ pub struct RealtimeArgs {
     out: PathBuf,
 }
 
-/// One row: a world over its seeds.
-#[derive(Debug, Serialize)]
-struct Row {
-    world: String,
-    runs: usize,
-    local_corrections: usize,
-    local_median_s: Option<f64>,
-    local_p95_s: Option<f64>,
-    local_max_s: Option<f64>,
-    global_replans: usize,
-    global_p95_s: Option<f64>,
-    stopped_fraction: f64,
-    collisions: u64,
-    completed: usize,
+/// What to run: seeds, generated sizes, the initial plan's budget.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plan {
+    /// Seeds per world.
+    pub seeds: u64,
+    /// Sides of the generated worlds, metres.
+    pub sizes: Vec<f64>,
+    /// Wall-clock budget of the initial plan, seconds.
+    pub time: f64,
 }
 
-/// The `q` quantile (nearest rank) of sorted values.
-fn quantile(sorted: &[f64], q: f64) -> Option<f64> {
-    if sorted.is_empty() {
-        return None;
+impl Plan {
+    /// The plan of `cargo xtask bench`'s section: the full one, or the fixtures with one seed (`quick`).
+    pub fn for_bench(quick: bool) -> Self {
+        if quick {
+            Self {
+                seeds: 1,
+                sizes: Vec::new(),
+                time: 1.0,
+            }
+        } else {
+            Self {
+                seeds: 3,
+                sizes: vec![100.0, 300.0],
+                time: 1.0,
+            }
+        }
     }
-    let rank = ((q * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len());
-    Some(sorted[rank - 1])
 }
 
-fn latencies(traces: &[Trace], kind: EventKind) -> Vec<f64> {
-    let mut v: Vec<f64> = traces
-        .iter()
-        .flat_map(|t| t.events_of(kind).filter_map(|e| e.latency_s))
-        .collect();
-    v.sort_by(f64::total_cmp);
-    v
+/// One row's worlds: a fixture run under every seed, or a generated kind and size, one world per seed.
+struct Case {
+    name: String,
+    size: f64,
+    runs: Vec<(u64, World)>,
 }
 
-fn row(name: &str, traces: &[Trace]) -> Row {
-    let local = latencies(traces, EventKind::LocalCorrection);
-    let global = latencies(traces, EventKind::GlobalReplan);
-    let stopped: f64 = traces.iter().map(|t| t.stopped_s).sum();
-    let duration: f64 = traces.iter().map(|t| t.mission_duration).sum();
-    Row {
-        world: name.to_string(),
-        runs: traces.len(),
-        local_corrections: local.len(),
-        local_median_s: quantile(&local, 0.5),
-        local_p95_s: quantile(&local, 0.95),
-        local_max_s: local.last().copied(),
-        global_replans: global.len(),
-        global_p95_s: quantile(&global, 0.95),
-        stopped_fraction: if duration > 0.0 { stopped / duration } else { 0.0 },
-        collisions: traces.iter().map(|t| t.collisions).sum(),
-        completed: traces.iter().filter(|t| t.completed).count(),
-    }
+fn side(world: &World) -> f64 {
+    let b = world.bounds;
+    (b.max.x - b.min.x).max(b.max.y - b.min.y)
 }
 
 /// The worlds: the fixtures with unknown obstacles, then generated ones with a fifth of them unknown.
-fn worlds(args: &RealtimeArgs) -> anyhow::Result<Vec<World>> {
+fn cases(plan: &Plan) -> anyhow::Result<Vec<Case>> {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../fixtures");
     let mut out = Vec::new();
-    for f in ["small-obstacle.toml", "blocked-corridor.toml", "warehouse.toml"] {
+    for f in FIXTURES {
         let path = root.join(f);
-        out.push(tpp_geom::load_world(&path).with_context(|| path.display().to_string())?);
+        let world = tpp_geom::load_world(&path).with_context(|| path.display().to_string())?;
+        out.push(Case {
+            name: world.name.clone(),
+            size: side(&world),
+            runs: (1..=plan.seeds).map(|s| (s, world.clone())).collect(),
+        });
     }
-    for &size in &args.sizes {
+    for &size in &plan.sizes {
         for kind in [WorldKind::Cluttered, WorldKind::Structured(Layout::Rooms)] {
-            let mut config = GeneratorConfig::for_size(kind, size);
-            config.unknown_fraction = 0.2;
-            out.push(generate(&config).map_err(|e| anyhow::anyhow!("generating a {size} m world: {e}"))?);
+            let mut runs = Vec::new();
+            for seed in 1..=plan.seeds {
+                let mut config = GeneratorConfig::for_size(kind, size);
+                config.unknown_fraction = 0.2;
+                config.seed = seed;
+                let world = generate(&config).map_err(|e| anyhow::anyhow!("generating a {size} m world: {e}"))?;
+                runs.push((seed, world));
+            }
+            out.push(Case {
+                name: format!("{}-{size}", kind.name()),
+                size,
+                runs,
+            });
         }
     }
     Ok(out)
 }
 
-fn ms(v: Option<f64>) -> String {
-    v.map_or_else(|| "-".to_string(), |s| format!("{:.1}", s * 1e3))
+/// One simulation with the initial plan under `time` seconds of wall clock; the trace and its wall time.
+fn simulate_once(world: &World, seed: u64, time: f64) -> anyhow::Result<(Trace, f64)> {
+    let base = BaseConfig {
+        budget: PlanBudget::WallClock(Duration::from_secs_f64(time)),
+        seed,
+    };
+    let solver = TaskSolver::new(TaskPlannerKind::Native, seed);
+    let started = Instant::now();
+    let out = simulate(world, &SimConfig::new(base), &solver)
+        .map_err(|e| anyhow::anyhow!("{} seed {seed}: {e}", world.name))?;
+    let wall = started.elapsed().as_secs_f64();
+    eprintln!(
+        "{} seed {seed}: completed {}, {} collisions, {wall:.1} s",
+        world.name, out.trace.completed, out.trace.collisions
+    );
+    Ok((out.trace, wall))
 }
 
-fn markdown(rows: &[Row], args: &RealtimeArgs) -> String {
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "# Real-time execution\n\n{} seeds per world, initial plan {} s wall clock, runs one at a time.\n",
-        args.seeds, args.time
-    );
-    let _ = writeln!(
-        s,
-        "| world | runs | local n | local median ms | local p95 ms | local max ms | global n | global p95 ms | stopped / duration | collisions | completed |"
-    );
-    let _ = writeln!(s, "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
-    for r in rows {
-        let _ = writeln!(
-            s,
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {:.2}% | {} | {}/{} |",
-            r.world,
-            r.runs,
-            r.local_corrections,
-            ms(r.local_median_s),
-            ms(r.local_p95_s),
-            ms(r.local_max_s),
-            r.global_replans,
-            ms(r.global_p95_s),
-            100.0 * r.stopped_fraction,
-            r.collisions,
-            r.completed,
-            r.runs
-        );
+/// Runs `plan` one simulation at a time; the rows and the total wall time.
+pub fn measure(plan: &Plan) -> anyhow::Result<(Vec<Row>, f64)> {
+    let started = Instant::now();
+    let mut rows = Vec::new();
+    for case in cases(plan)? {
+        let mut traces = Vec::new();
+        let mut walls = Vec::new();
+        for (seed, world) in &case.runs {
+            let (trace, wall) = simulate_once(world, *seed, plan.time)?;
+            traces.push(trace);
+            walls.push(wall);
+        }
+        rows.push(table::row(&case.name, case.size, &traces, &walls));
     }
-    s
+    Ok((rows, started.elapsed().as_secs_f64()))
+}
+
+/// The report's opening paragraph.
+fn header(plan: &Plan, total_s: f64, revision: &str) -> String {
+    format!(
+        "{} seeds per world (generated worlds: {:?} m, cluttered and structured rooms, a fifth of the obstacles \
+         unknown, one world per seed), initial plan {} s wall clock, simulations one at a time, {:.0} s in all; \
+         git {revision}; host: {}, {} cores, load average {}. Latencies are wall-clock `latency_s`; targets \
+         (issue 11): local correction median / p95 / max <= 20 / 50 / 100 ms, global re-plan p95 <= 1 s up to \
+         100 m and <= 3 s beyond, stopped <= 2% of the mission, 0 collisions.",
+        plan.seeds,
+        plan.sizes,
+        plan.time,
+        total_s,
+        crate::host::cpu_model(),
+        crate::host::cores(),
+        load_average()
+    )
+}
+
+/// The first three fields of `/proc/loadavg`, or `unknown`.
+fn load_average() -> String {
+    std::fs::read_to_string("/proc/loadavg")
+        .ok()
+        .map(|s| s.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
+        .unwrap_or_else(|| "unknown".to_string())
+}
+
+/// Writes `realtime.md`, `realtime.json` and `realtime-latency.svg` into `dir`; returns the markdown.
+fn write_report(dir: &Path, rows: &[Row], header: &str) -> anyhow::Result<String> {
+    std::fs::create_dir_all(dir)?;
+    let md = table::markdown(rows, header);
+    std::fs::write(dir.join("realtime.md"), &md)?;
+    std::fs::write(dir.join("realtime.json"), serde_json::to_string_pretty(rows)?)?;
+    std::fs::write(dir.join("realtime-latency.svg"), table::plot(rows))?;
+    Ok(md)
+}
+
+/// The section of `cargo xtask bench`: runs [`Plan::for_bench`] and writes its report into `dir`; returns
+/// the markdown.
+pub fn section(quick: bool, dir: &Path, revision: &str) -> anyhow::Result<String> {
+    let plan = Plan::for_bench(quick);
+    let (rows, total) = measure(&plan)?;
+    write_report(dir, &rows, &header(&plan, total, revision))
 }
 
 /// Runs `cargo xtask realtime`.
 pub fn run(args: &RealtimeArgs) -> anyhow::Result<()> {
-    let mut rows = Vec::new();
-    for world in worlds(args)? {
-        let mut traces = Vec::new();
-        for seed in 1..=args.seeds {
-            let base = BaseConfig {
-                budget: PlanBudget::WallClock(Duration::from_secs_f64(args.time)),
-                seed,
-            };
-            let solver = TaskSolver::new(TaskPlannerKind::Native, seed);
-            let out = simulate(&world, &SimConfig::new(base), &solver)
-                .map_err(|e| anyhow::anyhow!("{} seed {seed}: {e}", world.name))?;
-            eprintln!("{} seed {seed}: completed {}", world.name, out.trace.completed);
-            traces.push(out.trace);
-        }
-        rows.push(row(&world.name, &traces));
+    if !(args.time.is_finite() && args.time > 0.0) || args.seeds == 0 {
+        anyhow::bail!("--time must be a positive number of seconds and --seeds at least 1");
     }
-    std::fs::create_dir_all(&args.out)?;
-    let md = markdown(&rows, args);
-    std::fs::write(args.out.join("realtime.md"), &md)?;
-    std::fs::write(args.out.join("realtime.json"), serde_json::to_string_pretty(&rows)?)?;
+    let plan = Plan {
+        seeds: args.seeds,
+        sizes: args.sizes.clone(),
+        time: args.time,
+    };
+    let (rows, total) = measure(&plan)?;
+    let md = write_report(&args.out, &rows, &header(&plan, total, &crate::host::git_revision()))?;
     print!("{md}");
     Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn nearest_rank_quantiles() {
-        let v = [1.0, 2.0, 3.0, 4.0];
-        assert_eq!(quantile(&v, 0.5), Some(2.0));
-        assert_eq!(quantile(&v, 0.95), Some(4.0));
-        assert_eq!(quantile(&[], 0.5), None);
-    }
 }

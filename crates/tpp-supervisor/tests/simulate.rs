@@ -250,6 +250,59 @@ fn anytime_replans_only_on_guaranteed_improvements_and_commits_to_the_current_mo
     assert!(replans > 0, "a 1000-iteration initial plan leaves room for improvement");
 }
 
+/// The targets of the moves done in `events`, in order, up to the first task re-plan.
+fn moves_until_replan(events: &[tpp_supervisor::sim::trace::Event]) -> Vec<String> {
+    events
+        .iter()
+        .take_while(|e| e.kind != EventKind::TaskReplan)
+        .filter(|e| e.kind == EventKind::ActionDone && e.action.as_deref() == Some("move"))
+        .filter_map(|e| e.to.clone())
+        .collect()
+}
+
+#[test]
+fn an_anytime_task_order_is_followed_from_the_next_landmark_on() {
+    let world = load(&fixture("cluttered-50.toml"));
+    let mut adopted = 0;
+    for seed in 1..=3 {
+        let trace = run_with(&world, seed, 1_000, 400, 2.0);
+        for (i, e) in trace.events.iter().enumerate() {
+            if e.kind != EventKind::TaskReplan || e.reason != Some("anytime") {
+                continue;
+            }
+            let order = e.order.as_ref().unwrap();
+            // The move in progress ends first (at the order's start); a re-plan before that supersedes this one.
+            let rest = &trace.events[i + 1..];
+            let Some(end) = rest
+                .iter()
+                .position(|d| d.kind == EventKind::ActionDone && d.action.as_deref() == Some("move"))
+            else {
+                continue;
+            };
+            if rest[..end].iter().any(|d| d.kind == EventKind::TaskReplan) {
+                continue;
+            }
+            assert_eq!(rest[end].to.as_ref(), Some(&order[0]), "seed {seed}");
+            let done = moves_until_replan(&rest[end + 1..]);
+            let replanned_later = rest[end + 1..].iter().any(|d| d.kind == EventKind::TaskReplan);
+            assert!(
+                done.len() <= order.len() - 1,
+                "seed {seed}: more moves than the order has"
+            );
+            assert_eq!(
+                done[..],
+                order[1..1 + done.len()],
+                "seed {seed}: the moves follow the new order"
+            );
+            if !replanned_later {
+                assert_eq!(done[..], order[1..], "seed {seed}: the whole new order is driven");
+            }
+            adopted += 1;
+        }
+    }
+    assert!(adopted > 0, "some anytime order was adopted at a landmark");
+}
+
 #[test]
 fn cli_writes_the_trace_and_the_run_svg() {
     let dir = tempfile::tempdir().unwrap();

@@ -1,5 +1,6 @@
 //! `cargo xtask bench`: the paper's evaluation (section V-A) with the isolated-TP and UP2TA baselines, plus the
-//! anytime (Fig. 4) and dynamic (Fig. 5) figures.
+//! anytime (Fig. 4) and dynamic (Fig. 5) figures, and the real-time section of `cargo xtask realtime`
+//! (`realtime.md`, `realtime-latency.svg`; under `--quick` the fixtures with one seed).
 //!
 //! Worlds come from the `tpp-geom` generators (sizes x kinds x seeds). Every planner's plan is scored by the same
 //! exact eq. (1) code ([`score::score_mission`]); an invalid plan is a failure in the tables, never a score.
@@ -272,7 +273,10 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         crate::host::cpu_model(),
         crate::host::cores()
     );
-    write("REPORT.md", &report::to_markdown(&trials, &planners, &header))?;
+    // Step 5: the real-time section (issue 11), one simulation at a time after the parallel suite.
+    let realtime = crate::realtime::section(args.quick, &dir, &revision)?;
+    let report = format!("{}\n{realtime}", report::to_markdown(&trials, &planners, &header));
+    write("REPORT.md", &report)?;
     println!("{}", dir.display());
     Ok(())
 }
