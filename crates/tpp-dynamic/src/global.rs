@@ -7,9 +7,10 @@
 //!    independent, so they are repaired side by side on rayon's pool (the result does not depend on the
 //!    number of threads);
 //! 2. the planner re-costs its links ([`MultiTree::space_changed`]), links with a blocked segment or an
-//!    invalid end are dropped, and for every pair whose cost rose (or, after a removal, every pair) the link
-//!    search is re-run over the vertices of the smaller tree ([`MultiTree::relink_pair`]), which finds the new
-//!    connecting vertices; pair costs are then recomputed;
+//!    invalid end are dropped, and for every pair whose cost rose (or, after a removal, every pair still
+//!    unconnected: a removal only lowers costs, the kept links are re-costed, and cheaper new links come with
+//!    the trees' growth) the link search is re-run over the vertices of the smaller tree
+//!    ([`MultiTree::relink_pair`]), which finds the new connecting vertices; pair costs are then recomputed;
 //! 3. a temporary landmark `l_temp` at the robot's position gets, from every landmark tree, the cheapest
 //!    connection `g_i(u) + c(u, q_rob)` over free segments to vertices `u` within `R` (R doubling up to the
 //!    map's diagonal, [`crate::connect_point`]) with its path; `+inf` where none exists, which the task layer
@@ -164,7 +165,9 @@ impl GlobalReplanner {
                 (_, None) => true,
                 (None, Some(_)) => false,
             };
-            if removal || rose {
+            // A removal only lowers costs: the kept links are re-costed already, cheaper new ones come with
+            // the trees' growth; only a pair still unconnected is searched again at once.
+            if rose || (removal && new.cost.is_none()) {
                 links_added += multi.relink_pair(new.pair.0, new.pair.1, space);
             }
         }

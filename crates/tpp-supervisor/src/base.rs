@@ -301,6 +301,35 @@ impl PathLayer {
         idx.len()
     }
 
+    /// The path of every pair of world landmarks as it stands after a change of the space (global
+    /// re-planning): a pair whose kept path is gone (blocked) is post-processed again, side by side
+    /// ([`MultiTree::best_paths_of`]); every other keeps its post-processed path, still valid and scored
+    /// exactly in [`PathLayer::space`] (a cheaper one the trees found since is the anytime loop's to take).
+    pub fn kept_pair_paths(&mut self) -> PairPaths {
+        let n = self.landmarks;
+        let mut gone = Vec::new();
+        for a in (0..n).map(LandmarkId::from_index) {
+            for b in (a.index() + 1..n).map(LandmarkId::from_index) {
+                if !self.planner.path_is_current(a, b) && self.planner.processed_path(a, b).is_none() {
+                    gone.push((a, b));
+                }
+            }
+        }
+        if !gone.is_empty() {
+            self.planner.best_paths_of(&gone, &self.space, None);
+        }
+        let mut pairs = PairPaths::new(n);
+        for a in 0..n {
+            for b in a + 1..n {
+                let path = self
+                    .planner
+                    .processed_path(LandmarkId::from_index(a), LandmarkId::from_index(b));
+                pairs.set(a, b, path);
+            }
+        }
+        pairs
+    }
+
     /// The best path of every pair of world landmarks, post-processed and scored exactly in [`PathLayer::space`].
     pub fn pair_paths(&mut self) -> PairPaths {
         let n = self.landmarks;

@@ -28,9 +28,10 @@
 //! landmark tree. A new task plan is made from there with the tasks already done; when it arrives the robot
 //! drives to the hold and on along the new plan, even part-way through a move.
 
+use std::collections::BTreeMap;
 use std::time::Instant;
 
-use std::collections::BTreeMap;
+use rayon::prelude::*;
 
 use tpp_dynamic::{add_obstacle, remove_obstacle, GlobalReplanner, LocalCorrector, ObstacleChange, RrtxConfig};
 use tpp_geom::{LandmarkId, ObstacleId, Point, Real, Space};
@@ -296,7 +297,7 @@ impl Sim<'_> {
         let started = Instant::now();
         let made_permanent = self.temporary_obstacles();
         let (temporary, mut work) = self.make_permanent(&made_permanent, q);
-        self.pairs = self.layer.pair_paths();
+        self.pairs = self.layer.kept_pair_paths();
         let at = self.robot_at(q, temporary, correction);
         let solve_start = Instant::now();
         let plan = self.plan_from(&at);
@@ -357,6 +358,24 @@ impl Sim<'_> {
         }
     }
 
+    /// Builds the repair state of every landmark tree, or brings it up to date with the trees' growth:
+    /// background work beside the robot (at the start of execution and at every look of the anytime loop,
+    /// not charged), so that a global re-plan is only the repair. Building renumbers the trees' vertices
+    /// ([`GlobalReplanner::new`]); nothing of the simulator keeps vertex ids across it.
+    pub(crate) fn prepare_global(&mut self) {
+        let fast = self.layer.space.fast();
+        match self.global.as_mut() {
+            Some(g) => {
+                if g.sync(&mut self.layer.planner, &fast).is_err() {
+                    self.global = None;
+                }
+            }
+            None => {
+                self.global = GlobalReplanner::new(&mut self.layer.planner, tpp_dynamic::defaults::EPSILON, &fast).ok();
+            }
+        }
+    }
+
     /// Adds the sensed rectangles `obstacles` (numbers) to the trees' map and removes those made permanent
     /// earlier that left the robot's map since (one add/remove event), repairs every tree and re-links the
     /// pairs (building the repair states at the first call), and returns the path from `q` to every world
@@ -365,8 +384,7 @@ impl Sim<'_> {
     fn make_permanent(&mut self, obstacles: &[usize], q: Point) -> (Vec<Option<PlannedPath>>, u64) {
         let n = self.world.landmarks.len();
         if self.global.is_none() {
-            let fast = self.layer.space.fast();
-            self.global = GlobalReplanner::new(&mut self.layer.planner, tpp_dynamic::defaults::EPSILON, &fast).ok();
+            self.prepare_global();
         }
         let mut changes = Vec::with_capacity(obstacles.len());
         for s in self.sensed.iter_mut().filter(|s| !s.alive) {
@@ -392,22 +410,29 @@ impl Sim<'_> {
         let Some(replan) = replan else {
             return (vec![None; n], layer.planner.landmark_count() as u64);
         };
-        let mut work: u64 = replan.repairs.iter().map(|r| r.work_units()).sum();
+        let repair_work: u64 = replan.repairs.iter().map(|r| r.work_units()).sum();
         let config = layer.planner.config().path;
         let resolution = self.world.cost.resolution;
-        let paths = (0..n)
+        // Each path from the robot is post-processed on its own, side by side.
+        let done: Vec<(u64, Option<PlannedPath>)> = (0..n)
+            .into_par_iter()
             .map(|i| {
-                let rp = replan.temporary.paths.get(i)?;
+                let Some(rp) = replan.temporary.paths.get(i) else {
+                    return (0, None);
+                };
                 if rp.points.len() < 2 || !rp.cost.is_finite() {
-                    return None;
+                    return (0, None);
                 }
                 let mut points = rp.points.clone();
                 points.reverse();
                 let k = points.len() as u64;
-                work += k * k + 2 * scoring_work(&points, resolution);
-                PlannedPath::score(optimize_path(&points, &layer.space, &config), &layer.space)
+                let work = k * k + 2 * scoring_work(&points, resolution);
+                let path = PlannedPath::score(optimize_path(&points, &layer.space, &config), &layer.space);
+                (work, path)
             })
             .collect();
+        let work = repair_work + done.iter().map(|d| d.0).sum::<u64>();
+        let paths = done.into_iter().map(|d| d.1).collect();
         (paths, work)
     }
 }

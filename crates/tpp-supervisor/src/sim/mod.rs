@@ -351,6 +351,7 @@ impl Sim<'_> {
             return;
         }
         self.next_anytime = self.now() + self.config.anytime_period_s;
+        self.prepare_global();
         self.anytime_look();
     }
 

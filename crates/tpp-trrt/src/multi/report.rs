@@ -194,8 +194,9 @@ impl MultiTree {
     /// Tells the planner that the space changed (obstacles added or removed) and its trees were repaired:
     /// links to invalidated vertices are dropped, every other link's cost is recomputed in `space` (`+inf`
     /// where now blocked), every pair's cost is recomputed
-    /// (and may rise), kept paths are re-scored in `exact` (dropped where no longer valid), and connectivity is
-    /// rebuilt. The improvement stream continues from the new costs.
+    /// (and may rise), kept paths are re-scored in `exact` (dropped where no longer valid; a valid one is not
+    /// post-processed again until its pair's search cost drops), and connectivity is rebuilt. The improvement
+    /// stream continues from the new costs.
     pub fn space_changed(&mut self, space: &impl CostSpace, exact: &Space) {
         let (keep, cap) = (self.config.link_keep_factor, self.config.links_per_pair);
         for pair in &mut self.pairs {
@@ -209,8 +210,11 @@ impl MultiTree {
             pair.recompute(|v| lo.cost(v), |v| hi.cost(v), keep, cap, false);
             pair.epochs = (lo.cost_epoch(), hi.cost_epoch());
             pair.reported = pair.reported.max(pair.best);
-            pair.path_search_cost = Real::INFINITY;
             pair.path = pair.path.take().and_then(|old| PlannedPath::score(old.points, exact));
+            // A kept path still valid stays current (post-processed again only when the search cost drops).
+            if pair.path.is_none() {
+                pair.path_search_cost = Real::INFINITY;
+            }
         }
         let joined: Vec<(usize, usize)> = self
             .pairs
