@@ -358,10 +358,12 @@ impl Sim<'_> {
         }
     }
 
-    /// Builds the repair state of every landmark tree, or brings it up to date with the trees' growth:
-    /// background work beside the robot (at the start of execution and at every look of the anytime loop,
-    /// not charged), so that a global re-plan is only the repair. Building renumbers the trees' vertices
-    /// ([`GlobalReplanner::new`]); nothing of the simulator keeps vertex ids across it.
+    /// Builds the repair state of every landmark tree (at the first global re-plan, charged to it), or brings
+    /// it up to date with the trees' growth (at every look of the anytime loop after that: background work
+    /// beside the robot, not charged), so that a later global re-plan is mostly the repair. Building
+    /// renumbers the trees' vertices ([`GlobalReplanner::new`]); nothing of the simulator keeps vertex ids
+    /// across it. (Built eagerly it would cost every run, most of which never re-plan globally, the full
+    /// neighbour graphs of every tree.)
     pub(crate) fn prepare_global(&mut self) {
         let fast = self.layer.space.fast();
         match self.global.as_mut() {

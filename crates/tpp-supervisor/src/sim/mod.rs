@@ -351,7 +351,9 @@ impl Sim<'_> {
             return;
         }
         self.next_anytime = self.now() + self.config.anytime_period_s;
-        self.prepare_global();
+        if self.global.is_some() {
+            self.prepare_global();
+        }
         self.anytime_look();
     }
 

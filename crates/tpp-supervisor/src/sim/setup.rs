@@ -45,8 +45,6 @@ pub(super) fn start<'w>(
     let base = Initial { sequence, meta };
     let monitor = AnytimeMonitor::new(&pairs, &mut layer, world.planner.eta_a);
     let mut sim = fresh(world, config, solver, hooks, (layer, pairs, monitor), &base.sequence);
-    // The global re-planner's repair states are built beside the robot, before the first move needs them.
-    sim.prepare_global();
     let ready = sim.charge.seconds(base.meta.planning_time_s, base.meta.iterations);
     sim.events.push(initial_event(world, &base, ready));
     sim.wait_for_initial_plan(ready);
