@@ -285,10 +285,7 @@ fn an_anytime_task_order_is_followed_from_the_next_landmark_on() {
             assert_eq!(rest[end].to.as_ref(), Some(&order[0]), "seed {seed}");
             let done = moves_until_replan(&rest[end + 1..]);
             let replanned_later = rest[end + 1..].iter().any(|d| d.kind == EventKind::TaskReplan);
-            assert!(
-                done.len() <= order.len() - 1,
-                "seed {seed}: more moves than the order has"
-            );
+            assert!(done.len() < order.len(), "seed {seed}: more moves than the order has");
             assert_eq!(
                 done[..],
                 order[1..1 + done.len()],
