@@ -45,6 +45,20 @@ pub struct ClearanceField {
     epoch: u32,
 }
 
+/// Bilinear interpolation of the node values `[v00, v10, v01, v11]` at cell offsets (`tx`, `ty`), each
+/// clamped to [0, 1].
+#[inline]
+fn bilinear([v00, v10, v01, v11]: [Real; 4], tx: Real, ty: Real) -> Real {
+    let (tx, ty) = (tx.clamp(0.0, 1.0), ty.clamp(0.0, 1.0));
+    let a = v00 + (v10 - v00) * tx;
+    let b = v01 + (v11 - v01) * tx;
+    a + (b - a) * ty
+}
+
+/// The field is built by one exact query per node, not by flooding from each obstacle, when the
+/// obstacles times this exceed the nodes.
+const QUERY_BUILD_RATIO: usize = 4;
+
 impl ClearanceField {
     /// Builds the field of `space` at grid spacing `spacing` (> 0) metres.
     pub fn build(space: &Space, spacing: Real) -> Self {
@@ -64,14 +78,24 @@ impl ClearanceField {
             stamp: vec![0; nx * ny],
             epoch: 0,
         };
+        // Flooding from each obstacle costs its region of influence; with many small obstacles (a map
+        // converted cell by cell) the early floods cover most of the grid, so one exact nearest-obstacle
+        // query per node is faster. Both give the exact clearance at every node, bit for bit.
+        let by_query = space.obstacle_count().saturating_mul(QUERY_BUILD_RATIO) > nx * ny;
         for j in 0..ny {
             for i in 0..nx {
                 let p = field.node(i, j);
-                field.values.push(bounds.wall_distance(p) - radius);
+                field.values.push(if by_query {
+                    space.clearance(p)
+                } else {
+                    bounds.wall_distance(p) - radius
+                });
             }
         }
-        for (_, shape) in space.obstacles() {
-            field.insert_obstacle(shape, radius);
+        if !by_query {
+            for (_, shape) in space.obstacles() {
+                field.insert_obstacle(shape, radius);
+            }
         }
         field
     }
@@ -121,16 +145,40 @@ impl ClearanceField {
         let fy = (q.y - self.origin.y) * self.inv_spacing;
         let i = (fx as usize).min(self.nx - 2);
         let j = (fy as usize).min(self.ny - 2);
-        let tx = (fx - i as Real).clamp(0.0, 1.0);
-        let ty = (fy - j as Real).clamp(0.0, 1.0);
         let k = j * self.nx + i;
-        let v00 = self.values[k];
-        let v10 = self.values[k + 1];
-        let v01 = self.values[k + self.nx];
-        let v11 = self.values[k + self.nx + 1];
-        let a = v00 + (v10 - v00) * tx;
-        let b = v01 + (v11 - v01) * tx;
-        a + (b - a) * ty
+        let corners = [
+            self.values[k],
+            self.values[k + 1],
+            self.values[k + self.nx],
+            self.values[k + self.nx + 1],
+        ];
+        bilinear(corners, fx - i as Real, fy - j as Real)
+    }
+
+    /// What [`ClearanceField::clearance`] at `q` would give on the field of `space` built at `spacing`,
+    /// bit for bit, computed from the exact clearance at the four nodes around `q` alone, without
+    /// building the field (`validate` checks the landmarks this way: a field of a map with a million
+    /// obstacles takes seconds to build).
+    pub fn clearance_unbuilt(space: &Space, spacing: Real, q: Point) -> Real {
+        let bounds = space.bounds();
+        if !bounds.contains(q) {
+            return -space.robot_radius();
+        }
+        let nx = (bounds.width() / spacing).ceil() as usize + 1;
+        let ny = (bounds.height() / spacing).ceil() as usize + 1;
+        let inv_spacing = 1.0 / spacing;
+        let fx = (q.x - bounds.min.x) * inv_spacing;
+        let fy = (q.y - bounds.min.y) * inv_spacing;
+        let i = (fx as usize).min(nx - 2);
+        let j = (fy as usize).min(ny - 2);
+        let node = |i: usize, j: usize| {
+            space.clearance(point(
+                bounds.min.x + i as Real * spacing,
+                bounds.min.y + j as Real * spacing,
+            ))
+        };
+        let corners = [node(i, j), node(i + 1, j), node(i, j + 1), node(i + 1, j + 1)];
+        bilinear(corners, fx - i as Real, fy - j as Real)
     }
 
     /// The grid nodes inside (or within one cell of) the bounding box of `shape`: flood seeds.
@@ -266,6 +314,56 @@ mod tests {
         assert_nodes_exact(&space);
         assert!(space.remove_obstacle(crate::ids::ObstacleId(0)));
         assert_nodes_exact(&space);
+    }
+
+    #[test]
+    fn unbuilt_clearance_is_the_built_fields() {
+        let space = sample_space();
+        let built = {
+            let mut s = space.clone();
+            s.build_field(0.3);
+            s
+        };
+        let f = built.field().unwrap();
+        for k in 0..500 {
+            let q = point(
+                (k as Real * 0.618_034).fract() * 21.0 - 0.5,
+                (k as Real * 0.414_214).fract() * 13.0 - 0.5,
+            );
+            assert_eq!(
+                ClearanceField::clearance_unbuilt(&space, 0.3, q),
+                f.clearance(q),
+                "at {q}"
+            );
+        }
+    }
+
+    #[test]
+    fn many_small_obstacles_build_by_queries_to_the_same_values() {
+        // A 20 x 12 checkerboard of unit cells at spacing 1: 120 obstacles against 273 nodes, so the
+        // build queries each node; the flood from each obstacle, run on a copy, must agree bit for bit.
+        let mut space = Space::new(
+            Bounds::new(point(0.0, 0.0), point(20.0, 12.0)),
+            0.1,
+            CostParams::default(),
+        );
+        for j in 0..12 {
+            for i in (j % 2..20).step_by(2) {
+                let (x, y) = (i as Real, j as Real);
+                space.add_obstacle(&Shape::Rect {
+                    min: point(x, y),
+                    max: point(x + 1.0, y + 1.0),
+                });
+            }
+        }
+        space.build_field(1.0);
+        assert!(space.obstacle_count() * QUERY_BUILD_RATIO > 21 * 13);
+        assert_nodes_exact(&space);
+        let mut flooded = ClearanceField::build(&Space::new(space.bounds(), 0.1, CostParams::default()), 1.0);
+        for (_, shape) in space.obstacles() {
+            flooded.insert_obstacle(shape, 0.1);
+        }
+        assert_eq!(flooded.values, space.field().unwrap().values);
     }
 
     #[test]

@@ -8,6 +8,8 @@
 //! Every query here is exact. [`Space::fast`] gives a [`CostSpace`] view that samples clearance from the
 //! field instead (search only); validity stays exact in both views.
 
+use std::sync::Arc;
+
 use rstar::{PointDistance, RTree, RTreeObject, AABB};
 
 use crate::cost::{path_cost_with, segment_cost_with, state_cost_from_clearance};
@@ -59,11 +61,28 @@ pub enum ObstacleSet {
     All,
 }
 
-/// An obstacle in the R-tree: its id and its placed shape.
+/// An obstacle in the R-tree: its id, its box and its placed shape, shared with [`Space`]'s list.
+///
+/// The entry is small (48 bytes) on purpose: rstar's bulk load keeps several partly used copies of the
+/// entry list alive while it partitions, so a map converted into a million rectangles would otherwise
+/// need gigabytes there (issue 14); the box is kept inline so that the tree's envelope tests do not
+/// follow the pointer.
 #[derive(Clone, Debug)]
 struct Entry {
     id: ObstacleId,
-    shape: PlacedShape,
+    envelope: AABB<[Real; 2]>,
+    shape: Arc<PlacedShape>,
+}
+
+impl Entry {
+    fn new(id: ObstacleId, shape: Arc<PlacedShape>) -> Self {
+        let b = shape.aabb();
+        Self {
+            id,
+            envelope: AABB::from_corners([b.mins.x, b.mins.y], [b.maxs.x, b.maxs.y]),
+            shape,
+        }
+    }
 }
 
 impl PartialEq for Entry {
@@ -75,8 +94,7 @@ impl PartialEq for Entry {
 impl RTreeObject for Entry {
     type Envelope = AABB<[Real; 2]>;
     fn envelope(&self) -> Self::Envelope {
-        let b = self.shape.aabb();
-        AABB::from_corners([b.mins.x, b.mins.y], [b.maxs.x, b.maxs.y])
+        self.envelope
     }
 }
 
@@ -106,7 +124,7 @@ pub struct Space {
     bounds: Bounds,
     radius: Real,
     params: CostParams,
-    shapes: Vec<Option<PlacedShape>>,
+    shapes: Vec<Option<Arc<PlacedShape>>>,
     index: RTree<Entry>,
     field: Option<ClearanceField>,
 }
@@ -127,21 +145,16 @@ impl Space {
     /// The space of `world` with the obstacles `which` selects, loaded in one bulk R-tree build.
     /// Obstacle ids follow the order of `world.obstacles` among the selected ones.
     pub fn from_world(world: &World, which: ObstacleSet) -> Self {
-        let shapes: Vec<Option<PlacedShape>> = world
+        let shapes: Vec<Option<Arc<PlacedShape>>> = world
             .obstacles
             .iter()
             .filter(|o| which == ObstacleSet::All || o.known)
-            .map(|o| Some(PlacedShape::new(&o.shape)))
+            .map(|o| Some(Arc::new(PlacedShape::new(&o.shape))))
             .collect();
         let entries = shapes
             .iter()
             .enumerate()
-            .filter_map(|(i, s)| {
-                s.as_ref().map(|s| Entry {
-                    id: ObstacleId::from_index(i),
-                    shape: s.clone(),
-                })
-            })
+            .filter_map(|(i, s)| s.as_ref().map(|s| Entry::new(ObstacleId::from_index(i), Arc::clone(s))))
             .collect();
         Self {
             bounds: world.bounds,
@@ -175,7 +188,7 @@ impl Space {
 
     /// The obstacle `id`, if present.
     pub fn obstacle(&self, id: ObstacleId) -> Option<&PlacedShape> {
-        self.shapes.get(id.index()).and_then(|s| s.as_ref())
+        self.shapes.get(id.index()).and_then(|s| s.as_deref())
     }
 
     /// Every obstacle present, in id order.
@@ -183,18 +196,15 @@ impl Space {
         self.shapes
             .iter()
             .enumerate()
-            .filter_map(|(i, s)| s.as_ref().map(|s| (ObstacleId::from_index(i), s)))
+            .filter_map(|(i, s)| s.as_deref().map(|s| (ObstacleId::from_index(i), s)))
     }
 
     /// Adds an obstacle; the R-tree and the field (if built) are updated locally.
     pub fn add_obstacle(&mut self, shape: &Shape) -> ObstacleId {
         let id = ObstacleId::from_index(self.shapes.len());
-        let placed = PlacedShape::new(shape);
-        self.shapes.push(Some(placed.clone()));
-        self.index.insert(Entry {
-            id,
-            shape: placed.clone(),
-        });
+        let placed = Arc::new(PlacedShape::new(shape));
+        self.shapes.push(Some(Arc::clone(&placed)));
+        self.index.insert(Entry::new(id, Arc::clone(&placed)));
         if let Some(mut field) = self.field.take() {
             field.insert_obstacle(&placed, self.radius);
             self.field = Some(field);
@@ -208,10 +218,7 @@ impl Space {
         let Some(placed) = self.shapes.get_mut(id.index()).and_then(Option::take) else {
             return false;
         };
-        self.index.remove(&Entry {
-            id,
-            shape: placed.clone(),
-        });
+        self.index.remove(&Entry::new(id, Arc::clone(&placed)));
         if let Some(mut field) = self.field.take() {
             field.remove_obstacle(&placed, self.radius, |q| self.clearance(q));
             self.field = Some(field);

@@ -20,6 +20,15 @@ pub fn load_world_arg(path: &Path) -> Result<World, CliError> {
     Ok(world)
 }
 
+/// [`load_world_arg`], then the check `validate` adds (every landmark free in the planner's clearance
+/// field, [`super::validate::planner_can_start`]): what `plan`, `paths` and `simulate` load, so that
+/// they refuse (exit 2) exactly the worlds `validate` refuses, instead of failing later (exit 1).
+pub fn load_plannable_world(path: &Path) -> Result<World, CliError> {
+    let world = load_world_arg(path)?;
+    super::validate::planner_can_start(&world, path)?;
+    Ok(world)
+}
+
 /// Reads a JSON (or other text) input file of a command: a regular file within the size limit of
 /// [`tpp_geom::io::limits::read_file`], UTF-8. The file is registered as an input. `what` names it in
 /// messages ("paths file", "plan").

@@ -22,7 +22,7 @@ use serde::Serialize;
 use tpp_geom::World;
 use tpp_trrt::{LandmarkId, PlannedPath};
 
-use super::common::load_world_arg;
+use super::common::load_plannable_world;
 use super::planning::{print_stdout, BudgetArgs};
 use super::{CliError, CliResult, EXIT_OK};
 use crate::base::{Deadline, PathLayer, PlanBudget, GROW_SHARE};
@@ -240,7 +240,7 @@ fn paths_output(world: &World, args: &PathsArgs, start: Instant) -> Result<Strin
 /// Runs `da-tpp paths`.
 pub fn run(args: &PathsArgs) -> CliResult {
     let start = Instant::now();
-    let world = load_world_arg(&args.world)?;
+    let world = load_plannable_world(&args.world)?;
     let text = paths_output(&world, args, start)?;
     print_stdout(&text)?;
     Ok(EXIT_OK)

@@ -14,7 +14,7 @@ use std::path::PathBuf;
 use clap::Args;
 use tpp_geom::World;
 
-use super::common::load_world_arg;
+use super::common::load_plannable_world;
 use super::planning::{print_stdout, write_output, PlanningArgs, EXIT_UNCONNECTED};
 use super::{CliError, CliResult, EXIT_NO_PLAN, EXIT_OK};
 use crate::base::{plan_from, BasePlan};
@@ -45,7 +45,7 @@ pub struct PlanArgs {
 /// Runs `da-tpp plan`.
 pub fn run(args: &PlanArgs) -> CliResult {
     let started = std::time::Instant::now();
-    let world = load_world_arg(&args.world)?;
+    let world = load_plannable_world(&args.world)?;
     let config = args.planning.config(&world)?;
     let solver = TaskSolver::new(args.planning.task_planner.into(), config.seed);
     let progress = args

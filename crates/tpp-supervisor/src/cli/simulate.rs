@@ -17,7 +17,7 @@ use std::path::PathBuf;
 use clap::Args;
 use tpp_geom::World;
 
-use super::common::load_world_arg;
+use super::common::load_plannable_world;
 use super::planning::{print_stdout, write_output, PlanningArgs};
 use super::{CliError, CliResult, EXIT_NO_PLAN, EXIT_OK};
 use crate::defaults::{ANYTIME_PERIOD_S, SIM_ITERATIONS_PER_SECOND};
@@ -65,7 +65,7 @@ pub struct SimulateArgs {
 
 /// Runs `da-tpp simulate`.
 pub fn run(args: &SimulateArgs) -> CliResult {
-    let world = load_world_arg(&args.world)?;
+    let world = load_plannable_world(&args.world)?;
     let base = args.planning.config(&world)?;
     let rate = args.anytime_rate;
     if !(rate.is_finite() && (0.0..=MAX_ANYTIME_RATE).contains(&rate) && rate.fract() == 0.0) {

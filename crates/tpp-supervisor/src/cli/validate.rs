@@ -10,7 +10,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use clap::Args;
-use tpp_geom::{ObstacleSet, Space, World};
+use tpp_geom::{ClearanceField, ObstacleSet, Space, World};
 
 use super::common::load_world_arg;
 use super::{CliError, CliResult, EXIT_OK};
@@ -23,19 +23,21 @@ pub struct ValidateArgs {
 }
 
 /// Refuses a landmark that is not free in the planner's view of the known map (bad input, exit 2).
+/// `plan`, `paths` and `simulate` run the same check after loading, so they refuse what `validate`
+/// refuses, with the same sentence.
 ///
-/// The field differs from the exact clearance by at most `spacing / sqrt(2)`, so it is built (which
-/// costs one exact query per grid node) only when some landmark is that close to an obstacle or wall.
-fn planner_can_start(world: &World, file: &Path) -> Result<(), CliError> {
-    let mut space = Space::from_world(world, ObstacleSet::Known);
+/// The field differs from the exact clearance by at most `spacing / sqrt(2)`, so the field's value is
+/// computed (from the exact clearance at the four grid nodes around the landmark, bit for bit what the
+/// built field gives) only for a landmark that close to an obstacle or wall.
+pub(crate) fn planner_can_start(world: &World, file: &Path) -> Result<(), CliError> {
+    let space = Space::from_world(world, ObstacleSet::Known);
     let spacing = tpp_trrt::field_spacing(&world.bounds);
     let error_bound = spacing / std::f64::consts::SQRT_2;
-    if world.landmarks.iter().all(|l| space.clearance(l.at) > error_bound) {
-        return Ok(());
-    }
-    space.build_field(spacing);
     for (i, l) in world.landmarks.iter().enumerate() {
-        let clearance = space.fast_clearance(l.at);
+        if space.clearance(l.at) > error_bound {
+            continue;
+        }
+        let clearance = ClearanceField::clearance_unbuilt(&space, spacing, l.at);
         if clearance.is_nan() || clearance <= 0.0 {
             return Err(CliError::bad_input(format!(
                 "{}: landmarks[{i}] (\"{}\") at [{}, {}] is not free for the planner: its clearance in the \

@@ -26,7 +26,7 @@
 //! without an alpha channel is opaque in every variant. 16-bit and non-255-maxval images are scaled to
 //! 0..255 first (`gray = 255 * sample / max`, in floating point).
 
-use super::image::Image;
+use super::image::{Header, Image};
 use super::{MapMetadata, MapMode, Semantics};
 
 /// The occupancy value of the pixel with samples `px` (gray, gray + alpha, RGB or RGBA, with `max` the
@@ -166,6 +166,24 @@ pub(crate) fn cell_values(image: &Image, meta: &MapMetadata, semantics: Semantic
         }
     }
     cells
+}
+
+/// Writes the occupancy values of image row `r` (0 at the top; `samples` as
+/// [`super::image::decode_rows`] gives them) into `cells`, the grid's values row-major from the bottom
+/// row, with the same row flip as [`cell_values`].
+pub(crate) fn fill_row(
+    cells: &mut [i8],
+    header: &Header,
+    r: usize,
+    samples: &[u16],
+    meta: &MapMetadata,
+    semantics: Semantics,
+) {
+    let j = header.height - 1 - r;
+    let out = &mut cells[j * header.width..(j + 1) * header.width];
+    for (cell, px) in out.iter_mut().zip(samples.chunks_exact(header.channels)) {
+        *cell = cell_value(px, header.max, header.has_alpha(), meta, semantics);
+    }
 }
 
 #[cfg(test)]

@@ -44,15 +44,61 @@ impl Image {
     }
 }
 
+/// The size and sample format of an image, known from its header before any pixel is decoded.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Header {
+    /// Width in pixels.
+    pub width: usize,
+    /// Height in pixels.
+    pub height: usize,
+    /// Samples per pixel: 1 (gray), 2 (gray + alpha), 3 (RGB) or 4 (RGBA).
+    pub channels: usize,
+    /// The value of a full-intensity sample (and of an opaque alpha).
+    pub max: u16,
+}
+
+impl Header {
+    /// True when the last channel is alpha (2 or 4 channels).
+    pub fn has_alpha(&self) -> bool {
+        self.channels == 2 || self.channels == 4
+    }
+}
+
 /// Decodes the image `bytes` read from `file`.
 pub fn decode(bytes: &[u8], file: &Path) -> Result<Image, RosMapError> {
+    let mut samples = Vec::new();
+    let header = decode_rows(bytes, file, &mut |h, _, row| {
+        if samples.is_empty() {
+            samples.reserve_exact(h.width * h.height * h.channels);
+        }
+        samples.extend_from_slice(row);
+    })?;
+    Ok(Image {
+        width: header.width,
+        height: header.height,
+        channels: header.channels,
+        max: header.max,
+        samples,
+    })
+}
+
+/// Decodes the image `bytes` read from `file` one row at a time: `on_row(header, r, samples)` gets
+/// row `r` (0 at the top) as `width * channels` samples, rows in order. Nothing of the size of the
+/// image is allocated here beyond what the PNG decoder needs for one frame, so a caller that turns
+/// each row into cells at once needs one byte per pixel (issue 14: a 10^8-pixel RGBA map took 1.2 GB
+/// as a whole image of 16-bit samples). On an error some rows may have been given already.
+pub fn decode_rows(
+    bytes: &[u8],
+    file: &Path,
+    on_row: &mut dyn FnMut(&Header, usize, &[u16]),
+) -> Result<Header, RosMapError> {
     let bad = |reason: String| RosMapError::Image {
         file: file.to_path_buf(),
         reason,
     };
     match bytes {
-        [0x89, b'P', b'N', b'G', ..] => decode_png(bytes, file),
-        [b'P', kind @ (b'2' | b'3' | b'5' | b'6'), ..] => decode_pnm(bytes, *kind, file),
+        [0x89, b'P', b'N', b'G', ..] => decode_png(bytes, file, on_row),
+        [b'P', kind @ (b'2' | b'3' | b'5' | b'6'), ..] => decode_pnm(bytes, *kind, file, on_row),
         [b'P', kind @ (b'1' | b'4' | b'7'), ..] => Err(bad(format!(
             "P{} images are not supported; use a PGM (P2 or P5), PPM (P3 or P6) or PNG image",
             *kind as char
@@ -114,7 +160,12 @@ impl<'a> Tokens<'a> {
     }
 }
 
-fn decode_pnm(bytes: &[u8], kind: u8, file: &Path) -> Result<Image, RosMapError> {
+fn decode_pnm(
+    bytes: &[u8],
+    kind: u8,
+    file: &Path,
+    on_row: &mut dyn FnMut(&Header, usize, &[u16]),
+) -> Result<Header, RosMapError> {
     let bad = |reason: &str| RosMapError::Image {
         file: file.to_path_buf(),
         reason: reason.to_string(),
@@ -132,9 +183,15 @@ fn decode_pnm(bytes: &[u8], kind: u8, file: &Path) -> Result<Image, RosMapError>
     );
     let pixels = check_size(width, height, file)?;
     let channels = if kind == b'3' || kind == b'6' { 3 } else { 1 };
-    let count = pixels * channels;
-    let maxval = maxval as u16;
-    let samples = if kind == b'5' || kind == b'6' {
+    let header = Header {
+        width,
+        height,
+        channels,
+        max: maxval as u16,
+    };
+    let (count, row_len) = (pixels * channels, width * channels);
+    let mut row: Vec<u16> = Vec::with_capacity(row_len);
+    let mut next_sample: Box<dyn FnMut(usize) -> Result<u16, RosMapError> + '_> = if kind == b'5' || kind == b'6' {
         // Exactly one whitespace byte separates the header from the binary samples.
         if !bytes.get(t.pos).is_some_and(u8::is_ascii_whitespace) {
             return Err(bad(
@@ -151,12 +208,9 @@ fn decode_pnm(bytes: &[u8], kind: u8, file: &Path) -> Result<Image, RosMapError>
             )));
         }
         if wide {
-            data[..need]
-                .chunks_exact(2)
-                .map(|c| u16::from_be_bytes([c[0], c[1]]))
-                .collect::<Vec<u16>>()
+            Box::new(move |k| Ok(u16::from_be_bytes([data[2 * k], data[2 * k + 1]])))
         } else {
-            data[..need].iter().map(|&b| u16::from(b)).collect()
+            Box::new(move |k| Ok(u16::from(data[k])))
         }
     } else {
         // Every ASCII sample takes at least two bytes (a digit and a separator): a header that promises
@@ -167,32 +221,33 @@ fn decode_pnm(bytes: &[u8], kind: u8, file: &Path) -> Result<Image, RosMapError>
                 "the ASCII pixel data is truncated: {count} samples expected in {rest} bytes"
             )));
         }
-        let mut out = Vec::with_capacity(count);
-        for k in 0..count {
-            match t.number() {
-                Some(v) => out.push(v.min(u64::from(u16::MAX)) as u16),
-                None => {
-                    return Err(bad(&format!(
-                        "the ASCII pixel data ends or breaks after {k} of {count} samples"
-                    )))
-                }
-            }
-        }
-        out
+        Box::new(move |k| match t.number() {
+            Some(v) => Ok(v.min(u64::from(u16::MAX)) as u16),
+            None => Err(RosMapError::Image {
+                file: file.to_path_buf(),
+                reason: format!("the ASCII pixel data ends or breaks after {k} of {count} samples"),
+            }),
+        })
     };
-    if let Some(k) = samples.iter().position(|&v| v > maxval) {
-        return Err(bad(&format!("sample {k} is {}, above the maxval {maxval}", samples[k])));
+    for r in 0..height {
+        row.clear();
+        for k in r * row_len..(r + 1) * row_len {
+            let v = next_sample(k)?;
+            if v > header.max {
+                return Err(bad(&format!("sample {k} is {v}, above the maxval {maxval}")));
+            }
+            row.push(v);
+        }
+        on_row(&header, r, &row);
     }
-    Ok(Image {
-        width,
-        height,
-        channels,
-        max: maxval,
-        samples,
-    })
+    Ok(header)
 }
 
-fn decode_png(bytes: &[u8], file: &Path) -> Result<Image, RosMapError> {
+fn decode_png(
+    bytes: &[u8],
+    file: &Path,
+    on_row: &mut dyn FnMut(&Header, usize, &[u16]),
+) -> Result<Header, RosMapError> {
     let bad = |reason: String| RosMapError::Image {
         file: file.to_path_buf(),
         reason,
@@ -223,33 +278,36 @@ fn decode_png(bytes: &[u8], file: &Path) -> Result<Image, RosMapError> {
             what: format!("the decoded png needs {size} bytes, more than the {MAX_PNG_BYTES} allowed"),
         });
     }
+    let wide = depth == png::BitDepth::Sixteen;
+    let header = Header {
+        width,
+        height,
+        channels,
+        max: if wide { u16::MAX } else { 255 },
+    };
     let mut buf = vec![0u8; size];
     let frame = reader.next_frame(&mut buf).map_err(png_err)?;
-    let wide = depth == png::BitDepth::Sixteen;
-    let per_sample = if wide { 2 } else { 1 };
-    let row_len = width * channels * per_sample;
-    let mut samples = Vec::with_capacity(width * height * channels);
+    let row_len = width * channels * if wide { 2 } else { 1 };
+    let mut samples = Vec::with_capacity(width * channels);
+    let mut rows = 0;
     // `line_size` is positive for a non-empty image; `max(1)` keeps `chunks` from panicking regardless.
     for row in buf.chunks(frame.line_size.max(1)).take(height) {
         let row = row
             .get(..row_len)
             .ok_or_else(|| bad("a png row is shorter than the image width".into()))?;
+        samples.clear();
         if wide {
             samples.extend(row.chunks_exact(2).map(|c| u16::from_be_bytes([c[0], c[1]])));
         } else {
             samples.extend(row.iter().map(|&b| u16::from(b)));
         }
+        on_row(&header, rows, &samples);
+        rows += 1;
     }
-    if samples.len() != width * height * channels {
+    if rows != height {
         return Err(bad("the png has fewer rows than its height".into()));
     }
-    Ok(Image {
-        width,
-        height,
-        channels,
-        max: if wide { u16::MAX } else { 255 },
-        samples,
-    })
+    Ok(header)
 }
 
 #[cfg(test)]

@@ -30,7 +30,7 @@ mod merge;
 
 use std::path::{Path, PathBuf};
 
-pub use image::{decode, Image, MAX_PIXELS, MAX_PNG_BYTES};
+pub use image::{decode, decode_rows, Header, Image, MAX_PIXELS, MAX_PNG_BYTES};
 pub use merge::{merge_cells, merge_cells_at_most, CellRect};
 
 use crate::io::errors::fmt_num;
@@ -276,8 +276,22 @@ pub fn load_map(yaml: &Path, semantics: Semantics) -> Result<OccupancyGrid, RosM
         file: meta.image.clone(),
         source,
     })?;
-    let image = decode(&bytes, &meta.image)?;
-    Ok(grid_from_image(&image, &meta, semantics))
+    // Row by row into one byte per cell: the decoded image is never held whole as samples.
+    let mut cells: Vec<i8> = Vec::new();
+    let header = decode_rows(&bytes, &meta.image, &mut |h, r, row| {
+        if cells.is_empty() {
+            cells = vec![0; h.width * h.height];
+        }
+        cells::fill_row(&mut cells, h, r, row, &meta, semantics);
+    })?;
+    drop(bytes);
+    Ok(OccupancyGrid {
+        width: header.width,
+        height: header.height,
+        resolution: meta.resolution,
+        origin: meta.origin,
+        cells,
+    })
 }
 
 /// The occupancy grid of a decoded `image` under `meta`.
