@@ -23,10 +23,15 @@ fn has_prlimit() -> bool {
 }
 
 fn command(args: &[&str]) -> Command {
+    command_limited(MEMORY_LIMIT, args)
+}
+
+/// `da-tpp args` under the address-space limit `limit` (a `prlimit` flag).
+fn command_limited(limit: &str, args: &[&str]) -> Command {
     let bin = env!("CARGO_BIN_EXE_da-tpp");
     let mut c = if has_prlimit() {
         let mut c = Command::new("prlimit");
-        c.args([MEMORY_LIMIT, "--", bin]);
+        c.args([limit, "--", bin]);
         c
     } else {
         Command::new(bin)
@@ -154,6 +159,103 @@ fn class_1_decompression_sized_maps_are_refused_by_their_limits() {
     let world = d.write("huge.toml", map_world("huge.yaml"));
     let run = expect("huge header", &["validate", s(&world)], 2, &[&world, &yaml, &img]);
     assert!(run.stderr().contains("limit of 100000000 pixels"), "{}", run.stderr());
+}
+
+/// A `n` x `n` checkerboard PGM of 1 m cells, black at (0, 0), with the `free` x `free` cells at the
+/// bottom-left corner white.
+fn checkerboard_pgm(n: usize, free: usize) -> Vec<u8> {
+    let mut pgm = format!("P5 {n} {n} 255\n").into_bytes();
+    // Image row 0 is the top; map row j = n - 1 - row.
+    pgm.extend((0..n * n).map(|k| {
+        let (i, j) = (k % n, n - 1 - k / n);
+        if (i < free && j < free) || (i + j) % 2 == 1 {
+            255u8
+        } else {
+            0
+        }
+    }));
+    pgm
+}
+
+#[test]
+fn class_1_a_checkerboard_map_stays_small() {
+    // 1000 x 1000 cells, 500,000 one-cell obstacles: it took 1 GB (an `--as` of 1 GiB aborted it,
+    // exit 134) and 43 s to validate; now about 240 MB.
+    let d = Dir::new();
+    let img = d.write("board.pgm", checkerboard_pgm(1000, 60));
+    let yaml = d.write("board.yaml", map_yaml("board.pgm"));
+    let text = map_world("board.yaml").replace("[0.5, 0.5]", "[10, 10]");
+    let world = d.write(
+        "board.toml",
+        text.replace(
+            "[mission]",
+            "[[landmarks]]\nname = \"b\"\nat = [40, 40]\ntasks = [\"t\"]\n\n[mission]",
+        ),
+    );
+    let before = Instant::now();
+    let out = command_limited("--as=1073741824", &["validate", s(&world)])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(before.elapsed() < TIME_LIMIT, "took {:?}", before.elapsed());
+    assert!(String::from_utf8_lossy(&out.stdout).contains("obstacles"));
+    assert_eq!(
+        std::fs::read(&img).unwrap(),
+        checkerboard_pgm(1000, 60),
+        "image unchanged"
+    );
+    drop(yaml);
+}
+
+#[test]
+fn class_4_plan_refuses_what_validate_refuses_with_the_same_sentence() {
+    // A landmark inside the checkerboard: free by the exact rule with a 0.1 m robot, not in the
+    // planner's 2.5 m field. `plan` exited 1 after 44 s; now it says what `validate` says, exit 2.
+    let d = Dir::new();
+    let img = d.write("board.pgm", checkerboard_pgm(200, 0));
+    let yaml = d.write("board.yaml", map_yaml("board.pgm"));
+    // Bounds of 1000 m make the planner's field spacing 2.5 m.
+    let text = map_world("board.yaml").replace(
+        "[[landmarks]]",
+        "[bounds]\nmin = [0, 0]\nmax = [1000, 1000]\n\n[robot]\nradius = 0.1\n\n[[landmarks]]",
+    );
+    let world = d.write("board.toml", text.replace("[0.5, 0.5]", "[1.5, 0.5]"));
+    let inputs = [world.as_path(), yaml.as_path(), img.as_path()];
+    let validate = expect("validate", &["validate", s(&world)], 2, &inputs);
+    assert!(
+        validate.stderr().contains("not free for the planner"),
+        "{}",
+        validate.stderr()
+    );
+    for cmd in ["plan", "paths", "simulate"] {
+        let run = expect(cmd, &[cmd, s(&world), "--time", "0.2"], 2, &inputs);
+        assert_eq!(run.stderr(), validate.stderr(), "{cmd}");
+    }
+}
+
+#[test]
+fn class_5_a_2000_km_world_answers_within_its_deadline() {
+    let d = Dir::new();
+    let text = "[bounds]\nmin = [-1000000, -1000000]\nmax = [1000000, 1000000]\n[[obstacles]]\nshape = \"circle\"\n\
+                center = [0, 0]\nradius = 1000\n[[landmarks]]\nname = \"a\"\nat = [-900000, -900000]\n\
+                [[landmarks]]\nname = \"b\"\nat = [900000, 900000]\ntasks = [\"t\"]\n[mission]\nstart = \"a\"\n";
+    let world = d.write("big.toml", text);
+    expect("validate 1e6 m", &["validate", s(&world)], 0, &[&world]);
+    let start = Instant::now();
+    let out = command(&["plan", s(&world), "--time", "0.2", "--json"])
+        .output()
+        .unwrap();
+    let took = start.elapsed();
+    assert!(
+        matches!(out.status.code(), Some(0 | 3 | 4)),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // The contract's bound is 0.2 s + 10% + 0.2 s on an idle machine (0.13 s measured in a release
+    // build); the test allows a debug build on a shared machine ten times that.
+    assert!(took < Duration::from_secs_f64(4.2), "plan --time 0.2 took {took:?}");
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(v.is_object(), "{v}");
 }
 
 #[test]

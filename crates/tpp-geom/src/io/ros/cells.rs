@@ -181,8 +181,16 @@ pub(crate) fn fill_row(
 ) {
     let j = header.height - 1 - r;
     let out = &mut cells[j * header.width..(j + 1) * header.width];
+    // Maps are runs of a few grays: a pixel equal to the one before has its value (10^8 pixels of a
+    // large map otherwise spend most of the load in `cell_value`).
+    let mut last: Option<(&[u16], i8)> = None;
     for (cell, px) in out.iter_mut().zip(samples.chunks_exact(header.channels)) {
-        *cell = cell_value(px, header.max, header.has_alpha(), meta, semantics);
+        let value = match last {
+            Some((prev, v)) if prev == px => v,
+            _ => cell_value(px, header.max, header.has_alpha(), meta, semantics),
+        };
+        last = Some((px, value));
+        *cell = value;
     }
 }
 
