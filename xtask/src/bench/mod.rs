@@ -28,6 +28,7 @@ pub mod plots;
 pub mod report;
 pub mod run;
 pub mod score;
+pub mod views;
 
 use std::path::PathBuf;
 
@@ -272,7 +273,11 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         crate::host::cpu_model(),
         crate::host::cores()
     );
-    write("REPORT.md", &report::to_markdown(&trials, &planners, &header))?;
+    // Step 5: the views of a run (issue 15), see `views.rs`.
+    let views = views::views_markdown(&views::run_views(args.quick, &dir)?);
+    write("views.md", &views)?;
+    let report = report::to_markdown(&trials, &planners, &header);
+    write("REPORT.md", &format!("{report}\n{views}"))?;
     println!("{}", dir.display());
     Ok(())
 }

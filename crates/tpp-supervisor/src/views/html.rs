@@ -118,7 +118,7 @@ fn page_data(replay: &Replay<'_>) -> Value {
             "start": world.landmark(world.mission.start).name,
             "goal": world.mission.goal.map(|g| world.landmark(g).name.clone()),
         },
-        "path": replay.trace.executed_path,
+        "path": flat_path(&replay.trace.executed_path),
         "events": replay.trace.events,
         "map": map,
         "plans": plans,
@@ -132,7 +132,69 @@ fn page_data(replay: &Replay<'_>) -> Value {
     })
 }
 
-/// Decimated scans: `{t, x, y, a0, da, r}` with `r` the kept beams' ranges in centimetres (-1: no hit).
+/// Largest distance, metres, between a driven-path point left out of the page and the robot's position
+/// that linear interpolation between the points kept gives at its time.
+pub const PATH_TOLERANCE_M: Real = 1e-7;
+/// A run of left-out points is at most this long, so the check stays linear in the path.
+const PATH_MAX_RUN: usize = 256;
+
+/// The driven path `[t, x, y]` as one flat list `t0, x0, y0, t1, ...`, without the points that lie
+/// (within [`PATH_TOLERANCE_M`], at their own time) on the straight motion between their kept
+/// neighbours: the robot drives straight at constant speed for most of a mission, so most of the
+/// trace's points are such, and the page parses far fewer numbers (first frame, issue 15). The first
+/// and last points are always kept; positions interpolated from the page differ from those interpolated
+/// from the trace by at most the tolerance.
+pub fn flat_path(path: &[[Real; 3]]) -> Vec<Real> {
+    let mut kept: Vec<usize> = Vec::new();
+    let mut anchor = 0;
+    for k in 1..path.len() {
+        let next = k + 1;
+        let droppable = next < path.len()
+            && k - anchor < PATH_MAX_RUN
+            && (anchor + 1..=k).all(|m| on_motion(path[anchor], path[next], path[m]));
+        if !droppable {
+            kept.push(anchor);
+            anchor = k;
+        }
+    }
+    if !path.is_empty() {
+        kept.push(anchor);
+    }
+    kept.iter().flat_map(|&k| path[k]).collect()
+}
+
+/// True when `p` is within [`PATH_TOLERANCE_M`] of where the straight motion from `a` to `b` is at
+/// `p`'s time (times in order, `a` before `b`).
+fn on_motion(a: [Real; 3], b: [Real; 3], p: [Real; 3]) -> bool {
+    let span = b[0] - a[0];
+    if span.is_nan() || span <= 0.0 || p[0] < a[0] || p[0] > b[0] {
+        return false;
+    }
+    let s = (p[0] - a[0]) / span;
+    let (x, y) = (a[1] + s * (b[1] - a[1]), a[2] + s * (b[2] - a[2]));
+    (x - p[1]).hypot(y - p[2]) <= PATH_TOLERANCE_M
+}
+
+/// Standard base64 (RFC 4648, with padding) of `bytes`.
+fn base64(bytes: &[u8]) -> String {
+    const ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
+    for chunk in bytes.chunks(3) {
+        let b = [chunk[0], *chunk.get(1).unwrap_or(&0), *chunk.get(2).unwrap_or(&0)];
+        let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
+        for (k, shift) in [18, 12, 6, 0].into_iter().enumerate() {
+            if k <= chunk.len() {
+                out.push(char::from(ALPHABET[((n >> shift) & 63) as usize]));
+            } else {
+                out.push('=');
+            }
+        }
+    }
+    out
+}
+
+/// Decimated scans: `{t, x, y, a0, da, r}` with `r` the kept beams' ranges in centimetres (-1: no hit)
+/// as base64 of little-endian 16-bit integers, which the page decodes only for the scan it draws.
 fn scan_data(replay: &Replay<'_>) -> Vec<Value> {
     let mut out = Vec::new();
     let mut next = Real::NEG_INFINITY;
@@ -142,20 +204,21 @@ fn scan_data(replay: &Replay<'_>) -> Vec<Value> {
         }
         next = s.t + HTML_SCAN_PERIOD_S;
         let step = s.ranges.len().div_ceil(HTML_SCAN_BEAMS).max(1);
-        let ranges: Vec<i64> = s
+        let ranges: Vec<u8> = s
             .ranges
             .iter()
             .step_by(step)
-            .map(|&r| {
-                if r.is_finite() {
-                    (f64::from(r) * 100.0).round() as i64
+            .flat_map(|&r| {
+                let cm = if r.is_finite() {
+                    (f64::from(r) * 100.0).round().clamp(0.0, f64::from(i16::MAX)) as i16
                 } else {
                     -1
-                }
+                };
+                cm.to_le_bytes()
             })
             .collect();
         out.push(json!({"t": r6(s.t), "x": r3(s.origin.x), "y": r3(s.origin.y),
-            "a0": s.angle_min, "da": s.angle_increment * step as Real, "r": ranges}));
+            "a0": s.angle_min, "da": s.angle_increment * step as Real, "r": base64(&ranges)}));
     }
     out
 }
@@ -170,6 +233,56 @@ fn escape(text: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn base64_matches_rfc_4648() {
+        assert_eq!(base64(b""), "");
+        assert_eq!(base64(b"f"), "Zg==");
+        assert_eq!(base64(b"fo"), "Zm8=");
+        assert_eq!(base64(b"foobar"), "Zm9vYmFy");
+        assert_eq!(base64(&[0xff, 0xfe, 0x00]), "//4A");
+    }
+
+    /// Linear interpolation of a flat `t, x, y` path at `t`.
+    fn at(flat: &[Real], t: Real) -> (Real, Real) {
+        let k = flat
+            .chunks(3)
+            .position(|p| p[0] > t)
+            .unwrap_or(flat.len() / 3)
+            .clamp(1, flat.len() / 3 - 1);
+        let (a, b) = (&flat[3 * (k - 1)..3 * k], &flat[3 * k..3 * k + 3]);
+        let s = ((t - a[0]) / (b[0] - a[0])).clamp(0.0, 1.0);
+        (a[1] + s * (b[1] - a[1]), a[2] + s * (b[2] - a[2]))
+    }
+
+    #[test]
+    fn the_flat_path_keeps_every_position_within_the_tolerance() {
+        // Straight at 1 m/s, a hold, a turn, an arc: ticks of 0.1 s.
+        let mut path = Vec::new();
+        for k in 0..=100 {
+            path.push([k as Real * 0.1, k as Real * 0.1, 0.0]);
+        }
+        for k in 1..=10 {
+            path.push([10.0 + k as Real * 0.1, 10.0, 0.0]);
+        }
+        for k in 1..=200 {
+            let a = k as Real * 0.01;
+            path.push([11.0 + k as Real * 0.1, 10.0 + a.sin(), 1.0 - a.cos()]);
+        }
+        let flat = flat_path(&path);
+        let kept = flat.len() / 3;
+        // The straight run and the hold shrink to their ends; every arc point is off the chords by more
+        // than the tolerance (sagitta 5e-5 m) and stays.
+        assert!((200..=205).contains(&kept), "{kept} of {}", path.len());
+        assert_eq!(&flat[..3], &path[0]);
+        assert_eq!(&flat[flat.len() - 3..], &path[path.len() - 1]);
+        for p in &path {
+            let (x, y) = at(&flat, p[0]);
+            assert!((x - p[1]).hypot(y - p[2]) <= 2.0 * PATH_TOLERANCE_M, "at t = {}", p[0]);
+        }
+        assert!(flat_path(&[]).is_empty());
+        assert_eq!(flat_path(&[[0.0, 1.0, 2.0]]), vec![0.0, 1.0, 2.0]);
+    }
 
     #[test]
     fn names_are_escaped_and_scripts_cannot_end_early() {

@@ -3,7 +3,9 @@
 "use strict";
 (function () {
   const D = JSON.parse(document.getElementById("replay-data").textContent);
-  const W = D.world, path = D.path, events = D.events;
+  const W = D.world, events = D.events;
+  // The driven path, flat: t, x, y per point (points on straight motion between two others left out).
+  const P = D.path, PN = P.length / 3, pT = (k) => P[3 * k], pX = (k) => P[3 * k + 1], pY = (k) => P[3 * k + 2];
   const END = Math.max(D.end || 0, events.length ? events[events.length - 1].t : 0);
   const $ = (id) => document.getElementById(id);
   const canvas = $("map"), ctx = canvas.getContext("2d");
@@ -25,20 +27,28 @@
   scrub.step = String(Math.max(END / 2000, 0.001));
 
   // ---- time lookups
-  function upper(list, t, key) { // first index with key(list[i]) > t
-    let lo = 0, hi = list.length;
-    while (lo < hi) { const m = (lo + hi) >> 1; if (key(list[m]) <= t) lo = m + 1; else hi = m; }
+  function upperIndex(n, t, key) { // first index i < n with key(i) > t, else n
+    let lo = 0, hi = n;
+    while (lo < hi) { const m = (lo + hi) >> 1; if (key(m) <= t) lo = m + 1; else hi = m; }
     return lo;
   }
+  const upper = (list, t, key) => upperIndex(list.length, t, (i) => key(list[i]));
   function robotAt(t) {
-    if (!path.length) return [0, 0];
-    if (t <= path[0][0]) return [path[0][1], path[0][2]];
-    const last = path[path.length - 1];
-    if (t >= last[0]) return [last[1], last[2]];
-    const k = upper(path, t, (p) => p[0]);
-    const a = path[k - 1], b = path[k], span = b[0] - a[0];
-    const s = span > 0 ? (t - a[0]) / span : 1;
-    return [a[1] + s * (b[1] - a[1]), a[2] + s * (b[2] - a[2])];
+    if (!PN) return [0, 0];
+    if (t <= pT(0)) return [pX(0), pY(0)];
+    if (t >= pT(PN - 1)) return [pX(PN - 1), pY(PN - 1)];
+    const k = upperIndex(PN, t, pT), a = k - 1, span = pT(k) - pT(a);
+    const s = span > 0 ? (t - pT(a)) / span : 1;
+    return [pX(a) + s * (pX(k) - pX(a)), pY(a) + s * (pY(k) - pY(a))];
+  }
+  // Scan ranges arrive as base64 of 16-bit centimetres; only the scan drawn is decoded (kept once).
+  function scanRanges(s) {
+    if (!s.cm) {
+      const bin = atob(s.r), bytes = new Uint8Array(bin.length);
+      for (let i = 0; i < bin.length; i++) bytes[i] = bin.charCodeAt(i);
+      s.cm = new Int16Array(bytes.buffer, 0, bytes.length >> 1);
+    }
+    return s.cm;
   }
   const eventsUpTo = (t) => events.reduce((n, e) => n + (e.t <= t ? 1 : 0), 0);
 
@@ -69,15 +79,20 @@
   }, { passive: false });
 
   // ---- drawing
-  function shapePath(s) {
-    ctx.beginPath();
+  function addShape(s) { // one subpath of the current path
     if (s.r) ctx.rect(sx(s.r[0]), sy(s.r[3]), (s.r[2] - s.r[0]) * view.scale, (s.r[3] - s.r[1]) * view.scale);
-    else if (s.c) ctx.arc(sx(s.c[0]), sy(s.c[1]), s.c[2] * view.scale, 0, 2 * Math.PI);
-    else if (s.p) { s.p.forEach((q, i) => (i ? ctx.lineTo : ctx.moveTo).call(ctx, sx(q[0]), sy(q[1]))); ctx.closePath(); }
+    else if (s.c) { ctx.moveTo(sx(s.c[0]) + s.c[2] * view.scale, sy(s.c[1])); ctx.arc(sx(s.c[0]), sy(s.c[1]), s.c[2] * view.scale, 0, 2 * Math.PI); }
+    else if (s.p) {
+      // Same winding as rect and arc (clockwise on screen), so overlaps in one path are not holes.
+      if (s.ccw === undefined) s.ccw = s.p.reduce((a, q, i) => { const r = s.p[(i + 1) % s.p.length]; return a + q[0] * r[1] - r[0] * q[1]; }, 0) > 0;
+      const pts = s.ccw ? s.p : s.p.slice().reverse();
+      pts.forEach((q, i) => (i ? ctx.lineTo : ctx.moveTo).call(ctx, sx(q[0]), sy(q[1]))); ctx.closePath();
+    }
   }
-  function fillShape(s, fill, stroke, dash) {
-    shapePath(s); ctx.fillStyle = fill; ctx.fill();
-    if (stroke) { ctx.setLineDash(dash || []); ctx.strokeStyle = stroke; ctx.lineWidth = 1; ctx.stroke(); ctx.setLineDash([]); }
+  function fillShapes(list, fill, stroke, dash) { // every shape in one path: one fill, one stroke
+    if (!list.length) return;
+    ctx.beginPath(); list.forEach(addShape); ctx.fillStyle = fill; ctx.fill("nonzero");
+    ctx.setLineDash(dash || []); ctx.strokeStyle = stroke; ctx.lineWidth = 1; ctx.stroke(); ctx.setLineDash([]);
   }
   function polyline(points, color, width) {
     if (points.length < 2) return;
@@ -100,11 +115,11 @@
     ctx.fillStyle = "#ffffff"; ctx.fillRect(sx(b[0]), sy(b[3]), (b[2] - b[0]) * view.scale, (b[3] - b[1]) * view.scale);
     ctx.strokeStyle = "#37474f"; ctx.lineWidth = 2; ctx.strokeRect(sx(b[0]), sy(b[3]), (b[2] - b[0]) * view.scale, (b[3] - b[1]) * view.scale);
     const [obs, cells] = sensedAt(t);
-    W.obstacles.forEach((o, i) => {
-      if (o.k) fillShape(o.s, COLORS.known, COLORS.knownStroke);
-      else if (obs.has(i)) fillShape(o.s, COLORS.sensed, COLORS.unknownStroke);
-      else fillShape(o.s, COLORS.unknown, COLORS.unknownStroke, [4, 3]);
-    });
+    const known = [], sensed = [], unseen = [];
+    W.obstacles.forEach((o, i) => (o.k ? known : obs.has(i) ? sensed : unseen).push(o.s));
+    fillShapes(unseen, COLORS.unknown, COLORS.unknownStroke, [4, 3]);
+    fillShapes(sensed, COLORS.sensed, COLORS.unknownStroke);
+    fillShapes(known, COLORS.known, COLORS.knownStroke);
     ctx.fillStyle = COLORS.sensed;
     for (const r of cells.values()) ctx.fillRect(sx(r[0]), sy(r[3]), (r[2] - r[0]) * view.scale, (r[3] - r[1]) * view.scale);
   }
@@ -113,7 +128,7 @@
     if (k < 0) return;
     const s = D.scans[k];
     ctx.fillStyle = COLORS.scan;
-    s.r.forEach((cm, i) => {
+    scanRanges(s).forEach((cm, i) => {
       if (cm < 0) return;
       const a = s.a0 + i * s.da, d = cm / 100;
       ctx.fillRect(sx(s.x + d * Math.cos(a)) - 1.5, sy(s.y + d * Math.sin(a)) - 1.5, 3, 3);
@@ -133,9 +148,13 @@
   function drawRobot(t) {
     const k = upper(D.plans, t, (p) => p.t) - 1;
     if (k >= 0) polyline(D.plans[k].p, COLORS.plan, 2);
-    const n = upper(path, t, (p) => p[0]);
-    const here = robotAt(t);
-    polyline(path.slice(0, n).map((p) => [p[1], p[2]]).concat([here]), COLORS.trail, 3);
+    const n = upperIndex(PN, t, pT), here = robotAt(t);
+    if (n > 0) {
+      ctx.beginPath(); ctx.moveTo(sx(pX(0)), sy(pY(0)));
+      for (let k = 1; k < n; k++) ctx.lineTo(sx(pX(k)), sy(pY(k)));
+      ctx.lineTo(sx(here[0]), sy(here[1]));
+      ctx.strokeStyle = COLORS.trail; ctx.lineWidth = 3; ctx.lineJoin = "round"; ctx.stroke();
+    }
     ctx.beginPath(); ctx.arc(sx(here[0]), sy(here[1]), Math.max(W.radius * view.scale, 6), 0, 2 * Math.PI);
     ctx.fillStyle = COLORS.robot; ctx.globalAlpha = 0.85; ctx.fill(); ctx.globalAlpha = 1;
     ctx.strokeStyle = "#880e4f"; ctx.lineWidth = 1.5; ctx.stroke();
