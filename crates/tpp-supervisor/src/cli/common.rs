@@ -21,7 +21,7 @@ pub fn load_world_arg(path: &Path) -> Result<World, CliError> {
 }
 
 /// [`load_world_arg`], then the check `validate` adds (every landmark free in the planner's clearance
-/// field, [`super::validate::planner_can_start`]): what `plan`, `paths` and `simulate` load, so that
+/// field, `validate::planner_can_start`): what `plan`, `paths` and `simulate` load, so that
 /// they refuse (exit 2) exactly the worlds `validate` refuses, instead of failing later (exit 1).
 pub fn load_plannable_world(path: &Path) -> Result<World, CliError> {
     let world = load_world_arg(path)?;
