@@ -29,6 +29,7 @@ pub mod plots;
 pub mod report;
 pub mod run;
 pub mod score;
+pub mod views;
 
 use std::path::PathBuf;
 
@@ -273,10 +274,13 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         crate::host::cpu_model(),
         crate::host::cores()
     );
-    // Step 5: the real-time section (issue 11), one simulation at a time after the parallel suite.
+    // Step 5: the views of a run (issue 15), see `views.rs`.
+    let views = views::views_markdown(&views::run_views(args.quick, &dir)?);
+    write("views.md", &views)?;
+    // Step 6: the real-time section (issue 11), one simulation at a time after the parallel suite.
     let realtime = crate::realtime::section(args.quick, &dir, &revision)?;
-    let report = format!("{}\n{realtime}", report::to_markdown(&trials, &planners, &header));
-    write("REPORT.md", &report)?;
+    let report = report::to_markdown(&trials, &planners, &header);
+    write("REPORT.md", &format!("{report}\n{views}\n{realtime}"))?;
     println!("{}", dir.display());
     Ok(())
 }
