@@ -2,8 +2,9 @@
 //! range to the nearest obstacle of the true world at that moment (or a wall) within `sensor_range`, plus
 //! Gaussian noise of standard deviation `sensor_noise` drawn from the caller's seeded generator.
 //!
-//! Beam `k` points at angle `2 pi k / rays`, counter-clockwise from +x. The ray casts run on the
-//! [`TrueWorld`]'s R-tree (walked in short pieces), never over all obstacles.
+//! Beam `k` points at angle `2 pi k / rays`, counter-clockwise from +x. A scan casts all its beams at once
+//! ([`TrueWorld::cast_fan`]): one query of the [`TrueWorld`]'s R-tree for what lies within range, then each
+//! obstacle against only the beams its bounding box spans, never a loop over all obstacles.
 
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
@@ -75,16 +76,11 @@ impl Laser {
         rng: &mut ChaCha8Rng,
         out: &mut Vec<Option<Real>>,
     ) {
-        out.clear();
-        for &dir in &self.dirs {
-            let hit = truth.cast_ray(origin, dir, self.range, t).map(|r| {
-                if self.noise > 0.0 {
-                    (r + self.noise * gaussian(rng)).clamp(0.0, self.range)
-                } else {
-                    r
-                }
-            });
-            out.push(hit);
+        truth.cast_fan(origin, &self.dirs, self.range, t, out);
+        if self.noise > 0.0 {
+            for r in out.iter_mut().flatten() {
+                *r = (*r + self.noise * gaussian(rng)).clamp(0.0, self.range);
+            }
         }
     }
 }

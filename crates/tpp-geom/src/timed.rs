@@ -34,6 +34,8 @@
 //! assert_eq!(truth.cast_ray(point(2.0, 5.0), east, 30.0, 30.0), Some(18.0));
 //! ```
 
+mod fan;
+
 use rstar::{RTree, RTreeObject, AABB};
 
 use crate::math::{point, Point, Real, Vector};

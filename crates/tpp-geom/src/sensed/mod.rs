@@ -7,7 +7,9 @@
 //! 1. a return marks the cell holding its hit point occupied, unless the hit point lies within one cell
 //!    diagonal of the static map or of a wall (then the return is the static map's);
 //! 2. every cell a beam passes through before the cell of its return (or up to the range when it returns
-//!    nothing) is seen free, by an exact grid traversal ([`traverse`]); a sensed cell seen free is cleared,
+//!    nothing) is seen free, by an exact grid traversal ([`traverse`]): of the beam's tiles first (looked up
+//!    in a dense window of the tiles around the origin, so no hash lookup per tile), then of its cells only
+//!    inside the few tiles that hold occupied cells; a sensed cell seen free is cleared,
 //!    unless a return of the same scan marks it (a return wins over a pass-through);
 //! 3. the changes come out as one [`MapChange`]: cell counts, and rectangles to remove from and add to the
 //!    robot's [`Space`]. Each tile's occupied cells are covered by the greedy run merge of [`tile_rects`]; a
@@ -20,12 +22,14 @@
 
 mod rects;
 mod traverse;
+mod window;
 
 use std::collections::{BTreeMap, HashMap};
 use std::hash::{BuildHasherDefault, Hasher};
 
 pub use rects::{tile_rects, CellRect, TILE};
 pub use traverse::traverse;
+use window::{clip, Window};
 
 use crate::ids::ObstacleId;
 use crate::math::{point, Point, Real, Vector};
@@ -60,7 +64,9 @@ pub struct SensedMap {
     bounds: Bounds,
     cell: Real,
     /// Occupied bits by tile; a tile with no occupied cell is dropped.
-    tiles: HashMap<(i64, i64), [u16; 16], BuildHasherDefault<TileHasher>>,
+    tiles: Tiles,
+    /// Scratch of one scan: the tiles around its origin.
+    window: Window,
     /// Scratch of one scan: the cells returns mark, and the occupied cells seen free.
     hits: Vec<(i64, i64)>,
     seen_free: Vec<(i64, i64)>,
@@ -95,6 +101,8 @@ const _: () = assert!(TILE == 16);
 type TileKey = (i64, i64);
 /// A tile's cells: one bit row per cell row.
 type Rows = [u16; 16];
+/// The occupied tiles.
+type Tiles = HashMap<TileKey, Rows, BuildHasherDefault<TileHasher>>;
 
 /// The tile of cell `(i, j)` and the cell's column and row in it.
 #[inline]
@@ -111,6 +119,7 @@ impl SensedMap {
             bounds,
             cell,
             tiles: HashMap::default(),
+            window: Window::default(),
             hits: Vec::new(),
             seen_free: Vec::new(),
         }
@@ -210,38 +219,47 @@ impl SensedMap {
         }
         self.hits.sort_unstable();
         self.hits.dedup();
+        let side = self.cell * TILE as Real;
+        let (ci, cj) = self.cell_of(origin);
+        let (center, _, _) = split(ci, cj);
+        let reach = (max_range / side).ceil() as i64 + 1;
+        let mut window = std::mem::take(&mut self.window);
+        window.fill(&self.tiles, center, reach);
         for (dir, range) in dirs.iter().zip(ranges) {
             let end = origin + dir * range.unwrap_or(max_range);
-            self.pass_through(origin, end, range.is_some());
+            self.pass_through(&window, origin, end, range.is_some());
         }
+        self.window = window;
         self.seen_free.sort_unstable();
         self.seen_free.dedup();
         self.apply_scan()
     }
 
     /// Records the occupied cells that the beam from `a` to `b` passes through (all but the cell of `b` when
-    /// the beam returned there), looking each tile up once.
-    fn pass_through(&mut self, a: Point, b: Point, returned: bool) {
+    /// the beam returned there): the beam's tiles are walked first (a grid traversal at the tile's side,
+    /// answered by `window`), and only a tile that holds occupied cells is walked cell by cell, along the part
+    /// of the beam inside it.
+    fn pass_through(&mut self, window: &Window, a: Point, b: Point, returned: bool) {
         let end = self.cell_of(b);
-        let tiles = &self.tiles;
+        let (origin, cell) = (self.origin, self.cell);
+        let side = cell * TILE as Real;
         let seen_free = &mut self.seen_free;
-        let mut current: Option<(TileKey, Option<&Rows>)> = None;
-        traverse(a, b, self.origin, self.cell, |i, j| {
-            if returned && (i, j) == end {
+        traverse(a, b, origin, side, |ti, tj| {
+            let Some(rows) = window.get(&self.tiles, (ti, tj)) else {
                 return;
-            }
-            let (t, x, y) = split(i, j);
-            let rows = match current {
-                Some((ct, rows)) if ct == t => rows,
-                _ => {
-                    let rows = tiles.get(&t);
-                    current = Some((t, rows));
-                    rows
-                }
             };
-            if rows.is_some_and(|rows| rows[y] >> x & 1 == 1) {
-                seen_free.push((i, j));
-            }
+            let lo = point(origin.x + ti as Real * side, origin.y + tj as Real * side);
+            let margin = cell * 1e-6;
+            let Some((s0, s1)) = clip(a, b, lo, side, margin) else {
+                return;
+            };
+            let (p, q) = (a + (b - a) * s0, a + (b - a) * s1);
+            traverse(p, q, origin, cell, |i, j| {
+                let (t, x, y) = split(i, j);
+                if t == (ti, tj) && rows[y] >> x & 1 == 1 && !(returned && (i, j) == end) {
+                    seen_free.push((i, j));
+                }
+            });
         });
     }
 

@@ -187,3 +187,52 @@ fn applied_changes_keep_the_space_equal_to_static_plus_cover() {
     }
     assert!(!held.is_empty());
 }
+
+proptest::proptest! {
+    /// The tile-first walk finds exactly the occupied cells a plain cell-by-cell traversal of each beam finds
+    /// (all but the cell of the return).
+    #[test]
+    fn tile_first_walk_equals_the_cell_walk(
+        blobs in proptest::collection::vec((-60i64..60, -60i64..60, 1i64..12, 1i64..12), 0..25),
+        ox in -3.0..3.0f64, oy in -3.0..3.0f64, rays in 1usize..200, range in 0.5..7.0f64,
+        seed in 0u64..1000,
+    ) {
+        let bounds = Bounds::new(point(-10.0, -10.0), point(10.0, 10.0));
+        let mut map = SensedMap::new(bounds, 0.1);
+        for &(x, y, w, h) in &blobs {
+            for i in x..x + w {
+                for j in y..y + h {
+                    let (t, cx, cy) = split(i, j);
+                    map.tiles.entry(t).or_insert([0; 16])[cy] |= 1 << cx;
+                }
+            }
+        }
+        let origin = point(ox, oy);
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let beams: Vec<(Point, bool)> = (0..rays)
+            .map(|_| {
+                use rand::Rng;
+                let a: Real = rng.random::<Real>() * std::f64::consts::TAU;
+                let r: Real = rng.random::<Real>() * range;
+                (origin + Vector::new(a.cos(), a.sin()) * r, rng.random::<bool>())
+            })
+            .collect();
+        let mut window = Window::default();
+        let (ci, cj) = map.cell_of(origin);
+        window.fill(&map.tiles, split(ci, cj).0, (range / 1.6).ceil() as i64 + 1);
+        let mut want = BTreeSet::new();
+        for &(b, returned) in &beams {
+            map.seen_free.clear();
+            map.pass_through(&window, origin, b, returned);
+            let got: BTreeSet<(i64, i64)> = map.seen_free.iter().copied().collect();
+            want.clear();
+            let end = map.cell_of(b);
+            traverse(origin, b, map.origin, map.cell, |i, j| {
+                if map.is_occupied(i, j) && !(returned && (i, j) == end) {
+                    want.insert((i, j));
+                }
+            });
+            proptest::prop_assert_eq!(&got, &want, "beam to {}", b);
+        }
+    }
+}
