@@ -7,6 +7,7 @@ use clap::{Parser, Subcommand};
 
 mod baselines;
 mod bench;
+mod dynamic_bench;
 mod grid_optimum;
 mod host;
 mod paths_bench;
@@ -34,6 +35,9 @@ enum Command {
     Scale(scale_bench::ScaleArgs),
     /// Real-time execution: local-correction and re-plan latency, time stood still, collisions (issue 11).
     Realtime(realtime::RealtimeArgs),
+    /// Dynamic worlds: collisions and completion on every fixture and on generated worlds with moving and
+    /// transient obstacles (issue 12).
+    Dynamic(dynamic_bench::DynamicArgs),
 }
 
 fn main() -> ExitCode {
@@ -44,6 +48,7 @@ fn main() -> ExitCode {
         Command::PathsBench(args) => paths_bench::run(&args),
         Command::Scale(args) => scale_bench::run(&args),
         Command::Realtime(args) => realtime::run(&args),
+        Command::Dynamic(args) => dynamic_bench::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -84,6 +84,11 @@ impl Perception {
         &self.map
     }
 
+    /// The sensed cells now, as the rect shapes that cover them (the rectangles held in the robot's map).
+    pub fn sensed_shapes(&self) -> Vec<Shape> {
+        self.map.cover().iter().map(|r| self.map.rect_shape(r)).collect()
+    }
+
     /// One scan at time `t` from `pose` (the robot centre; the laser turns a full circle, so heading does not
     /// matter): ranges with noise from `rng`, sensed cells marked and cleared, the changes as one batch.
     pub fn scan(&mut self, t: Real, pose: Point, rng: &mut ChaCha8Rng) -> ScanUpdate {

@@ -25,8 +25,11 @@ use crate::sim::trace::EventKind;
 use crate::sim::{simulate_with, SimConfig, SimHooks, SimOutcome};
 use crate::solver::TaskSolver;
 use crate::svg::plan::MovePath;
-use crate::svg::run::{draw_run, RunOverlay};
+use crate::svg::run::{draw_run, mover_tracks, RunOverlay};
 use crate::svg::{render_world, RenderOptions};
+
+/// Simulated seconds between two points of a moving obstacle's track in the SVG.
+const MOVER_TRACK_STEP_S: f64 = 0.25;
 
 /// The largest `--anytime-rate`, units per simulated second.
 const MAX_ANYTIME_RATE: f64 = 10_000_000.0;
@@ -130,12 +133,15 @@ pub fn run_svg(world: &World, out: &SimOutcome) -> String {
             path: m.path.clone(),
         })
         .collect();
+    let movers = mover_tracks(world, out.trace.mission_duration, MOVER_TRACK_STEP_S);
     let overlay = RunOverlay {
         planned: &planned,
         executed: &out.executed,
         events: &out.trace.events,
         // The robot learns no true obstacle, only sensed cells: none is outlined as discovered.
         discovered: &[],
+        sensed: &out.sensed,
+        movers: &movers,
     };
     draw_run(&mut scene, world, &overlay);
     scene.to_string()

@@ -50,6 +50,8 @@ impl Sim<'_> {
     /// cheaper one since the plan was made, then checks the path against the robot's map.
     fn begin_move(&mut self, mut mv: Move) {
         if let Place::Landmark(a) = mv.from {
+            // Space the scans freed since the last global re-plan goes back into the trees first.
+            self.release_freed_space(self.position);
             if let Some(best) = self.layer.pair_path(a.index(), mv.to.index()) {
                 let better = Move::scored(mv.from.clone(), mv.to, best.points, &self.layer.space);
                 if better.cost < mv.cost {

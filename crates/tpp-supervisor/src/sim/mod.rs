@@ -33,6 +33,7 @@
 //! landmarks given up (`landmark_sealed`). `--realtime` paces simulated time to the wall clock.
 
 mod executive;
+mod freed;
 pub mod log;
 pub mod motion;
 mod perceive;
@@ -145,6 +146,8 @@ pub struct SimOutcome {
     pub executed: Vec<Point>,
     /// The recording, when [`SimHooks::record`] asked for one.
     pub log: Option<RunLog>,
+    /// The sensed cells on the robot's map at the end, as merged rect shapes.
+    pub sensed: Vec<Shape>,
 }
 
 /// The move in progress.
@@ -276,6 +279,7 @@ pub fn simulate_with(
         initial: base.sequence,
         executed: sim.executed.iter().map(|&(_, p)| p).collect(),
         log: sim.log.take(),
+        sensed: sim.perception.sensed_shapes(),
     })
 }
 
