@@ -158,6 +158,16 @@ fn pallet_removed_mission_runs_on_sensed_cells_without_collision() {
         detected.iter().any(|e| e.t >= 60.0 && e.removed > Some(0)),
         "the pallet's cells are cleared once it is gone"
     );
+    // The way back begins after t = 60, once the scans have seen through the pallet's place: the freed aisle
+    // goes back into the trees and the robot drives it, at the cost of the planned way back (within 10%).
+    let back = trace
+        .events_of(EventKind::ActionDone)
+        .filter(|e| e.action.as_deref() == Some("move"))
+        .last()
+        .and_then(|e| e.cost_after)
+        .expect("the way back is driven");
+    let planned_back = out.initial.moves().last().expect("a planned way back").cost;
+    assert!(back <= 1.1 * planned_back, "drove {back} back, planned {planned_back}");
     let json = trace.to_json_string();
     assert!(!json.contains("\"discovered\"") && !json.contains("\"obstacle\""));
     // The recording holds every scan's ranges and the rectangles of every map change.
