@@ -70,7 +70,7 @@ pub fn draw_run(scene: &mut SvgScene, world: &World, run: &RunOverlay<'_>) {
             Shape::Polygon { points } => layer.polygon(points, &outline),
         };
     }
-    let (sensed, track) = draw_perception(scene, run);
+    draw_perception(scene, run);
     let planned = Style::stroke(PLANNED_COLOR, 2.0).dashed(6.0, 4.0).with_class("planned");
     for m in run.planned {
         scene.layer("planned", z::PATHS).polyline(&m.path, &planned);
@@ -122,12 +122,6 @@ pub fn draw_run(scene: &mut SvgScene, world: &World, run: &RunOverlay<'_>) {
     if !run.discovered.is_empty() {
         scene.add_legend(Swatch::Area(outline), "unknown obstacle, discovered");
     }
-    if !run.sensed.is_empty() {
-        scene.add_legend(Swatch::Area(sensed), "sensed cells at the end");
-    }
-    if run.movers.iter().any(|m| !m.is_empty()) {
-        scene.add_legend(Swatch::Line(track), "moving obstacle's track");
-    }
     if !detections.is_empty() {
         scene.add_legend(Swatch::Dot(detected), "obstacle detected (robot position)");
     }
@@ -139,9 +133,9 @@ pub fn draw_run(scene: &mut SvgScene, world: &World, run: &RunOverlay<'_>) {
     }
 }
 
-/// Draws the sensed cells at the end and the movers' tracks (each piece dotted, a ring at its last point);
-/// returns their styles for the legend.
-fn draw_perception(scene: &mut SvgScene, run: &RunOverlay<'_>) -> (Style, Style) {
+/// Draws the sensed cells at the end and the movers' tracks (each piece dotted, a ring at its last point),
+/// with their legend lines.
+fn draw_perception(scene: &mut SvgScene, run: &RunOverlay<'_>) {
     let sensed = Style::fill(SENSED_COLOR)
         .with_fill_opacity(0.85)
         .with_class("sensed-cell");
@@ -174,7 +168,12 @@ fn draw_perception(scene: &mut SvgScene, run: &RunOverlay<'_>) -> (Style, Style)
             layer.marker(end, None, &ring);
         }
     }
-    (sensed, track)
+    if !run.sensed.is_empty() {
+        scene.add_legend(Swatch::Area(sensed), "sensed cells at the end");
+    }
+    if run.movers.iter().any(|m| !m.is_empty()) {
+        scene.add_legend(Swatch::Line(track), "moving obstacle's track");
+    }
 }
 
 /// Where each moving obstacle of `world` went from time 0 to `until`, sampled every `step` seconds: per mover,
