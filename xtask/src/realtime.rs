@@ -2,7 +2,9 @@
 //! unknown obstacles and generated worlds of both kinds with unknown obstacles, a few seeds each, one run
 //! at a time (no parallel trials while latency is measured), the simulator under a wall-clock budget (so
 //! every planning step costs its measured time). Reports per world the local-correction `latency_s`
-//! median / p95 / max, the global re-plan p95, `stopped_s` against the mission's duration, collisions and
+//! median / p95 / max, the same median with the from-scratch baseline (a new T-RRT* from the robot at each
+//! correction instead of the repair, `SimConfig::local_from_scratch`, the same seeds) and the ratio of the
+//! two, the global re-plan p95, `stopped_s` against the mission's duration, collisions and
 //! completion, as markdown and JSON in `target/bench/realtime/`.
 
 use std::fmt::Write as _;
@@ -45,6 +47,11 @@ struct Row {
     local_median_s: Option<f64>,
     local_p95_s: Option<f64>,
     local_max_s: Option<f64>,
+    /// The from-scratch baseline (`SimConfig::local_from_scratch`, the same seeds): its corrections' count
+    /// and median `latency_s`, and that median over the repair's.
+    scratch_corrections: usize,
+    scratch_median_s: Option<f64>,
+    scratch_ratio: Option<f64>,
     global_replans: usize,
     global_p95_s: Option<f64>,
     stopped_fraction: f64,
@@ -70,8 +77,10 @@ fn latencies(traces: &[Trace], kind: EventKind) -> Vec<f64> {
     v
 }
 
-fn row(name: &str, traces: &[Trace]) -> Row {
+fn row(name: &str, traces: &[Trace], scratch: &[Trace]) -> Row {
     let local = latencies(traces, EventKind::LocalCorrection);
+    let from_scratch = latencies(scratch, EventKind::LocalCorrection);
+    let scratch_median_s = quantile(&from_scratch, 0.5);
     let global = latencies(traces, EventKind::GlobalReplan);
     let stopped: f64 = traces.iter().map(|t| t.stopped_s).sum();
     let duration: f64 = traces.iter().map(|t| t.mission_duration).sum();
@@ -82,6 +91,9 @@ fn row(name: &str, traces: &[Trace]) -> Row {
         local_median_s: quantile(&local, 0.5),
         local_p95_s: quantile(&local, 0.95),
         local_max_s: local.last().copied(),
+        scratch_corrections: from_scratch.len(),
+        scratch_median_s,
+        scratch_ratio: scratch_median_s.zip(quantile(&local, 0.5)).map(|(s, r)| s / r),
         global_replans: global.len(),
         global_p95_s: quantile(&global, 0.95),
         stopped_fraction: if duration > 0.0 { stopped / duration } else { 0.0 },
@@ -121,19 +133,25 @@ fn markdown(rows: &[Row], args: &RealtimeArgs) -> String {
     );
     let _ = writeln!(
         s,
-        "| world | runs | local n | local median ms | local p95 ms | local max ms | global n | global p95 ms | stopped / duration | collisions | completed |"
+        "| world | runs | local n | local median ms | local p95 ms | local max ms | scratch n | scratch median ms | scratch / repair | global n | global p95 ms | stopped / duration | collisions | completed |"
     );
-    let _ = writeln!(s, "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
+    let _ = writeln!(
+        s,
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+    );
     for r in rows {
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {:.2}% | {} | {}/{} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2}% | {} | {}/{} |",
             r.world,
             r.runs,
             r.local_corrections,
             ms(r.local_median_s),
             ms(r.local_p95_s),
             ms(r.local_max_s),
+            r.scratch_corrections,
+            ms(r.scratch_median_s),
+            r.scratch_ratio.map_or_else(|| "-".to_string(), |x| format!("{x:.1}x")),
             r.global_replans,
             ms(r.global_p95_s),
             100.0 * r.stopped_fraction,
@@ -145,23 +163,35 @@ fn markdown(rows: &[Row], args: &RealtimeArgs) -> String {
     s
 }
 
+/// The runs of `world` over the seeds, one at a time; `from_scratch` turns on the from-scratch baseline of
+/// local correction.
+fn runs(world: &World, args: &RealtimeArgs, from_scratch: bool) -> anyhow::Result<Vec<Trace>> {
+    let mut traces = Vec::new();
+    for seed in 1..=args.seeds {
+        let base = BaseConfig {
+            budget: PlanBudget::WallClock(Duration::from_secs_f64(args.time)),
+            seed,
+        };
+        let solver = TaskSolver::new(TaskPlannerKind::Native, seed);
+        let config = SimConfig {
+            local_from_scratch: from_scratch,
+            ..SimConfig::new(base)
+        };
+        let out = simulate(world, &config, &solver).map_err(|e| anyhow::anyhow!("{} seed {seed}: {e}", world.name))?;
+        let mode = if from_scratch { " (from scratch)" } else { "" };
+        eprintln!("{} seed {seed}{mode}: completed {}", world.name, out.trace.completed);
+        traces.push(out.trace);
+    }
+    Ok(traces)
+}
+
 /// Runs `cargo xtask realtime`.
 pub fn run(args: &RealtimeArgs) -> anyhow::Result<()> {
     let mut rows = Vec::new();
     for world in worlds(args)? {
-        let mut traces = Vec::new();
-        for seed in 1..=args.seeds {
-            let base = BaseConfig {
-                budget: PlanBudget::WallClock(Duration::from_secs_f64(args.time)),
-                seed,
-            };
-            let solver = TaskSolver::new(TaskPlannerKind::Native, seed);
-            let out = simulate(&world, &SimConfig::new(base), &solver)
-                .map_err(|e| anyhow::anyhow!("{} seed {seed}: {e}", world.name))?;
-            eprintln!("{} seed {seed}: completed {}", world.name, out.trace.completed);
-            traces.push(out.trace);
-        }
-        rows.push(row(&world.name, &traces));
+        let traces = runs(&world, args, false)?;
+        let scratch = runs(&world, args, true)?;
+        rows.push(row(&world.name, &traces, &scratch));
     }
     std::fs::create_dir_all(&args.out)?;
     let md = markdown(&rows, args);

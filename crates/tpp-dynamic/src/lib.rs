@@ -95,4 +95,7 @@ pub use local::{Correction, CorrectionOutcome, LocalCorrector};
 pub use reconnect::{
     connect_point, connection_path, polyline_cost, project_onto, remaining_cost, remaining_path, Connection,
 };
-pub use rrtx::{add_obstacle, remove_obstacle, ChangeKind, ObstacleChange, RepairStats, RobotTarget, Rrtx, RrtxDefect};
+pub use rrtx::{
+    add_obstacle, add_obstacles, remove_obstacle, ChangeKind, ObstacleChange, RepairStats, RobotTarget, Rrtx,
+    RrtxDefect,
+};

@@ -401,6 +401,27 @@ impl LocalCorrector {
         Ok(self.reconnect(q_rob, space, CorrectionOutcome::Repaired, false))
     }
 
+    /// Applies sensed obstacle changes (already merged into `space`) to `T_new` at once, with every change
+    /// still pending, whether or not the current path is blocked, and runs the repair queue until it is empty:
+    /// the background update that keeps `T_new` matching the map between obstructions, so that a correction
+    /// only repairs for what its own scan found. The current path is kept (the caller checked it is still
+    /// free). Fails only on a state that cannot happen through this API.
+    pub fn apply_in_background(
+        &mut self,
+        space: &impl CostSpace,
+        changes: &[ObstacleChange],
+    ) -> Result<(), DynamicError> {
+        self.pending.extend_from_slice(changes);
+        if self.pending.is_empty() {
+            self.rrtx.reduce_inconsistency(&mut self.tree, space);
+            return Ok(());
+        }
+        let stats = self.rrtx.apply(&mut self.tree, space, &self.pending)?;
+        self.work += stats.work_units();
+        self.pending.clear();
+        Ok(())
+    }
+
     /// Checks `T_new` and its repair state against `space` ([`Rrtx::validate`], which accepts what an early
     /// stop leaves queued); valid only while no change is pending.
     pub fn validate(&self, space: &impl CostSpace) -> Result<(), RrtxDefect> {

@@ -32,8 +32,10 @@ use std::time::Instant;
 
 use std::collections::BTreeMap;
 
-use tpp_dynamic::{add_obstacle, remove_obstacle, GlobalReplanner, LocalCorrector, ObstacleChange, RrtxConfig};
-use tpp_geom::{LandmarkId, ObstacleId, Point, Real, Space};
+use tpp_dynamic::{
+    add_obstacle, add_obstacles, remove_obstacle, GlobalReplanner, LocalCorrector, ObstacleChange, RrtxConfig,
+};
+use tpp_geom::{LandmarkId, ObstacleId, Point, Real, Shape, Space};
 use tpp_trrt::path::optimize_path;
 use tpp_trrt::PlannedPath;
 
@@ -46,6 +48,7 @@ use crate::sim::robot::{remainder_from, Follower};
 use crate::sim::{Sensed, Sim};
 
 mod deliver;
+mod scratch;
 
 pub(crate) use deliver::{FixKind, PendingFix};
 
@@ -57,8 +60,6 @@ pub struct LocalRepair {
     temp: Space,
     /// The sensed rectangles in `temp` beyond the trees' map: number -> id in `temp`.
     applied: BTreeMap<usize, ObstacleId>,
-    /// True until the first correction (the assembly's work is not charged to it).
-    pub(crate) fresh: bool,
 }
 
 impl LocalRepair {
@@ -76,39 +77,82 @@ impl LocalRepair {
             corrector,
             temp: layer.space.clone(),
             applied: BTreeMap::new(),
-            fresh: true,
         })
     }
 
-    /// Brings the temporary map up to the robot's map (the sensed rectangles `sensed` that are on it and not
-    /// in the trees' map are added, those applied earlier and cleared since are removed: one add/remove event
-    /// for RRT^X) and asks `T_new` for a path from `q_rob` to the goal: the tree path as it is, handed to the
-    /// robot at once (no post-processing between the scan and the robot). Returns the corrected path, valid
-    /// in the temporary map, or `None` when none exists.
-    pub(crate) fn correct(&mut self, sensed: &[Sensed], q_rob: Point) -> Option<Vec<Point>> {
+    /// Brings the temporary map up to the robot's map: the sensed rectangles `sensed` that are on it and not
+    /// in the trees' map are added, those applied earlier and cleared since are removed. Returns the changes
+    /// (one add/remove event for RRT^X).
+    /// With `repair` false (the from-scratch baseline) no change is made for RRT^X (nothing is returned).
+    fn sync(&mut self, sensed: &[Sensed], repair: bool) -> Vec<ObstacleChange> {
         let mut changes: Vec<ObstacleChange> = Vec::new();
         let gone: Vec<usize> = self.applied.keys().copied().filter(|&k| !sensed[k].alive).collect();
-        for k in gone {
-            if let Some(change) = self
-                .applied
-                .remove(&k)
-                .and_then(|id| remove_obstacle(&mut self.temp, id))
-            {
+        for id in gone.into_iter().filter_map(|k| self.applied.remove(&k)) {
+            if !repair {
+                self.temp.remove_obstacle(id);
+            } else if let Some(change) = remove_obstacle(&mut self.temp, id) {
                 changes.push(change);
             }
         }
-        for (k, s) in sensed.iter().enumerate() {
-            if s.alive && s.layer.is_none() && !self.applied.contains_key(&k) {
-                let (id, change) = add_obstacle(&mut self.temp, &s.shape);
+        let new: Vec<usize> = (0..sensed.len())
+            .filter(|&k| sensed[k].alive && sensed[k].layer.is_none() && !self.applied.contains_key(&k))
+            .collect();
+        if repair {
+            // One flood of the grid for the batch's influence region (`tpp_dynamic::add_obstacles`).
+            let shapes: Vec<Shape> = new.iter().map(|&k| sensed[k].shape.clone()).collect();
+            for (&k, (id, change)) in new.iter().zip(add_obstacles(&mut self.temp, &shapes)) {
                 changes.push(change);
                 self.applied.insert(k, id);
             }
+        } else {
+            for k in new {
+                self.applied.insert(k, self.temp.add_obstacle(&sensed[k].shape));
+            }
         }
+        changes
+    }
+
+    /// The background update of `T_new` after a scan that changed the robot's map without blocking the path
+    /// ahead: the temporary map is brought up to the robot's map and `T_new` repaired in it to the end
+    /// ([`LocalCorrector::apply_in_background`]), off the robot's clock like the assembly (its work is not
+    /// charged), so that the next correction repairs only for what its own scan found.
+    pub(crate) fn refresh(&mut self, sensed: &[Sensed]) {
+        let changes = self.sync(sensed, true);
+        let fast = self.temp.fast();
+        if self.corrector.apply_in_background(&fast, &changes).is_err() {
+            // Out of sync (cannot happen through this API): the changes stay pending for the next repair.
+        }
+        self.corrector.take_work();
+    }
+
+    /// Brings the temporary map up to the robot's map ([`LocalRepair::sync`]) and asks `T_new` for a path
+    /// from `q_rob` to the goal: the tree path as it is, handed to the robot at once (no post-processing
+    /// between the scan and the robot). Returns the corrected path, valid in the temporary map, or `None`
+    /// when none exists.
+    pub(crate) fn correct(&mut self, sensed: &[Sensed], q_rob: Point) -> Option<Vec<Point>> {
+        let changes = self.sync(sensed, true);
         let fast = self.temp.fast();
         let correction = self.corrector.apply_obstacles(&fast, &changes, q_rob).ok()?;
         let path = correction.path;
         let valid = path.len() >= 2 && path.windows(2).all(|w| self.temp.segment_valid(w[0], w[1]));
         valid.then_some(path)
+    }
+
+    /// The from-scratch baseline ([`crate::sim::SimConfig::local_from_scratch`]): brings the temporary map up
+    /// to the robot's map and grows a new T-RRT* from `q_rob` to `goal` in it ([`scratch`]); `T_new` is left
+    /// alone. Returns the path, valid in the temporary map, and the growth's work in units.
+    pub(crate) fn correct_from_scratch(
+        &mut self,
+        sensed: &[Sensed],
+        q_rob: Point,
+        goal: Point,
+        config: tpp_trrt::Config,
+        seed: u64,
+    ) -> (Option<Vec<Point>>, u64) {
+        self.sync(sensed, false);
+        let (path, work) = scratch::grow_from_scratch(config, &self.temp, q_rob, goal, seed);
+        let path = path.filter(|p| p.len() >= 2 && p.windows(2).all(|w| self.temp.segment_valid(w[0], w[1])));
+        (path, work)
     }
 
     /// Units of work done since the last call (`docs/CONTRACTS.md`, "Units of work").
@@ -172,6 +216,9 @@ fn quick_shortcut(path: &[Point], space: &Space) -> (Vec<Point>, u64) {
 /// Vertices ahead a fresh correction's shortcut looks at from each vertex.
 const SHORTCUT_WINDOW: usize = 12;
 
+/// Mixed into the run's seed, times the event count, for a from-scratch correction's growth.
+const SCRATCH_SEED_MIX: u64 = 0x9E37_79B9_7F4A_7C15;
+
 /// Units of work of scoring `path` exactly: one per eq. (1) sample.
 pub(crate) fn scoring_work(path: &[Point], resolution: Real) -> u64 {
     path.windows(2)
@@ -223,49 +270,32 @@ impl Sim<'_> {
     }
 
     /// Starts a local correction for the scan at `scan_t`: holds the robot a little ahead, repairs `T_new`
-    /// toward the move's goal from the hold, and schedules the result after its charge.
+    /// toward the move's goal from the hold (or, with [`crate::sim::SimConfig::local_from_scratch`], grows a
+    /// new T-RRT* there), and schedules the result after its charge. The robot waits only for the path: the
+    /// exact scoring of eq. (3) (`c_p'` and `c_corr`) follows the hand-over and is charged to the global
+    /// re-plan it may start ([`PendingFix`]).
     fn start_local(&mut self, scan_t: Real) {
         let (v, b) = (self.world.robot.speed, self.world.robot.braking);
         let q = self.hold_at(v * self.expect_local + v * v / (2.0 * b));
         let started = Instant::now();
+        let (path, work) = self.local_path(q);
+        let wall = started.elapsed().as_secs_f64();
+        let scoring = Instant::now();
         let resolution = self.world.cost.resolution;
-        let Some(active) = self.current.as_mut() else {
+        let Some(active) = self.current.as_ref() else {
             return;
         };
         let remainder = remainder_from(&active.mv.path, q);
         let c_prime = self.layer.space.score_path(&remainder).cost;
-        let mut work = scoring_work(&remainder, resolution);
-        if active.repair.is_none() {
-            let from = match &active.mv.from {
-                Place::Landmark(a) => Some(a.index()),
-                Place::Temporary { .. } => None,
-            };
-            active.repair = LocalRepair::new(&self.layer, from, active.mv.to.index());
-        }
-        if let Some(r) = active.repair.as_mut() {
-            // Only what this correction does counts; `T_new`'s assembly was background work.
-            if r.fresh {
-                r.fresh = false;
-                r.take_work();
+        let mut score_work = scoring_work(&remainder, resolution);
+        let c_corr = match (&path, active.repair.as_ref()) {
+            (Some(p), Some(repair)) => {
+                score_work += scoring_work(p, resolution);
+                repair.space().score_path(p).cost
             }
-        }
-        let (path, c_corr) = match active.repair.as_mut() {
-            Some(repair) => {
-                let found = repair.correct(&self.sensed, q);
-                work += repair.take_work();
-                match found {
-                    Some(raw) => {
-                        let (path, w) = quick_shortcut(&raw, repair.space());
-                        work += w + scoring_work(&path, resolution);
-                        let cost = repair.space().score_path(&path).cost;
-                        (Some(path), cost)
-                    }
-                    None => (None, Real::INFINITY),
-                }
-            }
-            None => (None, Real::INFINITY),
+            _ => Real::INFINITY,
         };
-        let wall = started.elapsed().as_secs_f64();
+        let score_wall = scoring.elapsed().as_secs_f64();
         let eta_d = self.world.planner.eta_d;
         self.fix = Some(PendingFix {
             ready_at: self.now() + self.charge.seconds(wall, work),
@@ -276,8 +306,58 @@ impl Sim<'_> {
                 c_prime,
                 c_corr,
                 threshold: (1.0 + eta_d) * c_prime,
+                scoring: (score_wall, score_work),
             },
         });
+    }
+
+    /// The corrected path from the hold `q` to the move's goal (the repair of `T_new`, or the from-scratch
+    /// baseline), cut short by the quick shortcut, and its work in units; what the robot waits for.
+    fn local_path(&mut self, q: Point) -> (Option<Vec<Point>>, u64) {
+        let scratch = self.config.local_from_scratch;
+        let seed = self.config.base.seed ^ (self.events.len() as u64).wrapping_mul(SCRATCH_SEED_MIX);
+        let config = *self.layer.planner.config();
+        let Some(active) = self.current.as_mut() else {
+            return (None, 0);
+        };
+        let goal = self.world.landmark(active.mv.to).at;
+        if active.repair.is_none() {
+            let from = match &active.mv.from {
+                Place::Landmark(a) => Some(a.index()),
+                Place::Temporary { .. } => None,
+            };
+            active.repair = LocalRepair::new(&self.layer, from, active.mv.to.index());
+        }
+        let Some(repair) = active.repair.as_mut() else {
+            return (None, 0);
+        };
+        // Only what this correction does counts: `T_new`'s assembly and its background updates are not
+        // charged.
+        repair.take_work();
+        let (raw, mut work) = if scratch {
+            repair.correct_from_scratch(&self.sensed, q, goal, config, seed)
+        } else {
+            let raw = repair.correct(&self.sensed, q);
+            (raw, repair.take_work())
+        };
+        let path = raw.map(|raw| {
+            let (path, w) = quick_shortcut(&raw, repair.space());
+            work += w;
+            path
+        });
+        (path, work)
+    }
+
+    /// After a scan that changed the robot's map without blocking the path ahead: `T_new` is brought up to
+    /// the map in the background ([`LocalRepair::refresh`]; not with the from-scratch baseline, which does
+    /// not use it).
+    pub(crate) fn map_changed(&mut self) {
+        if self.config.local_from_scratch {
+            return;
+        }
+        if let Some(repair) = self.current.as_mut().and_then(|a| a.repair.as_mut()) {
+            repair.refresh(&self.sensed);
+        }
     }
 
     /// Starts a global re-plan (see the module docs) for the scan at `scan_t` (`prior_wall` seconds of wall

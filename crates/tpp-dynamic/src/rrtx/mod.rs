@@ -31,6 +31,7 @@
 //! the root over the neighbour graph (proved by the Bellman argument in the crate docs, checked by
 //! [`Rrtx::validate`] and the property tests).
 
+mod batch;
 mod events;
 mod named;
 mod scan;
@@ -38,6 +39,7 @@ mod steps;
 mod target;
 mod validate;
 
+pub use batch::add_obstacles;
 pub use events::{add_obstacle, remove_obstacle, ChangeKind, ObstacleChange};
 pub use target::RobotTarget;
 pub use validate::RrtxDefect;

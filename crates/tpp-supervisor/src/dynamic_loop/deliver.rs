@@ -32,6 +32,9 @@ pub(crate) enum FixKind {
         c_prime: Real,
         c_corr: Real,
         threshold: Real,
+        /// Wall seconds and units of the exact scoring of `c_prime` and `c_corr` (after the hand-over; added
+        /// to the charge of a global re-plan that eq. 3 starts).
+        scoring: (Real, u64),
     },
     /// A global re-plan from the hold (`None`: the task planner found nothing).
     Global {
@@ -56,7 +59,8 @@ impl Sim<'_> {
                     c_prime,
                     c_corr,
                     threshold,
-                } => self.deliver_local(fix.scan_t, fix.wall_s, path, (c_prime, c_corr, threshold)),
+                    scoring,
+                } => self.deliver_local(fix.scan_t, fix.wall_s, path, (c_prime, c_corr, threshold), scoring),
                 FixKind::Global {
                     plan,
                     order,
@@ -81,7 +85,14 @@ impl Sim<'_> {
 
     /// A local correction arrives: the robot follows it at once when it is valid in today's map, then eq.
     /// (3) decides on a global re-plan (only on a map newer than the last firing).
-    fn deliver_local(&mut self, scan_t: Real, wall: Real, path: Option<Vec<Point>>, costs: (Real, Real, Real)) {
+    fn deliver_local(
+        &mut self,
+        scan_t: Real,
+        wall: Real,
+        path: Option<Vec<Point>>,
+        costs: (Real, Real, Real),
+        scoring: (Real, u64),
+    ) {
         let (c_prime, c_corr, threshold) = costs;
         let Some(active) = self.current.as_ref() else {
             return;
@@ -116,7 +127,12 @@ impl Sim<'_> {
         let eta_d = self.world.planner.eta_d;
         if needs_global_replan(c_corr, c_prime, eta_d) && self.eq3_version != Some(self.map_version) {
             self.eq3_version = Some(self.map_version);
-            self.start_global(scan_t, c_corr, path.map(|p| (goal, p)), wall);
+            self.start_global(scan_t, c_corr, path.map(|p| (goal, p)), wall + scoring.0);
+            // The eq. (3) test waited for the exact scoring.
+            let delay = self.charge.seconds(scoring.0, scoring.1);
+            if let Some(fix) = self.fix.as_mut() {
+                fix.ready_at += delay;
+            }
         } else if !valid {
             self.start_waiting();
         }

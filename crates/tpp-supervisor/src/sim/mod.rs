@@ -75,6 +75,10 @@ pub struct SimConfig {
     pub anytime_period_s: Real,
     /// Pace simulated time to the wall clock.
     pub realtime: bool,
+    /// The from-scratch baseline of local correction (a bench option, no CLI flag): each correction grows a
+    /// new T-RRT* from the hold to the move's target instead of repairing `T_new`
+    /// ([`crate::dynamic_loop`]). Default false.
+    pub local_from_scratch: bool,
 }
 
 impl SimConfig {
@@ -85,6 +89,7 @@ impl SimConfig {
             iterations_per_second: SIM_ITERATIONS_PER_SECOND,
             anytime_period_s: ANYTIME_PERIOD_S,
             realtime: false,
+            local_from_scratch: false,
         }
     }
 }

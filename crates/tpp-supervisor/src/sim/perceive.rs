@@ -63,6 +63,8 @@ impl Sim<'_> {
         self.events.push(e);
         if blocks {
             self.obstructed(self.now());
+        } else {
+            self.map_changed();
         }
     }
 
