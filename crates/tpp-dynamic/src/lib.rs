@@ -80,6 +80,7 @@
 mod cells;
 pub mod config;
 pub mod defaults;
+pub mod detour;
 pub mod error;
 pub mod global;
 mod graph;

@@ -37,6 +37,7 @@ use tpp_trrt::{LandmarkId, MultiTree, Tree, VertexId};
 
 use crate::config::RrtxConfig;
 use crate::defaults::MIN_SEPARATION;
+use crate::detour::find_detour;
 use crate::error::DynamicError;
 use crate::reconnect::{connect_point, connection_path, polyline_cost, remaining_path};
 use crate::rrtx::{ObstacleChange, RobotTarget, Rrtx, RrtxDefect};
@@ -49,6 +50,9 @@ pub enum CorrectionOutcome {
     Unchanged,
     /// The current path was blocked; `T_new` was repaired and the robot reconnected.
     Repaired,
+    /// The current path was blocked; a tree path that already avoids the changes was found without
+    /// repairing ([`LocalCorrector::detour`]); the changes stay pending.
+    Detour,
     /// No feasible path from the robot to the goal exists in `T_new`.
     NoPath,
 }
@@ -374,17 +378,59 @@ impl LocalCorrector {
         q_rob: Point,
     ) -> Result<Correction, DynamicError> {
         self.pending.extend_from_slice(changes);
+        if let Some(unchanged) = self.still_free(space, q_rob) {
+            return Ok(unchanged);
+        }
+        self.repair_now(space, q_rob)
+    }
+
+    /// The remaining path from `q_rob` when it is still free in `space` (it becomes the current path).
+    fn still_free(&mut self, space: &impl CostSpace, q_rob: Point) -> Option<Correction> {
         let remaining = remaining_path(&self.path, q_rob);
         self.work += remaining.len() as u64;
         if remaining.len() >= 2 && remaining.windows(2).all(|w| space.segment_valid(w[0], w[1])) {
             let cost = polyline_cost(&remaining, space);
             self.path = remaining.clone();
-            return Ok(Correction {
+            return Some(Correction {
                 outcome: CorrectionOutcome::Unchanged,
                 path: remaining,
                 cost,
             });
         }
+        None
+    }
+
+    /// [`LocalCorrector::apply_obstacles`], except that a blocked path is first answered without repairing
+    /// when it can be: by a vertex near the robot whose tree path already avoids the pending changes
+    /// ([`crate::detour::find_detour`], outcome [`CorrectionOutcome::Detour`]). The changes then stay
+    /// pending; [`LocalCorrector::apply_in_background`] repairs for them afterwards. With no such vertex
+    /// `T_new` is repaired at once, as `apply_obstacles` does.
+    pub fn detour(
+        &mut self,
+        space: &impl CostSpace,
+        changes: &[ObstacleChange],
+        q_rob: Point,
+    ) -> Result<Correction, DynamicError> {
+        self.pending.extend_from_slice(changes);
+        if let Some(unchanged) = self.still_free(space, q_rob) {
+            return Ok(unchanged);
+        }
+        let (found, work) = find_detour(&self.tree, q_rob, self.start_radius(q_rob), space, &self.pending);
+        self.work += work;
+        let Some(c) = found else {
+            return self.repair_now(space, q_rob);
+        };
+        self.path = connection_path(&self.tree, q_rob, &c);
+        self.target = Some(c.vertex);
+        Ok(Correction {
+            outcome: CorrectionOutcome::Detour,
+            path: self.path.clone(),
+            cost: polyline_cost(&self.path, space),
+        })
+    }
+
+    /// Repairs `T_new` for the pending changes and reconnects the robot at `q_rob`.
+    fn repair_now(&mut self, space: &impl CostSpace, q_rob: Point) -> Result<Correction, DynamicError> {
         if self.early_stop {
             let target = RobotTarget {
                 point: q_rob,
@@ -399,6 +445,12 @@ impl LocalCorrector {
         self.pending.clear();
         // The repair just reduced as far as this position needs.
         Ok(self.reconnect(q_rob, space, CorrectionOutcome::Repaired, false))
+    }
+
+    /// Adds changes (already merged into the space) to the pending ones without looking at the path: the
+    /// next repair applies them.
+    pub fn extend_pending(&mut self, changes: &[ObstacleChange]) {
+        self.pending.extend_from_slice(changes);
     }
 
     /// Applies sensed obstacle changes (already merged into `space`) to `T_new` at once, with every change

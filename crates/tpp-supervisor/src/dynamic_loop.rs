@@ -45,7 +45,7 @@ use crate::mission::{temporary_name, RobotAt};
 use crate::plan::Place;
 use crate::sim::motion::{blocked_at, prefix, HOLD_MARGIN};
 use crate::sim::robot::{remainder_from, Follower};
-use crate::sim::{Sensed, Sim};
+use crate::sim::{Charge, Sensed, Sim};
 
 mod deliver;
 mod scratch;
@@ -60,6 +60,9 @@ pub struct LocalRepair {
     temp: Space,
     /// The sensed rectangles in `temp` beyond the trees' map: number -> id in `temp`.
     applied: BTreeMap<usize, ObstacleId>,
+    /// Simulated time until which the background repair of `T_new` ([`LocalRepair::settle`]) is busy: a
+    /// correction starting earlier waits for it.
+    busy_until: Real,
 }
 
 impl LocalRepair {
@@ -77,6 +80,7 @@ impl LocalRepair {
             corrector,
             temp: layer.space.clone(),
             applied: BTreeMap::new(),
+            busy_until: 0.0,
         })
     }
 
@@ -113,26 +117,43 @@ impl LocalRepair {
     }
 
     /// The background update of `T_new` after a scan that changed the robot's map without blocking the path
-    /// ahead: the temporary map is brought up to the robot's map and `T_new` repaired in it to the end
-    /// ([`LocalCorrector::apply_in_background`]), off the robot's clock like the assembly (its work is not
-    /// charged), so that the next correction repairs only for what its own scan found.
-    pub(crate) fn refresh(&mut self, sensed: &[Sensed]) {
+    /// ahead, at simulated time `now`: the temporary map is brought up to the robot's map and `T_new`
+    /// repaired in it ([`LocalRepair::settle`]), so that the next correction repairs only for what its own
+    /// scan found.
+    pub(crate) fn refresh(&mut self, sensed: &[Sensed], now: Real, charge: Charge) {
         let changes = self.sync(sensed, true);
+        self.corrector.extend_pending(&changes);
+        self.settle(now, charge);
+    }
+
+    /// Repairs `T_new` for every pending change, to the end ([`LocalCorrector::apply_in_background`]),
+    /// beside the robot: not on the robot's clock, but the next correction cannot start before its charge
+    /// (from `now`) has passed ([`LocalRepair::busy_until`]).
+    pub(crate) fn settle(&mut self, now: Real, charge: Charge) {
+        self.corrector.take_work();
+        let started = Instant::now();
         let fast = self.temp.fast();
-        if self.corrector.apply_in_background(&fast, &changes).is_err() {
+        if self.corrector.apply_in_background(&fast, &[]).is_err() {
             // Out of sync (cannot happen through this API): the changes stay pending for the next repair.
         }
-        self.corrector.take_work();
+        let wall = started.elapsed().as_secs_f64();
+        self.busy_until = self.busy_until.max(now) + charge.seconds(wall, self.corrector.take_work());
+    }
+
+    /// How long a correction starting at `now` waits for the background repair.
+    pub(crate) fn wait_at(&self, now: Real) -> Real {
+        (self.busy_until - now).max(0.0)
     }
 
     /// Brings the temporary map up to the robot's map ([`LocalRepair::sync`]) and asks `T_new` for a path
-    /// from `q_rob` to the goal: the tree path as it is, handed to the robot at once (no post-processing
-    /// between the scan and the robot). Returns the corrected path, valid in the temporary map, or `None`
+    /// from `q_rob` to the goal ([`LocalCorrector::detour`]: a tree path that already avoids the changes
+    /// when one is near, else the repaired tree's), handed to the robot at once (no post-processing between
+    /// the scan and the robot; a repair the detour put off runs after the hand-over, [`LocalRepair::settle`]). Returns the corrected path, valid in the temporary map, or `None`
     /// when none exists.
     pub(crate) fn correct(&mut self, sensed: &[Sensed], q_rob: Point) -> Option<Vec<Point>> {
         let changes = self.sync(sensed, true);
         let fast = self.temp.fast();
-        let correction = self.corrector.apply_obstacles(&fast, &changes, q_rob).ok()?;
+        let correction = self.corrector.detour(&fast, &changes, q_rob).ok()?;
         let path = correction.path;
         let valid = path.len() >= 2 && path.windows(2).all(|w| self.temp.segment_valid(w[0], w[1]));
         valid.then_some(path)
@@ -277,9 +298,20 @@ impl Sim<'_> {
     fn start_local(&mut self, scan_t: Real) {
         let (v, b) = (self.world.robot.speed, self.world.robot.braking);
         let q = self.hold_at(v * self.expect_local + v * v / (2.0 * b));
+        let now = self.now();
+        let waited = self
+            .current
+            .as_ref()
+            .and_then(|a| a.repair.as_ref())
+            .map_or(0.0, |r| r.wait_at(now));
         let started = Instant::now();
         let (path, work) = self.local_path(q);
         let wall = started.elapsed().as_secs_f64();
+        let charge = self.charge;
+        if let Some(repair) = self.current.as_mut().and_then(|a| a.repair.as_mut()) {
+            // The repair a detour put off, beside the robot now that it has its path.
+            repair.settle(now + waited + charge.seconds(wall, work), charge);
+        }
         let scoring = Instant::now();
         let resolution = self.world.cost.resolution;
         let Some(active) = self.current.as_ref() else {
@@ -298,7 +330,7 @@ impl Sim<'_> {
         let score_wall = scoring.elapsed().as_secs_f64();
         let eta_d = self.world.planner.eta_d;
         self.fix = Some(PendingFix {
-            ready_at: self.now() + self.charge.seconds(wall, work),
+            ready_at: now + waited + self.charge.seconds(wall, work),
             scan_t,
             wall_s: wall,
             kind: FixKind::Local {
@@ -355,8 +387,9 @@ impl Sim<'_> {
         if self.config.local_from_scratch {
             return;
         }
+        let (now, charge) = (self.now(), self.charge);
         if let Some(repair) = self.current.as_mut().and_then(|a| a.repair.as_mut()) {
-            repair.refresh(&self.sensed);
+            repair.refresh(&self.sensed, now, charge);
         }
     }
 
