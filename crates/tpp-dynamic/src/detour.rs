@@ -131,3 +131,61 @@ pub fn find_detour(
     }
     (None, work)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rrtx::add_obstacle;
+    use tpp_geom::{point, Bounds, CostParams, Shape, Space};
+
+    /// A root at (18, 2) reached from near the robot two ways: straight along y = 2 (cheaper) or over y = 6.
+    fn two_ways(space: &Space) -> (Tree, VertexId, VertexId) {
+        let mut tree = Tree::new(point(18.0, 2.0));
+        let mut add = |tree: &mut Tree, p: Point, parent: VertexId| {
+            let c = space.segment_cost(p, tree.point(parent));
+            tree.insert(p, parent, c).unwrap()
+        };
+        let a = add(&mut tree, point(10.0, 2.0), VertexId::ROOT);
+        let straight = add(&mut tree, point(2.0, 2.0), a);
+        let c = add(&mut tree, point(10.0, 6.0), VertexId::ROOT);
+        let over = add(&mut tree, point(2.0, 3.0), c);
+        (tree, straight, over)
+    }
+
+    #[test]
+    fn the_cheapest_tree_path_that_avoids_the_new_cell() {
+        let mut space = Space::new(
+            Bounds::new(point(0.0, 0.0), point(20.0, 10.0)),
+            0.3,
+            CostParams::default(),
+        );
+        let (tree, straight, over) = two_ways(&space);
+        let q = point(1.5, 2.2);
+        // Nothing new: the straight way.
+        assert_eq!(
+            find_detour(&tree, q, 2.0, &space, &[]).0.map(|c| c.vertex),
+            Some(straight)
+        );
+        let (_, change) = add_obstacle(
+            &mut space,
+            &Shape::Rect {
+                min: point(6.0, 1.5),
+                max: point(6.2, 2.5),
+            },
+        );
+        let (found, work) = find_detour(&tree, q, 2.0, &space, std::slice::from_ref(&change));
+        let found = found.expect("the way over y = 6 is free");
+        assert_eq!(found.vertex, over);
+        assert_eq!(found.cost, found.edge_cost + tree.cost(over));
+        assert!(work > 0);
+        // A wall across both ways: no detour.
+        let (_, wall) = add_obstacle(
+            &mut space,
+            &Shape::Rect {
+                min: point(14.0, 0.0),
+                max: point(14.5, 9.0),
+            },
+        );
+        assert_eq!(find_detour(&tree, q, 2.0, &space, &[change, wall]).0, None);
+    }
+}

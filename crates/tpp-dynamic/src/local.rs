@@ -15,6 +15,11 @@
 //! (invalidate, orphan, cascade: [`Rrtx::apply`]) and the robot is reconnected to its neighbouring vertices
 //! (R-doubling, [`crate::reconnect`]), giving the corrected path.
 //!
+//! [`LocalCorrector::detour`] answers a blocked path first without repairing when it can (a vertex near the
+//! robot whose tree path already avoids the pending changes, [`crate::detour`]); the changes then stay pending
+//! and [`LocalCorrector::apply_in_background`] repairs for them afterwards, as it does for changes kept
+//! pending while the path stayed free (the supervisor runs it beside the robot).
+//!
 //! By default the repair stops as soon as the robot's connection cost is final (RRT^X's early stop,
 //! [`Rrtx::apply_toward`]): the vertices the robot does not need stay queued, and the reduction goes on,
 //! again only as far as the robot needs, at the next repair or reconnection (the robot moved).
@@ -400,33 +405,33 @@ impl LocalCorrector {
         None
     }
 
-    /// [`LocalCorrector::apply_obstacles`], except that a blocked path is first answered without repairing
-    /// when it can be: by a vertex near the robot whose tree path already avoids the pending changes
-    /// ([`crate::detour::find_detour`], outcome [`CorrectionOutcome::Detour`]). The changes then stay
-    /// pending; [`LocalCorrector::apply_in_background`] repairs for them afterwards. With no such vertex
-    /// `T_new` is repaired at once, as `apply_obstacles` does.
-    pub fn detour(
-        &mut self,
-        space: &impl CostSpace,
-        changes: &[ObstacleChange],
-        q_rob: Point,
-    ) -> Result<Correction, DynamicError> {
+    /// Takes changes like [`LocalCorrector::apply_obstacles`] but never repairs: the remaining path when it is
+    /// still free, else a detour when one exists (a vertex near the robot whose tree path already avoids the
+    /// pending changes, [`crate::detour::find_detour`], outcome [`CorrectionOutcome::Detour`]), else `None`.
+    /// The changes stay pending: [`LocalCorrector::apply_obstacles`] (with no new change) repairs at once,
+    /// [`LocalCorrector::apply_in_background`] afterwards.
+    pub fn detour(&mut self, space: &impl CostSpace, changes: &[ObstacleChange], q_rob: Point) -> Option<Correction> {
         self.pending.extend_from_slice(changes);
         if let Some(unchanged) = self.still_free(space, q_rob) {
-            return Ok(unchanged);
+            return Some(unchanged);
         }
         let (found, work) = find_detour(&self.tree, q_rob, self.start_radius(q_rob), space, &self.pending);
         self.work += work;
-        let Some(c) = found else {
-            return self.repair_now(space, q_rob);
-        };
+        let c = found?;
         self.path = connection_path(&self.tree, q_rob, &c);
         self.target = Some(c.vertex);
-        Ok(Correction {
+        Some(Correction {
             outcome: CorrectionOutcome::Detour,
             path: self.path.clone(),
             cost: polyline_cost(&self.path, space),
         })
+    }
+
+    /// Makes `path` (robot first, found outside `T_new`) the current path, the one the next change is checked
+    /// against.
+    pub fn set_path(&mut self, path: Vec<Point>) {
+        self.path = path;
+        self.target = None;
     }
 
     /// Repairs `T_new` for the pending changes and reconnects the robot at `q_rob`.

@@ -1,7 +1,9 @@
 //! Local path correction (paper IV-A) under random sequences of sensed obstacles and robot moves: `T_new`
 //! keeps every invariant, its costs equal Dijkstra's over its neighbour graph (radius pairs, the two trees'
 //! edges and their links), every returned path is valid from the robot to the goal with its cost equal to a
-//! recomputation, and "no path" is only reported when no vertex connects.
+//! recomputation, and "no path" is only reported when no vertex connects. A detour (a tree path found without
+//! repairing) is valid as well, and the background repair after it (or after changes kept pending) restores
+//! every invariant.
 
 mod common;
 
@@ -173,11 +175,36 @@ fn scenario(seed: u64, ops: &[Op]) {
                 }
                 let (_, change) = add_obstacle(&mut temp, &shape);
                 let was_valid = temp.score_path(&tpp_dynamic::remaining_path(&current.path, q)).valid;
-                current = lc.apply_obstacles(&temp, &[change], q).unwrap();
+                // Every third seed asks for a detour first (the supervisor's way), repaired afterwards.
+                let detour = seed % 3 == 0;
+                current = if detour {
+                    match lc.detour(&temp, &[change], q) {
+                        Some(c) => c,
+                        None => lc.apply_obstacles(&temp, &[], q).unwrap(),
+                    }
+                } else {
+                    lc.apply_obstacles(&temp, &[change], q).unwrap()
+                };
                 check_path(&current, q, l1, &temp);
                 match current.outcome {
-                    CorrectionOutcome::Unchanged => assert!(was_valid, "a blocked path is never kept"),
+                    CorrectionOutcome::Unchanged => {
+                        assert!(was_valid, "a blocked path is never kept");
+                        if seed % 2 == 1 {
+                            // The background update applies what is pending, the path stays.
+                            lc.apply_in_background(&temp, &[]).unwrap();
+                            assert!(lc.pending_changes().is_empty());
+                            assert_eq!(lc.path(), &current.path[..]);
+                            check_tree(&lc, &n0, &temp);
+                        }
+                    }
                     CorrectionOutcome::Repaired => check_tree(&lc, &n0, &temp),
+                    CorrectionOutcome::Detour => {
+                        assert!(detour && !was_valid, "a detour answers a blocked path, when asked for");
+                        assert!(!lc.pending_changes().is_empty(), "a detour repairs nothing");
+                        lc.apply_in_background(&temp, &[]).unwrap();
+                        assert!(lc.pending_changes().is_empty());
+                        check_tree(&lc, &n0, &temp);
+                    }
                     CorrectionOutcome::NoPath => {
                         check_tree(&lc, &n0, &temp);
                         let t = lc.tree();

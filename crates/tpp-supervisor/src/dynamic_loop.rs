@@ -9,11 +9,19 @@
 //! # Local correction (temporary)
 //! The move's `T_new` is assembled from the trees of its start and goal landmarks, rooted at the goal
 //! ([`tpp_dynamic::LocalCorrector`]), at the start of every move, in the background (not charged), in a
-//! *temporary* copy of the trees' map. When the path ahead is blocked in the robot's map, the sensed
-//! rectangles not yet made permanent are added, those cleared since they were added are removed, and
-//! `T_new` is repaired (RRT^X, early stop at the robot); the
-//! tree path from the hold, cut short by a quick shortcut, is handed over at once: no full post-processing
-//! sits between a scan and the robot. Its exact cost in the temporary map is `c_corr`.
+//! *temporary* copy of the trees' map, and kept up to date beside the robot: after a scan that changes the
+//! robot's map without blocking the path ahead, the new rectangles are added to the temporary map and `T_new`
+//! is repaired for them ([`LocalRepair::refresh`]). When the path ahead is blocked, the scan's own rectangles
+//! are added (one influence flood for the batch, [`tpp_dynamic::add_obstacles`]), those cleared since are
+//! removed, and the robot gets at once either a detour (a tree path that already avoids them,
+//! [`tpp_dynamic::LocalCorrector::detour`]; `T_new` is repaired beside the robot afterwards,
+//! [`LocalRepair::settle`]) or the repaired tree's path (RRT^X, early stop at the robot), cut short by a quick
+//! shortcut: no full post-processing sits between a scan and the robot. The background repairs are not
+//! charged to a correction, but one that starts before their charge has passed waits for the rest. The
+//! robot waits only for the path: its exact cost in the temporary map, `c_corr`, and `c_p'` are scored after
+//! the hand-over, and that scoring is charged to the global re-plan eq. (3) may start.
+//! [`crate::sim::SimConfig::local_from_scratch`] replaces the repair by a new T-RRT* from the hold
+//! (`scratch.rs`), the baseline of `cargo xtask realtime`.
 //!
 //! # Eq. (3)
 //! `c_p'` is the exact cost, in the trees' map before the obstruction, of the rest of the move's original
@@ -49,6 +57,8 @@ use crate::sim::{Charge, Sensed, Sim};
 
 mod deliver;
 mod scratch;
+
+use scratch::SCRATCH_MAX_ITERATIONS;
 
 pub(crate) use deliver::{FixKind, PendingFix};
 
@@ -145,18 +155,35 @@ impl LocalRepair {
         (self.busy_until - now).max(0.0)
     }
 
-    /// Brings the temporary map up to the robot's map ([`LocalRepair::sync`]) and asks `T_new` for a path
-    /// from `q_rob` to the goal ([`LocalCorrector::detour`]: a tree path that already avoids the changes
-    /// when one is near, else the repaired tree's), handed to the robot at once (no post-processing between
-    /// the scan and the robot; a repair the detour put off runs after the hand-over, [`LocalRepair::settle`]). Returns the corrected path, valid in the temporary map, or `None`
-    /// when none exists.
-    pub(crate) fn correct(&mut self, sensed: &[Sensed], q_rob: Point) -> Option<Vec<Point>> {
+    /// Brings the temporary map up to the robot's map ([`LocalRepair::sync`]) and finds the first valid path
+    /// from `q_rob` to `goal`: the remaining path when still free, else a detour in `T_new`
+    /// ([`LocalCorrector::detour`]), else a short T-RRT* growth from `q_rob` (at most
+    /// [`QUICK_GROWTH_ITERATIONS`], [`scratch`]), else `T_new` repaired at once. A repair put off by the first
+    /// three runs after the hand-over ([`LocalRepair::settle`]). No post-processing sits between the scan and
+    /// the robot. Returns the path, valid in the temporary map, or `None` when none exists, and its work in
+    /// units beyond the corrector's ([`LocalRepair::take_work`]).
+    pub(crate) fn correct(
+        &mut self,
+        sensed: &[Sensed],
+        q_rob: Point,
+        goal: Point,
+        growth: (tpp_trrt::Config, u64),
+    ) -> (Option<Vec<Point>>, u64) {
         let changes = self.sync(sensed, true);
         let fast = self.temp.fast();
-        let correction = self.corrector.detour(&fast, &changes, q_rob).ok()?;
-        let path = correction.path;
-        let valid = path.len() >= 2 && path.windows(2).all(|w| self.temp.segment_valid(w[0], w[1]));
-        valid.then_some(path)
+        let valid =
+            |path: &[Point], temp: &Space| path.len() >= 2 && path.windows(2).all(|w| temp.segment_valid(w[0], w[1]));
+        if let Some(c) = self.corrector.detour(&fast, &changes, q_rob) {
+            return (valid(&c.path, &self.temp).then_some(c.path), 0);
+        }
+        let (config, seed) = growth;
+        let (grown, work) = scratch::grow_from_scratch(config, &self.temp, q_rob, goal, seed, QUICK_GROWTH_ITERATIONS);
+        if let Some(path) = grown.filter(|p| valid(p, &self.temp)) {
+            self.corrector.set_path(path.clone());
+            return (Some(path), work);
+        }
+        let path = self.corrector.apply_obstacles(&fast, &[], q_rob).ok().map(|c| c.path);
+        (path.filter(|p| valid(p, &self.temp)), work)
     }
 
     /// The from-scratch baseline ([`crate::sim::SimConfig::local_from_scratch`]): brings the temporary map up
@@ -171,7 +198,7 @@ impl LocalRepair {
         seed: u64,
     ) -> (Option<Vec<Point>>, u64) {
         self.sync(sensed, false);
-        let (path, work) = scratch::grow_from_scratch(config, &self.temp, q_rob, goal, seed);
+        let (path, work) = scratch::grow_from_scratch(config, &self.temp, q_rob, goal, seed, SCRATCH_MAX_ITERATIONS);
         let path = path.filter(|p| p.len() >= 2 && p.windows(2).all(|w| self.temp.segment_valid(w[0], w[1])));
         (path, work)
     }
@@ -236,6 +263,10 @@ fn quick_shortcut(path: &[Point], space: &Space) -> (Vec<Point>, u64) {
 
 /// Vertices ahead a fresh correction's shortcut looks at from each vertex.
 const SHORTCUT_WINDOW: usize = 12;
+
+/// The most T-RRT* iterations a correction grows from the hold when `T_new` offers no detour, before it
+/// repairs `T_new` on the robot's clock.
+pub const QUICK_GROWTH_ITERATIONS: u64 = 1_500;
 
 /// Mixed into the run's seed, times the event count, for a from-scratch correction's growth.
 const SCRATCH_SEED_MIX: u64 = 0x9E37_79B9_7F4A_7C15;
@@ -369,8 +400,8 @@ impl Sim<'_> {
         let (raw, mut work) = if scratch {
             repair.correct_from_scratch(&self.sensed, q, goal, config, seed)
         } else {
-            let raw = repair.correct(&self.sensed, q);
-            (raw, repair.take_work())
+            let (raw, grown) = repair.correct(&self.sensed, q, goal, (config, seed));
+            (raw, grown + repair.take_work())
         };
         let path = raw.map(|raw| {
             let (path, w) = quick_shortcut(&raw, repair.space());

@@ -13,21 +13,23 @@ pub const SCRATCH_MAX_ITERATIONS: u64 = 200_000;
 
 /// Grows a T-RRT* from `q` to `goal` in `space` (its clearance field for the search), seeded with `seed`,
 /// until the goal is reached; returns the tree path (`q` first) and the iterations run (its work in units),
-/// or `None` for the path when the goal was not reached within [`SCRATCH_MAX_ITERATIONS`] or either end is
-/// not free.
+/// or `None` for the path when the goal was not reached within `max_iterations` or either end is not free.
+/// The baseline's cap is [`SCRATCH_MAX_ITERATIONS`]; a correction also grows a short one when `T_new`
+/// offers no detour (`super::QUICK_GROWTH_ITERATIONS`).
 pub(crate) fn grow_from_scratch(
     config: Config,
     space: &Space,
     q: Point,
     goal: Point,
     seed: u64,
+    max_iterations: u64,
 ) -> (Option<Vec<Point>>, u64) {
     let fast = space.fast();
     let Ok(mut planner) = TrrtStar::new(config, q, goal, &fast) else {
         return (None, 0);
     };
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    while planner.best_cost().is_none() && planner.iterations() < SCRATCH_MAX_ITERATIONS {
+    while planner.best_cost().is_none() && planner.iterations() < max_iterations {
         planner.step(&fast, &mut rng);
     }
     let iterations = planner.iterations();
@@ -67,7 +69,7 @@ mod tests {
             max: point(11.0, 15.0),
         });
         let (q, goal) = (point(2.0, 2.0), point(18.0, 2.0));
-        let (path, work) = grow_from_scratch(Config::for_space(&space), &space, q, goal, 7);
+        let (path, work) = grow_from_scratch(Config::for_space(&space), &space, q, goal, 7, SCRATCH_MAX_ITERATIONS);
         let path = path.expect("a way round the wall");
         assert_eq!(path.first(), Some(&q));
         assert_eq!(path.last(), Some(&goal));
@@ -75,7 +77,7 @@ mod tests {
         assert!(work > 0);
         // The same seed grows the same tree.
         assert_eq!(
-            grow_from_scratch(Config::for_space(&space), &space, q, goal, 7).0,
+            grow_from_scratch(Config::for_space(&space), &space, q, goal, 7, SCRATCH_MAX_ITERATIONS).0,
             Some(path)
         );
     }
@@ -91,7 +93,14 @@ mod tests {
             min: point(7.0, 7.0),
             max: point(9.0, 9.0),
         });
-        let (path, _) = grow_from_scratch(Config::for_space(&space), &space, point(1.0, 1.0), point(8.0, 8.0), 1);
+        let (path, _) = grow_from_scratch(
+            Config::for_space(&space),
+            &space,
+            point(1.0, 1.0),
+            point(8.0, 8.0),
+            1,
+            500,
+        );
         assert!(path.is_none());
     }
 }
