@@ -141,7 +141,7 @@ mod tests {
     /// A root at (18, 2) reached from near the robot two ways: straight along y = 2 (cheaper) or over y = 6.
     fn two_ways(space: &Space) -> (Tree, VertexId, VertexId) {
         let mut tree = Tree::new(point(18.0, 2.0));
-        let mut add = |tree: &mut Tree, p: Point, parent: VertexId| {
+        let add = |tree: &mut Tree, p: Point, parent: VertexId| {
             let c = space.segment_cost(p, tree.point(parent));
             tree.insert(p, parent, c).unwrap()
         };

@@ -125,6 +125,45 @@ fn check_path(c: &Correction, q: Point, goal: Point, space: &Space) {
     }
 }
 
+/// Checks what a correction did: a kept path was free, a repair or a detour (then repaired in the
+/// background) leaves a tree that passes every check, "no path" only when nothing connects. The first triple
+/// is the seed, whether a detour was asked for, and whether the path was still free.
+fn check_outcome(
+    lc: &mut LocalCorrector,
+    current: &Correction,
+    (seed, detour, was_valid): (u64, bool, bool),
+    (n0, temp, q): (&BTreeSet<(u32, u32)>, &Space, Point),
+) {
+    match current.outcome {
+        CorrectionOutcome::Unchanged => {
+            assert!(was_valid, "a blocked path is never kept");
+            if seed % 2 == 1 {
+                // The background update applies what is pending, the path stays.
+                lc.apply_in_background(temp, &[]).unwrap();
+                assert!(lc.pending_changes().is_empty());
+                assert_eq!(lc.path(), &current.path[..]);
+                check_tree(lc, n0, temp);
+            }
+        }
+        CorrectionOutcome::Repaired => check_tree(lc, n0, temp),
+        CorrectionOutcome::Detour => {
+            assert!(detour && !was_valid, "a detour answers a blocked path, when asked for");
+            assert!(!lc.pending_changes().is_empty(), "a detour repairs nothing");
+            lc.apply_in_background(temp, &[]).unwrap();
+            assert!(lc.pending_changes().is_empty());
+            check_tree(lc, n0, temp);
+        }
+        CorrectionOutcome::NoPath => {
+            check_tree(lc, n0, temp);
+            let t = lc.tree();
+            assert!(connect_point(t, q, 1e9, temp).is_none());
+            assert!(t
+                .ids()
+                .all(|v| !t.cost(v).is_finite() || !temp.segment_valid(q, t.point(v))));
+        }
+    }
+}
+
 fn scenario(seed: u64, ops: &[Op]) {
     let (l0, l1, l2) = (point(L0.0, L0.1), point(L1.0, L1.1), point(L2.0, L2.1));
     let space = world(seed, 2, &[l0, l1, l2]);
@@ -186,34 +225,7 @@ fn scenario(seed: u64, ops: &[Op]) {
                     lc.apply_obstacles(&temp, &[change], q).unwrap()
                 };
                 check_path(&current, q, l1, &temp);
-                match current.outcome {
-                    CorrectionOutcome::Unchanged => {
-                        assert!(was_valid, "a blocked path is never kept");
-                        if seed % 2 == 1 {
-                            // The background update applies what is pending, the path stays.
-                            lc.apply_in_background(&temp, &[]).unwrap();
-                            assert!(lc.pending_changes().is_empty());
-                            assert_eq!(lc.path(), &current.path[..]);
-                            check_tree(&lc, &n0, &temp);
-                        }
-                    }
-                    CorrectionOutcome::Repaired => check_tree(&lc, &n0, &temp),
-                    CorrectionOutcome::Detour => {
-                        assert!(detour && !was_valid, "a detour answers a blocked path, when asked for");
-                        assert!(!lc.pending_changes().is_empty(), "a detour repairs nothing");
-                        lc.apply_in_background(&temp, &[]).unwrap();
-                        assert!(lc.pending_changes().is_empty());
-                        check_tree(&lc, &n0, &temp);
-                    }
-                    CorrectionOutcome::NoPath => {
-                        check_tree(&lc, &n0, &temp);
-                        let t = lc.tree();
-                        assert!(connect_point(t, q, 1e9, &temp).is_none());
-                        assert!(t
-                            .ids()
-                            .all(|v| !t.cost(v).is_finite() || !temp.segment_valid(q, t.point(v))));
-                    }
-                }
+                check_outcome(&mut lc, &current, (seed, detour, was_valid), (&n0, &temp, q));
                 if current.outcome != CorrectionOutcome::Unchanged {
                     assert!(lc.pending_changes().is_empty());
                 }
