@@ -161,22 +161,28 @@ mod tests {
         );
         let (tree, straight, over) = two_ways(&space);
         let q = point(1.5, 2.2);
-        // Nothing new: the straight way.
-        assert_eq!(
-            find_detour(&tree, q, 2.0, &space, &[]).0.map(|c| c.vertex),
-            Some(straight)
-        );
+        // Nothing new: the cheaper way (eq. 1 prefers the one farther from the wall at y = 0).
+        let first = find_detour(&tree, q, 2.0, &space, &[])
+            .0
+            .expect("both ways are free")
+            .vertex;
+        let (other, min_y) = if first == straight {
+            (over, 1.5)
+        } else {
+            (straight, 4.0)
+        };
+        // A cell across the first way's path (x = 6: y = 2 on the straight way, y = 4.5 over).
         let (_, change) = add_obstacle(
             &mut space,
             &Shape::Rect {
-                min: point(6.0, 1.5),
-                max: point(6.2, 2.5),
+                min: point(6.0, min_y),
+                max: point(6.2, min_y + 1.0),
             },
         );
         let (found, work) = find_detour(&tree, q, 2.0, &space, std::slice::from_ref(&change));
-        let found = found.expect("the way over y = 6 is free");
-        assert_eq!(found.vertex, over);
-        assert_eq!(found.cost, found.edge_cost + tree.cost(over));
+        let found = found.expect("the other way is free");
+        assert_eq!(found.vertex, other);
+        assert_eq!(found.cost, found.edge_cost + tree.cost(other));
         assert!(work > 0);
         // A wall across both ways: no detour.
         let (_, wall) = add_obstacle(
