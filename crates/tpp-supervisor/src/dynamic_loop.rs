@@ -265,8 +265,9 @@ fn quick_shortcut(path: &[Point], space: &Space) -> (Vec<Point>, u64) {
 const SHORTCUT_WINDOW: usize = 12;
 
 /// The most T-RRT* iterations a correction grows from the hold when `T_new` offers no detour, before it
-/// repairs `T_new` on the robot's clock.
-pub const QUICK_GROWTH_ITERATIONS: u64 = 1_500;
+/// repairs `T_new` on the robot's clock. Off (0): at 1,500 the grown path's cost made eq. (3) fire a global
+/// re-plan on `small-obstacle` (`tests/simulate.rs`), see `docs/PERFORMANCE.md`.
+pub const QUICK_GROWTH_ITERATIONS: u64 = 0;
 
 /// Mixed into the run's seed, times the event count, for a from-scratch correction's growth.
 const SCRATCH_SEED_MIX: u64 = 0x9E37_79B9_7F4A_7C15;
