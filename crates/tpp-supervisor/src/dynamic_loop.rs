@@ -11,11 +11,11 @@
 //! ([`tpp_dynamic::LocalCorrector`]), at the start of every move, in the background (not charged), in a
 //! *temporary* copy of the trees' map, and kept up to date beside the robot: after a scan that changes the
 //! robot's map without blocking the path ahead, the new rectangles are added to the temporary map and `T_new`
-//! is repaired for them ([`LocalRepair::refresh`]). When the path ahead is blocked, the scan's own rectangles
+//! is repaired for them (`LocalRepair::refresh`). When the path ahead is blocked, the scan's own rectangles
 //! are added (one influence flood for the batch, [`tpp_dynamic::add_obstacles`]), those cleared since are
 //! removed, and the robot gets at once either a detour (a tree path that already avoids them,
 //! [`tpp_dynamic::LocalCorrector::detour`]; `T_new` is repaired beside the robot afterwards,
-//! [`LocalRepair::settle`]) or the repaired tree's path (RRT^X, early stop at the robot), cut short by a quick
+//! `LocalRepair::settle`) or the repaired tree's path (RRT^X, early stop at the robot), cut short by a quick
 //! shortcut: no full post-processing sits between a scan and the robot. The background repairs are not
 //! charged to a correction, but one that starts before their charge has passed waits for the rest. The
 //! robot waits only for the path: its exact cost in the temporary map, `c_corr`, and `c_p'` are scored after
