@@ -2,8 +2,10 @@
 //! unknown obstacles and generated worlds of both kinds with unknown obstacles (one world per seed), a few
 //! seeds each, one run at a time (no parallel trials while latency is measured), the simulator under a
 //! wall-clock budget (so every planning step costs its measured time). Reports per world the local-correction
-//! and global re-plan `latency_s` median / p95 / max against the targets, `stopped_s` against the mission's
-//! duration, collisions and completion, as markdown, JSON and a latency plot (SVG) in `target/bench/realtime/`.
+//! and global re-plan `latency_s` median / p95 / max against the targets, the local-correction median of the
+//! from-scratch baseline (a new T-RRT* from the robot at each correction instead of the repair,
+//! `SimConfig::local_from_scratch`, the same seeds) and the repair's speed-up over it, `stopped_s` against the
+//! mission's duration, collisions and completion, as markdown, JSON and a latency plot (SVG) in `target/bench/realtime/`.
 //!
 //! `cargo xtask bench` runs it as a section ([`section`]): in full, or, under `--quick`, the fixtures with one
 //! seed.
@@ -120,18 +122,24 @@ fn cases(plan: &Plan) -> anyhow::Result<Vec<Case>> {
 }
 
 /// One simulation with the initial plan under `time` seconds of wall clock; the trace and its wall time.
-fn simulate_once(world: &World, seed: u64, time: f64) -> anyhow::Result<(Trace, f64)> {
+/// `from_scratch` turns on the from-scratch baseline of local correction (`SimConfig::local_from_scratch`).
+fn simulate_once(world: &World, seed: u64, time: f64, from_scratch: bool) -> anyhow::Result<(Trace, f64)> {
     let base = BaseConfig {
         budget: PlanBudget::WallClock(Duration::from_secs_f64(time)),
         seed,
     };
     let solver = TaskSolver::new(TaskPlannerKind::Native, seed);
     let started = Instant::now();
-    let out = simulate(world, &SimConfig::new(base), &solver)
+    let config = SimConfig {
+        local_from_scratch: from_scratch,
+        ..SimConfig::new(base)
+    };
+    let out = simulate(world, &config, &solver)
         .map_err(|e| anyhow::anyhow!("{} seed {seed}: {e}", world.name))?;
     let wall = started.elapsed().as_secs_f64();
+    let mode = if from_scratch { " (from scratch)" } else { "" };
     eprintln!(
-        "{} seed {seed}: completed {}, {} collisions, {wall:.1} s",
+        "{} seed {seed}{mode}: completed {}, {} collisions, {wall:.1} s",
         world.name, out.trace.completed, out.trace.collisions
     );
     Ok((out.trace, wall))
@@ -143,13 +151,15 @@ pub fn measure(plan: &Plan) -> anyhow::Result<(Vec<Row>, f64)> {
     let mut rows = Vec::new();
     for case in cases(plan)? {
         let mut traces = Vec::new();
+        let mut scratch = Vec::new();
         let mut walls = Vec::new();
         for (seed, world) in &case.runs {
-            let (trace, wall) = simulate_once(world, *seed, plan.time)?;
+            let (trace, wall) = simulate_once(world, *seed, plan.time, false)?;
             traces.push(trace);
             walls.push(wall);
+            scratch.push(simulate_once(world, *seed, plan.time, true)?.0);
         }
-        rows.push(table::row(&case.name, case.size, &traces, &walls));
+        rows.push(table::row(&case.name, case.size, &traces, &scratch, &walls));
     }
     Ok((rows, started.elapsed().as_secs_f64()))
 }

@@ -15,6 +15,11 @@
 //! (invalidate, orphan, cascade: [`Rrtx::apply`]) and the robot is reconnected to its neighbouring vertices
 //! (R-doubling, [`crate::reconnect`]), giving the corrected path.
 //!
+//! [`LocalCorrector::detour`] answers a blocked path first without repairing when it can (a vertex near the
+//! robot whose tree path already avoids the pending changes, [`crate::detour`]); the changes then stay pending
+//! and [`LocalCorrector::apply_in_background`] repairs for them afterwards, as it does for changes kept
+//! pending while the path stayed free (the supervisor runs it beside the robot).
+//!
 //! By default the repair stops as soon as the robot's connection cost is final (RRT^X's early stop,
 //! [`Rrtx::apply_toward`]): the vertices the robot does not need stay queued, and the reduction goes on,
 //! again only as far as the robot needs, at the next repair or reconnection (the robot moved).
@@ -37,6 +42,7 @@ use tpp_trrt::{LandmarkId, MultiTree, Tree, VertexId};
 
 use crate::config::RrtxConfig;
 use crate::defaults::MIN_SEPARATION;
+use crate::detour::find_detour;
 use crate::error::DynamicError;
 use crate::reconnect::{connect_point, connection_path, polyline_cost, remaining_path};
 use crate::rrtx::{ObstacleChange, RobotTarget, Rrtx, RrtxDefect};
@@ -49,6 +55,9 @@ pub enum CorrectionOutcome {
     Unchanged,
     /// The current path was blocked; `T_new` was repaired and the robot reconnected.
     Repaired,
+    /// The current path was blocked; a tree path that already avoids the changes was found without
+    /// repairing ([`LocalCorrector::detour`]); the changes stay pending.
+    Detour,
     /// No feasible path from the robot to the goal exists in `T_new`.
     NoPath,
 }
@@ -374,17 +383,59 @@ impl LocalCorrector {
         q_rob: Point,
     ) -> Result<Correction, DynamicError> {
         self.pending.extend_from_slice(changes);
+        if let Some(unchanged) = self.still_free(space, q_rob) {
+            return Ok(unchanged);
+        }
+        self.repair_now(space, q_rob)
+    }
+
+    /// The remaining path from `q_rob` when it is still free in `space` (it becomes the current path).
+    fn still_free(&mut self, space: &impl CostSpace, q_rob: Point) -> Option<Correction> {
         let remaining = remaining_path(&self.path, q_rob);
         self.work += remaining.len() as u64;
         if remaining.len() >= 2 && remaining.windows(2).all(|w| space.segment_valid(w[0], w[1])) {
             let cost = polyline_cost(&remaining, space);
             self.path = remaining.clone();
-            return Ok(Correction {
+            return Some(Correction {
                 outcome: CorrectionOutcome::Unchanged,
                 path: remaining,
                 cost,
             });
         }
+        None
+    }
+
+    /// Takes changes like [`LocalCorrector::apply_obstacles`] but never repairs: the remaining path when it is
+    /// still free, else a detour when one exists (a vertex near the robot whose tree path already avoids the
+    /// pending changes, [`crate::detour::find_detour`], outcome [`CorrectionOutcome::Detour`]), else `None`.
+    /// The changes stay pending: [`LocalCorrector::apply_obstacles`] (with no new change) repairs at once,
+    /// [`LocalCorrector::apply_in_background`] afterwards.
+    pub fn detour(&mut self, space: &impl CostSpace, changes: &[ObstacleChange], q_rob: Point) -> Option<Correction> {
+        self.pending.extend_from_slice(changes);
+        if let Some(unchanged) = self.still_free(space, q_rob) {
+            return Some(unchanged);
+        }
+        let (found, work) = find_detour(&self.tree, q_rob, self.start_radius(q_rob), space, &self.pending);
+        self.work += work;
+        let c = found?;
+        self.path = connection_path(&self.tree, q_rob, &c);
+        self.target = Some(c.vertex);
+        Some(Correction {
+            outcome: CorrectionOutcome::Detour,
+            path: self.path.clone(),
+            cost: polyline_cost(&self.path, space),
+        })
+    }
+
+    /// Makes `path` (robot first, found outside `T_new`) the current path, the one the next change is checked
+    /// against.
+    pub fn set_path(&mut self, path: Vec<Point>) {
+        self.path = path;
+        self.target = None;
+    }
+
+    /// Repairs `T_new` for the pending changes and reconnects the robot at `q_rob`.
+    fn repair_now(&mut self, space: &impl CostSpace, q_rob: Point) -> Result<Correction, DynamicError> {
         if self.early_stop {
             let target = RobotTarget {
                 point: q_rob,
@@ -399,6 +450,33 @@ impl LocalCorrector {
         self.pending.clear();
         // The repair just reduced as far as this position needs.
         Ok(self.reconnect(q_rob, space, CorrectionOutcome::Repaired, false))
+    }
+
+    /// Adds changes (already merged into the space) to the pending ones without looking at the path: the
+    /// next repair applies them.
+    pub fn extend_pending(&mut self, changes: &[ObstacleChange]) {
+        self.pending.extend_from_slice(changes);
+    }
+
+    /// Applies sensed obstacle changes (already merged into `space`) to `T_new` at once, with every change
+    /// still pending, whether or not the current path is blocked, and runs the repair queue until it is empty:
+    /// the background update that keeps `T_new` matching the map between obstructions, so that a correction
+    /// only repairs for what its own scan found. The current path is kept (the caller checked it is still
+    /// free). Fails only on a state that cannot happen through this API.
+    pub fn apply_in_background(
+        &mut self,
+        space: &impl CostSpace,
+        changes: &[ObstacleChange],
+    ) -> Result<(), DynamicError> {
+        self.pending.extend_from_slice(changes);
+        if self.pending.is_empty() {
+            self.rrtx.reduce_inconsistency(&mut self.tree, space);
+            return Ok(());
+        }
+        let stats = self.rrtx.apply(&mut self.tree, space, &self.pending)?;
+        self.work += stats.work_units();
+        self.pending.clear();
+        Ok(())
     }
 
     /// Checks `T_new` and its repair state against `space` ([`Rrtx::validate`], which accepts what an early

@@ -61,6 +61,11 @@ pub struct Row {
     pub runs: usize,
     /// `latency_s` of the `local_correction` events.
     pub local: Spread,
+    /// `latency_s` of the `local_correction` events of the from-scratch baseline (a new T-RRT* from the
+    /// robot at each correction instead of the repair, `SimConfig::local_from_scratch`, the same seeds).
+    pub scratch: Spread,
+    /// The repair's speed-up: the from-scratch median over the repair's median.
+    pub scratch_ratio: Option<f64>,
     /// `latency_s` of the `global_replan` events.
     pub global: Spread,
     /// The global re-plan p95 target of the row's size.
@@ -114,8 +119,10 @@ fn median(values: impl Iterator<Item = f64>) -> f64 {
 }
 
 /// The row of `traces` (the runs of world `name` of side `size`; `walls` their wall times).
-pub fn row(name: &str, size: f64, traces: &[Trace], walls: &[f64]) -> Row {
+pub fn row(name: &str, size: f64, traces: &[Trace], scratch: &[Trace], walls: &[f64]) -> Row {
     let local = latencies(traces, EventKind::LocalCorrection);
+    let from_scratch = Spread::of(&latencies(scratch, EventKind::LocalCorrection));
+    let repair = Spread::of(&local);
     let global = latencies(traces, EventKind::GlobalReplan);
     let stopped: f64 = traces.iter().map(|t| t.stopped_s).sum();
     let duration: f64 = traces.iter().map(|t| t.mission_duration).sum();
@@ -123,7 +130,9 @@ pub fn row(name: &str, size: f64, traces: &[Trace], walls: &[f64]) -> Row {
         world: name.to_string(),
         size,
         runs: traces.len(),
-        local: Spread::of(&local),
+        local: repair,
+        scratch: from_scratch,
+        scratch_ratio: from_scratch.median_s.zip(repair.median_s).map(|(s, r)| s / r),
         global: Spread::of(&global),
         global_target_s: global_target_s(size),
         stopped_fraction: fraction(stopped, duration),
@@ -157,19 +166,22 @@ fn verdict(v: Option<f64>, limit: f64) -> &'static str {
 pub fn markdown(rows: &[Row], header: &str) -> String {
     let mut s = format!("# Real-time execution\n\n{header}\n\n");
     s.push_str(
-        "| world | runs | local n | local median / p95 / max ms | global n | global median / p95 / max ms | global p95 target | stopped (max run) | collisions | completed | goal | mission median s | wall median s |\n",
+        "| world | runs | local n | local median / p95 / max ms | from scratch: n, median ms | speed-up | global n | global median / p95 / max ms | global p95 target | stopped (max run) | collisions | completed | goal | mission median s | wall median s |\n",
     );
-    s.push_str("| --- | ---: | ---: | ---: | ---: | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: |\n");
+    s.push_str("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: |\n");
     for r in rows {
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} / {} / {} | {} | {} / {} / {} | {} s {} | {:.2}% ({:.2}%) {} | {} | {}/{} | {}/{} | {:.1} | {:.1} |",
+            "| {} | {} | {} | {} / {} / {} | {}, {} | {} | {} | {} / {} / {} | {} s {} | {:.2}% ({:.2}%) {} | {} | {}/{} | {}/{} | {:.1} | {:.1} |",
             r.world,
             r.runs,
             r.local.n,
             ms(r.local.median_s),
             ms(r.local.p95_s),
             ms(r.local.max_s),
+            r.scratch.n,
+            ms(r.scratch.median_s),
+            r.scratch_ratio.map_or_else(|| "-".to_string(), |x| format!("{x:.2}x")),
             r.global.n,
             ms(r.global.median_s),
             ms(r.global.p95_s),
