@@ -134,8 +134,7 @@ fn simulate_once(world: &World, seed: u64, time: f64, from_scratch: bool) -> any
         local_from_scratch: from_scratch,
         ..SimConfig::new(base)
     };
-    let out = simulate(world, &config, &solver)
-        .map_err(|e| anyhow::anyhow!("{} seed {seed}: {e}", world.name))?;
+    let out = simulate(world, &config, &solver).map_err(|e| anyhow::anyhow!("{} seed {seed}: {e}", world.name))?;
     let wall = started.elapsed().as_secs_f64();
     let mode = if from_scratch { " (from scratch)" } else { "" };
     eprintln!(

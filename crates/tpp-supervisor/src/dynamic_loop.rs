@@ -41,9 +41,7 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
-use tpp_dynamic::{
-    add_obstacle, add_obstacles, remove_obstacle, GlobalReplanner, LocalCorrector, ObstacleChange, RrtxConfig,
-};
+use tpp_dynamic::{add_obstacles, remove_obstacle, GlobalReplanner, LocalCorrector, ObstacleChange, RrtxConfig};
 use tpp_geom::{LandmarkId, ObstacleId, Point, Real, Shape, Space};
 use tpp_trrt::path::optimize_path;
 use tpp_trrt::PlannedPath;
@@ -539,8 +537,9 @@ impl Sim<'_> {
                 changes.push(change);
             }
         }
-        for &k in obstacles {
-            let (id, change) = add_obstacle(&mut self.layer.space, &self.sensed[k].shape);
+        // One influence flood for the whole batch (a flood per rectangle was about 1 ms each).
+        let shapes: Vec<_> = obstacles.iter().map(|&k| self.sensed[k].shape.clone()).collect();
+        for (&k, (id, change)) in obstacles.iter().zip(add_obstacles(&mut self.layer.space, &shapes)) {
             changes.push(change);
             self.sensed[k].layer = Some(id);
         }

@@ -168,7 +168,9 @@ pub fn markdown(rows: &[Row], header: &str) -> String {
     s.push_str(
         "| world | runs | local n | local median / p95 / max ms | from scratch: n, median ms | speed-up | global n | global median / p95 / max ms | global p95 target | stopped (max run) | collisions | completed | goal | mission median s | wall median s |\n",
     );
-    s.push_str("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: |\n");
+    s.push_str(
+        "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: |\n",
+    );
     for r in rows {
         let _ = writeln!(
             s,

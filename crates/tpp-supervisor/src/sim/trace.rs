@@ -180,6 +180,9 @@ pub struct Trace {
     /// limit aside). Must be 0.
     pub collisions: u64,
     /// Section-1 cost of the path driven, each piece against the robot's map at the moment it was driven.
+    /// Infinite (JSON `null`, as for an invalid path in `da-tpp cost`) when a piece was driven while that map
+    /// touched the robot's disc: an obstacle first seen within the stopping distance (behind a corner, say),
+    /// the robot braking at its limit.
     pub executed_cost: Real,
     /// Length of the path driven, metres.
     pub executed_length: Real,

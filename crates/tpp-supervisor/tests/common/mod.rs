@@ -350,7 +350,13 @@ pub fn validate_trace(world: &World, trace: &Value, log: Option<&RunLog>) -> Res
         cost: expected,
         ..map.score_path(&path)
     };
-    let cost = num(&trace["executed_cost"], "executed_cost")?;
+    // `null` (JSON has no infinity) only where the recomputed cost is infinite too: a step driven while the
+    // map of its moment touched the robot's disc (an obstacle found within the stopping distance, braking at
+    // the limit), which eq. (1) scores as infinite.
+    let cost = match &trace["executed_cost"] {
+        Value::Null if !score.cost.is_finite() => score.cost,
+        v => num(v, "executed_cost")?,
+    };
     let length = num(&trace["executed_length"], "executed_length")?;
     if !close(length, score.length) {
         return Err(format!(
@@ -358,7 +364,7 @@ pub fn validate_trace(world: &World, trace: &Value, log: Option<&RunLog>) -> Res
             score.length
         ));
     }
-    if !close(cost, score.cost) {
+    if !(cost == score.cost || close(cost, score.cost)) {
         return Err(format!("executed_cost {cost} but the path costs {}", score.cost));
     }
     Ok(())
