@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 
 /// Files that cargo xtask writes at run time: cited by name, never in the repository (so is anything cited
 /// under `target/`, where every bench writes its results).
-const GENERATED: [&str; 2] = ["REPORT.md", "realtime.md"];
+const GENERATED: [&str; 3] = ["REPORT.md", "realtime.md", "views.md"];
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))

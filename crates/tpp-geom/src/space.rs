@@ -235,8 +235,15 @@ impl Space {
     /// The region is star-shaped around the obstacle (moving a point of it toward its nearest point on the shape
     /// keeps it in the region), so the flood over 8-neighbours with a slack of two cells reaches all of it.
     pub fn influence_region(&self, shape: &Shape) -> (Point, Point) {
-        let placed = PlacedShape::new(shape);
-        let (lo, hi) = shape.bounding_box();
+        self.influence_region_of(std::slice::from_ref(shape))
+    }
+
+    /// The influence region of adding every shape of `shapes` at once (or removing them): one flood from
+    /// all of them, keeping a grid node while *some* shape is nearer than everything else there, so the box
+    /// holds each shape's own [`Space::influence_region`] (each is star-shaped around its shape and reached
+    /// from its seeds). With one shape it is that shape's region exactly.
+    pub fn influence_region_of(&self, shapes: &[Shape]) -> (Point, Point) {
+        let placed: Vec<PlacedShape> = shapes.iter().map(PlacedShape::new).collect();
         let b = self.bounds;
         let h = (b.max_extent() / 256.0).clamp(0.05, 1.0);
         let field_h = self.field.as_ref().map_or(0.0, ClearanceField::spacing);
@@ -249,29 +256,44 @@ impl Space {
             )
         };
         let node = |i: i64, j: i64| point(b.min.x + i as Real * h, b.min.y + j as Real * h);
-        let (ci0, cj0) = cell(lo);
-        let (ci1, cj1) = cell(hi);
-        let mut seen = std::collections::BTreeSet::new();
+        let mut seen = vec![0u64; ((nx * ny) as usize).div_ceil(64)];
+        let mut mark = |i: i64, j: i64| {
+            let k = (j * nx + i) as usize;
+            let fresh = seen[k / 64] & (1 << (k % 64)) == 0;
+            seen[k / 64] |= 1 << (k % 64);
+            fresh
+        };
         let mut stack = Vec::new();
-        for j in (cj0 - 1).max(0)..=(cj1 + 2).min(ny - 1) {
-            for i in (ci0 - 1).max(0)..=(ci1 + 2).min(nx - 1) {
-                if seen.insert((i, j)) {
-                    stack.push((i, j));
+        let (mut rlo, mut rhi) = (
+            point(Real::INFINITY, Real::INFINITY),
+            point(Real::NEG_INFINITY, Real::NEG_INFINITY),
+        );
+        for shape in shapes {
+            let (lo, hi) = shape.bounding_box();
+            rlo = point(rlo.x.min(lo.x), rlo.y.min(lo.y));
+            rhi = point(rhi.x.max(hi.x), rhi.y.max(hi.y));
+            let ((ci0, cj0), (ci1, cj1)) = (cell(lo), cell(hi));
+            for j in (cj0 - 1).max(0)..=(cj1 + 2).min(ny - 1) {
+                for i in (ci0 - 1).max(0)..=(ci1 + 2).min(nx - 1) {
+                    if mark(i, j) {
+                        stack.push((i, j));
+                    }
                 }
             }
         }
-        let (mut rlo, mut rhi) = (lo, hi);
         while let Some((i, j)) = stack.pop() {
             let p = node(i, j);
-            let d = placed.distance_to_point(p) - self.radius;
-            if d - 2.0 * h >= self.clearance(p) {
+            // A shape changes the clearance at `p` when `distance - radius - 2h < clearance` (the slack of
+            // two cells covers the grid between nodes).
+            let reach = self.clearance(p) + self.radius + 2.0 * h;
+            if !placed.iter().any(|s| s.distance_to_point(p) < reach) {
                 continue;
             }
             rlo = point(rlo.x.min(p.x), rlo.y.min(p.y));
             rhi = point(rhi.x.max(p.x), rhi.y.max(p.y));
             for (di, dj) in [(-1, -1), (0, -1), (1, -1), (-1, 0), (1, 0), (-1, 1), (0, 1), (1, 1)] {
                 let (ni, nj) = (i + di, j + dj);
-                if ni >= 0 && nj >= 0 && ni < nx && nj < ny && seen.insert((ni, nj)) {
+                if ni >= 0 && nj >= 0 && ni < nx && nj < ny && mark(ni, nj) {
                     stack.push((ni, nj));
                 }
             }

@@ -278,7 +278,8 @@ mod tests {
     use super::*;
     use crate::world::{Obstacle, ObstacleSource, Route};
 
-    fn world(obstacles: Vec<Obstacle>) -> World {
+    /// A 40 x 20 m world with one landmark and `obstacles` (shared with `fan.rs`'s tests).
+    pub(super) fn world(obstacles: Vec<Obstacle>) -> World {
         let text = "[bounds]\nmin = [0, 0]\nmax = [40, 20]\n[[landmarks]]\nname = \"a\"\nat = [1, 1]\n[mission]\nstart = \"a\"\n";
         let mut w = crate::parse_world(text, std::path::Path::new("t.toml")).unwrap();
         w.obstacles = obstacles;

@@ -120,17 +120,11 @@ fn beams_spanned(origin: Point, lo: Point, hi: Point, n: usize) -> impl Iterator
 
 #[cfg(test)]
 mod tests {
+    use super::super::tests::world;
     use super::*;
-    use crate::world::{Obstacle, ObstacleSource, Presence, Route, World};
+    use crate::world::{Obstacle, ObstacleSource, Presence, Route};
     use crate::Shape;
     use proptest::prelude::*;
-
-    fn world(obstacles: Vec<Obstacle>) -> World {
-        let text = "[bounds]\nmin = [0, 0]\nmax = [40, 20]\n[[landmarks]]\nname = \"a\"\nat = [1, 1]\n[mission]\nstart = \"a\"\n";
-        let mut w = crate::parse_world(text, std::path::Path::new("t.toml")).unwrap();
-        w.obstacles = obstacles;
-        w
-    }
 
     fn shape(kind: u8, x: Real, y: Real, s: Real) -> Shape {
         match kind % 3 {
