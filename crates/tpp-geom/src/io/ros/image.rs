@@ -191,14 +191,42 @@ fn decode_pnm(
     };
     let (count, row_len) = (pixels * channels, width * channels);
     let mut row: Vec<u16> = Vec::with_capacity(row_len);
-    let mut next_sample: Box<dyn FnMut(usize) -> Result<u16, RosMapError> + '_> = if kind == b'5' || kind == b'6' {
+    let mut next_sample = pnm_samples(t, kind, maxval, count, file)?;
+    for r in 0..height {
+        row.clear();
+        for k in r * row_len..(r + 1) * row_len {
+            let v = next_sample(k)?;
+            if v > header.max {
+                return Err(bad(&format!("sample {k} is {v}, above the maxval {maxval}")));
+            }
+            row.push(v);
+        }
+        on_row(&header, r, &row);
+    }
+    Ok(header)
+}
+
+/// Reads sample `k` of a PNM body (binary for kinds 5 and 6, ASCII otherwise) after the header that `t`
+/// has read; checks first that the file can hold `count` samples.
+fn pnm_samples<'a>(
+    mut t: Tokens<'a>,
+    kind: u8,
+    maxval: u64,
+    count: usize,
+    file: &'a Path,
+) -> Result<SampleReader<'a>, RosMapError> {
+    let bad = |reason: &str| RosMapError::Image {
+        file: file.to_path_buf(),
+        reason: reason.to_string(),
+    };
+    Ok(if kind == b'5' || kind == b'6' {
         // Exactly one whitespace byte separates the header from the binary samples.
-        if !bytes.get(t.pos).is_some_and(u8::is_ascii_whitespace) {
+        if !t.bytes.get(t.pos).is_some_and(u8::is_ascii_whitespace) {
             return Err(bad(
                 "the PNM header does not end in a whitespace byte before the pixels",
             ));
         }
-        let data = &bytes[t.pos + 1..];
+        let data = &t.bytes[t.pos + 1..];
         let wide = maxval > 255;
         let need = count * if wide { 2 } else { 1 };
         if data.len() < need {
@@ -215,7 +243,7 @@ fn decode_pnm(
     } else {
         // Every ASCII sample takes at least two bytes (a digit and a separator): a header that promises
         // more samples than the file can hold is truncated, and is rejected before any allocation.
-        let rest = bytes.len() - t.pos;
+        let rest = t.bytes.len() - t.pos;
         if count > rest / 2 + 1 {
             return Err(bad(&format!(
                 "the ASCII pixel data is truncated: {count} samples expected in {rest} bytes"
@@ -228,20 +256,11 @@ fn decode_pnm(
                 reason: format!("the ASCII pixel data ends or breaks after {k} of {count} samples"),
             }),
         })
-    };
-    for r in 0..height {
-        row.clear();
-        for k in r * row_len..(r + 1) * row_len {
-            let v = next_sample(k)?;
-            if v > header.max {
-                return Err(bad(&format!("sample {k} is {v}, above the maxval {maxval}")));
-            }
-            row.push(v);
-        }
-        on_row(&header, r, &row);
-    }
-    Ok(header)
+    })
 }
+
+/// Reads one sample of an image body by its index, or says why it cannot.
+type SampleReader<'a> = Box<dyn FnMut(usize) -> Result<u16, RosMapError> + 'a>;
 
 fn decode_png(
     bytes: &[u8],
