@@ -220,6 +220,13 @@ pub fn point_box_distance(p: Point, lo: Point, hi: Point) -> Real {
 
 /// Slab test: does the closed segment `a`-`b` meet the closed box `lo`-`hi`?
 fn segment_hits_box(a: Point, b: Point, lo: Point, hi: Point) -> bool {
+    clip_segment_to_box(a, b, lo, hi).is_some()
+}
+
+/// The parameters `(t0, t1)` in `[0, 1]` of the part of the closed segment `a`-`b` inside the closed box
+/// `lo`-`hi` (Liang-Barsky slabs), `None` when the segment misses it.
+#[inline]
+pub(crate) fn clip_segment_to_box(a: Point, b: Point, lo: Point, hi: Point) -> Option<(Real, Real)> {
     let mut t0: Real = 0.0;
     let mut t1: Real = 1.0;
     let d = b - a;
@@ -227,7 +234,7 @@ fn segment_hits_box(a: Point, b: Point, lo: Point, hi: Point) -> bool {
         let (p, dp, l, h) = (a[axis], d[axis], lo[axis], hi[axis]);
         if dp == 0.0 {
             if p < l || p > h {
-                return false;
+                return None;
             }
         } else {
             let mut ta = (l - p) / dp;
@@ -238,11 +245,11 @@ fn segment_hits_box(a: Point, b: Point, lo: Point, hi: Point) -> bool {
             t0 = t0.max(ta);
             t1 = t1.min(tb);
             if t0 > t1 {
-                return false;
+                return None;
             }
         }
     }
-    true
+    Some((t0, t1))
 }
 
 /// Splits a simple polygon into triangles by ear clipping; the result is counter-clockwise. Fast on

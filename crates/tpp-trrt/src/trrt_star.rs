@@ -132,8 +132,8 @@ impl TrrtStar {
             .filter(|c| c.is_finite())
     }
 
-    /// The tree path from start to goal, post-processed and scored exactly in `exact` (recomputed per call).
-    pub fn best_path(&self, exact: &Space) -> Option<PlannedPath> {
+    /// The raw tree path from start to goal (start first, at least two points), once the goal is reached.
+    pub fn tree_path(&self) -> Option<Vec<Point>> {
         let v = self.goal_vertex.filter(|&v| self.tree.tree.is_attached(v))?;
         let mut points = Vec::new();
         self.tree.tree.extend_with_path_points(v, &mut points);
@@ -141,7 +141,12 @@ impl TrrtStar {
         if points.len() == 1 {
             points.push(self.goal);
         }
-        PlannedPath::score(optimize_path(&points, exact, &self.config.path), exact)
+        Some(points)
+    }
+
+    /// The tree path from start to goal, post-processed and scored exactly in `exact` (recomputed per call).
+    pub fn best_path(&self, exact: &Space) -> Option<PlannedPath> {
+        PlannedPath::score(optimize_path(&self.tree_path()?, exact, &self.config.path), exact)
     }
 
     /// The tree.

@@ -1,7 +1,7 @@
 //! The tiles around one scan's origin, in a dense array: a beam walks its tiles through [`Window::get`]
 //! (an index, not a hash lookup), and only the few tiles that hold occupied cells are walked cell by cell.
 
-use crate::math::{Point, Real};
+use crate::math::{point, Point, Real};
 
 use super::{Rows, TileKey, Tiles};
 
@@ -67,26 +67,9 @@ impl Window {
 
 /// The parameters `(s0, s1)` in `[0, 1]` of the part of the segment `a`-`b` inside the square of side `side`
 /// at `lo` widened by `margin` (Liang-Barsky), `None` when the segment misses it.
+#[inline]
 pub(super) fn clip(a: Point, b: Point, lo: Point, side: Real, margin: Real) -> Option<(Real, Real)> {
-    let (mut s0, mut s1) = (0.0, 1.0);
-    let d = b - a;
-    for (p, q, dp) in [(a.x, lo.x - margin, d.x), (a.y, lo.y - margin, d.y)] {
-        let hi = q + side + 2.0 * margin;
-        if dp == 0.0 {
-            if p < q || p > hi {
-                return None;
-            }
-            continue;
-        }
-        let (mut u, mut v) = ((q - p) / dp, (hi - p) / dp);
-        if u > v {
-            std::mem::swap(&mut u, &mut v);
-        }
-        s0 = u.max(s0);
-        s1 = v.min(s1);
-        if s0 > s1 {
-            return None;
-        }
-    }
-    Some((s0, s1))
+    let low = point(lo.x - margin, lo.y - margin);
+    let high = point(low.x + side + 2.0 * margin, low.y + side + 2.0 * margin);
+    crate::shape::clip_segment_to_box(a, b, low, high)
 }

@@ -32,24 +32,7 @@ pub(crate) fn grow_from_scratch(
     while planner.best_cost().is_none() && planner.iterations() < max_iterations {
         planner.step(&fast, &mut rng);
     }
-    let iterations = planner.iterations();
-    if planner.best_cost().is_none() {
-        return (None, iterations);
-    }
-    let tree = planner.tree();
-    // The goal vertex is the one at `goal` (the tree has no other vertex there).
-    let mut near = Vec::new();
-    tree.within(goal, 1e-9, &mut near);
-    let Some(v) = near.iter().map(|n| n.id).find(|&v| tree.is_attached(v)) else {
-        return (None, iterations);
-    };
-    let mut points = Vec::new();
-    tree.extend_with_path_points(v, &mut points);
-    points.reverse();
-    if points.len() == 1 {
-        points.push(goal);
-    }
-    (Some(points), iterations)
+    (planner.tree_path(), planner.iterations())
 }
 
 #[cfg(test)]
