@@ -16,9 +16,9 @@ use crate::io::ros::{self, Semantics};
 use crate::io::schema::*;
 use crate::math::{point, Point, Real};
 use crate::shape::{check_polygon, PolygonDefect, Shape};
-use crate::space::{ObstacleSet, Space};
 use crate::world::{Bounds, CostParams, Landmark, Mission, Obstacle, ObstacleSource, PlannerParams, Robot, World};
 
+mod free;
 mod motion;
 
 type Result<T> = std::result::Result<T, WorldError>;
@@ -419,44 +419,26 @@ impl Checker<'_> {
         Ok(Mission { start, goal })
     }
 
-    /// Every landmark must be free against every obstacle (known and unknown) and the walls.
+    /// Every landmark must be free against every obstacle (known and unknown) and the walls
+    /// ([`free::first_blocked`]).
     fn landmarks_free(&self, raw: &RawWorld, world: &World) -> Result<()> {
-        let space = Space::from_world(world, ObstacleSet::All);
-        let r = world.robot.radius;
-        for (i, l) in world.landmarks.iter().enumerate() {
-            if space.is_free(l.at) {
-                continue;
-            }
-            // Name the nearest blocker: an obstacle within the robot radius, else the wall.
-            let near = space
-                .obstacles_near_segment(l.at, l.at, r)
-                .into_iter()
-                .map(|id| {
-                    (
-                        id,
-                        space.obstacle(id).map_or(Real::INFINITY, |s| s.distance_to_point(l.at)),
-                    )
-                })
-                .filter(|(_, d)| *d <= r)
-                .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
-            let wall = world.bounds.wall_distance(l.at);
-            let (blocker, distance) = match near {
-                // `Space::from_world(.., All)` numbers the obstacles in `world.obstacles` order, so the id
-                // indexes that vector.
-                Some((id, d)) if d <= wall => (describe_obstacle(&world.obstacles[id.index()], raw), d),
-                _ => (crate::io::errors::WALL.to_string(), wall),
-            };
-            return Err(WorldError::LandmarkNotFree {
-                at: self.lines.span(&raw.landmarks[i].get_ref().at.span()),
-                index: i,
-                name: l.name.clone(),
-                point: l.at,
-                blocker,
-                distance,
-                radius: r,
-            });
-        }
-        Ok(())
+        let Some(b) = free::first_blocked(world) else {
+            return Ok(());
+        };
+        let l = &world.landmarks[b.landmark];
+        let blocker = match b.obstacle {
+            Some(k) => describe_obstacle(&world.obstacles[k], raw),
+            None => crate::io::errors::WALL.to_string(),
+        };
+        Err(WorldError::LandmarkNotFree {
+            at: self.lines.span(&raw.landmarks[b.landmark].get_ref().at.span()),
+            index: b.landmark,
+            name: l.name.clone(),
+            point: l.at,
+            blocker,
+            distance: b.distance,
+            radius: world.robot.radius,
+        })
     }
 
     // ---- Values --------------------------------------------------------------------------------------
