@@ -9,6 +9,7 @@ use parry2d_f64::bounding_volume::Aabb;
 use parry2d_f64::math::Isometry;
 use parry2d_f64::query::Ray;
 use parry2d_f64::shape::{Segment, SharedShape};
+use std::sync::OnceLock;
 
 use crate::math::{point, point_segment_distance, Point, Real, Vector};
 
@@ -287,6 +288,51 @@ fn is_convex(points: &[Point]) -> bool {
     (0..n).all(|i| orient(points[i], points[(i + 1) % n], points[(i + 2) % n]) * sign >= 0.0)
 }
 
+/// Where the ray from `o` along the unit vector `d` first meets the closed box `lo`-`hi` within
+/// `max` (0 when `o` is in the box): the slab method.
+fn ray_box(o: Point, d: Vector, lo: Point, hi: Point, max: Real) -> Option<Real> {
+    if (lo.x..=hi.x).contains(&o.x) && (lo.y..=hi.y).contains(&o.y) {
+        return Some(0.0);
+    }
+    let (mut t0, mut t1) = (0.0, max);
+    for (o, d, lo, hi) in [(o.x, d.x, lo.x, hi.x), (o.y, d.y, lo.y, hi.y)] {
+        if d == 0.0 {
+            if o < lo || o > hi {
+                return None;
+            }
+            continue;
+        }
+        let (a, b) = ((lo - o) / d, (hi - o) / d);
+        let (a, b) = if a <= b { (a, b) } else { (b, a) };
+        t0 = a.max(t0);
+        t1 = b.min(t1);
+        if t0 > t1 {
+            return None;
+        }
+    }
+    Some(t0)
+}
+
+/// Where the ray from `o` along the unit vector `d` first meets the closed disc within `max` (0 when
+/// `o` is in the disc). The nearer root is taken as `c / (-b + sqrt(b^2 - c))`, which does not cancel.
+fn ray_disc(o: Point, d: Vector, center: Point, radius: Real, max: Real) -> Option<Real> {
+    let oc = o - center;
+    let c = oc.norm_squared() - radius * radius;
+    if c <= 0.0 {
+        return Some(0.0);
+    }
+    let b = oc.dot(&d);
+    if b >= 0.0 {
+        return None;
+    }
+    let disc = b * b - c;
+    if disc < 0.0 {
+        return None;
+    }
+    let t = c / (-b + disc.sqrt());
+    (t <= max).then_some(t)
+}
+
 /// The fast closed-form representation of a shape, used by the hot queries.
 #[derive(Clone, Debug)]
 enum Primitive {
@@ -305,10 +351,14 @@ enum Primitive {
 }
 
 /// A [`Shape`] placed in the world frame as a parry shape, with exact distance queries.
+///
+/// Rectangles and circles answer every query in closed form; their parry shape is made only when
+/// [`PlacedShape::parry`] asks for it (a map converted into half a million rectangles would otherwise
+/// allocate half a million parry shapes it never uses, issue 14).
 #[derive(Clone)]
 pub struct PlacedShape {
     shape: Shape,
-    parry: SharedShape,
+    parry: OnceLock<SharedShape>,
     position: Isometry<Real>,
     primitive: Primitive,
     aabb: Aabb,
@@ -320,49 +370,57 @@ impl std::fmt::Debug for PlacedShape {
     }
 }
 
+/// The parry shape of a polygon (counter-clockwise points): convex as one shape, else the compound of
+/// its ear-clipped triangles.
+fn polygon_parry(ccw: &[Point]) -> SharedShape {
+    if is_convex(ccw) {
+        SharedShape::convex_polyline(ccw.to_vec())
+    } else {
+        None
+    }
+    .unwrap_or_else(|| {
+        let parts = triangulate(ccw)
+            .into_iter()
+            .map(|[a, b, c]| (Isometry::identity(), SharedShape::triangle(a, b, c)))
+            .collect();
+        SharedShape::compound(parts)
+    })
+}
+
 impl PlacedShape {
     /// Places `shape`. Polygons must pass [`check_polygon`]; a polygon that does not is kept as the
     /// compound of whatever triangles ear clipping finds.
     pub fn new(shape: &Shape) -> Self {
-        let (parry, position, primitive) = match shape {
+        let parry = OnceLock::new();
+        let (position, primitive, aabb) = match shape {
             Shape::Rect { min, max } => {
-                let half = (max - min) * 0.5;
-                let centre = min + half;
+                let centre = min + (max - min) * 0.5;
+                let aabb = Aabb::new(*min, *max);
                 (
-                    SharedShape::cuboid(half.x, half.y),
                     Isometry::translation(centre.x, centre.y),
                     Primitive::Box { lo: *min, hi: *max },
+                    aabb,
                 )
             }
-            Shape::Circle { center, radius } => (
-                SharedShape::ball(*radius),
-                Isometry::translation(center.x, center.y),
-                Primitive::Disc {
+            Shape::Circle { center, radius } => {
+                let r = Vector::new(*radius, *radius);
+                let aabb = Aabb::new(center - r, center + r);
+                let primitive = Primitive::Disc {
                     center: *center,
                     radius: *radius,
-                },
-            ),
+                };
+                (Isometry::translation(center.x, center.y), primitive, aabb)
+            }
             Shape::Polygon { points } => {
                 let mut ccw = points.clone();
                 if signed_area(&ccw) < 0.0 {
                     ccw.reverse();
                 }
-                let parry = if is_convex(&ccw) {
-                    SharedShape::convex_polyline(ccw.clone())
-                } else {
-                    None
-                }
-                .unwrap_or_else(|| {
-                    let parts = triangulate(&ccw)
-                        .into_iter()
-                        .map(|[a, b, c]| (Isometry::identity(), SharedShape::triangle(a, b, c)))
-                        .collect();
-                    SharedShape::compound(parts)
-                });
-                (parry, Isometry::identity(), Primitive::Polygon { points: ccw })
+                let shape = parry.get_or_init(|| polygon_parry(&ccw));
+                let aabb = shape.compute_aabb(&Isometry::identity());
+                (Isometry::identity(), Primitive::Polygon { points: ccw }, aabb)
             }
         };
-        let aabb = parry.compute_aabb(&position);
         Self {
             shape: shape.clone(),
             parry,
@@ -372,6 +430,18 @@ impl PlacedShape {
         }
     }
 
+    /// The parry shape, made on first use for rectangles and circles.
+    fn parry_shape(&self) -> &SharedShape {
+        self.parry.get_or_init(|| match &self.primitive {
+            Primitive::Box { lo, hi } => {
+                let half = (hi - lo) * 0.5;
+                SharedShape::cuboid(half.x, half.y)
+            }
+            Primitive::Disc { radius, .. } => SharedShape::ball(*radius),
+            Primitive::Polygon { points } => polygon_parry(points),
+        })
+    }
+
     /// The shape as given.
     pub fn shape(&self) -> &Shape {
         &self.shape
@@ -379,7 +449,7 @@ impl PlacedShape {
 
     /// The parry shape (in its local frame) and its position in the world.
     pub fn parry(&self) -> (&SharedShape, &Isometry<Real>) {
-        (&self.parry, &self.position)
+        (self.parry_shape(), &self.position)
     }
 
     /// Bounding box in the world frame.
@@ -425,9 +495,23 @@ impl PlacedShape {
 
     /// Distance along the ray from `origin` in direction `dir` (a unit vector) to the shape, if it is hit
     /// within `max_range`.
+    /// A ray that starts inside or on the shape hits it at 0. Rectangles and circles in closed form
+    /// (slabs; the stable root of the quadratic), polygons through parry.
     pub fn cast_ray(&self, origin: Point, dir: Vector, max_range: Real) -> Option<Real> {
+        match &self.primitive {
+            Primitive::Box { lo, hi } => ray_box(origin, dir, *lo, *hi, max_range),
+            Primitive::Disc { center, radius } => ray_disc(origin, dir, *center, *radius, max_range),
+            Primitive::Polygon { .. } => {
+                let ray = Ray::new(origin, dir);
+                self.parry_shape().cast_ray(&self.position, &ray, max_range, true)
+            }
+        }
+    }
+
+    /// Ray cast through parry's generic query, used to test the closed forms.
+    pub fn cast_ray_parry(&self, origin: Point, dir: Vector, max_range: Real) -> Option<Real> {
         let ray = Ray::new(origin, dir);
-        self.parry.cast_ray(&self.position, &ray, max_range, true)
+        self.parry_shape().cast_ray(&self.position, &ray, max_range, true)
     }
 
     /// Does this shape overlap the closed disc of `radius` around `center`?
@@ -438,103 +522,10 @@ impl PlacedShape {
     /// Segment distance through parry's generic query, used to test the closed forms.
     pub fn distance_to_segment_parry(&self, a: Point, b: Point) -> Real {
         let seg = Segment::new(a, b);
-        parry2d_f64::query::distance(&Isometry::identity(), &seg, &self.position, &*self.parry).unwrap_or(Real::NAN)
+        parry2d_f64::query::distance(&Isometry::identity(), &seg, &self.position, &**self.parry_shape())
+            .unwrap_or(Real::NAN)
     }
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn polygon_checks() {
-        let tri = vec![point(0.0, 0.0), point(1.0, 0.0), point(0.0, 1.0)];
-        assert_eq!(check_polygon(&tri), Ok(()));
-        assert_eq!(check_polygon(&tri[..2]), Err(PolygonDefect::TooFewPoints));
-        let bowtie = vec![point(0.0, 0.0), point(1.0, 1.0), point(1.0, 0.0), point(0.0, 1.0)];
-        assert!(matches!(
-            check_polygon(&bowtie),
-            Err(PolygonDefect::SelfIntersecting(..))
-        ));
-        let flat = vec![point(0.0, 0.0), point(1.0, 0.0), point(2.0, 0.0)];
-        assert_eq!(check_polygon(&flat), Err(PolygonDefect::ZeroArea));
-        let rep = vec![point(0.0, 0.0), point(0.0, 0.0), point(2.0, 0.0), point(1.0, 1.0)];
-        assert_eq!(check_polygon(&rep), Err(PolygonDefect::RepeatedPoint(0)));
-    }
-
-    #[test]
-    fn concave_polygon_is_triangulated_and_solid() {
-        // An L shape, clockwise.
-        let l = vec![
-            point(0.0, 0.0),
-            point(0.0, 2.0),
-            point(1.0, 2.0),
-            point(1.0, 1.0),
-            point(2.0, 1.0),
-            point(2.0, 0.0),
-        ];
-        assert_eq!(check_polygon(&l), Ok(()));
-        let tris = triangulate(&l);
-        let area: Real = tris.iter().map(|t| signed_area(t)).sum();
-        assert!((area - 3.0).abs() < 1e-12);
-        let s = PlacedShape::new(&Shape::Polygon { points: l });
-        assert_eq!(s.distance_to_point(point(0.5, 0.5)), 0.0);
-        assert_eq!(s.distance_to_point(point(1.5, 0.5)), 0.0);
-        assert!((s.cast_ray(point(1.5, 3.0), Vector::new(0.0, -1.0), 10.0).unwrap() - 2.0).abs() < 1e-12);
-        assert!((s.cast_ray(point(0.5, 3.0), Vector::new(0.0, -1.0), 10.0).unwrap() - 1.0).abs() < 1e-12);
-        assert!((s.distance_to_point(point(1.5, 1.5)) - 0.5).abs() < 1e-12);
-        assert!((s.distance_to_point(point(1.6, 1.9)) - 0.6).abs() < 1e-12);
-        // A segment in the notch misses the L.
-        assert!((s.distance_to_segment(point(1.5, 1.5), point(3.0, 3.0)) - 0.5).abs() < 1e-12);
-        assert_eq!(s.distance_to_segment(point(-1.0, 0.5), point(3.0, 0.5)), 0.0);
-    }
-
-    #[test]
-    fn closed_forms_agree_with_parry() {
-        let shapes = [
-            Shape::Rect {
-                min: point(1.0, 1.0),
-                max: point(3.0, 2.0),
-            },
-            Shape::Circle {
-                center: point(5.0, 5.0),
-                radius: 1.5,
-            },
-            Shape::Polygon {
-                points: vec![point(0.0, 5.0), point(2.0, 4.0), point(3.0, 7.0), point(1.0, 6.0)],
-            },
-        ];
-        let mut state = 12345u64;
-        let mut next = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((state >> 11) as f64 / (1u64 << 53) as f64) * 10.0 - 1.0
-        };
-        for shape in &shapes {
-            let s = PlacedShape::new(shape);
-            for _ in 0..500 {
-                let a = point(next(), next());
-                let b = point(next(), next());
-                let ours = s.distance_to_segment(a, b);
-                let theirs = s.distance_to_segment_parry(a, b);
-                assert!((ours - theirs).abs() < 1e-7, "{shape:?} {a} {b}: {ours} vs {theirs}");
-                let p = point(next(), next());
-                let ours = s.distance_to_point(p);
-                let theirs = parry2d_f64::query::PointQuery::distance_to_point(&*s.parry, &s.position, &p, true);
-                assert!((ours - theirs).abs() < 1e-9);
-            }
-        }
-    }
-
-    #[test]
-    fn ray_cast_hits_box_face() {
-        let s = PlacedShape::new(&Shape::Rect {
-            min: point(5.0, -1.0),
-            max: point(6.0, 1.0),
-        });
-        let hit = s.cast_ray(point(0.0, 0.0), Vector::new(1.0, 0.0), 30.0);
-        assert!((hit.unwrap() - 5.0).abs() < 1e-12);
-        assert_eq!(s.cast_ray(point(0.0, 0.0), Vector::new(-1.0, 0.0), 30.0), None);
-    }
-}
+mod tests;
