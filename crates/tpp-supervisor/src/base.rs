@@ -160,7 +160,15 @@ impl PathLayer {
     /// # Errors
     /// [`BaseError::Config`] when a landmark is not free in the known map.
     pub fn new(world: &World, seed: u64) -> Result<Self, BaseError> {
-        let mut space = Space::from_world(world, ObstacleSet::Known);
+        Self::in_space(world, Space::from_world(world, ObstacleSet::Known), seed)
+    }
+
+    /// Like [`PathLayer::new`], in `space`, the space of `world`'s known obstacles already built (its
+    /// clearance field is built here).
+    ///
+    /// # Errors
+    /// As [`PathLayer::new`].
+    pub fn in_space(world: &World, mut space: Space, seed: u64) -> Result<Self, BaseError> {
         space.build_field(field_spacing(&world.bounds));
         let points: Vec<Point> = world.landmarks.iter().map(|l| l.at).collect();
         let planner = MultiTree::new(Config::for_space(&space), &points, &space.fast())?;
@@ -425,8 +433,29 @@ pub fn plan_from(
     solver: &TaskSolver,
     started: Instant,
 ) -> Result<BasePlan, BaseError> {
+    plan_in(
+        world,
+        Space::from_world(world, ObstacleSet::Known),
+        config,
+        solver,
+        started,
+    )
+}
+
+/// [`plan_from`] in `space`, the space of `world`'s known obstacles already built (`plan` builds it
+/// once, for the check of `validate` and for the planner).
+///
+/// # Errors
+/// As [`plan_from`].
+pub fn plan_in(
+    world: &World,
+    space: Space,
+    config: &BaseConfig,
+    solver: &TaskSolver,
+    started: Instant,
+) -> Result<BasePlan, BaseError> {
     let deadline = Deadline::new(started, config.budget);
-    let mut layer = PathLayer::new(world, config.seed)?;
+    let mut layer = PathLayer::in_space(world, space, config.seed)?;
     let start = world.mission.start.index();
     let sealed = layer.sealed_required(start, deadline.at(SEAL_SHARE));
     let mut grow_until = deadline.at(GROW_SHARE);

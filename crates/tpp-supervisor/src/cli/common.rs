@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use tpp_geom::World;
+use tpp_geom::{Space, World};
 
 use super::CliError;
 
@@ -24,9 +24,18 @@ pub fn load_world_arg(path: &Path) -> Result<World, CliError> {
 /// field, `validate::planner_can_start`): what `plan`, `paths` and `simulate` load, so that
 /// they refuse (exit 2) exactly the worlds `validate` refuses, instead of failing later (exit 1).
 pub fn load_plannable_world(path: &Path) -> Result<World, CliError> {
+    load_plannable_world_and_space(path).map(|(world, _)| world)
+}
+
+/// Like [`load_plannable_world`], with the space of the known obstacles that the check built (no
+/// clearance field), so that `plan` does not build it again.
+///
+/// # Errors
+/// As [`load_plannable_world`].
+pub fn load_plannable_world_and_space(path: &Path) -> Result<(World, Space), CliError> {
     let world = load_world_arg(path)?;
-    super::validate::planner_can_start(&world, path)?;
-    Ok(world)
+    let space = super::validate::planner_can_start(&world, path)?;
+    Ok((world, space))
 }
 
 /// Reads a JSON (or other text) input file of a command: a regular file within the size limit of

@@ -15,6 +15,7 @@ pub mod simulate;
 pub mod task;
 pub mod validate;
 pub mod views;
+pub mod watchdog;
 
 /// Exit code: success.
 pub const EXIT_OK: u8 = 0;

@@ -12,13 +12,14 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use clap::Args;
-use tpp_geom::World;
+use tpp_geom::{LandmarkId, World};
 
-use super::common::load_plannable_world;
+use super::common::load_plannable_world_and_space;
 use super::planning::{print_stdout, write_output, PlanningArgs, EXIT_UNCONNECTED};
+use super::watchdog::{self, Watchdog};
 use super::{CliError, CliResult, EXIT_NO_PLAN, EXIT_OK};
-use crate::base::{plan_from, BasePlan};
-use crate::plan::{Action, ActionSequence, PlanJson};
+use crate::base::{plan_in, BasePlan};
+use crate::plan::{Action, ActionSequence, PlanJson, PlanMeta, TaskAction};
 use crate::solver::TaskSolver;
 use crate::svg::plan::{draw_moves, MovePath};
 use crate::svg::{render_world, RenderOptions};
@@ -45,15 +46,36 @@ pub struct PlanArgs {
 /// Runs `da-tpp plan`.
 pub fn run(args: &PlanArgs) -> CliResult {
     let started = std::time::Instant::now();
-    let world = load_plannable_world(&args.world)?;
+    let (world, space) = load_plannable_world_and_space(&args.world)?;
     let config = args.planning.config(&world)?;
     let solver = TaskSolver::new(args.planning.task_planner.into(), config.seed);
+    let _watchdog = args.planning.budget.time_s().map(|time_s| {
+        let (json, code) = fallback(&world, config.seed);
+        let as_json = args.json;
+        Watchdog::arm(
+            started,
+            time_s,
+            move || {
+                let mut json = json;
+                json.planning_time_s = started.elapsed().as_secs_f64();
+                if as_json {
+                    json.to_json_string()
+                } else {
+                    summary_head(&json, 0) + &summary_tail(&json)
+                }
+            },
+            code,
+        )
+    });
     let progress = args
         .planning
         .budget
         .time_s()
         .map(|s| crate::progress::Reporter::deadline("plan", s));
-    let out = plan_from(&world, &config, &solver, started).map_err(|e| CliError::failure(e.to_string()))?;
+    let out = plan_in(&world, space, &config, &solver, started);
+    // From here on this command answers, not the watchdog (an error is an answer too).
+    let _answer = watchdog::answer();
+    let out = out.map_err(|e| CliError::failure(e.to_string()))?;
     drop(progress);
     if let Some(note) = &out.meta.task_planner_note {
         eprintln!("da-tpp: {note}; the native solver planned the tasks instead");
@@ -71,13 +93,60 @@ pub fn run(args: &PlanArgs) -> CliResult {
         summary(&world, &out, &json)
     };
     print_stdout(&text)?;
-    Ok(if out.sequence.is_feasible() {
+    let code = exit_code(&json);
+    // A map of a million obstacles takes a second to free; the process ends now anyway.
+    std::mem::forget(out);
+    std::mem::forget(world);
+    Ok(code)
+}
+
+/// The exit code of a plan: 0 feasible, 3 when a landmark is proven unreachable, else 4.
+fn exit_code(json: &PlanJson) -> u8 {
+    if json.feasible {
         EXIT_OK
     } else if json.unreachable.is_empty() {
         EXIT_UNCONNECTED
     } else {
         EXIT_NO_PLAN
-    })
+    }
+}
+
+/// The answer of a plan that connected nothing within the deadline, with its exit code: the start's own
+/// tasks (done where the robot stands, in the native solver's trivial order), every other task landmark and
+/// the goal listed as not connected.
+fn fallback(world: &World, seed: u64) -> (PlanJson, u8) {
+    let start = world.mission.start;
+    let steps = world.landmark(start).tasks.iter().enumerate();
+    let steps = steps.map(|(index, name)| {
+        Action::Task(TaskAction {
+            name: name.clone(),
+            at: start,
+            index,
+        })
+    });
+    let mut unconnected: Vec<LandmarkId> = (0..world.landmarks.len())
+        .map(LandmarkId::from_index)
+        .filter(|&id| id != start && !world.landmark(id).tasks.is_empty())
+        .collect();
+    unconnected.extend(world.mission.goal.filter(|&g| g != start));
+    let sequence = ActionSequence {
+        steps: steps.collect(),
+        unreachable: unconnected.clone(),
+        solver: "native-exact".into(),
+        optimal: true,
+    };
+    let meta = PlanMeta {
+        seed,
+        task_planner: "native".into(),
+        task_planner_note: None,
+        planning_time_s: 0.0,
+        iterations: 0,
+        vertices: 0,
+        unconnected,
+    };
+    let json = PlanJson::new(world, &sequence, &meta);
+    let code = exit_code(&json);
+    (json, code)
 }
 
 fn write_pddl(dir: &std::path::Path, solver: &TaskSolver, out: &BasePlan) -> Result<(), CliError> {
@@ -105,23 +174,7 @@ pub fn plan_svg(world: &World, sequence: &ActionSequence) -> String {
 
 /// The readable summary of a plan.
 fn summary(world: &World, out: &BasePlan, json: &PlanJson) -> String {
-    let mut s = String::new();
-    let status = if json.feasible { "feasible" } else { "NOT feasible" };
-    let optimal = if json.task_optimal { ", optimal order" } else { "" };
-    let _ = writeln!(
-        s,
-        "plan for \"{}\" (seed {}): {status}, cost {:.3}, length {:.3} m, {} moves",
-        json.world,
-        json.seed,
-        json.total_cost,
-        json.total_length,
-        out.sequence.moves().count()
-    );
-    let _ = writeln!(
-        s,
-        "task planner {} ({}{optimal}); path layer {} iterations, {} vertices; planned in {:.3} s",
-        json.task_planner, json.task_solver, json.iterations, json.vertices, json.planning_time_s
-    );
+    let mut s = summary_head(json, out.sequence.moves().count());
     for (i, step) in out.sequence.steps.iter().enumerate() {
         match step {
             Action::Move(m) => {
@@ -141,6 +194,30 @@ fn summary(world: &World, out: &BasePlan, json: &PlanJson) -> String {
             }
         }
     }
+    s + &summary_tail(json)
+}
+
+/// The summary's first two lines: verdict, cost and planner.
+fn summary_head(json: &PlanJson, moves: usize) -> String {
+    let mut s = String::new();
+    let status = if json.feasible { "feasible" } else { "NOT feasible" };
+    let optimal = if json.task_optimal { ", optimal order" } else { "" };
+    let _ = writeln!(
+        s,
+        "plan for \"{}\" (seed {}): {status}, cost {:.3}, length {:.3} m, {moves} moves",
+        json.world, json.seed, json.total_cost, json.total_length,
+    );
+    let _ = writeln!(
+        s,
+        "task planner {} ({}{optimal}); path layer {} iterations, {} vertices; planned in {:.3} s",
+        json.task_planner, json.task_solver, json.iterations, json.vertices, json.planning_time_s
+    );
+    s
+}
+
+/// The summary's last lines: what was not reached.
+fn summary_tail(json: &PlanJson) -> String {
+    let mut s = String::new();
     if !json.unreachable.is_empty() {
         let _ = writeln!(s, "unreachable: {}", json.unreachable.join(", "));
     }

@@ -24,12 +24,12 @@ pub struct ValidateArgs {
 
 /// Refuses a landmark that is not free in the planner's view of the known map (bad input, exit 2).
 /// `plan`, `paths` and `simulate` run the same check after loading, so they refuse what `validate`
-/// refuses, with the same sentence.
+/// refuses, with the same sentence. Gives the space of the known obstacles it built (no field).
 ///
 /// The field differs from the exact clearance by at most `spacing / sqrt(2)`, so the field's value is
 /// computed (from the exact clearance at the four grid nodes around the landmark, bit for bit what the
 /// built field gives) only for a landmark that close to an obstacle or wall.
-pub(crate) fn planner_can_start(world: &World, file: &Path) -> Result<(), CliError> {
+pub(crate) fn planner_can_start(world: &World, file: &Path) -> Result<Space, CliError> {
     let space = Space::from_world(world, ObstacleSet::Known);
     let spacing = tpp_trrt::field_spacing(&world.bounds);
     let error_bound = spacing / std::f64::consts::SQRT_2;
@@ -50,13 +50,15 @@ pub(crate) fn planner_can_start(world: &World, file: &Path) -> Result<(), CliErr
             )));
         }
     }
-    Ok(())
+    Ok(space)
 }
 
 /// Runs `da-tpp validate`: the summary goes to stdout only once the whole world has been checked.
 pub fn run(args: &ValidateArgs) -> CliResult {
     let world = load_world_arg(&args.world)?;
-    planner_can_start(&world, &args.world)?;
+    let space = planner_can_start(&world, &args.world)?;
+    // A map of a million obstacles takes a second to free; the process ends now anyway.
+    std::mem::forget(space);
     // Names come from the file: escape control characters so that the line stays one line.
     let line = super::common::escape_control(&tpp_geom::io::summary(&world));
     // `println!` would panic on a closed stdout (a broken pipe); report it as a failure instead.
