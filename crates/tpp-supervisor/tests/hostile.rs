@@ -208,6 +208,45 @@ fn class_1_a_checkerboard_map_stays_small() {
 }
 
 #[test]
+fn class_5_plan_and_paths_answer_whole_on_a_checkerboard_map() {
+    // 500,000 one-cell obstacles: loading leaves little of a short deadline, and `paths` used to build the
+    // map twice and free it before printing (8 s at --time 1). Whether the planner or the deadline's
+    // watchdog answers, stdout is one whole JSON document and the exit code is the contract's.
+    let d = Dir::new();
+    let img = d.write("board.pgm", checkerboard_pgm(1000, 60));
+    let yaml = d.write("board.yaml", map_yaml("board.pgm"));
+    let text = map_world("board.yaml").replace("[0.5, 0.5]", "[10, 10]");
+    let world = d.write(
+        "board.toml",
+        text.replace(
+            "[mission]",
+            "[[landmarks]]\nname = \"b\"\nat = [40, 40]\ntasks = [\"t\"]\n\n[mission]",
+        ),
+    );
+    for (cmd, codes) in [("paths", &[0][..]), ("plan", &[0, 4][..])] {
+        let out = command_limited(MEMORY_LIMIT, &[cmd, s(&world), "--time", "0.3", "--json"])
+            .output()
+            .unwrap();
+        let code = out.status.code().unwrap_or(-1);
+        assert!(
+            codes.contains(&code),
+            "{cmd}: exit {code}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one whole JSON document");
+        assert_eq!(v["world"], "board", "{cmd}: {v}");
+        if cmd == "paths" {
+            let pairs = v["pairs"].as_array().expect("pairs");
+            assert_eq!(pairs.len(), 1, "{v}");
+            assert_eq!(v["connected"].as_bool(), Some(!pairs[0]["path"].is_null()), "{v}");
+        } else {
+            assert_eq!(v["feasible"].as_bool(), Some(code == 0), "{v}");
+        }
+    }
+    drop((img, yaml));
+}
+
+#[test]
 fn class_4_plan_refuses_what_validate_refuses_with_the_same_sentence() {
     // A landmark inside the checkerboard: free by the exact rule with a 0.1 m robot, not in the
     // planner's 2.5 m field. `plan` exited 1 after 44 s; now it says what `validate` says, exit 2.

@@ -19,11 +19,12 @@ use std::time::{Duration, Instant};
 
 use clap::Args;
 use serde::Serialize;
-use tpp_geom::World;
+use tpp_geom::{Space, World};
 use tpp_trrt::{LandmarkId, PlannedPath};
 
-use super::common::load_plannable_world;
+use super::common::load_plannable_world_and_space;
 use super::planning::{print_stdout, BudgetArgs};
+use super::watchdog::{self, Watchdog};
 use super::{CliError, CliResult, EXIT_OK};
 use crate::base::{Deadline, PathLayer, PlanBudget, GROW_SHARE};
 
@@ -200,12 +201,12 @@ fn table(out: &PathsOut<'_>) -> String {
     s
 }
 
-/// Plans and formats; the output text.
-fn paths_output(world: &World, args: &PathsArgs, start: Instant) -> Result<String, CliError> {
+/// Plans (in `space`, the world's known obstacles as the check built them) and formats; the output text.
+fn paths_output(world: &World, space: Space, args: &PathsArgs, start: Instant) -> Result<String, CliError> {
     let budget = args.budget.budget()?;
     let deadline = Deadline::new(start, budget);
     let seed = args.seed.unwrap_or(world.planner.seed);
-    let mut layer = PathLayer::new(world, seed).map_err(|e| CliError::failure(e.to_string()))?;
+    let mut layer = PathLayer::in_space(world, space, seed).map_err(|e| CliError::failure(e.to_string()))?;
     let progress = args
         .budget
         .time_s()
@@ -235,21 +236,69 @@ fn paths_output(world: &World, args: &PathsArgs, start: Instant) -> Result<Strin
         vertices: layer.planner.vertex_count(),
         pairs,
     };
-    if args.json {
+    let text = format_out(&out, args.json);
+    // A map of a million obstacles takes a second to free; the process ends soon anyway.
+    std::mem::forget(layer);
+    text
+}
+
+/// The answer printed: the JSON of section 6 with `--json`, else the table.
+fn format_out(out: &PathsOut<'_>, json: bool) -> Result<String, CliError> {
+    if json {
         let mut text =
-            serde_json::to_string(&out).map_err(|e| CliError::failure(format!("cannot write the JSON: {e}")))?;
+            serde_json::to_string(out).map_err(|e| CliError::failure(format!("cannot write the JSON: {e}")))?;
         text.push('\n');
         Ok(text)
     } else {
-        Ok(table(&out))
+        Ok(table(out))
     }
 }
 
-/// Runs `da-tpp paths`.
+/// The answer of a run that connected nothing by the deadline (loading a huge map took it all): no pair
+/// has a path, no iteration ran.
+fn nothing_connected(world: &World, args: &PathsArgs) -> Result<String, CliError> {
+    let m = world.landmarks.len();
+    let pairs = (0..m)
+        .flat_map(|a| (a + 1..m).map(move |b| (a, b)))
+        .map(|(a, b)| PairOut {
+            from: &world.landmarks[a].name,
+            to: &world.landmarks[b].name,
+            cost: None,
+            length: None,
+            path: None,
+        })
+        .collect();
+    let out = PathsOut {
+        world: &world.name,
+        seed: args.seed.unwrap_or(world.planner.seed),
+        time_budget_s: args.budget.time_s(),
+        iterations_budget: args.budget.iterations,
+        connected: m < 2,
+        time_to_connected_s: None,
+        time_to_all_pairs_s: None,
+        iterations: 0,
+        vertices: 0,
+        pairs,
+    };
+    format_out(&out, args.json)
+}
+
+/// Runs `da-tpp paths`. Under `--time`, a [`Watchdog`] prints [`nothing_connected`] at the deadline if
+/// loading a huge map left the planner no time to answer.
 pub fn run(args: &PathsArgs) -> CliResult {
     let start = Instant::now();
-    let world = load_plannable_world(&args.world)?;
-    let text = paths_output(&world, args, start)?;
-    print_stdout(&text)?;
+    let (world, space) = load_plannable_world_and_space(&args.world)?;
+    let _watchdog = match args.budget.time_s() {
+        Some(time_s) => {
+            let text = nothing_connected(&world, args)?;
+            Some(Watchdog::arm(start, time_s, move || text, EXIT_OK))
+        }
+        None => None,
+    };
+    let text = paths_output(&world, space, args, start);
+    // From here on this command answers, not the watchdog (an error is an answer too).
+    let _answer = watchdog::answer();
+    print_stdout(&text?)?;
+    std::mem::forget(world);
     Ok(EXIT_OK)
 }
