@@ -42,74 +42,89 @@ fn main() {
             s.rrtx.edge_count(),
             s.rrtx.memory_bytes() as f64 / 1e6
         );
-        let before = s.tree.cost(s.goal_vertex);
         for &size in &obstacles {
-            let shape = obstacle_across(&s, size);
-            let (space, change) = with_obstacle(&s, &shape);
-            let fast = space.fast();
-            let mut times = Vec::new();
-            let mut repaired = Real::NAN;
-            let mut stats = Default::default();
-            for _ in 0..list("TPP_REPAIR_RUNS", &[15usize])[0] {
-                let (mut tree, mut rrtx) = (s.tree.clone(), s.rrtx.clone());
-                let t0 = Instant::now();
-                stats = rrtx
-                    .apply(&mut tree, &fast, std::slice::from_ref(&change))
-                    .expect("in sync");
-                times.push(t0.elapsed().as_secs_f64());
-                repaired = tree.cost(s.goal_vertex);
-            }
-            let repair = median(&mut times);
-            let target = RobotTarget {
-                point: robot_on_path(&s, 0.25),
-                radius: s.rrtx.radius(),
-            };
-            let mut early_times = Vec::new();
-            let mut early_popped = 0;
-            for _ in 0..list("TPP_REPAIR_RUNS", &[15usize])[0] {
-                let (mut tree, mut rrtx) = (s.tree.clone(), s.rrtx.clone());
-                let t0 = Instant::now();
-                early_popped = rrtx
-                    .apply_toward(&mut tree, &fast, std::slice::from_ref(&change), &target)
-                    .expect("in sync")
-                    .popped;
-                early_times.push(t0.elapsed().as_secs_f64());
-            }
-            let early = median(&mut early_times);
-            let config = trrt_config(&space);
-            let mut scratch = Vec::new();
-            let mut reached = 0;
-            for seed in 1..=3u64 {
-                let mut planner = TrrtStar::new(config, s.start, s.goal, &fast).expect("free landmarks");
-                let mut rng = ChaCha8Rng::seed_from_u64(seed);
-                let t0 = Instant::now();
-                let hit = loop {
-                    planner.run_iterations(200, &fast, &mut rng);
-                    if planner.best_cost().is_some_and(|c| c <= repaired * (1.0 + 1e-9)) {
-                        break true;
-                    }
-                    if t0.elapsed() >= cap {
-                        break false;
-                    }
-                };
-                reached += usize::from(hit);
-                scratch.push(t0.elapsed().as_secs_f64());
-            }
-            let scratch_median = median(&mut scratch);
-            println!(
-                "| {} | {size} m | {:.3} ms | {} | {} | {before:.2} | {repaired:.2} | {}{:.3} s | {reached}/3 | {}{:.0}x | {:.3} ms | {early_popped} | {}{:.0}x |",
-                s.tree.len(),
-                repair * 1e3,
-                stats.orphans,
-                stats.popped,
-                if reached < 2 { ">= " } else { "" },
-                scratch_median,
-                if reached < 2 { ">= " } else { "" },
-                scratch_median / repair,
-                early * 1e3,
-                if reached < 2 { ">= " } else { "" },
-                scratch_median / early
-            );
+            print_row(&s, size, cap);
         }
     }
+}
+
+/// Times the exhaustive repair, the early-stop repair and the from-scratch re-plan for one obstacle size and
+/// prints the table row.
+fn print_row(s: &setup::Scenario, size: Real, cap: Duration) {
+    let before = s.tree.cost(s.goal_vertex);
+    let shape = obstacle_across(s, size);
+    let (space, change) = with_obstacle(s, &shape);
+    let fast = space.fast();
+    let runs = list("TPP_REPAIR_RUNS", &[15usize])[0];
+    let mut repaired = Real::NAN;
+    let mut stats = Default::default();
+    let repair = median_of_runs(runs, || {
+        let (mut tree, mut rrtx) = (s.tree.clone(), s.rrtx.clone());
+        let t0 = Instant::now();
+        stats = rrtx
+            .apply(&mut tree, &fast, std::slice::from_ref(&change))
+            .expect("in sync");
+        let elapsed = t0.elapsed().as_secs_f64();
+        repaired = tree.cost(s.goal_vertex);
+        elapsed
+    });
+    let target = RobotTarget {
+        point: robot_on_path(s, 0.25),
+        radius: s.rrtx.radius(),
+    };
+    let mut early_popped = 0;
+    let early = median_of_runs(runs, || {
+        let (mut tree, mut rrtx) = (s.tree.clone(), s.rrtx.clone());
+        let t0 = Instant::now();
+        early_popped = rrtx
+            .apply_toward(&mut tree, &fast, std::slice::from_ref(&change), &target)
+            .expect("in sync")
+            .popped;
+        t0.elapsed().as_secs_f64()
+    });
+    let (scratch_median, reached) = scratch_time(s, &space, repaired, cap);
+    let at_least = if reached < 2 { ">= " } else { "" };
+    println!(
+        "| {} | {size} m | {:.3} ms | {} | {} | {before:.2} | {repaired:.2} | {at_least}{:.3} s | {reached}/3 | {at_least}{:.0}x | {:.3} ms | {early_popped} | {at_least}{:.0}x |",
+        s.tree.len(),
+        repair * 1e3,
+        stats.orphans,
+        stats.popped,
+        scratch_median,
+        scratch_median / repair,
+        early * 1e3,
+        scratch_median / early
+    );
+}
+
+/// The median of `runs` timings, each in seconds as `run` returns it.
+fn median_of_runs(runs: usize, mut run: impl FnMut() -> f64) -> f64 {
+    let mut times: Vec<f64> = (0..runs).map(|_| run()).collect();
+    median(&mut times)
+}
+
+/// The median time three fresh T-RRT*s (seeds 1 to 3) need to reach `repaired`, capped at `cap`, and how many
+/// reached it.
+fn scratch_time(s: &setup::Scenario, space: &tpp_geom::Space, repaired: Real, cap: Duration) -> (f64, usize) {
+    let fast = space.fast();
+    let config = trrt_config(space);
+    let mut scratch = Vec::new();
+    let mut reached = 0;
+    for seed in 1..=3u64 {
+        let mut planner = TrrtStar::new(config, s.start, s.goal, &fast).expect("free landmarks");
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let t0 = Instant::now();
+        let hit = loop {
+            planner.run_iterations(200, &fast, &mut rng);
+            if planner.best_cost().is_some_and(|c| c <= repaired * (1.0 + 1e-9)) {
+                break true;
+            }
+            if t0.elapsed() >= cap {
+                break false;
+            }
+        };
+        reached += usize::from(hit);
+        scratch.push(t0.elapsed().as_secs_f64());
+    }
+    (median(&mut scratch), reached)
 }

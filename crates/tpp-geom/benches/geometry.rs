@@ -105,6 +105,12 @@ fn bench_geometry(c: &mut Criterion) {
             space.segment_cost(black_box(p), black_box(q))
         })
     });
+    bench_map_changes(c, &space, &points);
+}
+
+/// Adding (and removing) a 2 m box, with and without the clearance field to patch.
+fn bench_map_changes(c: &mut Criterion, space: &Space, points: &[Point]) {
+    let mut i = 0usize;
     let box_at = |q: Point| Shape::Rect {
         min: point(q.x - 1.0, q.y - 1.0),
         max: point(q.x + 1.0, q.y + 1.0),

@@ -18,128 +18,15 @@ fn stderr(out: &Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()
 }
 
-/// A small XML well-formedness check, enough for the SVG we write: one root element, properly nested and
-/// closed tags, quoted attributes without `<` and without repeats, and `&` only in the five predefined
-/// entities or character references. Returns the element names in document order.
+/// XML 1.0 well-formedness by `roxmltree` (one root, nesting, quoted unique attributes, only declared
+/// entities); returns the element names in document order.
 fn well_formed(xml: &str) -> Result<Vec<String>, String> {
-    fn check_entities(text: &str) -> Result<(), String> {
-        let mut rest = text;
-        while let Some(i) = rest.find('&') {
-            let after = &rest[i + 1..];
-            let end = after
-                .find(';')
-                .ok_or_else(|| format!("unterminated entity near {:?}", &rest[i..]))?;
-            let name = &after[..end];
-            let ok = matches!(name, "amp" | "lt" | "gt" | "quot" | "apos")
-                || name
-                    .strip_prefix("#x")
-                    .is_some_and(|h| !h.is_empty() && h.chars().all(|c| c.is_ascii_hexdigit()))
-                || name
-                    .strip_prefix('#')
-                    .is_some_and(|d| !d.is_empty() && d.chars().all(|c| c.is_ascii_digit()));
-            if !ok {
-                return Err(format!("bad entity &{name};"));
-            }
-            rest = &after[end + 1..];
-        }
-        Ok(())
-    }
-    let is_name_start = |c: char| c.is_ascii_alphabetic() || c == '_' || c == ':';
-    let is_name_char = |c: char| c.is_ascii_alphanumeric() || "_:.-".contains(c);
-    let mut s = xml.trim_start();
-    if let Some(rest) = s.strip_prefix("<?xml") {
-        let end = rest.find("?>").ok_or("unterminated XML declaration")?;
-        s = &rest[end + 2..];
-    }
-    let mut stack: Vec<String> = Vec::new();
-    let mut names = Vec::new();
-    let mut roots = 0;
-    loop {
-        let lt = s.find('<').unwrap_or(s.len());
-        let text = &s[..lt];
-        if stack.is_empty() && !text.trim().is_empty() {
-            return Err(format!("text outside the root: {text:?}"));
-        }
-        check_entities(text)?;
-        if lt == s.len() {
-            break;
-        }
-        s = &s[lt..];
-        if let Some(rest) = s.strip_prefix("<!--") {
-            let end = rest.find("-->").ok_or("unterminated comment")?;
-            s = &rest[end + 3..];
-        } else if let Some(rest) = s.strip_prefix("</") {
-            let end = rest.find('>').ok_or("unterminated end tag")?;
-            let name = rest[..end].trim_end();
-            match stack.pop() {
-                Some(open) if open == name => {}
-                other => return Err(format!("</{name}> closes {other:?}")),
-            }
-            s = &rest[end + 1..];
-        } else {
-            let rest = &s[1..];
-            let name_len = rest.find(|c: char| !is_name_char(c)).unwrap_or(rest.len());
-            let name = &rest[..name_len];
-            if !name.starts_with(is_name_start) {
-                return Err(format!("bad tag name {name:?}"));
-            }
-            if stack.is_empty() {
-                roots += 1;
-            }
-            names.push(name.to_string());
-            let mut r = &rest[name_len..];
-            let mut attrs: Vec<&str> = Vec::new();
-            loop {
-                let trimmed = r.trim_start();
-                let had_space = trimmed.len() < r.len();
-                r = trimmed;
-                if let Some(after) = r.strip_prefix("/>") {
-                    r = after;
-                    break;
-                }
-                if let Some(after) = r.strip_prefix('>') {
-                    stack.push(name.to_string());
-                    r = after;
-                    break;
-                }
-                if !had_space {
-                    return Err(format!("attributes of <{name}> need a space before them"));
-                }
-                let eq = r
-                    .find('=')
-                    .ok_or_else(|| format!("attribute without value in <{name}>"))?;
-                let attr = r[..eq].trim_end();
-                if attr.is_empty() || !attr.starts_with(is_name_start) || !attr.chars().all(is_name_char) {
-                    return Err(format!("bad attribute name {attr:?} in <{name}>"));
-                }
-                if attrs.contains(&attr) {
-                    return Err(format!("repeated attribute {attr} in <{name}>"));
-                }
-                attrs.push(attr);
-                let v = r[eq + 1..].trim_start();
-                let quote = v
-                    .chars()
-                    .next()
-                    .filter(|q| *q == '"' || *q == '\'')
-                    .ok_or("unquoted attribute")?;
-                let close = v[1..].find(quote).ok_or("unterminated attribute")?;
-                let value = &v[1..1 + close];
-                if value.contains('<') {
-                    return Err(format!("'<' in attribute {attr}"));
-                }
-                check_entities(value)?;
-                r = &v[close + 2..];
-            }
-            s = r;
-        }
-    }
-    if !stack.is_empty() {
-        return Err(format!("unclosed elements {stack:?}"));
-    }
-    if roots != 1 {
-        return Err(format!("{roots} root elements"));
-    }
-    Ok(names)
+    let doc = roxmltree::Document::parse(xml).map_err(|e| e.to_string())?;
+    Ok(doc
+        .descendants()
+        .filter(|n| n.is_element())
+        .map(|n| n.tag_name().name().to_string())
+        .collect())
 }
 
 #[test]

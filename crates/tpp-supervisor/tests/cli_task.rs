@@ -68,73 +68,75 @@ fn contract_example_is_solved_optimally() {
     assert_eq!(a, b);
 }
 
+/// Malformed problems: file name, text, and what the one-sentence error must name.
+const BAD_PROBLEMS: [(&str, &str, &str); 13] = [
+    ("malformed.json", "{\"landmarks\": [\"a\",", "invalid JSON"),
+    (
+        "ragged.json",
+        r#"{"landmarks": ["a", "b"], "costs": [[0, 1], [1]], "start": "a"}"#,
+        "costs[1]",
+    ),
+    (
+        "unknown.json",
+        r#"{"landmarks": ["a", "b"], "costs": [[0, 1], [1, 0]], "start": "a", "goal": "zz"}"#,
+        "\"zz\"",
+    ),
+    (
+        "task.json",
+        r#"{"landmarks": ["a", "b"], "costs": [[0, 1], [1, 0]], "start": "a", "tasks": {"q": ["t"]}}"#,
+        "tasks[\"q\"]",
+    ),
+    (
+        "string.json",
+        r#"{"landmarks": ["a", "b"], "costs": [[0, "x"], [1, 0]], "start": "a"}"#,
+        "costs[0][1]",
+    ),
+    (
+        "nan.json",
+        r#"{"landmarks": ["a", "b", "c"], "costs": [[0, 1, 1], [1, 0, 1], [1, NaN, 0]], "start": "a"}"#,
+        "costs[2][1]",
+    ),
+    (
+        "infinity.json",
+        r#"{"landmarks": ["a", "b"], "costs": [[0, Infinity], [1, 0]], "start": "a"}"#,
+        "costs[0][1]",
+    ),
+    (
+        "negative.json",
+        r#"{"landmarks": ["a", "b"], "costs": [[0, 1], [-0.5, 0]], "start": "a"}"#,
+        "costs[1][0]",
+    ),
+    (
+        "long_row.json",
+        r#"{"landmarks": ["a", "b"], "costs": [[0, 1, 2], [1, 0]], "start": "a"}"#,
+        "costs[0]",
+    ),
+    (
+        "not_square.json",
+        r#"{"landmarks": ["a", "b", "c"], "costs": [[0, 1, 1], [1, 0, 1]], "start": "a"}"#,
+        "\"costs\" has 2 rows",
+    ),
+    (
+        "duplicate.json",
+        r#"{"landmarks": ["a", "b", "a"], "costs": [[0, 1, 1], [1, 0, 1], [1, 1, 0]], "start": "a"}"#,
+        "landmarks[2]",
+    ),
+    (
+        "start.json",
+        r#"{"landmarks": ["a", "b"], "costs": [[0, 1], [1, 0]], "start": "nowhere"}"#,
+        "start names landmark \"nowhere\"",
+    ),
+    (
+        "goal.json",
+        r#"{"landmarks": ["a", "b"], "costs": [[0, 1], [1, 0]], "start": "a", "goal": "nowhere"}"#,
+        "goal names landmark \"nowhere\"",
+    ),
+];
+
 #[test]
 fn bad_input_exits_2_naming_the_file_and_field() {
     let dir = tempfile::tempdir().unwrap();
-    let cases = [
-        ("malformed.json", "{\"landmarks\": [\"a\",", "invalid JSON"),
-        (
-            "ragged.json",
-            r#"{"landmarks": ["a", "b"], "costs": [[0, 1], [1]], "start": "a"}"#,
-            "costs[1]",
-        ),
-        (
-            "unknown.json",
-            r#"{"landmarks": ["a", "b"], "costs": [[0, 1], [1, 0]], "start": "a", "goal": "zz"}"#,
-            "\"zz\"",
-        ),
-        (
-            "task.json",
-            r#"{"landmarks": ["a", "b"], "costs": [[0, 1], [1, 0]], "start": "a", "tasks": {"q": ["t"]}}"#,
-            "tasks[\"q\"]",
-        ),
-        (
-            "string.json",
-            r#"{"landmarks": ["a", "b"], "costs": [[0, "x"], [1, 0]], "start": "a"}"#,
-            "costs[0][1]",
-        ),
-        (
-            "nan.json",
-            r#"{"landmarks": ["a", "b", "c"], "costs": [[0, 1, 1], [1, 0, 1], [1, NaN, 0]], "start": "a"}"#,
-            "costs[2][1]",
-        ),
-        (
-            "infinity.json",
-            r#"{"landmarks": ["a", "b"], "costs": [[0, Infinity], [1, 0]], "start": "a"}"#,
-            "costs[0][1]",
-        ),
-        (
-            "negative.json",
-            r#"{"landmarks": ["a", "b"], "costs": [[0, 1], [-0.5, 0]], "start": "a"}"#,
-            "costs[1][0]",
-        ),
-        (
-            "long_row.json",
-            r#"{"landmarks": ["a", "b"], "costs": [[0, 1, 2], [1, 0]], "start": "a"}"#,
-            "costs[0]",
-        ),
-        (
-            "not_square.json",
-            r#"{"landmarks": ["a", "b", "c"], "costs": [[0, 1, 1], [1, 0, 1]], "start": "a"}"#,
-            "\"costs\" has 2 rows",
-        ),
-        (
-            "duplicate.json",
-            r#"{"landmarks": ["a", "b", "a"], "costs": [[0, 1, 1], [1, 0, 1], [1, 1, 0]], "start": "a"}"#,
-            "landmarks[2]",
-        ),
-        (
-            "start.json",
-            r#"{"landmarks": ["a", "b"], "costs": [[0, 1], [1, 0]], "start": "nowhere"}"#,
-            "start names landmark \"nowhere\"",
-        ),
-        (
-            "goal.json",
-            r#"{"landmarks": ["a", "b"], "costs": [[0, 1], [1, 0]], "start": "a", "goal": "nowhere"}"#,
-            "goal names landmark \"nowhere\"",
-        ),
-    ];
-    for (name, text, want) in cases {
+    for (name, text, want) in BAD_PROBLEMS {
         let file = write(dir.path(), name, text);
         let out = task(&file, &[]);
         assert_eq!(out.status.code(), Some(2), "{name}");
@@ -145,6 +147,11 @@ fn bad_input_exits_2_naming_the_file_and_field() {
     }
     let missing = task(&dir.path().join("absent.json"), &[]);
     assert_eq!(missing.status.code(), Some(2));
+}
+
+#[test]
+fn bad_flags_exit_2_naming_the_flag() {
+    let dir = tempfile::tempdir().unwrap();
     let file = write(dir.path(), "ok.json", CONTRACT_EXAMPLE);
     for bad in ["0", "-1", "nan", "inf"] {
         let out = task(&file, &["--time", bad]);

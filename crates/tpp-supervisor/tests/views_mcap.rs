@@ -9,11 +9,9 @@ use std::process::Command;
 
 use views_support::{executed, run, s};
 
-#[test]
-fn the_mcap_crate_reads_back_every_channel_and_message() {
-    let run = run();
-    let bytes = std::fs::read(&run.mcap).unwrap();
-    let summary = mcap::Summary::read(&bytes).unwrap().expect("a summary section");
+/// Every channel has its JSON schema, named after the Foxglove type its topic carries.
+fn check_channels(bytes: &[u8]) {
+    let summary = mcap::Summary::read(bytes).unwrap().expect("a summary section");
     let mut schemas: BTreeMap<String, String> = BTreeMap::new();
     for channel in summary.channels.values() {
         let schema = channel.schema.as_ref().expect("every channel has a schema");
@@ -34,6 +32,13 @@ fn the_mcap_crate_reads_back_every_channel_and_message() {
     .map(|(a, b)| (a.to_string(), b.to_string()))
     .collect();
     assert_eq!(schemas, expected);
+}
+
+#[test]
+fn the_mcap_crate_reads_back_every_channel_and_message() {
+    let run = run();
+    let bytes = std::fs::read(&run.mcap).unwrap();
+    check_channels(&bytes);
 
     let path = executed(&run.trace);
     let events = run.trace["events"].as_array().unwrap();

@@ -113,15 +113,28 @@ fn run(s: &Scenario, search: &impl CostSpace, exact: &Space) -> Result<(), TestC
         }
         previous = costs;
     }
-    let params = search.cost_params();
     for i in 0..landmarks.len() {
         let tree = planner.tree(LandmarkId::from_index(i));
         check_edges(tree, config.step_size)?;
         let t = planner.growing_tree(LandmarkId::from_index(i)).transition.temperature();
         prop_assert!(t.is_finite() && t >= config.transition.init_temperature * (1.0 - 1e-12));
     }
+    check_reported_paths(&mut planner, &landmarks, search, exact, &config, &mut rng)
+}
+
+/// The reported paths after 40 more iterations: they keep their ends, score what they report, never get dearer
+/// and never vanish; post-processing a tree path keeps it valid and never raises its cost.
+fn check_reported_paths(
+    planner: &mut MultiTree,
+    landmarks: &[Point],
+    search: &impl CostSpace,
+    exact: &Space,
+    config: &Config,
+    rng: &mut ChaCha8Rng,
+) -> Result<(), TestCaseError> {
+    let params = search.cost_params();
     let first = planner.best_paths(exact);
-    planner.run_iterations(40, search, &mut rng);
+    planner.run_iterations(40, search, rng);
     let second = planner.best_paths(exact);
     for (a, b) in first.iter().zip(&second) {
         let (i, j) = a.pair;
