@@ -87,6 +87,53 @@ pub fn points(v: &Value, what: &str) -> Result<Vec<Point>, String> {
 /// length with `tpp-geom` on the known obstacles. Returns the first broken rule.
 pub fn validate_plan(world: &World, plan: &Value) -> Result<(), String> {
     let exact = Space::from_world(world, ObstacleSet::Known);
+    let unreachable = plan_header(world, plan)?;
+    let steps = plan["steps"].as_array().ok_or("steps is not a list")?;
+    let start = world.landmark(world.mission.start);
+    let mut here = start.name.clone();
+    let mut done: Vec<(String, String)> = Vec::new();
+    let (mut total_cost, mut total_length) = (0.0, 0.0);
+    let mut moves = 0;
+    for (i, step) in steps.iter().enumerate() {
+        let action = text(&step["action"], &format!("steps[{i}].action"))?;
+        if action == "move" {
+            moves += 1;
+            let (to, cost, length) = plan_move(world, &exact, i, step, &here)?;
+            total_cost += cost;
+            total_length += length;
+            here = to;
+        } else {
+            let at = text(&step["at"], &format!("steps[{i}].at"))?;
+            if at != here {
+                return Err(format!("steps[{i}] does {action} at {at} but the robot is at {here}"));
+            }
+            let lm = world.landmark(world.landmark_id(at).ok_or_else(|| format!("steps[{i}].at {at}?"))?);
+            if !lm.tasks.iter().any(|t| t == action) {
+                return Err(format!("steps[{i}]: {at} has no task {action}"));
+            }
+            let key = (action.to_string(), at.to_string());
+            if done.contains(&key) {
+                return Err(format!("task {action} at {at} appears twice"));
+            }
+            done.push(key);
+        }
+    }
+    plan_covers_tasks(world, &done, &unreachable, &here)?;
+    let reported_cost = num(&plan["total_cost"], "total_cost")?;
+    let reported_length = num(&plan["total_length"], "total_length")?;
+    if !close(reported_cost, total_cost) || !close(reported_length, total_length) {
+        return Err(format!(
+            "totals {reported_cost} / {reported_length} but the moves sum to {total_cost} / {total_length}"
+        ));
+    }
+    if moves == 0 && world.landmarks.len() > 1 && !done.is_empty() && here != start.name {
+        return Err("no move, yet the robot ends away from the start".into());
+    }
+    Ok(())
+}
+
+/// The plan's top-level fields; returns `unreachable`, checked against `feasible` and the landmark names.
+fn plan_header<'a>(world: &World, plan: &'a Value) -> Result<Vec<&'a str>, String> {
     if text(&plan["world"], "world")? != world.name {
         return Err(format!(
             "world is {} but the world is named {}",
@@ -111,69 +158,53 @@ pub fn validate_plan(world: &World, plan: &Value) -> Result<(), String> {
             .landmark_id(u)
             .ok_or_else(|| format!("unreachable names {u}, which is not a landmark"))?;
     }
-    let steps = plan["steps"].as_array().ok_or("steps is not a list")?;
-    let start = world.landmark(world.mission.start);
-    let mut here = start.name.clone();
-    let mut done: Vec<(String, String)> = Vec::new();
-    let (mut total_cost, mut total_length) = (0.0, 0.0);
-    let mut moves = 0;
-    for (i, step) in steps.iter().enumerate() {
-        let action = text(&step["action"], &format!("steps[{i}].action"))?;
-        if action == "move" {
-            moves += 1;
-            let from = text(&step["from"], &format!("steps[{i}].from"))?;
-            let to = text(&step["to"], &format!("steps[{i}].to"))?;
-            if from != here {
-                return Err(format!("steps[{i}] moves from {from} but the robot is at {here}"));
-            }
-            let from_lm = world.landmark(
-                world
-                    .landmark_id(from)
-                    .ok_or_else(|| format!("steps[{i}].from {from}?"))?,
-            );
-            let to_lm = world.landmark(world.landmark_id(to).ok_or_else(|| format!("steps[{i}].to {to}?"))?);
-            let path = points(&step["path"], &format!("steps[{i}].path"))?;
-            if path.len() < 2 || path[0] != from_lm.at || *path.last().unwrap() != to_lm.at {
-                return Err(format!(
-                    "steps[{i}].path does not run from {from}'s point to {to}'s point exactly"
-                ));
-            }
-            let score = exact.score_path(&path);
-            if !score.valid {
-                return Err(format!(
-                    "steps[{i}].path ({from} -> {to}) is not valid against the known obstacles"
-                ));
-            }
-            let cost = num(&step["cost"], &format!("steps[{i}].cost"))?;
-            let length = num(&step["length"], &format!("steps[{i}].length"))?;
-            if !close(cost, score.cost) {
-                return Err(format!("steps[{i}].cost is {cost} but the path costs {}", score.cost));
-            }
-            if !close(length, polyline_length(&path)) {
-                return Err(format!(
-                    "steps[{i}].length is {length} but the path is {} long",
-                    polyline_length(&path)
-                ));
-            }
-            total_cost += cost;
-            total_length += length;
-            here = to.to_string();
-        } else {
-            let at = text(&step["at"], &format!("steps[{i}].at"))?;
-            if at != here {
-                return Err(format!("steps[{i}] does {action} at {at} but the robot is at {here}"));
-            }
-            let lm = world.landmark(world.landmark_id(at).ok_or_else(|| format!("steps[{i}].at {at}?"))?);
-            if !lm.tasks.iter().any(|t| t == action) {
-                return Err(format!("steps[{i}]: {at} has no task {action}"));
-            }
-            let key = (action.to_string(), at.to_string());
-            if done.contains(&key) {
-                return Err(format!("task {action} at {at} appears twice"));
-            }
-            done.push(key);
-        }
+    Ok(unreachable)
+}
+
+/// One move step: it starts where the robot is, its path runs exactly between the landmarks' points, is valid
+/// against the known obstacles, and its `cost` and `length` are the path's. Returns where it ends, its cost
+/// and its length.
+fn plan_move(world: &World, exact: &Space, i: usize, step: &Value, here: &str) -> Result<(String, f64, f64), String> {
+    let from = text(&step["from"], &format!("steps[{i}].from"))?;
+    let to = text(&step["to"], &format!("steps[{i}].to"))?;
+    if from != here {
+        return Err(format!("steps[{i}] moves from {from} but the robot is at {here}"));
     }
+    let from_lm = world.landmark(
+        world
+            .landmark_id(from)
+            .ok_or_else(|| format!("steps[{i}].from {from}?"))?,
+    );
+    let to_lm = world.landmark(world.landmark_id(to).ok_or_else(|| format!("steps[{i}].to {to}?"))?);
+    let path = points(&step["path"], &format!("steps[{i}].path"))?;
+    if path.len() < 2 || path[0] != from_lm.at || *path.last().unwrap() != to_lm.at {
+        return Err(format!(
+            "steps[{i}].path does not run from {from}'s point to {to}'s point exactly"
+        ));
+    }
+    let score = exact.score_path(&path);
+    if !score.valid {
+        return Err(format!(
+            "steps[{i}].path ({from} -> {to}) is not valid against the known obstacles"
+        ));
+    }
+    let cost = num(&step["cost"], &format!("steps[{i}].cost"))?;
+    let length = num(&step["length"], &format!("steps[{i}].length"))?;
+    if !close(cost, score.cost) {
+        return Err(format!("steps[{i}].cost is {cost} but the path costs {}", score.cost));
+    }
+    if !close(length, polyline_length(&path)) {
+        return Err(format!(
+            "steps[{i}].length is {length} but the path is {} long",
+            polyline_length(&path)
+        ));
+    }
+    Ok((to.to_string(), cost, length))
+}
+
+/// Every task of a landmark not listed unreachable is done, none of an unreachable one; the plan ends at the
+/// goal unless the goal is unreachable.
+fn plan_covers_tasks(world: &World, done: &[(String, String)], unreachable: &[&str], here: &str) -> Result<(), String> {
     for lm in &world.landmarks {
         for task in &lm.tasks {
             let key = (task.clone(), lm.name.clone());
@@ -189,19 +220,9 @@ pub fn validate_plan(world: &World, plan: &Value) -> Result<(), String> {
     }
     if let Some(goal) = world.mission.goal {
         let goal = &world.landmark(goal).name;
-        if !unreachable.contains(&goal.as_str()) && here != *goal {
+        if !unreachable.contains(&goal.as_str()) && here != goal {
             return Err(format!("the plan ends at {here}, not at the goal {goal}"));
         }
-    }
-    let reported_cost = num(&plan["total_cost"], "total_cost")?;
-    let reported_length = num(&plan["total_length"], "total_length")?;
-    if !close(reported_cost, total_cost) || !close(reported_length, total_length) {
-        return Err(format!(
-            "totals {reported_cost} / {reported_length} but the moves sum to {total_cost} / {total_length}"
-        ));
-    }
-    if moves == 0 && world.landmarks.len() > 1 && !done.is_empty() && here != start.name {
-        return Err("no move, yet the robot ends away from the start".into());
     }
     Ok(())
 }
