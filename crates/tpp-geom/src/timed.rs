@@ -215,7 +215,8 @@ impl TrueWorld {
         let mut best = self.cast_standing(origin, dir, max_range.min(wall), t);
         for m in &self.movers {
             let Some(v) = m.offset_at(t) else { continue };
-            let reach = best.unwrap_or(max_range);
+            // Nothing beyond the wall is seen, a mover's part outside the bounds included.
+            let reach = best.unwrap_or(max_range.min(wall));
             if let Some(r) = m.shape.cast_ray(origin - v, dir, reach) {
                 best = Some(best.map_or(r, |b: Real| b.min(r)));
             }
@@ -360,5 +361,33 @@ mod tests {
             let want = if brute <= 30.0 { brute } else { Real::INFINITY };
             assert!(got == want || (got - want).abs() < 1e-9, "beam {k}: {got} vs {want}");
         }
+    }
+
+    #[test]
+    fn a_beam_stops_at_the_wall_before_a_mover_beyond_it() {
+        // A mover whose shape reaches past the top wall (y = 20): the beam meets the wall first. The mover
+        // was cast up to the laser's range, not the wall's, and seen through the wall (found by the fan's
+        // proptest).
+        let mut cart = Obstacle::fixed(
+            Shape::Rect {
+                min: point(12.3, 19.0),
+                max: point(14.0, 21.0),
+            },
+            false,
+            ObstacleSource::Generated,
+        );
+        cart.route = Some(Route {
+            points: vec![cart.anchor(), point(30.0, 19.5)],
+            speed: 1.0,
+        });
+        let truth = TrueWorld::new(&world(vec![cart]));
+        // From (10.5, 10), the beam at 80 degrees meets y = 20 at x = 12.26, left of the cart, and the cart's
+        // left face x = 12.3 only beyond the wall, at y = 20.2.
+        let o = point(10.5, 10.0);
+        let a = 80.0f64.to_radians();
+        let dir = Vector::new(a.cos(), a.sin());
+        let wall = 10.0 / a.sin();
+        let got = truth.cast_ray(o, dir, 30.0, 0.0).expect("the wall");
+        assert!((got - wall).abs() < 1e-9, "{got} vs the wall at {wall}");
     }
 }
