@@ -242,6 +242,32 @@ pub fn validate_trace(world: &World, trace: &Value, log: Option<&RunLog>) -> Res
     if collisions != 0 {
         return Err(format!("{collisions} collisions"));
     }
+    let path = trace_path(world, trace)?;
+    let events = trace["events"].as_array().ok_or("events is not a list")?;
+    if trace.get("discovered").is_some() {
+        return Err("the trace names true obstacles (discovered)".into());
+    }
+    let detections = trace_events(events)?;
+    trace_completion(world, trace, events, &path)?;
+    let Some(log) = log else {
+        let length = num(&trace["executed_length"], "executed_length")?;
+        if !close(length, polyline_length(&path)) {
+            return Err(format!(
+                "executed_length {length} but the path is {} long",
+                polyline_length(&path)
+            ));
+        }
+        return Ok(());
+    };
+    if log.map_changes.len() != detections {
+        return Err("one obstacle_detected event per map change of the log".into());
+    }
+    trace_cost_against_log(world, trace, log, &path)
+}
+
+/// The trace's `executed_path` as points: rows `[t, x, y]`, never back in time, from the mission start, every
+/// segment valid against the true obstacles.
+fn trace_path(world: &World, trace: &Value) -> Result<Vec<Point>, String> {
     let rows = trace["executed_path"].as_array().ok_or("executed_path is not a list")?;
     let mut path = Vec::new();
     let mut last_t = Real::NEG_INFINITY;
@@ -266,7 +292,12 @@ pub fn validate_trace(world: &World, trace: &Value, log: Option<&RunLog>) -> Res
             return Err(format!("executed segment {i} overlaps a true obstacle"));
         }
     }
-    let events = trace["events"].as_array().ok_or("events is not a list")?;
+    Ok(path)
+}
+
+/// The events are of section 5's kinds, in time order, and every `obstacle_detected` carries cell counts of
+/// a real change and no obstacle's identity. Returns the number of `obstacle_detected` events.
+fn trace_events(events: &[Value]) -> Result<usize, String> {
     let kinds = [
         "initial_plan",
         "anytime_improvement",
@@ -278,9 +309,6 @@ pub fn validate_trace(world: &World, trace: &Value, log: Option<&RunLog>) -> Res
         "action_done",
         "goal_reached",
     ];
-    if trace.get("discovered").is_some() {
-        return Err("the trace names true obstacles (discovered)".into());
-    }
     let mut detections = 0;
     let mut last_t = Real::NEG_INFINITY;
     for (i, e) in events.iter().enumerate() {
@@ -305,32 +333,30 @@ pub fn validate_trace(world: &World, trace: &Value, log: Option<&RunLog>) -> Res
             detections += 1;
         }
     }
-    if trace["completed"].as_bool() == Some(true) {
-        if events.last().and_then(|e| e["kind"].as_str()) != Some("goal_reached") {
-            return Err("a completed trace must end with goal_reached".into());
-        }
-        if let Some(goal) = world.mission.goal {
-            if path.last() != Some(&world.landmark(goal).at) {
-                return Err("a completed trace must end at the goal".into());
-            }
-        }
-    }
-    let Some(log) = log else {
-        let length = num(&trace["executed_length"], "executed_length")?;
-        if !close(length, polyline_length(&path)) {
-            return Err(format!(
-                "executed_length {length} but the path is {} long",
-                polyline_length(&path)
-            ));
-        }
+    Ok(detections)
+}
+
+/// A completed trace ends with `goal_reached`, at the goal when the mission has one.
+fn trace_completion(world: &World, trace: &Value, events: &[Value], path: &[Point]) -> Result<(), String> {
+    if trace["completed"].as_bool() != Some(true) {
         return Ok(());
-    };
-    if log.map_changes.len() != detections {
-        return Err("one obstacle_detected event per map change of the log".into());
     }
+    if events.last().and_then(|e| e["kind"].as_str()) != Some("goal_reached") {
+        return Err("a completed trace must end with goal_reached".into());
+    }
+    if let Some(goal) = world.mission.goal {
+        if path.last() != Some(&world.landmark(goal).at) {
+            return Err("a completed trace must end at the goal".into());
+        }
+    }
+    Ok(())
+}
+
+/// `executed_cost` and `executed_length` against the map of each moment, rebuilt from the run's log: each
+/// step is scored with the sensed rectangles of the changes strictly before its end.
+fn trace_cost_against_log(world: &World, trace: &Value, log: &RunLog, path: &[Point]) -> Result<(), String> {
     // The log's poses are the driven path's exact points (the JSON's decimals may differ in the last bit,
-    // which matters where the path runs close by a sensed cell).
-    // (The start, at t = 0, is not a logged pose.)
+    // which matters where the path runs close by a sensed cell). (The start, at t = 0, is not a logged pose.)
     if log.poses.len() + 1 != path.len()
         || log
             .poses
@@ -344,7 +370,6 @@ pub fn validate_trace(world: &World, trace: &Value, log: Option<&RunLog>) -> Res
     let path: Vec<Point> = std::iter::once(path[0])
         .chain(log.poses.iter().map(|&(_, p)| p))
         .collect();
-    // Each step against the map of its moment: the sensed rectangles of the changes strictly before its end.
     let mut map = Space::from_world(world, ObstacleSet::Known);
     let mut held: Vec<((Point, Point), tpp_geom::ObstacleId)> = Vec::new();
     let (mut next, mut expected) = (0, 0.0);
