@@ -13,8 +13,10 @@
 //!   itself a path with the right ends, it is the optimal completion and becomes a candidate route. A goal that
 //!   is absent (the instance's dummy end, reached from everywhere at cost 0) needs no special case: it is just
 //!   the path's fixed end.
-//! - **Asymmetric costs**: the assignment bound (Hungarian method, O(s^3)): every node of `{k} + U` gets a
-//!   successor in `U + {end}` and every node there a predecessor, at least cost.
+//! - **Asymmetric costs**: the Lagrangian 1-arborescence bound (see the `arbor` module): minimum arborescences
+//!   rooted at `k` under out-degree penalties, with the same subgradient ascent (long at the root, a few steps
+//!   per node), and the assignment bound (Hungarian method, O(s^3): every node of `{k} + U` gets a successor in
+//!   `U + {end}` and every node there a predecessor) where the arborescence bound alone does not prune.
 //!
 //! A cache of the cheapest `g` seen for each `(U, k)` (bounded in size) prunes partial routes that another
 //! order of the same nodes already beat (Held-Karp's dominance). Budget checks every 256 nodes.
@@ -27,6 +29,7 @@ use crate::budget::Budget;
 use crate::exact::{ExactError, Route};
 use crate::prepared::PathInstance;
 
+mod arbor;
 mod assign;
 mod lagrange;
 
@@ -145,10 +148,14 @@ impl<'a> Search<'a> {
             s.best_cost = r.cost;
             s.best = Some(r.interior.clone());
         }
-        if s.symmetric && m >= 2 {
+        if m >= 2 {
             let nodes: Vec<usize> = (0..n).collect();
             let mut pi = vec![0.0; n];
-            lagrange::ascent(inst, &nodes, &mut pi, s.best_cost, 30 * n + 100);
+            if s.symmetric {
+                lagrange::ascent(inst, &nodes, &mut pi, s.best_cost, 30 * n + 100);
+            } else {
+                arbor::ascent_with_path(inst, &nodes, &mut pi, s.best_cost, 30 * n + 100);
+            }
             s.pi = pi;
         }
         s
@@ -175,12 +182,15 @@ impl<'a> Search<'a> {
         let mut nodes = vec![k];
         nodes.extend((1..=self.m).filter(|&j| left & (1 << (j - 1)) != 0));
         nodes.push(self.m + 1);
+        let mut pi = self.pi.clone();
         if self.symmetric {
-            let mut pi = self.pi.clone();
-            lagrange::ascent_with_path(self.inst, &nodes, &mut pi, room, 12)
-        } else {
-            (assign::assignment_bound(self.inst, &nodes), None)
+            return lagrange::ascent_with_path(self.inst, &nodes, &mut pi, room, 12);
         }
+        let (lb, path) = arbor::ascent_with_path(self.inst, &nodes, &mut pi, room, 12);
+        if path.is_some() || lb >= room {
+            return (lb, path);
+        }
+        (lb.max(assign::assignment_bound(self.inst, &nodes)), None)
     }
 
     fn visit(&mut self, k: usize, visited: u32, g: f64, route: &mut Vec<u32>) -> Result<(), ExactError> {

@@ -63,6 +63,23 @@ proptest! {
     }
 
     #[test]
+    fn asymmetric_bound_never_exceeds_the_optimum(m in 2usize..10, seed in 0u64..10_000, goal: bool) {
+        let inst = instance(m, seed, false, goal);
+        let want = optimum(&inst);
+        let nodes: Vec<usize> = (0..m + 2).collect();
+        let mut pi = vec![0.0; m + 2];
+        let (lb, path) = arbor::ascent_with_path(&inst, &nodes, &mut pi, want, 400);
+        prop_assert!(lb <= want + 1e-9 * want.max(1.0), "bound {lb} > optimum {want}");
+        if let Some(p) = path {
+            let mut full = vec![0];
+            full.extend(p);
+            full.push(m as u32 + 1);
+            prop_assert!((inst.route_cost(&full) - want).abs() <= 1e-9 * want.max(1.0));
+        }
+        prop_assert!(root_bound(&inst) <= want + 1e-9 * want.max(1.0));
+    }
+
+    #[test]
     fn assignment_bound_never_exceeds_the_optimum(m in 1usize..9, seed in 0u64..10_000, goal: bool) {
         let inst = instance(m, seed, false, goal);
         let nodes: Vec<usize> = (0..m + 2).collect();
@@ -89,6 +106,24 @@ fn an_incumbent_is_kept_or_beaten() {
     );
 }
 
+/// On near-symmetric asymmetric costs (the skew of a robot map) the arborescence bound is close to the
+/// optimum, where assignments close 2-cycles.
+#[test]
+fn arborescence_bound_is_tight_on_skewed_instances() {
+    for seed in 0..3 {
+        let inst = instance(12, seed, false, true);
+        let want = optimum(&inst);
+        let nodes: Vec<usize> = (0..14).collect();
+        let assignment = assign::assignment_bound(&inst, &nodes);
+        let lb = root_bound(&inst);
+        assert!(lb > 0.93 * want, "seed {seed}: bound {lb}, optimum {want}");
+        assert!(
+            lb >= assignment - 1e-9 * want,
+            "seed {seed}: {lb} < assignment {assignment}"
+        );
+    }
+}
+
 #[test]
 fn infinite_moves_and_no_route() {
     let inf = f64::INFINITY;
@@ -105,4 +140,41 @@ fn out_of_time() {
     let inst = instance(25, 1, false, true);
     let budget = Budget::with_time_limit(std::time::Duration::ZERO);
     assert_eq!(branch_and_bound(&inst, None, &budget), Err(ExactError::OutOfTime));
+}
+
+/// The proptest regression (`m = 2, seed = 6170, goal = false`): "asymmetric" costs whose one interior pair
+/// rounds to equal costs, so the instance counts as symmetric and takes the spanning-tree bound, which lands
+/// one rounding step below the assignment bound (55.999... against 56). Bounds are compared with a tolerance.
+#[test]
+fn rounded_to_symmetric_instance() {
+    let inst = instance(2, 6170, false, false);
+    assert!(is_symmetric(&inst));
+    let want = optimum(&inst);
+    let nodes: Vec<usize> = (0..4).collect();
+    let tol = 1e-9 * want.max(1.0);
+    assert!(root_bound(&inst) <= want + tol);
+    assert!(root_bound(&inst) >= assign::assignment_bound(&inst, &nodes) - tol);
+    let mut pi = vec![0.0; 4];
+    let (lb, path) = arbor::ascent_with_path(&inst, &nodes, &mut pi, want, 400);
+    assert!(lb <= want + tol);
+    assert_eq!(path, Some(vec![2, 1]));
+    let got = branch_and_bound(&inst, None, &Budget::unlimited()).unwrap().unwrap();
+    assert_eq!(got.cost, want);
+}
+
+/// Beyond the proptest's sizes: asymmetric and symmetric instances of 16 task landmarks, against Held-Karp.
+#[test]
+fn equals_held_karp_at_sixteen() {
+    for seed in 0..4 {
+        for symmetric in [false, true] {
+            let inst = instance(16, 100 + seed, symmetric, seed % 2 == 0);
+            let want = optimum(&inst);
+            let got = branch_and_bound(&inst, None, &Budget::unlimited()).unwrap().unwrap();
+            assert!(
+                (got.cost - want).abs() <= 1e-9 * want,
+                "seed {seed}: {} vs {want}",
+                got.cost
+            );
+        }
+    }
 }
