@@ -45,6 +45,15 @@ impl Budget {
         self.deadline.map(|d| d.saturating_duration_since(Instant::now()))
     }
 
+    /// A budget for one stage of a solve: `fraction` (clamped to `[0, 1]`) of the time left, from now; unlimited
+    /// when this budget is.
+    pub fn share(&self, fraction: f64) -> Budget {
+        match self.remaining() {
+            None => Self::unlimited(),
+            Some(left) => Self::with_time_limit(left.mul_f64(fraction.clamp(0.0, 1.0))),
+        }
+    }
+
     /// True once the limit has passed.
     pub fn is_exhausted(&self) -> bool {
         self.deadline.is_some_and(|d| Instant::now() >= d)
@@ -67,5 +76,8 @@ mod tests {
         assert!(Budget::from_secs_f64(0.0).is_none());
         assert!(Budget::from_secs_f64(f64::NAN).is_none());
         assert!(Budget::from_secs_f64(-1.0).is_none());
+        assert_eq!(Budget::unlimited().share(0.5), Budget::unlimited());
+        assert!(b.share(0.25).time_limit().unwrap() <= Duration::from_secs(25));
+        assert!(b.share(0.0).is_exhausted());
     }
 }

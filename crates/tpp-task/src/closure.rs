@@ -7,9 +7,19 @@
 //! with a hash map per entry, took 8.8 s at n = 1,000). No predecessor table is kept: a closed move is
 //! expanded hop by hop, each hop the direct move `i -> k` that minimises `c(i, k) + dist(k, j)` (O(n) per
 //! hop). Where the direct move is already a shortest path it is kept (ties favour the direct move).
+//!
+//! The O(n^3) step answers to a [`Budget`]: Floyd-Warshall checks it between its `n / 64` phases (about 1/16 of
+//! the work each at n = 1,000). An interrupted closure keeps costs that are realisable upper bounds (paths
+//! through the nodes processed so far), and every row that still misses a reachable node is finished by an
+//! exact O(n^2) Dijkstra, so no reachable pair is left infinite. Reachability itself is always exact: bit-set
+//! Warshall, O(n^3 / 64), independent of the budget.
 
+mod floyd;
+
+use crate::budget::Budget;
 use crate::ids::Node;
 use crate::problem::TaskProblem;
+use floyd::{dijkstra_row, floyd_warshall, reachability};
 
 /// Shortest-path costs between every pair of nodes, and the direct costs to expand them.
 #[derive(Debug, Clone, PartialEq)]
@@ -18,6 +28,11 @@ pub struct Closure {
     dist: Vec<f64>,
     /// The direct move costs (infinite where there is none, 0 on the diagonal).
     direct: Vec<f64>,
+    /// Reachability bit rows, `words` words each.
+    reach: Vec<u64>,
+    words: usize,
+    /// True when every cost is a shortest-path cost (Floyd-Warshall ran to the end).
+    complete: bool,
 }
 
 impl Closure {
@@ -34,22 +49,67 @@ impl Closure {
     /// assert_eq!(closure.expand(Node(0), Node(2)), Some(vec![Node(0), Node(1), Node(2)]));
     /// ```
     pub fn new(problem: &TaskProblem) -> Self {
+        Self::within(problem, &Budget::unlimited())
+    }
+
+    /// [`Self::new`] with Floyd-Warshall stopped when `budget` runs out (see the module documentation).
+    pub fn within(problem: &TaskProblem, budget: &Budget) -> Self {
         let n = problem.node_count();
-        Self::from_fn(n, |i, j| problem.cost(Node::from_index(i), Node::from_index(j)))
+        Self::from_fn_within(n, |i, j| problem.cost(Node::from_index(i), Node::from_index(j)), budget)
     }
 
     /// The closure of the directed graph on `n` nodes whose edge `i -> j` costs `cost(i, j)` (no edge where the
     /// cost is infinite; the diagonal is ignored). Costs must be `>= 0` and not NaN.
     pub fn from_fn(n: usize, cost: impl Fn(usize, usize) -> f64) -> Self {
+        Self::from_fn_within(n, cost, &Budget::unlimited())
+    }
+
+    /// [`Self::from_fn`] with Floyd-Warshall stopped when `budget` runs out: then the costs are upper bounds
+    /// that [`Self::expand`] still realises, and [`Self::is_complete`] is false.
+    pub fn from_fn_within(n: usize, cost: impl Fn(usize, usize) -> f64, budget: &Budget) -> Self {
         let mut direct = vec![f64::INFINITY; n * n];
         for i in 0..n {
             for j in 0..n {
                 direct[i * n + j] = if i == j { 0.0 } else { cost(i, j) };
             }
         }
+        let (reach, words) = reachability(&direct, n);
         let mut dist = direct.clone();
-        floyd_warshall(&mut dist, n);
-        Self { n, dist, direct }
+        let complete = floyd_warshall(&mut dist, n, budget);
+        let mut closure = Self {
+            n,
+            dist,
+            direct,
+            reach,
+            words,
+            complete,
+        };
+        if !complete {
+            closure.fill_gaps();
+        }
+        closure
+    }
+
+    /// Exact Dijkstra rows for every row of an interrupted closure that misses a reachable node.
+    fn fill_gaps(&mut self) {
+        let n = self.n;
+        for i in 0..n {
+            let gap = (0..n).any(|j| self.dist[i * n + j].is_infinite() && self.reach_bit(i, j));
+            if gap {
+                let (row, _) = dijkstra_row(&self.direct, n, i);
+                self.dist[i * n..(i + 1) * n].copy_from_slice(&row);
+            }
+        }
+    }
+
+    fn reach_bit(&self, i: usize, j: usize) -> bool {
+        self.reach[i * self.words + j / 64] >> (j % 64) & 1 == 1
+    }
+
+    /// True when every cost is a shortest-path cost; false when the budget stopped Floyd-Warshall early (the
+    /// costs are then realisable upper bounds, and reachability is still exact).
+    pub fn is_complete(&self) -> bool {
+        self.complete
     }
 
     /// Number of nodes.
@@ -75,7 +135,8 @@ impl Closure {
 
     /// True when `to` can be reached from `from`.
     pub fn reaches(&self, from: Node, to: Node) -> bool {
-        self.cost(from, to).is_finite()
+        let (i, j) = (from.index(), to.index());
+        i < self.n && j < self.n && self.reach_bit(i, j)
     }
 
     /// The direct moves behind the closed move `from -> to`: the nodes visited, from `from` to `to` inclusive
@@ -132,26 +193,9 @@ impl Closure {
 
     /// A shortest path `i -> j` over direct moves by dense Dijkstra, O(n^2).
     fn dijkstra_path(&self, i: usize, j: usize) -> Option<Vec<usize>> {
-        let n = self.n;
-        let mut dist = vec![f64::INFINITY; n];
-        let mut prev = vec![usize::MAX; n];
-        let mut done = vec![false; n];
-        dist[i] = 0.0;
-        loop {
-            let u = (0..n)
-                .filter(|&u| !done[u] && dist[u].is_finite())
-                .min_by(|&a, &b| dist[a].total_cmp(&dist[b]))?;
-            if u == j {
-                break;
-            }
-            done[u] = true;
-            for v in (0..n).filter(|&v| !done[v] && v != u) {
-                let c = dist[u] + self.direct[u * n + v];
-                if c < dist[v] {
-                    dist[v] = c;
-                    prev[v] = u;
-                }
-            }
+        let (dist, prev) = dijkstra_row(&self.direct, self.n, i);
+        if !dist[j].is_finite() {
+            return None;
         }
         let mut path = vec![j];
         while let Some(&last) = path.last().filter(|&&x| x != i) {
@@ -176,173 +220,5 @@ impl Closure {
     }
 }
 
-/// Side of the tiles of the blocked Floyd-Warshall: three 64 x 64 tiles of `f64` fit in L1/L2 caches.
-const TILE: usize = 64;
-
-/// All pairs shortest paths in place on the row-major `n x n` matrix `d`, blocked (Venkataraman, Sahni and
-/// Mukhopadhyaya 2003) so that each pass over `k` works on cache-resident tiles instead of streaming the whole
-/// matrix `n` times: for each diagonal tile, first the tile itself, then its row and column of tiles, then the
-/// rest. Each step is the plain in-place update, so the result is Floyd-Warshall's.
-fn floyd_warshall(d: &mut [f64], n: usize) {
-    let tiles = n.div_ceil(TILE);
-    let span = |t: usize| t * TILE..((t + 1) * TILE).min(n);
-    let mut row_k = [0.0f64; TILE];
-    for kb in 0..tiles {
-        update(d, n, span(kb), span(kb), span(kb), &mut row_k);
-        for t in (0..tiles).filter(|&t| t != kb) {
-            update(d, n, span(kb), span(t), span(kb), &mut row_k);
-            update(d, n, span(t), span(kb), span(kb), &mut row_k);
-        }
-        for ib in (0..tiles).filter(|&t| t != kb) {
-            for jb in (0..tiles).filter(|&t| t != kb) {
-                update(d, n, span(ib), span(jb), span(kb), &mut row_k);
-            }
-        }
-    }
-}
-
-/// `d[i][j] = min(d[i][j], d[i][k] + d[k][j])` for `k` in `ks` (outermost), `i` in `is`, `j` in `js`.
-fn update(
-    d: &mut [f64],
-    n: usize,
-    is: std::ops::Range<usize>,
-    js: std::ops::Range<usize>,
-    ks: std::ops::Range<usize>,
-    row_k: &mut [f64; TILE],
-) {
-    let w = js.len();
-    for k in ks {
-        // Row k does not change while k relaxes (d[k][k] = 0), so a copy is exact.
-        row_k[..w].copy_from_slice(&d[k * n + js.start..k * n + js.end]);
-        for i in is.clone() {
-            let dik = d[i * n + k];
-            if dik.is_finite() {
-                relax(&mut d[i * n + js.start..i * n + js.end], &row_k[..w], dik);
-            }
-        }
-    }
-}
-
-/// `row[j] = min(row[j], dik + row_k[j])`, branch-free so it vectorises.
-#[inline]
-fn relax(row: &mut [f64], row_k: &[f64], dik: f64) {
-    for (x, &y) in row.iter_mut().zip(row_k) {
-        let v = dik + y;
-        *x = if v < *x { v } else { *x };
-    }
-}
-
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn asymmetric_and_disconnected() {
-        let inf = f64::INFINITY;
-        // 0 -> 1 -> 2 one way; 2 -> 0 direct; 3 isolated.
-        let rows = [
-            [0.0, 1.0, 5.0, inf],
-            [inf, 0.0, 1.0, inf],
-            [1.0, inf, 0.0, inf],
-            [inf, inf, inf, 0.0],
-        ];
-        let c = Closure::from_fn(4, |i, j| rows[i][j]);
-        assert_eq!(c.cost(Node(0), Node(2)), 2.0);
-        assert_eq!(c.cost(Node(1), Node(0)), 2.0);
-        assert_eq!(c.expand(Node(1), Node(0)), Some(vec![Node(1), Node(2), Node(0)]));
-        assert_eq!(c.cost(Node(0), Node(3)), inf);
-        assert_eq!(c.expand(Node(3), Node(0)), None);
-        assert_eq!(c.expand(Node(3), Node(3)), Some(vec![Node(3)]));
-        assert_eq!(
-            c.expand_route(&[Node(0), Node(2), Node(0)]),
-            Some(vec![Node(0), Node(1), Node(2), Node(0)])
-        );
-        assert_eq!(c.expand_route(&[Node(0), Node(3)]), None);
-    }
-
-    #[test]
-    fn keeps_direct_move_on_ties() {
-        let rows = [[0.0, 1.0, 2.0], [1.0, 0.0, 1.0], [2.0, 1.0, 0.0]];
-        let c = Closure::from_fn(3, |i, j| rows[i][j]);
-        assert_eq!(c.expand(Node(0), Node(2)), Some(vec![Node(0), Node(2)]));
-    }
-
-    #[test]
-    fn blocked_floyd_warshall_matches_the_plain_one() {
-        // 150 nodes span three tiles; a quarter of the moves missing, asymmetric costs.
-        let n = 150;
-        let mut seed = 11u64;
-        let mut next = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (seed >> 33) as f64 / (1u64 << 31) as f64
-        };
-        let cost: Vec<f64> = (0..n * n)
-            .map(|_| {
-                if next() < 0.25 {
-                    f64::INFINITY
-                } else {
-                    (next() * 100.0).floor()
-                }
-            })
-            .collect();
-        let c = Closure::from_fn(n, |i, j| cost[i * n + j]);
-        let mut plain: Vec<f64> = (0..n * n).map(|x| if x / n == x % n { 0.0 } else { cost[x] }).collect();
-        for k in 0..n {
-            for i in 0..n {
-                for j in 0..n {
-                    let v = plain[i * n + k] + plain[k * n + j];
-                    if v < plain[i * n + j] {
-                        plain[i * n + j] = v;
-                    }
-                }
-            }
-        }
-        for i in 0..n {
-            for j in 0..n {
-                let (a, b) = (Node::from_index(i), Node::from_index(j));
-                assert_eq!(c.cost(a, b), plain[i * n + j]);
-                if let Some(path) = c.expand(a, b) {
-                    let walked: f64 = path.windows(2).map(|w| cost[w[0].index() * n + w[1].index()]).sum();
-                    assert_eq!(walked, plain[i * n + j], "{i} -> {j}");
-                }
-            }
-        }
-    }
-
-    #[test]
-    fn matches_petgraphs_shortest_paths() {
-        use petgraph::graph::{DiGraph, NodeIndex};
-        let n = 40;
-        let mut seed = 5u64;
-        let mut next = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (seed >> 33) as f64 / (1u64 << 31) as f64
-        };
-        let cost: Vec<f64> = (0..n * n)
-            .map(|_| {
-                if next() < 0.6 {
-                    f64::INFINITY
-                } else {
-                    (next() * 50.0).floor() + 1.0
-                }
-            })
-            .collect();
-        let mut g = DiGraph::<(), f64>::new();
-        let nodes: Vec<NodeIndex> = (0..n).map(|_| g.add_node(())).collect();
-        for i in 0..n {
-            for j in 0..n {
-                if i != j && cost[i * n + j].is_finite() {
-                    g.add_edge(nodes[i], nodes[j], cost[i * n + j]);
-                }
-            }
-        }
-        let c = Closure::from_fn(n, |i, j| cost[i * n + j]);
-        for i in 0..n {
-            let reference = petgraph::algo::dijkstra(&g, nodes[i], None, |e| *e.weight());
-            for (j, node) in nodes.iter().enumerate() {
-                let expected = reference.get(node).copied().unwrap_or(f64::INFINITY);
-                assert_eq!(c.cost(Node::from_index(i), Node::from_index(j)), expected, "{i} -> {j}");
-            }
-        }
-    }
-}
+mod tests;

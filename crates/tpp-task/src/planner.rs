@@ -104,6 +104,15 @@ impl<T: TaskPlanner + ?Sized> TaskPlanner for &T {
     }
 }
 
+/// The share of a solve's time left that the closure's Floyd-Warshall may take (it is O(n^3): about 1.3 s at
+/// 1,000 nodes on a loaded machine); the solver gets the rest.
+pub const CLOSURE_SHARE: f64 = 0.4;
+
+/// The reduced problem, its closure given [`CLOSURE_SHARE`] of the budget.
+fn prepare<'p>(problem: &'p TaskProblem, budget: &Budget) -> PreparedProblem<'p> {
+    PreparedProblem::within(problem, &budget.share(CLOSURE_SHARE))
+}
+
 /// The proven optimal planner: Held-Karp over up to [`HELD_KARP_UP_TO`] task landmarks (see [`crate::exact`]),
 /// branch and bound beyond, from the heuristic's route (see [`crate::bnb`]; up to [`MAX_INTERIOR`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -123,7 +132,10 @@ impl TaskPlanner for Exact {
     }
 
     fn solve_warm(&self, problem: &TaskProblem, budget: &Budget, warm: Option<&[Node]>) -> Result<TaskPlan, TaskError> {
-        let prepared = PreparedProblem::new(problem);
+        let prepared = prepare(problem, budget);
+        if !prepared.closure().is_complete() {
+            return Err(ExactError::OutOfTime.into());
+        }
         let route = exact_route(&prepared, &self.config, &HeuristicConfig::default(), budget, warm)?;
         finish(&prepared, route, true, EXACT_NAME)
     }
@@ -164,7 +176,7 @@ impl TaskPlanner for Heuristic {
     }
 
     fn solve_warm(&self, problem: &TaskProblem, budget: &Budget, warm: Option<&[Node]>) -> Result<TaskPlan, TaskError> {
-        let prepared = PreparedProblem::new(problem);
+        let prepared = prepare(problem, budget);
         heuristic_plan(&prepared, &self.config, budget, warm)
     }
 }
@@ -245,9 +257,11 @@ impl TaskPlanner for Auto {
     }
 
     fn solve_warm(&self, problem: &TaskProblem, budget: &Budget, warm: Option<&[Node]>) -> Result<TaskPlan, TaskError> {
-        let prepared = PreparedProblem::new(problem);
+        let prepared = prepare(problem, budget);
         let m = prepared.required().len();
         let fits = m <= MAX_INTERIOR || held_karp_memory_bytes(m) <= self.exact.memory_limit_bytes;
+        // Costs of an interrupted closure are upper bounds: nothing can be proven on them.
+        let fits = fits && prepared.closure().is_complete();
         if m <= self.max_exact && fits && m <= HELD_KARP_UP_TO {
             match held_karp(&prepared.instance(), &self.exact, budget) {
                 Ok(route) => return finish(&prepared, route, true, EXACT_NAME),

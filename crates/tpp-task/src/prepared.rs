@@ -3,6 +3,7 @@
 //! solution of that (an order of the task landmarks) becomes a [`TaskPlan`] by expanding each closed move into
 //! direct moves and putting each landmark's tasks where the robot stops.
 
+use crate::budget::Budget;
 use crate::closure::Closure;
 use crate::ids::Node;
 use crate::plan::{TaskPlan, Visit};
@@ -90,7 +91,13 @@ pub struct PreparedProblem<'p> {
 impl<'p> PreparedProblem<'p> {
     /// Closes the move graph (O(n^3)) and selects the task landmarks to serve.
     pub fn new(problem: &'p TaskProblem) -> Self {
-        let closure = Closure::new(problem);
+        Self::within(problem, &Budget::unlimited())
+    }
+
+    /// [`Self::new`] with the closure's Floyd-Warshall stopped when `budget` runs out (see [`Closure::within`]):
+    /// the selection is the same, the instance's costs may then be upper bounds.
+    pub fn within(problem: &'p TaskProblem, budget: &Budget) -> Self {
+        let closure = Closure::within(problem, budget);
         let origin = problem.origin();
         let candidates: Vec<Node> = problem
             .pending_landmarks()
