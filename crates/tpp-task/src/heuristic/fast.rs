@@ -19,8 +19,9 @@ use crate::prepared::PathInstance;
 
 /// Neighbours per node.
 const K: usize = 10;
-/// Longest segment a kick moves.
-const KICK_SPAN: usize = 8;
+/// Longest segment a kick moves. Short segments (8) left 200-landmark routes stuck about 1% above LKH-3's;
+/// up to 50 nodes lets a kick undo a misplaced stretch of the route, and still costs about O(m) per kick.
+const KICK_SPAN: usize = 50;
 
 /// A route under neighbour-list local search.
 pub(crate) struct Search<'a> {
@@ -243,6 +244,16 @@ impl<'a> Search<'a> {
         None
     }
 
+    /// The kick `p A B q -> p B A q` with `A = route[a..b]`, `B = route[b..c]`; queues the ends of the three new
+    /// edges (`p -> first(B)`, `last(B) -> first(A)`, `last(A) -> q`) and their route neighbours.
+    fn kick(&mut self, a: usize, b: usize, c: usize) {
+        self.route[a..c].rotate_left(b - a);
+        self.refresh();
+        // After the rotation B fills a..mid and A mid..c.
+        let mid = a + (c - b);
+        self.push_around(&[a, mid - 1, mid, c - 1]);
+    }
+
     /// Chained local search: `kicks` local double-bridge kicks (two adjacent segments of at most
     /// [`KICK_SPAN`] nodes swapped), each followed by local search around its cut points; a result no worse is
     /// kept. Returns the best cost.
@@ -261,9 +272,7 @@ impl<'a> Search<'a> {
             let a = rng.random_range(1..len - 2);
             let b = a + rng.random_range(1..=KICK_SPAN.min(len - 2 - a));
             let c = b + rng.random_range(1..=KICK_SPAN.min(len - 1 - b));
-            self.route[a..c].rotate_left(b - a);
-            self.refresh();
-            self.push_around(&[a, b - 1, b, c - 1]);
+            self.kick(a, b, c);
             let new = self.drain(budget);
             if new <= cost {
                 cost = new;
@@ -344,6 +353,28 @@ mod tests {
             assert!(chained <= after);
             assert!(is_route(s.route(), 122));
             assert!((inst.route_cost(s.route()) - chained).abs() < 1e-9);
+        }
+    }
+
+    /// Every edge that a kick creates has both ends queued (the middle junction was once missed, so kicks were
+    /// mostly undone without a try at repairing them).
+    #[test]
+    fn kicks_queue_the_ends_of_every_new_edge() {
+        let inst = euclid(30, 2, 0.0);
+        let mut rng = rng_from_seed(3);
+        for _ in 0..200 {
+            let start: Vec<u32> = (0..32).collect();
+            let mut s = Search::new(&inst, start.clone());
+            let a = rng.random_range(1..29);
+            let b = rng.random_range(a + 1..31);
+            let c = rng.random_range(b + 1..32);
+            s.kick(a, b, c);
+            assert!(is_route(s.route(), 32));
+            for w in s.route().windows(2) {
+                if w[1] != w[0] + 1 {
+                    assert!(s.queued[w[0] as usize] && s.queued[w[1] as usize], "{a} {b} {c}: {w:?}");
+                }
+            }
         }
     }
 
