@@ -69,6 +69,13 @@ pub struct TaskBenchArgs {
     /// The native planner's deadline in `--versus-lkh`, in seconds.
     #[arg(long, default_value_t = 1.0)]
     pub native_time: f64,
+    /// Kinds of problem of `--versus-lkh` (`euclid`, `skewed`, `uniform`).
+    #[arg(long, value_delimiter = ',', default_value = "euclid,skewed,uniform")]
+    pub lkh_kinds: Vec<String>,
+    /// LKH-3 results of `--versus-lkh` kept in this JSON file: read when present (problems found there are not
+    /// given to LKH again), written with the new ones, so before/after runs of the native side share one LKH run.
+    #[arg(long)]
+    pub lkh_cache: Option<PathBuf>,
 }
 
 /// One solver on one problem.
@@ -87,7 +94,13 @@ struct Trial {
 pub fn run(args: &TaskBenchArgs) -> anyhow::Result<()> {
     if args.versus_lkh {
         let time = Duration::try_from_secs_f64(args.native_time).context("--native-time must be a positive number")?;
-        let rows = lkh::run(&args.lkh_sizes, args.lkh_seeds, time)?;
+        let rows = lkh::run(
+            &args.lkh_sizes,
+            args.lkh_seeds,
+            time,
+            &args.lkh_kinds,
+            args.lkh_cache.as_deref(),
+        )?;
         if let Some(path) = &args.json {
             std::fs::write(path, serde_json::to_string_pretty(&rows)?)
                 .with_context(|| format!("{}", path.display()))?;

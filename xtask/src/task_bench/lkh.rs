@@ -44,8 +44,22 @@ pub(super) struct Row {
     lkh_cost: Option<f64>,
 }
 
-/// Runs the comparison; `None` for LKH's columns when `elkai` cannot be imported (with a message).
-pub(super) fn run(sizes: &[usize], seeds: u64, time: Duration) -> anyhow::Result<Vec<Row>> {
+/// LKH-3 results by `kind/size/seed`: (seconds, exact cost).
+type Cache = std::collections::BTreeMap<String, (f64, f64)>;
+
+/// Runs the comparison; `None` for LKH's columns when `elkai` cannot be imported (with a message). `kinds`
+/// picks the kinds of problem; `cache` is a JSON file of LKH results reused and extended (see `--lkh-cache`).
+pub(super) fn run(
+    sizes: &[usize],
+    seeds: u64,
+    time: Duration,
+    kinds: &[String],
+    cache: Option<&std::path::Path>,
+) -> anyhow::Result<Vec<Row>> {
+    let mut known: Cache = match cache {
+        Some(path) if path.exists() => serde_json::from_str(&std::fs::read_to_string(path)?)?,
+        _ => Cache::new(),
+    };
     let python = std::env::var("TPP_PYTHON").unwrap_or_else(|_| "python3".into());
     let have_elkai = Command::new(&python)
         .args(["-c", "import elkai"])
@@ -57,7 +71,10 @@ pub(super) fn run(sizes: &[usize], seeds: u64, time: Duration) -> anyhow::Result
     let dir = std::env::temp_dir().join(format!("tpp-task-bench-{}", std::process::id()));
     std::fs::create_dir_all(&dir)?;
     let mut rows = Vec::new();
-    for kind in ["euclid", "skewed", "uniform"] {
+    for kind in ["euclid", "skewed", "uniform"]
+        .into_iter()
+        .filter(|k| kinds.iter().any(|x| x == k))
+    {
         for &size in sizes {
             for seed in 0..seeds {
                 let problem = make(kind, size, seed);
@@ -67,10 +84,18 @@ pub(super) fn run(sizes: &[usize], seeds: u64, time: Duration) -> anyhow::Result
                 let budget = Budget::with_time_limit(time);
                 let plan = Auto::default().solve(&problem, &budget)?;
                 let native_s = started.elapsed().as_secs_f64();
-                let lkh = if have_elkai {
-                    Some(lkh(&python, &inst, &dir, size)?)
-                } else {
-                    None
+                let key = format!("{kind}/{size}/{seed}");
+                let lkh = match known.get(&key) {
+                    Some(&hit) => Some(hit),
+                    None if have_elkai => {
+                        let fresh = lkh(&python, &inst, &dir, size)?;
+                        known.insert(key, fresh);
+                        if let Some(path) = cache {
+                            std::fs::write(path, serde_json::to_string_pretty(&known)?)?;
+                        }
+                        Some(fresh)
+                    }
+                    None => None,
                 };
                 let row = Row {
                     kind,
