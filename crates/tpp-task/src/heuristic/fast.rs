@@ -7,6 +7,9 @@
 //! around one node costs O(K) (O(K^2) for the segment exchange). Applying a move costs O(m) (the route is an
 //! array: positions and prefix sums are rebuilt), which is cheap next to the evaluations it saves.
 //!
+//! On asymmetric costs the segment moves use directed lists (the cheapest moves out of a node, and into it),
+//! since a move that is cheap one way says little about the other on random costs.
+//!
 //! After a kick only the nodes at the kick's cut points are queued, so one kick costs about O(m) instead of a
 //! full local search. All moves use directed costs, so asymmetric instances are handled as in `local`.
 
@@ -28,6 +31,10 @@ pub(crate) struct Search<'a> {
     inst: &'a PathInstance,
     /// `nb[v * K..][..K]`: the nodes nearest to `v` (by the cheaper direction), nearest first.
     nb: Vec<u32>,
+    /// The same by the cost out of `v` and into `v`: the lists of directed moves (equal to `nb` when the
+    /// interior costs are symmetric).
+    nb_out: Vec<u32>,
+    nb_in: Vec<u32>,
     route: Vec<u32>,
     pos: Vec<u32>,
     pre: Prefix,
@@ -39,9 +46,20 @@ impl<'a> Search<'a> {
     /// A search starting from `route` (`[0, ..., n - 1]`).
     pub(crate) fn new(inst: &'a PathInstance, route: Vec<u32>) -> Self {
         let n = inst.len();
+        let nb = neighbour_lists(inst, |v, u| inst.cost(v, u).min(inst.cost(u, v)));
+        let (nb_out, nb_in) = if crate::bnb::is_symmetric(inst) {
+            (nb.clone(), nb.clone())
+        } else {
+            (
+                neighbour_lists(inst, |v, u| inst.cost(v, u)),
+                neighbour_lists(inst, |v, u| inst.cost(u, v)),
+            )
+        };
         let mut s = Self {
             inst,
-            nb: neighbour_lists(inst),
+            nb,
+            nb_out,
+            nb_in,
             route,
             pos: vec![0; n],
             pre: Prefix::default(),
@@ -151,7 +169,7 @@ impl<'a> Search<'a> {
     }
 
     /// Or-opt: moves a segment of 1 to 3 nodes that starts or ends at `v` next to a neighbour of its ends,
-    /// forwards or reversed.
+    /// forwards or reversed: after an in-neighbour or before an out-neighbour.
     fn or_opt(&mut self, v: u32, eps: f64) -> Option<Vec<usize>> {
         let len = self.route.len();
         let at = self.pos[v as usize] as usize;
@@ -177,9 +195,10 @@ impl<'a> Search<'a> {
         let bridged = self.d(p, q);
         let len = r.len();
         for &end in &[f, l] {
-            for &c in &self.nb[end as usize * K..][..K] {
-                let pc = self.pos[c as usize] as usize;
-                for j in [pc, pc.wrapping_sub(1)] {
+            for t in end as usize * K..(end as usize + 1) * K {
+                // After a node that moves into `end` cheaply, or before one that `end` moves to cheaply.
+                let (into, out) = (self.pos[self.nb_in[t] as usize], self.pos[self.nb_out[t] as usize]);
+                for j in [into as usize, (out as usize).wrapping_sub(1)] {
                     // Insert between route[j] and route[j + 1], an edge outside the segment and its two cuts.
                     if j >= len - 1 || (j + 1 >= i && j < i + seg) {
                         continue;
@@ -219,7 +238,7 @@ impl<'a> Search<'a> {
         }
         let a_first = r[i];
         let cut_p = self.d(v, a_first);
-        for &b_first in &self.nb[v as usize * K..][..K] {
+        for &b_first in &self.nb_out[v as usize * K..][..K] {
             let j1 = self.pos[b_first as usize] as usize;
             if j1 <= i || j1 >= len - 1 {
                 continue;
@@ -227,7 +246,7 @@ impl<'a> Search<'a> {
             let a_last = r[j1 - 1];
             let cut = cut_p + self.d(a_last, b_first);
             let join = self.d(v, b_first);
-            for &b_last in &self.nb[a_first as usize * K..][..K] {
+            for &b_last in &self.nb_in[a_first as usize * K..][..K] {
                 let k = self.pos[b_last as usize] as usize;
                 if k < j1 || k >= len - 1 {
                     continue;
@@ -286,19 +305,15 @@ impl<'a> Search<'a> {
     }
 }
 
-/// The `K` nearest nodes of every node (by the cheaper of the two directions, ties by index), padded with the
-/// nearest when there are fewer than `K` others.
-fn neighbour_lists(inst: &PathInstance) -> Vec<u32> {
+/// The `K` nodes `u` of least `key(v, u)` for every node `v` (ties by index), padded with the nearest when
+/// there are fewer than `K` others.
+fn neighbour_lists(inst: &PathInstance, key: impl Fn(usize, usize) -> f64) -> Vec<u32> {
     let n = inst.len();
     let mut nb = Vec::with_capacity(n * K);
     let mut cand: Vec<(f64, u32)> = Vec::with_capacity(n);
     for v in 0..n {
         cand.clear();
-        cand.extend(
-            (0..n)
-                .filter(|&u| u != v)
-                .map(|u| (inst.cost(v, u).min(inst.cost(u, v)), u as u32)),
-        );
+        cand.extend((0..n).filter(|&u| u != v).map(|u| (key(v, u), u as u32)));
         let by = |x: &(f64, u32), y: &(f64, u32)| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1));
         if cand.len() > K {
             cand.select_nth_unstable_by(K - 1, by);
@@ -376,6 +391,28 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// On asymmetric costs the directed lists hold the cheapest moves out of and into each node; on symmetric
+    /// ones they are the undirected list.
+    #[test]
+    fn directed_neighbour_lists() {
+        let mut rng = rng_from_seed(4);
+        let costs: Vec<f64> = (0..40 * 40).map(|_| rng.random_range(1.0..100.0f64).floor()).collect();
+        let inst = PathInstance::new(38, |i, j| costs[i * 40 + j]);
+        let s = Search::new(&inst, (0..40).collect());
+        for v in 0..40usize {
+            let kth = |list: &[u32], key: &dyn Fn(usize) -> f64| {
+                let worst = list[v * K..][..K].iter().map(|&u| key(u as usize)).fold(0.0, f64::max);
+                let cheaper = (0..40).filter(|&u| u != v && key(u) < worst).count();
+                assert!(cheaper < K, "node {v}: {cheaper} cheaper than the list's worst");
+            };
+            kth(&s.nb_out, &|u| inst.cost(v, u));
+            kth(&s.nb_in, &|u| inst.cost(u, v));
+        }
+        let sym = euclid(30, 1, 0.0);
+        let s = Search::new(&sym, (0..32).collect());
+        assert!(s.nb_out == s.nb && s.nb_in == s.nb);
     }
 
     #[test]
