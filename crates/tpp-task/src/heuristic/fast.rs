@@ -40,6 +40,13 @@ pub(crate) struct Search<'a> {
     pre: Prefix,
     queued: Vec<bool>,
     queue: std::collections::VecDeque<u32>,
+    /// Edge costs of the route: `edge_fwd[t]` the move from position `t` to `t + 1`, `edge_rev[t]` back.
+    edge_fwd: Vec<f64>,
+    edge_rev: Vec<f64>,
+    /// Positions changed by the last move, `(lo, hi)` inclusive.
+    changed: (usize, usize),
+    /// Positions refreshed since the chain's last kick, inclusive (`lo > hi`: none).
+    dirty: (usize, usize),
 }
 
 impl<'a> Search<'a> {
@@ -65,6 +72,10 @@ impl<'a> Search<'a> {
             pre: Prefix::default(),
             queued: vec![false; n],
             queue: std::collections::VecDeque::with_capacity(n),
+            edge_fwd: Vec::new(),
+            edge_rev: Vec::new(),
+            changed: (0, 0),
+            dirty: (usize::MAX, 0),
         };
         s.refresh();
         s
@@ -76,10 +87,29 @@ impl<'a> Search<'a> {
     }
 
     fn refresh(&mut self) {
-        for (t, &v) in self.route.iter().enumerate() {
-            self.pos[v as usize] = t as u32;
+        let len = self.route.len();
+        self.edge_fwd.clear();
+        self.edge_fwd.resize(len.saturating_sub(1), 0.0);
+        self.edge_rev.clone_from(&self.edge_fwd);
+        self.refresh_range(0, len.saturating_sub(1));
+    }
+
+    /// Updates positions, edge costs and prefix sums after the route changed at positions `lo..=hi` only: O(hi - lo)
+    /// look-ups in the cost matrix (the whole route's look-ups were what made kicks slow at 1,000 nodes).
+    fn refresh_range(&mut self, lo: usize, hi: usize) {
+        self.dirty = (self.dirty.0.min(lo), self.dirty.1.max(hi));
+        for t in lo..=hi.min(self.route.len().saturating_sub(1)) {
+            self.pos[self.route[t] as usize] = t as u32;
         }
-        self.pre.build(self.inst, &self.route);
+        let first = lo.saturating_sub(1);
+        for t in first..=hi.min(self.edge_fwd.len().saturating_sub(1)) {
+            if t < self.edge_fwd.len() {
+                let (a, b) = (self.route[t], self.route[t + 1]);
+                self.edge_fwd[t] = self.d(a, b);
+                self.edge_rev[t] = self.d(b, a);
+            }
+        }
+        self.pre.rebuild_from(&self.edge_fwd, &self.edge_rev, first);
     }
 
     #[inline]
@@ -112,7 +142,7 @@ impl<'a> Search<'a> {
     }
 
     fn drain(&mut self, budget: &Budget) -> f64 {
-        let eps = tolerance(self.inst.route_cost(&self.route));
+        let eps = tolerance(self.pre.total());
         let mut pops = 0u32;
         while let Some(v) = self.queue.pop_front() {
             pops = pops.wrapping_add(1);
@@ -127,12 +157,13 @@ impl<'a> Search<'a> {
                 .or_else(|| self.or_opt(v, eps))
                 .or_else(|| self.exchange(v, eps));
             if let Some(ts) = changed {
-                self.refresh();
+                let (lo, hi) = self.changed;
+                self.refresh_range(lo, hi);
                 self.push_around(&ts);
                 self.push(v);
             }
         }
-        self.inst.route_cost(&self.route)
+        self.pre.total()
     }
 
     /// The change in cost of reversing `route[x..=y]` (`1 <= x < y <= len - 2`): `(old, new)`.
@@ -161,6 +192,7 @@ impl<'a> Search<'a> {
                 let (old, new) = self.reversal(x, y);
                 if new < old - eps {
                     self.route[x..=y].reverse();
+                    self.changed = (x, y);
                     return Some(vec![x, y]);
                 }
             }
@@ -220,6 +252,7 @@ impl<'a> Search<'a> {
                     }
                     let to = if j < i { j + 1 } else { j + 1 - seg };
                     self.route.splice(to..to, moved);
+                    self.changed = (i.min(to), (i + seg - 1).max(to + seg - 1));
                     return Some(vec![i - 1, i, to, to + seg - 1]);
                 }
             }
@@ -256,6 +289,7 @@ impl<'a> Search<'a> {
                 let new = join + self.d(b_last, a_first) + self.d(a_last, q);
                 if new < old - eps {
                     self.route[i..=k].rotate_left(j1 - i);
+                    self.changed = (i, k);
                     return Some(vec![i - 1, i, k - (j1 - i), k]);
                 }
             }
@@ -267,7 +301,7 @@ impl<'a> Search<'a> {
     /// edges (`p -> first(B)`, `last(B) -> first(A)`, `last(A) -> q`) and their route neighbours.
     fn kick(&mut self, a: usize, b: usize, c: usize) {
         self.route[a..c].rotate_left(b - a);
-        self.refresh();
+        self.refresh_range(a, c - 1);
         // After the rotation B fills a..mid and A mid..c.
         let mid = a + (c - b);
         self.push_around(&[a, mid - 1, mid, c - 1]);
@@ -291,14 +325,17 @@ impl<'a> Search<'a> {
             let a = rng.random_range(1..len - 2);
             let b = a + rng.random_range(1..=KICK_SPAN.min(len - 2 - a));
             let c = b + rng.random_range(1..=KICK_SPAN.min(len - 1 - b));
+            self.dirty = (usize::MAX, 0);
             self.kick(a, b, c);
             let new = self.drain(budget);
+            // Only the refreshed positions can differ from `best`.
+            let (lo, hi) = self.dirty;
             if new <= cost {
                 cost = new;
-                best.clone_from(&self.route);
+                best[lo..=hi].copy_from_slice(&self.route[lo..=hi]);
             } else {
-                self.route.clone_from(&best);
-                self.refresh();
+                self.route[lo..=hi].copy_from_slice(&best[lo..=hi]);
+                self.refresh_range(lo, hi);
             }
         }
         cost
@@ -413,6 +450,24 @@ mod tests {
         let sym = euclid(30, 1, 0.0);
         let s = Search::new(&sym, (0..32).collect());
         assert!(s.nb_out == s.nb && s.nb_in == s.nb);
+    }
+
+    /// The partial refreshes leave the same positions, edge costs and prefix sums (to the bit) as a full
+    /// rebuild of the final route.
+    #[test]
+    fn partial_refreshes_match_a_rebuild() {
+        let inst = euclid(150, 8, 0.3);
+        let mut s = Search::new(&inst, (0..152).collect());
+        let cost = s.chain(300, &mut rng_from_seed(5), &Budget::unlimited());
+        let fresh = Search::new(&inst, s.route().to_vec());
+        assert_eq!(cost, inst.route_cost(s.route()));
+        assert_eq!(s.pos, fresh.pos);
+        assert_eq!(s.edge_fwd, fresh.edge_fwd);
+        assert_eq!(s.edge_rev, fresh.edge_rev);
+        for (i, j) in [(0, 151), (3, 90), (40, 41), (100, 151)] {
+            assert_eq!(s.pre.forward(i, j), fresh.pre.forward(i, j));
+            assert_eq!(s.pre.backward(i, j), fresh.pre.backward(i, j));
+        }
     }
 
     #[test]

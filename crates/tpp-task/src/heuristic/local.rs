@@ -137,6 +137,34 @@ impl Prefix {
         }
     }
 
+    /// [`Self::build`] from the route's edge costs (`fwd[t]` = the move from position `t` to `t + 1`, `rev[t]` the
+    /// move back), keeping the sums up to position `from`, whose edges have not changed: O(len - from) additions
+    /// in the same order as `build`, so the sums are the same bits, without touching the cost matrix.
+    pub(crate) fn rebuild_from(&mut self, fwd: &[f64], rev: &[f64], from: usize) {
+        let from = if self.fwd.len() > from { from } else { 0 };
+        for v in [&mut self.fwd, &mut self.rev] {
+            v.truncate(from + 1);
+            if v.is_empty() {
+                v.push(0.0);
+            }
+        }
+        for v in [&mut self.fwd_inf, &mut self.rev_inf] {
+            v.truncate(from + 1);
+            if v.is_empty() {
+                v.push(0);
+            }
+        }
+        for t in from..fwd.len() {
+            push(&mut self.fwd, &mut self.fwd_inf, fwd[t]);
+            push(&mut self.rev, &mut self.rev_inf, rev[t]);
+        }
+    }
+
+    /// The cost of the whole route forwards (as `PathInstance::route_cost` sums it).
+    pub(crate) fn total(&self) -> f64 {
+        self.forward(0, self.fwd.len() - 1)
+    }
+
     /// Cost of the route's edges from position `i` to position `j` (forwards).
     pub(crate) fn forward(&self, i: usize, j: usize) -> f64 {
         span(&self.fwd, &self.fwd_inf, i, j)
