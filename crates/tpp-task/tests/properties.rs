@@ -172,3 +172,24 @@ fn heuristic_is_deterministic_for_a_seed() {
     assert_eq!(a, b);
     a.check(&p).unwrap();
 }
+
+/// Issue 13's exact target: 25 task landmarks proven optimal, symmetric (the problems `plan` makes) and
+/// asymmetric, no costlier than the heuristic's route. (Timed in the task bench; the budget here only guards
+/// against a hang in a debug build.)
+#[test]
+fn auto_proves_twenty_five_landmarks() {
+    for asymmetry in [0.0, 0.3] {
+        for seed in 0..2 {
+            let mut config = tpp_task::generate::GeneratorConfig::new(25);
+            config.missing = 0.0;
+            config.asymmetry = asymmetry;
+            let p = tpp_task::generate::random_problem(&config, &mut rng_from_seed(40 + seed));
+            let budget = Budget::with_time_limit(std::time::Duration::from_secs(60));
+            let plan = Auto::default().solve(&p, &budget).unwrap();
+            plan.check(&p).unwrap();
+            assert!(plan.optimal, "asymmetry {asymmetry}, seed {seed}");
+            let heuristic = Heuristic::default().solve(&p, &Budget::unlimited()).unwrap();
+            assert!(plan.move_cost <= heuristic.move_cost + 1e-9 * heuristic.move_cost);
+        }
+    }
+}
