@@ -7,6 +7,9 @@
 //! around one node costs O(K) (O(K^2) for the segment exchange). Applying a move costs O(m) (the route is an
 //! array: positions and prefix sums are rebuilt), which is cheap next to the evaluations it saves.
 //!
+//! On asymmetric costs the segment moves use directed lists (the cheapest moves out of a node, and into it),
+//! since a move that is cheap one way says little about the other on random costs.
+//!
 //! After a kick only the nodes at the kick's cut points are queued, so one kick costs about O(m) instead of a
 //! full local search. All moves use directed costs, so asymmetric instances are handled as in `local`.
 
@@ -19,33 +22,60 @@ use crate::prepared::PathInstance;
 
 /// Neighbours per node.
 const K: usize = 10;
-/// Longest segment a kick moves.
-const KICK_SPAN: usize = 8;
+/// Longest segment a kick moves. Short segments (8) left 200-landmark routes stuck about 1% above LKH-3's;
+/// up to 50 nodes lets a kick undo a misplaced stretch of the route, and still costs about O(m) per kick.
+const KICK_SPAN: usize = 50;
 
 /// A route under neighbour-list local search.
 pub(crate) struct Search<'a> {
     inst: &'a PathInstance,
     /// `nb[v * K..][..K]`: the nodes nearest to `v` (by the cheaper direction), nearest first.
     nb: Vec<u32>,
+    /// The same by the cost out of `v` and into `v`: the lists of directed moves (equal to `nb` when the
+    /// interior costs are symmetric).
+    nb_out: Vec<u32>,
+    nb_in: Vec<u32>,
     route: Vec<u32>,
     pos: Vec<u32>,
     pre: Prefix,
     queued: Vec<bool>,
     queue: std::collections::VecDeque<u32>,
+    /// Edge costs of the route: `edge_fwd[t]` the move from position `t` to `t + 1`, `edge_rev[t]` back.
+    edge_fwd: Vec<f64>,
+    edge_rev: Vec<f64>,
+    /// Positions changed by the last move, `(lo, hi)` inclusive.
+    changed: (usize, usize),
+    /// Positions refreshed since the chain's last kick, inclusive (`lo > hi`: none).
+    dirty: (usize, usize),
 }
 
 impl<'a> Search<'a> {
     /// A search starting from `route` (`[0, ..., n - 1]`).
     pub(crate) fn new(inst: &'a PathInstance, route: Vec<u32>) -> Self {
         let n = inst.len();
+        let nb = neighbour_lists(inst, |v, u| inst.cost(v, u).min(inst.cost(u, v)));
+        let (nb_out, nb_in) = if crate::bnb::is_symmetric(inst) {
+            (nb.clone(), nb.clone())
+        } else {
+            (
+                neighbour_lists(inst, |v, u| inst.cost(v, u)),
+                neighbour_lists(inst, |v, u| inst.cost(u, v)),
+            )
+        };
         let mut s = Self {
             inst,
-            nb: neighbour_lists(inst),
+            nb,
+            nb_out,
+            nb_in,
             route,
             pos: vec![0; n],
             pre: Prefix::default(),
             queued: vec![false; n],
             queue: std::collections::VecDeque::with_capacity(n),
+            edge_fwd: Vec::new(),
+            edge_rev: Vec::new(),
+            changed: (0, 0),
+            dirty: (usize::MAX, 0),
         };
         s.refresh();
         s
@@ -57,10 +87,29 @@ impl<'a> Search<'a> {
     }
 
     fn refresh(&mut self) {
-        for (t, &v) in self.route.iter().enumerate() {
-            self.pos[v as usize] = t as u32;
+        let len = self.route.len();
+        self.edge_fwd.clear();
+        self.edge_fwd.resize(len.saturating_sub(1), 0.0);
+        self.edge_rev.clone_from(&self.edge_fwd);
+        self.refresh_range(0, len.saturating_sub(1));
+    }
+
+    /// Updates positions, edge costs and prefix sums after the route changed at positions `lo..=hi` only: O(hi - lo)
+    /// look-ups in the cost matrix (the whole route's look-ups were what made kicks slow at 1,000 nodes).
+    fn refresh_range(&mut self, lo: usize, hi: usize) {
+        self.dirty = (self.dirty.0.min(lo), self.dirty.1.max(hi));
+        for t in lo..=hi.min(self.route.len().saturating_sub(1)) {
+            self.pos[self.route[t] as usize] = t as u32;
         }
-        self.pre.build(self.inst, &self.route);
+        let first = lo.saturating_sub(1);
+        for t in first..=hi.min(self.edge_fwd.len().saturating_sub(1)) {
+            if t < self.edge_fwd.len() {
+                let (a, b) = (self.route[t], self.route[t + 1]);
+                self.edge_fwd[t] = self.d(a, b);
+                self.edge_rev[t] = self.d(b, a);
+            }
+        }
+        self.pre.rebuild_from(&self.edge_fwd, &self.edge_rev, first);
     }
 
     #[inline]
@@ -93,7 +142,7 @@ impl<'a> Search<'a> {
     }
 
     fn drain(&mut self, budget: &Budget) -> f64 {
-        let eps = tolerance(self.inst.route_cost(&self.route));
+        let eps = tolerance(self.pre.total());
         let mut pops = 0u32;
         while let Some(v) = self.queue.pop_front() {
             pops = pops.wrapping_add(1);
@@ -108,12 +157,13 @@ impl<'a> Search<'a> {
                 .or_else(|| self.or_opt(v, eps))
                 .or_else(|| self.exchange(v, eps));
             if let Some(ts) = changed {
-                self.refresh();
+                let (lo, hi) = self.changed;
+                self.refresh_range(lo, hi);
                 self.push_around(&ts);
                 self.push(v);
             }
         }
-        self.inst.route_cost(&self.route)
+        self.pre.total()
     }
 
     /// The change in cost of reversing `route[x..=y]` (`1 <= x < y <= len - 2`): `(old, new)`.
@@ -142,6 +192,7 @@ impl<'a> Search<'a> {
                 let (old, new) = self.reversal(x, y);
                 if new < old - eps {
                     self.route[x..=y].reverse();
+                    self.changed = (x, y);
                     return Some(vec![x, y]);
                 }
             }
@@ -150,7 +201,7 @@ impl<'a> Search<'a> {
     }
 
     /// Or-opt: moves a segment of 1 to 3 nodes that starts or ends at `v` next to a neighbour of its ends,
-    /// forwards or reversed.
+    /// forwards or reversed: after an in-neighbour or before an out-neighbour.
     fn or_opt(&mut self, v: u32, eps: f64) -> Option<Vec<usize>> {
         let len = self.route.len();
         let at = self.pos[v as usize] as usize;
@@ -176,9 +227,10 @@ impl<'a> Search<'a> {
         let bridged = self.d(p, q);
         let len = r.len();
         for &end in &[f, l] {
-            for &c in &self.nb[end as usize * K..][..K] {
-                let pc = self.pos[c as usize] as usize;
-                for j in [pc, pc.wrapping_sub(1)] {
+            for t in end as usize * K..(end as usize + 1) * K {
+                // After a node that moves into `end` cheaply, or before one that `end` moves to cheaply.
+                let (into, out) = (self.pos[self.nb_in[t] as usize], self.pos[self.nb_out[t] as usize]);
+                for j in [into as usize, (out as usize).wrapping_sub(1)] {
                     // Insert between route[j] and route[j + 1], an edge outside the segment and its two cuts.
                     if j >= len - 1 || (j + 1 >= i && j < i + seg) {
                         continue;
@@ -200,6 +252,7 @@ impl<'a> Search<'a> {
                     }
                     let to = if j < i { j + 1 } else { j + 1 - seg };
                     self.route.splice(to..to, moved);
+                    self.changed = (i.min(to), (i + seg - 1).max(to + seg - 1));
                     return Some(vec![i - 1, i, to, to + seg - 1]);
                 }
             }
@@ -218,7 +271,7 @@ impl<'a> Search<'a> {
         }
         let a_first = r[i];
         let cut_p = self.d(v, a_first);
-        for &b_first in &self.nb[v as usize * K..][..K] {
+        for &b_first in &self.nb_out[v as usize * K..][..K] {
             let j1 = self.pos[b_first as usize] as usize;
             if j1 <= i || j1 >= len - 1 {
                 continue;
@@ -226,7 +279,7 @@ impl<'a> Search<'a> {
             let a_last = r[j1 - 1];
             let cut = cut_p + self.d(a_last, b_first);
             let join = self.d(v, b_first);
-            for &b_last in &self.nb[a_first as usize * K..][..K] {
+            for &b_last in &self.nb_in[a_first as usize * K..][..K] {
                 let k = self.pos[b_last as usize] as usize;
                 if k < j1 || k >= len - 1 {
                     continue;
@@ -236,11 +289,22 @@ impl<'a> Search<'a> {
                 let new = join + self.d(b_last, a_first) + self.d(a_last, q);
                 if new < old - eps {
                     self.route[i..=k].rotate_left(j1 - i);
+                    self.changed = (i, k);
                     return Some(vec![i - 1, i, k - (j1 - i), k]);
                 }
             }
         }
         None
+    }
+
+    /// The kick `p A B q -> p B A q` with `A = route[a..b]`, `B = route[b..c]`; queues the ends of the three new
+    /// edges (`p -> first(B)`, `last(B) -> first(A)`, `last(A) -> q`) and their route neighbours.
+    fn kick(&mut self, a: usize, b: usize, c: usize) {
+        self.route[a..c].rotate_left(b - a);
+        self.refresh_range(a, c - 1);
+        // After the rotation B fills a..mid and A mid..c.
+        let mid = a + (c - b);
+        self.push_around(&[a, mid - 1, mid, c - 1]);
     }
 
     /// Chained local search: `kicks` local double-bridge kicks (two adjacent segments of at most
@@ -261,35 +325,32 @@ impl<'a> Search<'a> {
             let a = rng.random_range(1..len - 2);
             let b = a + rng.random_range(1..=KICK_SPAN.min(len - 2 - a));
             let c = b + rng.random_range(1..=KICK_SPAN.min(len - 1 - b));
-            self.route[a..c].rotate_left(b - a);
-            self.refresh();
-            self.push_around(&[a, b - 1, b, c - 1]);
+            self.dirty = (usize::MAX, 0);
+            self.kick(a, b, c);
             let new = self.drain(budget);
+            // Only the refreshed positions can differ from `best`.
+            let (lo, hi) = self.dirty;
             if new <= cost {
                 cost = new;
-                best.clone_from(&self.route);
+                best[lo..=hi].copy_from_slice(&self.route[lo..=hi]);
             } else {
-                self.route.clone_from(&best);
-                self.refresh();
+                self.route[lo..=hi].copy_from_slice(&best[lo..=hi]);
+                self.refresh_range(lo, hi);
             }
         }
         cost
     }
 }
 
-/// The `K` nearest nodes of every node (by the cheaper of the two directions, ties by index), padded with the
-/// nearest when there are fewer than `K` others.
-fn neighbour_lists(inst: &PathInstance) -> Vec<u32> {
+/// The `K` nodes `u` of least `key(v, u)` for every node `v` (ties by index), padded with the nearest when
+/// there are fewer than `K` others.
+fn neighbour_lists(inst: &PathInstance, key: impl Fn(usize, usize) -> f64) -> Vec<u32> {
     let n = inst.len();
     let mut nb = Vec::with_capacity(n * K);
     let mut cand: Vec<(f64, u32)> = Vec::with_capacity(n);
     for v in 0..n {
         cand.clear();
-        cand.extend(
-            (0..n)
-                .filter(|&u| u != v)
-                .map(|u| (inst.cost(v, u).min(inst.cost(u, v)), u as u32)),
-        );
+        cand.extend((0..n).filter(|&u| u != v).map(|u| (key(v, u), u as u32)));
         let by = |x: &(f64, u32), y: &(f64, u32)| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1));
         if cand.len() > K {
             cand.select_nth_unstable_by(K - 1, by);
@@ -344,6 +405,68 @@ mod tests {
             assert!(chained <= after);
             assert!(is_route(s.route(), 122));
             assert!((inst.route_cost(s.route()) - chained).abs() < 1e-9);
+        }
+    }
+
+    /// Every edge that a kick creates has both ends queued (the middle junction was once missed, so kicks were
+    /// mostly undone without a try at repairing them).
+    #[test]
+    fn kicks_queue_the_ends_of_every_new_edge() {
+        let inst = euclid(30, 2, 0.0);
+        let mut rng = rng_from_seed(3);
+        for _ in 0..200 {
+            let start: Vec<u32> = (0..32).collect();
+            let mut s = Search::new(&inst, start.clone());
+            let a = rng.random_range(1..29);
+            let b = rng.random_range(a + 1..31);
+            let c = rng.random_range(b + 1..32);
+            s.kick(a, b, c);
+            assert!(is_route(s.route(), 32));
+            for w in s.route().windows(2) {
+                if w[1] != w[0] + 1 {
+                    assert!(s.queued[w[0] as usize] && s.queued[w[1] as usize], "{a} {b} {c}: {w:?}");
+                }
+            }
+        }
+    }
+
+    /// On asymmetric costs the directed lists hold the cheapest moves out of and into each node; on symmetric
+    /// ones they are the undirected list.
+    #[test]
+    fn directed_neighbour_lists() {
+        let mut rng = rng_from_seed(4);
+        let costs: Vec<f64> = (0..40 * 40).map(|_| rng.random_range(1.0..100.0f64).floor()).collect();
+        let inst = PathInstance::new(38, |i, j| costs[i * 40 + j]);
+        let s = Search::new(&inst, (0..40).collect());
+        for v in 0..40usize {
+            let kth = |list: &[u32], key: &dyn Fn(usize) -> f64| {
+                let worst = list[v * K..][..K].iter().map(|&u| key(u as usize)).fold(0.0, f64::max);
+                let cheaper = (0..40).filter(|&u| u != v && key(u) < worst).count();
+                assert!(cheaper < K, "node {v}: {cheaper} cheaper than the list's worst");
+            };
+            kth(&s.nb_out, &|u| inst.cost(v, u));
+            kth(&s.nb_in, &|u| inst.cost(u, v));
+        }
+        let sym = euclid(30, 1, 0.0);
+        let s = Search::new(&sym, (0..32).collect());
+        assert!(s.nb_out == s.nb && s.nb_in == s.nb);
+    }
+
+    /// The partial refreshes leave the same positions, edge costs and prefix sums (to the bit) as a full
+    /// rebuild of the final route.
+    #[test]
+    fn partial_refreshes_match_a_rebuild() {
+        let inst = euclid(150, 8, 0.3);
+        let mut s = Search::new(&inst, (0..152).collect());
+        let cost = s.chain(300, &mut rng_from_seed(5), &Budget::unlimited());
+        let fresh = Search::new(&inst, s.route().to_vec());
+        assert_eq!(cost, inst.route_cost(s.route()));
+        assert_eq!(s.pos, fresh.pos);
+        assert_eq!(s.edge_fwd, fresh.edge_fwd);
+        assert_eq!(s.edge_rev, fresh.edge_rev);
+        for (i, j) in [(0, 151), (3, 90), (40, 41), (100, 151)] {
+            assert_eq!(s.pre.forward(i, j), fresh.pre.forward(i, j));
+            assert_eq!(s.pre.backward(i, j), fresh.pre.backward(i, j));
         }
     }
 
