@@ -26,7 +26,8 @@ use super::{CliError, CliResult, EXIT_NO_PLAN, EXIT_OK};
 /// Which task planner `da-tpp task` uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum SolverChoice {
-    /// Exact when it fits (up to 18 task landmarks), heuristic beyond.
+    /// Exact when it fits (proven optimal up to 25 task landmarks while the deadline allows: Held-Karp, then
+    /// branch and bound), heuristic beyond.
     Auto,
     /// Held-Karp, proven optimal.
     Exact,
