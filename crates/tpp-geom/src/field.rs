@@ -15,11 +15,14 @@
 //! everywhere inside the bounds; tests check it on random points.
 //!
 //! # Building and patching
-//! The node values are the minimum over the walls and every obstacle of `distance - radius`. Building starts
-//! from the walls and inserts obstacles one at a time: an insertion flood-fills outward from the obstacle and
+//! The node values are the minimum over the walls and every obstacle of `distance - radius`. The build works
+//! in tiles of nodes, bands of tiles side by side: one nearest-obstacle query at a tile's centre bounds how far
+//! the nearest obstacle of any of its nodes can be (the distance is 1-Lipschitz), and each node takes the
+//! minimum over the obstacles whose boxes lie that near, so the values are exact and do not depend on the
+//! thread count. An insertion flood-fills outward from the obstacle and
 //! stops where it no longer lowers a node (the region where an obstacle is nearest is star-shaped around it,
-//! so the flood reaches all of it; a slack of two cells covers the grid's discretisation). Each node is
-//! touched by the few obstacles near it, not by all of them. Removal floods the nodes the removed obstacle
+//! so the flood reaches all of it; a slack of two cells covers the grid's discretisation). Removal floods the
+//! nodes the removed obstacle
 //! was nearest to and recomputes them exactly. Tests compare both against a brute-force rebuild.
 
 use std::collections::VecDeque;
@@ -55,18 +58,101 @@ fn bilinear([v00, v10, v01, v11]: [Real; 4], tx: Real, ty: Real) -> Real {
     a + (b - a) * ty
 }
 
-/// The field is built by one exact query per node, not by flooding from each obstacle, when the
-/// obstacles times this exceed the nodes.
-const QUERY_BUILD_RATIO: usize = 4;
+/// Nodes per side of a build tile (see [`ClearanceField::build`]).
+const TILE: usize = 16;
+
+/// The grid geometry a build band needs (the field's node positions).
+#[derive(Clone, Copy)]
+struct Grid {
+    origin: Point,
+    spacing: Real,
+    nx: usize,
+}
+
+impl Grid {
+    #[inline]
+    fn node(&self, i: usize, j: usize) -> Point {
+        point(
+            self.origin.x + i as Real * self.spacing,
+            self.origin.y + j as Real * self.spacing,
+        )
+    }
+}
+
+/// Distance from `p` to the box `lo`-`hi` (0 inside): a lower bound of any shape's distance inside it.
+#[inline]
+fn box_distance(p: Point, lo: Point, hi: Point) -> Real {
+    let dx = (lo.x - p.x).max(p.x - hi.x).max(0.0);
+    let dy = (lo.y - p.y).max(p.y - hi.y).max(0.0);
+    (dx * dx + dy * dy).sqrt()
+}
+
+/// Fills `band` (whole rows from row `j0`) with the exact clearance of its nodes, tile by tile.
+///
+/// A tile's nearest-obstacle distances are all within `d_c + h` of the distance `d_c` at its centre (the
+/// distance is 1-Lipschitz; `h` is the tile's half-diagonal), so the nearest obstacle of every node has its
+/// bounding box within `d_c + h` of the tile: those boxes are the tile's candidates, and each node's value is
+/// the minimum of the wall distance and the candidates' exact distances, minus the radius -- the same
+/// minimum of the same numbers as [`Space::clearance`], bit for bit.
+fn fill_band(space: &Space, grid: Grid, j0: usize, band: &mut [Real]) {
+    let (nx, bounds, radius) = (grid.nx, space.bounds(), space.robot_radius());
+    let rows = band.len() / nx;
+    let mut cands: Vec<(Real, Point, Point, &PlacedShape)> = Vec::new();
+    for i0 in (0..nx).step_by(TILE) {
+        let i1 = (i0 + TILE).min(nx);
+        let (lo, hi) = (grid.node(i0, j0), grid.node(i1 - 1, j0 + rows - 1));
+        let centre = point(0.5 * (lo.x + hi.x), 0.5 * (lo.y + hi.y));
+        let reach = space.obstacle_distance(centre) + 0.5 * (hi - lo).norm() + grid.spacing;
+        cands.clear();
+        if reach.is_finite() {
+            let (lo_r, hi_r) = (point(lo.x - reach, lo.y - reach), point(hi.x + reach, hi.y + reach));
+            for shape in space.obstacles_in_box(lo_r, hi_r) {
+                let b = shape.aabb();
+                let (blo, bhi) = (point(b.mins.x, b.mins.y), point(b.maxs.x, b.maxs.y));
+                cands.push((box_distance(centre, blo, bhi), blo, bhi, shape));
+            }
+            cands.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+        }
+        for r in 0..rows {
+            for i in i0..i1 {
+                let p = grid.node(i, j0 + r);
+                let mut best = bounds.wall_distance(p);
+                for &(_, blo, bhi, shape) in &cands {
+                    if box_distance(p, blo, bhi) < best {
+                        best = best.min(shape.distance_to_point(p));
+                    }
+                }
+                band[r * nx + i] = best - radius;
+            }
+        }
+    }
+}
 
 impl ClearanceField {
     /// Builds the field of `space` at grid spacing `spacing` (> 0) metres.
+    ///
+    /// Bands of [`TILE`] rows are built side by side (rayon), each tile from the few obstacles that can be
+    /// nearest to one of its nodes (see `fill_band` in the source): every node gets its exact clearance
+    /// whatever the thread count, and the build costs about one exact distance per node and nearby obstacle,
+    /// independent of the obstacles' influence regions (the flood that patches the field later would visit
+    /// most of the grid once per obstacle on a map converted cell by cell).
     pub fn build(space: &Space, spacing: Real) -> Self {
+        use rayon::prelude::*;
         let bounds = space.bounds();
         let radius = space.robot_radius();
         let nx = (bounds.width() / spacing).ceil() as usize + 1;
         let ny = (bounds.height() / spacing).ceil() as usize + 1;
-        let mut field = Self {
+        let grid = Grid {
+            origin: bounds.min,
+            spacing,
+            nx,
+        };
+        let mut values = vec![0.0; nx * ny];
+        values
+            .par_chunks_mut(TILE * nx)
+            .enumerate()
+            .for_each(|(b, band)| fill_band(space, grid, b * TILE, band));
+        Self {
             origin: bounds.min,
             spacing,
             inv_spacing: 1.0 / spacing,
@@ -74,30 +160,10 @@ impl ClearanceField {
             ny,
             radius,
             bounds,
-            values: Vec::with_capacity(nx * ny),
+            values,
             stamp: vec![0; nx * ny],
             epoch: 0,
-        };
-        // Flooding from each obstacle costs its region of influence; with many small obstacles (a map
-        // converted cell by cell) the early floods cover most of the grid, so one exact nearest-obstacle
-        // query per node is faster. Both give the exact clearance at every node, bit for bit.
-        let by_query = space.obstacle_count().saturating_mul(QUERY_BUILD_RATIO) > nx * ny;
-        for j in 0..ny {
-            for i in 0..nx {
-                let p = field.node(i, j);
-                field.values.push(if by_query {
-                    space.clearance(p)
-                } else {
-                    bounds.wall_distance(p) - radius
-                });
-            }
         }
-        if !by_query {
-            for (_, shape) in space.obstacles() {
-                field.insert_obstacle(shape, radius);
-            }
-        }
-        field
     }
 
     /// Grid spacing in metres.
@@ -339,9 +405,9 @@ mod tests {
     }
 
     #[test]
-    fn many_small_obstacles_build_by_queries_to_the_same_values() {
-        // A 20 x 12 checkerboard of unit cells at spacing 1: 120 obstacles against 273 nodes, so the
-        // build queries each node; the flood from each obstacle, run on a copy, must agree bit for bit.
+    fn many_small_obstacles_build_by_tiles_to_the_flooded_values() {
+        // A 20 x 12 checkerboard of unit cells at spacing 1: 120 obstacles against 273 nodes; the flood
+        // from each obstacle, run on a copy, must agree with the tiled build bit for bit.
         let mut space = Space::new(
             Bounds::new(point(0.0, 0.0), point(20.0, 12.0)),
             0.1,
@@ -357,7 +423,6 @@ mod tests {
             }
         }
         space.build_field(1.0);
-        assert!(space.obstacle_count() * QUERY_BUILD_RATIO > 21 * 13);
         assert_nodes_exact(&space);
         let mut flooded = ClearanceField::build(&Space::new(space.bounds(), 0.1, CostParams::default()), 1.0);
         for (_, shape) in space.obstacles() {

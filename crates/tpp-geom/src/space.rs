@@ -345,6 +345,15 @@ impl Space {
             .all(|e| e.shape.distance_to_segment(a, b) > r)
     }
 
+    /// The obstacles whose bounding box meets the box `lo`-`hi` (the clearance field's build tiles).
+    pub(crate) fn obstacles_in_box(&self, lo: Point, hi: Point) -> Vec<&PlacedShape> {
+        let env = AABB::from_corners([lo.x, lo.y], [hi.x, hi.y]);
+        self.index
+            .locate_in_envelope_intersecting(&env)
+            .map(|e| &*e.shape)
+            .collect()
+    }
+
     /// True when some obstacle (walls not counted) comes within `margin` of `p`.
     pub fn obstacle_within(&self, p: Point, margin: Real) -> bool {
         let env = AABB::from_corners([p.x - margin, p.y - margin], [p.x + margin, p.y + margin]);
