@@ -131,7 +131,7 @@ fn fill_band(space: &Space, grid: Grid, j0: usize, band: &mut [Real]) {
 impl ClearanceField {
     /// Builds the field of `space` at grid spacing `spacing` (> 0) metres.
     ///
-    /// Bands of [`TILE`] rows are built side by side (rayon), each tile from the few obstacles that can be
+    /// Bands of 16 rows of nodes are built side by side (rayon), each tile from the few obstacles that can be
     /// nearest to one of its nodes (see `fill_band` in the source): every node gets its exact clearance
     /// whatever the thread count, and the build costs about one exact distance per node and nearby obstacle,
     /// independent of the obstacles' influence regions (the flood that patches the field later would visit
