@@ -93,6 +93,16 @@ pub struct Config {
     /// Probability in [0, 1] that a tree draws its sample by the bridge test (narrow passages), with
     /// `landmark_bias + bridge_bias <= 1`. Default [`defaults::BRIDGE_BIAS`].
     pub bridge_bias: Real,
+    /// Share in [0, 1] of a tree's samples that are neither another root nor a bridge-test sample which fall
+    /// near its own root (uniform in the square of half-side [`crate::MultiTree::local_reach`] around it, cut
+    /// to the map) instead of anywhere: with many landmarks the task plan uses the pairs of near neighbours,
+    /// whose paths need trees dense around the landmarks, not spread over the whole map. Default
+    /// [`defaults::LOCAL_BIAS`].
+    pub local_bias: Real,
+    /// The reach of local samples is [`defaults::LOCAL_REACH_FACTOR`] times the distance from the root to its
+    /// `local_neighbours`-th nearest other root (>= 1); with no more other roots than that, local samples
+    /// are uniform over the map. Default [`defaults::LOCAL_NEIGHBOURS`].
+    pub local_neighbours: usize,
     /// Spread of the bridge test's second point, metres (> 0). [`Config::for_space`] sets
     /// [`defaults::BRIDGE_SIGMA_RADII`] robot radii, at most the step size.
     pub bridge_sigma: Real,
@@ -246,6 +256,8 @@ impl Config {
             free_area: estimate_free_area(space),
             landmark_bias: defaults::LANDMARK_BIAS,
             bridge_bias: defaults::BRIDGE_BIAS,
+            local_bias: defaults::LOCAL_BIAS,
+            local_neighbours: defaults::LOCAL_NEIGHBOURS,
             bridge_sigma: (defaults::BRIDGE_SIGMA_RADII * space.robot_radius()).min(step_size),
             bridge_tries: defaults::BRIDGE_TRIES,
             bridge_skips_transition: defaults::BRIDGE_SKIPS_TRANSITION,
@@ -306,6 +318,18 @@ impl Config {
             self.bridge_bias,
             (0.0..=1.0).contains(&self.bridge_bias) && self.landmark_bias + self.bridge_bias <= 1.0,
             "in [0, 1] with landmark_bias + bridge_bias <= 1",
+        )?;
+        check(
+            "local_bias",
+            self.local_bias,
+            (0.0..=1.0).contains(&self.local_bias),
+            "in [0, 1]",
+        )?;
+        check(
+            "local_neighbours",
+            self.local_neighbours as Real,
+            self.local_neighbours >= 1,
+            "an integer >= 1",
         )?;
         check(
             "bridge_sigma",
@@ -435,6 +459,25 @@ mod tests {
             })
         ));
         c.bridge_bias = 0.9;
+        c.validate().unwrap();
+        c.local_bias = 1.01;
+        assert!(matches!(
+            c.validate(),
+            Err(ConfigError::OutOfRange {
+                field: "local_bias",
+                ..
+            })
+        ));
+        c.local_bias = 1.0;
+        c.local_neighbours = 0;
+        assert!(matches!(
+            c.validate(),
+            Err(ConfigError::OutOfRange {
+                field: "local_neighbours",
+                ..
+            })
+        ));
+        c.local_neighbours = 1;
         c.validate().unwrap();
         c.bridge_sigma = 0.0;
         assert!(matches!(

@@ -4,7 +4,8 @@
 //! # Algorithm
 //! Trees take turns (round-robin: fair and deterministic; the seed is the only randomness). In its turn a
 //! tree samples a point (uniform over the map; with probability `landmark_bias` another tree's root; with
-//! probability `bridge_bias` the midpoint of a bridge test, which lands in doorways and narrow aisles) and
+//! probability `bridge_bias` the midpoint of a bridge test, which lands in doorways and narrow aisles; with
+//! probability `local_bias` a point near its own root, see [`MultiTree::local_reach`]) and
 //! makes one T-RRT* extension toward it ([`crate::extend`]: transition test, choose-parent, rewire). When a
 //! vertex `q_new` is added to tree `T_i`, it looks for a connection to every other tree `T_j`: among the
 //! vertices of `T_j` in the RRT* ball around `q_new`, the one minimising `g_j(v) + c(q_new, v)` over a valid
@@ -35,18 +36,18 @@
 mod batch;
 mod pairs;
 mod report;
+mod sampling;
 
 pub use pairs::{Improvement, LandmarkId, Link, PairCost, PairPath};
 pub use report::{ForestDefect, SearchPath};
 
 use std::time::Duration;
 
-use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use tpp_geom::{CostSpace, Point, Real};
 
 use crate::config::{Config, ConfigError, NeighbourRule};
-use crate::extend::{sample_bridge, sample_uniform, Extender, Extension, GrowingTree};
+use crate::extend::{Extender, Extension, GrowingTree};
 use crate::tree::{Tree, VertexId};
 use pairs::{link_value, slot, Components, Pair};
 use tpp_geom::cost::segment_cost_below;
@@ -79,6 +80,7 @@ pub struct MultiTree {
     iterations: u64,
     iterations_to_connected: Option<u64>,
     connected_pairs: usize,
+    reach: Vec<Real>,
 }
 
 impl MultiTree {
@@ -98,6 +100,7 @@ impl MultiTree {
             iterations: 0,
             iterations_to_connected: None,
             connected_pairs: 0,
+            reach: Vec::new(),
         };
         for &q in landmarks {
             planner.add_landmark(q, space)?;
@@ -119,6 +122,7 @@ impl MultiTree {
         }
         let k = self.trees.len();
         self.trees.push(GrowingTree::new(q, &self.config, space));
+        self.update_reach();
         for i in 0..k {
             self.pairs.push(Pair::new(i, k));
         }
@@ -270,30 +274,6 @@ impl MultiTree {
         crate::clock::run_for(budget, || {
             self.step(space, rng);
         })
-    }
-
-    /// `q_rand` for tree `i`: another root with probability `landmark_bias`, a bridge-test sample with
-    /// probability `bridge_bias` (uniform when the test finds none), else uniform. With `bridge_bias = 0` the
-    /// random stream is the one of uniform and landmark sampling alone. The flag is true for a bridge sample.
-    fn sample(&self, i: usize, space: &impl CostSpace, rng: &mut ChaCha8Rng) -> (Point, bool) {
-        let m = self.trees.len();
-        let landmark = if m > 1 { self.config.landmark_bias } else { 0.0 };
-        let bridge = self.config.bridge_bias;
-        if landmark + bridge > 0.0 {
-            let u = rng.random::<Real>();
-            if u < landmark {
-                let k = rng.random_range(0..m - 1);
-                let j = if k >= i { k + 1 } else { k };
-                return (self.trees[j].tree.point(VertexId::ROOT), false);
-            }
-            if u < landmark + bridge {
-                let (sigma, tries) = (self.config.bridge_sigma, self.config.bridge_tries);
-                if let Some(q) = sample_bridge(space, rng, sigma, tries) {
-                    return (q, true);
-                }
-            }
-        }
-        (sample_uniform(space, rng), false)
     }
 
     /// Links vertex `v` of tree `i` to every other tree where a promising valid connection exists; returns
