@@ -45,6 +45,13 @@ pub const LOCAL_NEIGHBOURS: usize = 4;
 /// Reach of local samples around a root, in distances to its `LOCAL_NEIGHBOURS`-th nearest other root.
 pub const LOCAL_REACH_FACTOR: Real = 1.5;
 
+/// Local bridge tests (first points near the tree's root, a share `Config::local_bias` of the bridge
+/// samples) only where a root's local reach is at most this fraction of the map's larger side: with 100
+/// landmarks on a 300 m structured world they leave 1 landmark unconnected at `plan --time 2` instead of 5,
+/// but with 8 landmarks on 100 m (reach 0.7 to 1.1 times the side) they slowed the connection 1.4 to 2.5
+/// times (the isolated landmarks that need them most have a reach of 0.3 of the 300 m side).
+pub const LOCAL_BRIDGE_REACH: Real = 0.5;
+
 /// Links between two trees are kept while their cost is below this factor times the pair's best cost (RRT*
 /// rewiring lowers link costs later, so a link slightly worse than the best may become the best).
 pub const LINK_KEEP_FACTOR: Real = 1.25;

@@ -248,11 +248,23 @@ pub fn sample_uniform(space: &impl CostSpace, rng: &mut impl rand::Rng) -> Point
 /// midpoints lie where free space is narrow between two obstacles (doorways, gaps between shelves), the
 /// places uniform sampling starves. Tries at most `tries` pairs; `None` when none passed.
 pub fn sample_bridge(space: &impl CostSpace, rng: &mut impl rand::Rng, sigma: Real, tries: usize) -> Option<Point> {
+    sample_bridge_from(space, rng, sigma, tries, |space, rng| sample_uniform(space, rng))
+}
+
+/// [`sample_bridge`] with each pair's first point drawn by `first` (a point inside the robot's part of the
+/// bounds) instead of uniformly: the multi-tree draws it near a tree's root, to find that tree's doorways.
+pub fn sample_bridge_from<S: CostSpace, R: rand::Rng>(
+    space: &S,
+    rng: &mut R,
+    sigma: Real,
+    tries: usize,
+    mut first: impl FnMut(&S, &mut R) -> Point,
+) -> Option<Point> {
     let b = space.bounds();
     let r = space.robot_radius();
     let inside = |q: Point| q.x >= b.min.x + r && q.x <= b.max.x - r && q.y >= b.min.y + r && q.y <= b.max.y - r;
     for _ in 0..tries {
-        let a = sample_uniform(space, rng);
+        let a = first(space, rng);
         if space.clearance(a) > 0.0 {
             continue;
         }

@@ -6,8 +6,8 @@ use tpp_geom::{CostSpace, Point, Real};
 
 use super::pairs::LandmarkId;
 use super::MultiTree;
-use crate::defaults::LOCAL_REACH_FACTOR;
-use crate::extend::{sample_bridge, sample_uniform};
+use crate::defaults::{LOCAL_BRIDGE_REACH, LOCAL_REACH_FACTOR};
+use crate::extend::{sample_bridge, sample_bridge_from, sample_uniform};
 use crate::tree::VertexId;
 
 impl MultiTree {
@@ -46,7 +46,8 @@ impl MultiTree {
     }
 
     /// `q_rand` for tree `i`: another root with probability `landmark_bias`, a bridge-test sample with
-    /// probability `bridge_bias` (uniform when the test finds none), else (probability
+    /// probability `bridge_bias` (uniform when the test finds none; a share `local_bias` of them tests
+    /// first points near the root, when its reach is at most [`LOCAL_BRIDGE_REACH`] of the map), else (probability
     /// `1 - landmark_bias - bridge_bias`) a local sample with probability `local_bias` and a uniform one
     /// otherwise; one draw decides. With `bridge_bias = local_bias = 0` the random stream is the one of
     /// uniform and landmark sampling alone. The flag is true for a bridge sample.
@@ -63,14 +64,20 @@ impl MultiTree {
                 return (self.trees[j].tree.point(VertexId::ROOT), false);
             }
             let rest = landmark + bridge;
+            let (root, reach) = (self.trees[i].tree.point(VertexId::ROOT), self.reach[i]);
             if u < rest {
                 let (sigma, tries) = (self.config.bridge_sigma, self.config.bridge_tries);
-                if let Some(q) = sample_bridge(space, rng, sigma, tries) {
+                let small = reach <= LOCAL_BRIDGE_REACH * space.bounds().max_extent();
+                let q = if small && u - landmark < local * bridge {
+                    sample_bridge_from(space, rng, sigma, tries, |s, r| sample_near(s, r, root, reach))
+                } else {
+                    sample_bridge(space, rng, sigma, tries)
+                };
+                if let Some(q) = q {
                     return (q, true);
                 }
             } else if u - rest < local * (1.0 - rest) {
-                let root = self.trees[i].tree.point(VertexId::ROOT);
-                return (sample_near(space, rng, root, self.reach[i]), false);
+                return (sample_near(space, rng, root, reach), false);
             }
         }
         (sample_uniform(space, rng), false)
@@ -142,6 +149,56 @@ mod tests {
             far += usize::from(q.x > 0.5 * reach);
         }
         assert!(far > 200, "samples spread over the square, not at the root: {far}");
+    }
+
+    /// Discs of radius 4 every 10 m: bridge tests pass in the 2 m gaps between them anywhere on the map.
+    fn studded() -> Space {
+        let mut s = Space::new(
+            Bounds::new(point(0.0, 0.0), point(100.0, 100.0)),
+            0.5,
+            CostParams::default(),
+        );
+        for i in 0..10 {
+            for j in 0..10 {
+                s.add_obstacle(&tpp_geom::Shape::Circle {
+                    center: point(10.0 * i as Real + 5.0, 10.0 * j as Real + 5.0),
+                    radius: 4.0,
+                });
+            }
+        }
+        s
+    }
+
+    /// The bridge samples of tree 0 (root (10, 10), five more roots 5 m apart on the line y = 10).
+    fn bridge_samples(local_bias: Real) -> (Vec<Point>, Real) {
+        let space = studded();
+        let mut config = Config::for_space(&space);
+        (config.landmark_bias, config.bridge_bias, config.local_bias) = (0.0, 1.0, local_bias);
+        let points: Vec<Point> = (0..6).map(|k| point(10.0 + 5.0 * k as Real, 10.0)).collect();
+        let p = MultiTree::new(config, &points, &space).unwrap();
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        let found = (0..1000)
+            .map(|_| p.sample(0, &space, &mut rng))
+            .filter(|&(_, bridge)| bridge)
+            .map(|(q, _)| q)
+            .collect();
+        (found, p.local_reach(LandmarkId::from_index(0)))
+    }
+
+    #[test]
+    fn local_bridge_tests_find_the_passages_near_the_root() {
+        let (near, reach) = bridge_samples(1.0);
+        assert_eq!(reach, LOCAL_REACH_FACTOR * 20.0);
+        assert!(reach <= LOCAL_BRIDGE_REACH * 100.0);
+        assert!(near.len() > 100, "bridge tests pass between the discs: {}", near.len());
+        // The midpoint lies at most half the second point's offset from the first (sigma <= 3 m here).
+        let bound = 10.0 + reach + 10.0;
+        assert!(near.iter().all(|q| q.x <= bound && q.y <= bound), "{near:?}");
+        let (global, _) = bridge_samples(0.0);
+        assert!(
+            global.iter().any(|q| q.x > bound || q.y > bound),
+            "global bridges reach the whole map"
+        );
     }
 
     #[test]
