@@ -71,8 +71,10 @@ pub const LATE_GROW_SHARE: Real = 0.7;
 /// Milliseconds between two looks at the connectivity while growing past [`GROW_SHARE`].
 pub const LATE_CHECK_MS: u64 = 10;
 
-/// Share of a wall-clock budget after which post-processing and task re-planning stop.
-pub const POST_SHARE: Real = 0.75;
+/// Share of a wall-clock budget after which post-processing and task re-planning stop. At 0.75 a 300 m
+/// structured world with 100 landmarks was cut short at `plan --time 2` (cost 12,300 against 9,400 for the
+/// same iterations without a clock); at 0.9 it finishes (9,500) and the run answers after 1.8 s.
+pub const POST_SHARE: Real = 0.9;
 
 /// Rounds of task planning and post-processing of the pairs its order uses.
 pub const POST_ROUNDS: usize = 4;
