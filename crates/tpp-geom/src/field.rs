@@ -61,6 +61,14 @@ fn bilinear([v00, v10, v01, v11]: [Real; 4], tx: Real, ty: Real) -> Real {
 /// Nodes per side of a build tile (see [`ClearanceField::build`]).
 const TILE: usize = 16;
 
+/// Candidates beyond which a tile's nodes take the R-tree's nearest obstacle one by one: on a map converted
+/// cell by cell (a 1,000 x 1,000 checkerboard: 500,000 obstacles) a tile's reach holds thousands of boxes,
+/// and scanning them per node took seconds where the nearest-neighbour queries take a fraction of one.
+const DENSE_TILE: usize = 256;
+
+/// Slack of the early stop of a node's candidate scan, metres (rounding of the box distances).
+const CUT_MARGIN: Real = 1e-6;
+
 /// The grid geometry a build band needs (the field's node positions).
 #[derive(Clone, Copy)]
 struct Grid {
@@ -113,11 +121,22 @@ fn fill_band(space: &Space, grid: Grid, j0: usize, band: &mut [Real]) {
             }
             cands.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
         }
+        let dense = cands.len() > DENSE_TILE;
         for r in 0..rows {
             for i in i0..i1 {
                 let p = grid.node(i, j0 + r);
+                if dense {
+                    band[r * nx + i] = space.clearance(p);
+                    continue;
+                }
                 let mut best = bounds.wall_distance(p);
-                for &(_, blo, bhi, shape) in &cands {
+                let off = (p - centre).norm() + CUT_MARGIN;
+                for &(c, blo, bhi, shape) in &cands {
+                    // Box distances are 1-Lipschitz: this box and every later one are at least `c - off`
+                    // from `p`, so none can be nearer than `best` (the loop below would skip them all).
+                    if c - off >= best {
+                        break;
+                    }
                     if box_distance(p, blo, bhi) < best {
                         best = best.min(shape.distance_to_point(p));
                     }

@@ -32,9 +32,15 @@
 use std::time::{Duration, Instant};
 
 use rand::SeedableRng;
-use tpp_geom::{LandmarkId, ObstacleSet, Point, Real, Space, World};
+use tpp_geom::{LandmarkId, ObstacleSet, Point, Space, World};
 use tpp_task::{ProblemError, TaskError, TaskPlan, TaskProblem};
 use tpp_trrt::{field_spacing, ChaCha8Rng, Config, ConfigError, MultiTree, PlannedPath};
+
+mod budget;
+pub use budget::{
+    Deadline, PlanBudget, GROW_SHARE, LATE_CHECK_MS, LATE_GROW_SHARE, POST_ROUNDS, POST_SHARE, SEALED_GROWTH_S,
+    SEAL_CELL_CAP, SEAL_SHARE, TASK_MIN_MS,
+};
 
 use crate::mission::{expand, task_problem, ExpandError, PairPaths, RobotAt, TaskBook};
 use crate::plan::{ActionSequence, PlanMeta};
@@ -56,78 +62,6 @@ pub enum BaseError {
     /// The task plan could not be expanded into moves.
     #[error("{0}")]
     Expand(#[from] ExpandError),
-}
-
-/// Share of a wall-clock budget the seal proof may use at most.
-pub const SEAL_SHARE: Real = 0.1;
-
-/// Share of a wall-clock budget after which the trees stop growing.
-pub const GROW_SHARE: Real = 0.55;
-
-/// Share of a wall-clock budget up to which the trees keep growing past [`GROW_SHARE`] while the required
-/// landmarks are not yet connected (post-processing then has less time, but there is something to plan).
-pub const LATE_GROW_SHARE: Real = 0.7;
-
-/// Milliseconds between two looks at the connectivity while growing past [`GROW_SHARE`].
-pub const LATE_CHECK_MS: u64 = 10;
-
-/// Share of a wall-clock budget after which post-processing and task re-planning stop. At 0.75 a 300 m
-/// structured world with 100 landmarks was cut short at `plan --time 2` (cost 12,300 against 9,400 for the
-/// same iterations without a clock); at 0.9 it finishes (9,500) and the run answers after 1.8 s.
-pub const POST_SHARE: Real = 0.9;
-
-/// Rounds of task planning and post-processing of the pairs its order uses.
-pub const POST_ROUNDS: usize = 4;
-
-/// Milliseconds the task planner always gets, even when post-processing used its share.
-pub const TASK_MIN_MS: u64 = 20;
-
-/// Seconds a wall-clock run grows once a required landmark is proven sealed (the plan cannot be feasible).
-pub const SEALED_GROWTH_S: Real = 0.05;
-
-/// Cells one flood of the seal proof may visit.
-pub const SEAL_CELL_CAP: usize = 400_000;
-
-/// How long the path layer grows before the first plan.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum PlanBudget {
-    /// This many multi-tree iterations (reproducible).
-    Iterations(u64),
-    /// This much wall-clock time (not reproducible): a deadline for the whole run.
-    WallClock(Duration),
-}
-
-impl PlanBudget {
-    /// The deadline `--time secs` sets: `secs` of wall time. `secs` must be finite and > 0 (the command
-    /// line checks it); anything else counts as 0.
-    pub fn from_secs(secs: Real) -> Self {
-        let secs = if secs.is_finite() && secs > 0.0 { secs } else { 0.0 };
-        PlanBudget::WallClock(Duration::try_from_secs_f64(secs).unwrap_or(Duration::ZERO))
-    }
-}
-
-/// A budget with the instant its clock started (the start of the command).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Deadline {
-    /// When the run started.
-    pub started: Instant,
-    /// The budget.
-    pub budget: PlanBudget,
-}
-
-impl Deadline {
-    /// `budget` counted from `started`.
-    pub fn new(started: Instant, budget: PlanBudget) -> Self {
-        Self { started, budget }
-    }
-
-    /// The instant `share` of a wall-clock budget has passed; `None` for an iteration budget.
-    pub fn at(&self, share: Real) -> Option<Instant> {
-        match self.budget {
-            PlanBudget::Iterations(_) => None,
-            PlanBudget::WallClock(d) => Some(self.started + d.mul_f64(share.clamp(0.0, 1.0))),
-        }
-    }
 }
 
 /// What growing the path layer did.
@@ -456,8 +390,10 @@ pub fn plan_in(
     solver: &TaskSolver,
     started: Instant,
 ) -> Result<BasePlan, BaseError> {
-    let deadline = Deadline::new(started, config.budget);
     let mut layer = PathLayer::in_space(world, space, config.seed)?;
+    // The shares split what loading and the clearance field left: on a map of half a million obstacles
+    // that is most of a short deadline, and shares of the whole had all passed before growth began.
+    let deadline = Deadline::new(started, config.budget).rest_from(Instant::now());
     let start = world.mission.start.index();
     let sealed = layer.sealed_required(start, deadline.at(SEAL_SHARE));
     let mut grow_until = deadline.at(GROW_SHARE);
@@ -579,19 +515,6 @@ mod tests {
         start = "base"
         goal = "base"
     "#;
-
-    #[test]
-    fn budgets_from_seconds() {
-        assert_eq!(
-            PlanBudget::from_secs(2.0),
-            PlanBudget::WallClock(Duration::from_secs(2))
-        );
-        assert_eq!(PlanBudget::from_secs(f64::NAN), PlanBudget::WallClock(Duration::ZERO));
-        let t0 = Instant::now();
-        let d = Deadline::new(t0, PlanBudget::from_secs(2.0));
-        assert_eq!(d.at(0.5), Some(t0 + Duration::from_secs(1)));
-        assert_eq!(Deadline::new(t0, PlanBudget::Iterations(5)).at(0.5), None);
-    }
 
     #[test]
     fn plans_round_a_wall_with_exact_costs() {

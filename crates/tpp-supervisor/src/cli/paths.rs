@@ -204,9 +204,10 @@ fn table(out: &PathsOut<'_>) -> String {
 /// Plans (in `space`, the world's known obstacles as the check built them) and formats; the output text.
 fn paths_output(world: &World, space: Space, args: &PathsArgs, start: Instant) -> Result<String, CliError> {
     let budget = args.budget.budget()?;
-    let deadline = Deadline::new(start, budget);
     let seed = args.seed.unwrap_or(world.planner.seed);
     let mut layer = PathLayer::in_space(world, space, seed).map_err(|e| CliError::failure(e.to_string()))?;
+    // The shares split what loading and the clearance field left (see `base::plan_in`).
+    let deadline = Deadline::new(start, budget).rest_from(Instant::now());
     let progress = args
         .budget
         .time_s()

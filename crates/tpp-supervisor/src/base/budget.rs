@@ -1,0 +1,123 @@
+//! The budget of a plan ([`PlanBudget`]: iterations or a wall-clock deadline), the [`Deadline`] it sets,
+//! and the shares of a deadline that each phase of the base planner may use (see the parent module).
+
+use std::time::{Duration, Instant};
+
+use tpp_geom::Real;
+
+/// Share of a wall-clock budget the seal proof may use at most.
+pub const SEAL_SHARE: Real = 0.1;
+
+/// Share of a wall-clock budget after which the trees stop growing.
+pub const GROW_SHARE: Real = 0.55;
+
+/// Share of a wall-clock budget up to which the trees keep growing past [`GROW_SHARE`] while the required
+/// landmarks are not yet connected (post-processing then has less time, but there is something to plan).
+pub const LATE_GROW_SHARE: Real = 0.7;
+
+/// Milliseconds between two looks at the connectivity while growing past [`GROW_SHARE`].
+pub const LATE_CHECK_MS: u64 = 10;
+
+/// Share of a wall-clock budget after which post-processing and task re-planning stop. At 0.75 a 300 m
+/// structured world with 100 landmarks was cut short at `plan --time 2` (cost 12,300 against 9,400 for the
+/// same iterations without a clock); at 0.9 it finishes (9,500) and the run answers after 1.8 s.
+pub const POST_SHARE: Real = 0.9;
+
+/// Rounds of task planning and post-processing of the pairs its order uses.
+pub const POST_ROUNDS: usize = 4;
+
+/// Milliseconds the task planner always gets, even when post-processing used its share.
+pub const TASK_MIN_MS: u64 = 20;
+
+/// Seconds a wall-clock run grows once a required landmark is proven sealed (the plan cannot be feasible).
+pub const SEALED_GROWTH_S: Real = 0.05;
+
+/// Cells one flood of the seal proof may visit.
+pub const SEAL_CELL_CAP: usize = 400_000;
+
+/// How long the path layer grows before the first plan.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PlanBudget {
+    /// This many multi-tree iterations (reproducible).
+    Iterations(u64),
+    /// This much wall-clock time (not reproducible): a deadline for the whole run.
+    WallClock(Duration),
+}
+
+impl PlanBudget {
+    /// The deadline `--time secs` sets: `secs` of wall time. `secs` must be finite and > 0 (the command
+    /// line checks it); anything else counts as 0.
+    pub fn from_secs(secs: Real) -> Self {
+        let secs = if secs.is_finite() && secs > 0.0 { secs } else { 0.0 };
+        PlanBudget::WallClock(Duration::try_from_secs_f64(secs).unwrap_or(Duration::ZERO))
+    }
+}
+
+/// A budget with the instant its clock started (the start of the command).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Deadline {
+    /// When the run started.
+    pub started: Instant,
+    /// The budget.
+    pub budget: PlanBudget,
+}
+
+impl Deadline {
+    /// `budget` counted from `started`.
+    pub fn new(started: Instant, budget: PlanBudget) -> Self {
+        Self { started, budget }
+    }
+
+    /// The instant `share` of a wall-clock budget has passed; `None` for an iteration budget.
+    pub fn at(&self, share: Real) -> Option<Instant> {
+        match self.budget {
+            PlanBudget::Iterations(_) => None,
+            PlanBudget::WallClock(d) => Some(self.started + d.mul_f64(share.clamp(0.0, 1.0))),
+        }
+    }
+
+    /// What is left of this deadline from `now` on, as a deadline of its own: its shares split the time
+    /// that loading the map and building its clearance field left (a deadline already past stays past).
+    /// An iteration budget is unchanged.
+    pub fn rest_from(&self, now: Instant) -> Self {
+        match self.budget {
+            PlanBudget::Iterations(_) => *self,
+            PlanBudget::WallClock(d) => Self {
+                started: now,
+                budget: PlanBudget::WallClock((self.started + d).saturating_duration_since(now)),
+            },
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn budgets_from_seconds() {
+        assert_eq!(
+            PlanBudget::from_secs(2.0),
+            PlanBudget::WallClock(Duration::from_secs(2))
+        );
+        assert_eq!(PlanBudget::from_secs(f64::NAN), PlanBudget::WallClock(Duration::ZERO));
+        let t0 = Instant::now();
+        let d = Deadline::new(t0, PlanBudget::from_secs(2.0));
+        assert_eq!(d.at(0.5), Some(t0 + Duration::from_secs(1)));
+        assert_eq!(Deadline::new(t0, PlanBudget::Iterations(5)).at(0.5), None);
+    }
+
+    #[test]
+    fn the_rest_of_a_deadline_is_split_anew() {
+        let t0 = Instant::now();
+        let d = Deadline::new(t0, PlanBudget::from_secs(2.0));
+        let rest = d.rest_from(t0 + Duration::from_millis(500));
+        assert_eq!(rest.at(0.0), Some(t0 + Duration::from_millis(500)));
+        assert_eq!(rest.at(1.0), d.at(1.0));
+        assert_eq!(rest.at(0.5), Some(t0 + Duration::from_millis(1250)));
+        let late = d.rest_from(t0 + Duration::from_secs(3));
+        assert_eq!(late.at(0.5), Some(t0 + Duration::from_secs(3)));
+        let fixed = Deadline::new(t0, PlanBudget::Iterations(5));
+        assert_eq!(fixed.rest_from(t0 + Duration::from_secs(1)), fixed);
+    }
+}
