@@ -55,8 +55,10 @@ use crate::sim::robot::{remainder_from, Follower};
 use crate::sim::{Charge, Sensed, Sim};
 
 mod deliver;
+mod quick;
 mod scratch;
 
+use quick::quick_shortcut;
 use scratch::SCRATCH_MAX_ITERATIONS;
 
 pub(crate) use deliver::{FixKind, PendingFix};
@@ -155,34 +157,48 @@ impl LocalRepair {
     }
 
     /// Brings the temporary map up to the robot's map ([`LocalRepair::sync`]) and finds the first valid path
-    /// from `q_rob` to `goal`: the remaining path when still free, else a detour in `T_new`
-    /// ([`LocalCorrector::detour`]), else a short T-RRT* growth from `q_rob` (at most
-    /// [`QUICK_GROWTH_ITERATIONS`], [`scratch`]), else `T_new` repaired at once. A repair put off by the first
-    /// three runs after the hand-over ([`LocalRepair::settle`]). No post-processing sits between the scan and
-    /// the robot. Returns the path, valid in the temporary map, or `None` when none exists, and its work in
-    /// units beyond the corrector's ([`LocalRepair::take_work`]).
+    /// from `q_rob` (the hold, first point of `rest`, the followed path from there to the move's target):
+    /// the remaining path when still free, else a detour in `T_new` ([`LocalCorrector::detour`]), else a
+    /// quick detour, a short T-RRT* from `q_rob` back onto `rest` past the block (at most
+    /// [`QUICK_GROWTH_ITERATIONS`], [`quick`]), else `T_new` repaired at once. A repair put off by the first
+    /// three runs after the hand-over ([`LocalRepair::settle`]). Only the quick detour's short piece is
+    /// post-processed before the hand-over. Returns the path, valid in the temporary map, or `None` when none
+    /// exists, and its work in units beyond the corrector's ([`LocalRepair::take_work`]).
     pub(crate) fn correct(
         &mut self,
         sensed: &[Sensed],
-        q_rob: Point,
-        goal: Point,
+        rest: &[Point],
         growth: (tpp_trrt::Config, u64),
     ) -> (Option<Vec<Point>>, u64) {
+        let Some(&q_rob) = rest.first() else {
+            return (None, 0);
+        };
         let changes = self.sync(sensed, true);
         let fast = self.temp.fast();
         let valid =
             |path: &[Point], temp: &Space| path.len() >= 2 && path.windows(2).all(|w| temp.segment_valid(w[0], w[1]));
         if let Some(c) = self.corrector.detour(&fast, &changes, q_rob) {
-            return (valid(&c.path, &self.temp).then_some(c.path), 0);
+            let Some(path) = valid(&c.path, &self.temp).then_some(c.path) else {
+                return (None, 0);
+            };
+            let (path, work) = quick_shortcut(&path, &self.temp);
+            return (Some(path), work);
         }
         let (config, seed) = growth;
-        let (grown, work) = scratch::grow_from_scratch(config, &self.temp, q_rob, goal, seed, QUICK_GROWTH_ITERATIONS);
+        let (grown, work) = quick::quick_detour(config, &self.temp, rest, seed, QUICK_GROWTH_ITERATIONS);
         if let Some(path) = grown.filter(|p| valid(p, &self.temp)) {
             self.corrector.set_path(path.clone());
             return (Some(path), work);
         }
         let path = self.corrector.apply_obstacles(&fast, &[], q_rob).ok().map(|c| c.path);
-        (path.filter(|p| valid(p, &self.temp)), work)
+        let (path, shortcut) = match path.filter(|p| valid(p, &self.temp)) {
+            Some(p) => {
+                let (p, w) = quick_shortcut(&p, &self.temp);
+                (Some(p), w)
+            }
+            None => (None, 0),
+        };
+        (path, work + shortcut)
     }
 
     /// The from-scratch baseline ([`crate::sim::SimConfig::local_from_scratch`]): brings the temporary map up
@@ -233,40 +249,11 @@ pub(crate) fn splice(bridge: &[Point], path: &[Point]) -> Vec<Point> {
     out
 }
 
-/// A cheap shortcut of a fresh correction: from each vertex, the farthest of the next
-/// [`SHORTCUT_WINDOW`] vertices it sees in `space`. Returns the path and its work in units (one per segment
-/// tested).
-fn quick_shortcut(path: &[Point], space: &Space) -> (Vec<Point>, u64) {
-    let mut out = Vec::with_capacity(path.len());
-    let mut work = 0;
-    let mut i = 0;
-    if path.is_empty() {
-        return (out, 0);
-    }
-    out.push(path[0]);
-    while i + 1 < path.len() {
-        let far = (i + SHORTCUT_WINDOW).min(path.len() - 1);
-        let mut next = i + 1;
-        for j in (i + 2..=far).rev() {
-            work += 1;
-            if space.segment_valid(path[i], path[j]) {
-                next = j;
-                break;
-            }
-        }
-        out.push(path[next]);
-        i = next;
-    }
-    (out, work)
-}
-
-/// Vertices ahead a fresh correction's shortcut looks at from each vertex.
-const SHORTCUT_WINDOW: usize = 12;
-
-/// The most T-RRT* iterations a correction grows from the hold when `T_new` offers no detour, before it
-/// repairs `T_new` on the robot's clock. Off (0): at 1,500 the grown path's cost made eq. (3) fire a global
-/// re-plan on `small-obstacle` (`tests/simulate.rs`), see `docs/PERFORMANCE.md`.
-pub const QUICK_GROWTH_ITERATIONS: u64 = 0;
+/// The most T-RRT* iterations of a quick detour ([`quick`]) when `T_new` offers no detour, before `T_new` is
+/// repaired on the robot's clock. (Grown to the move's target, not back onto the followed path, and not
+/// post-processed, the raw path cost more than `(1 + eta_d) c_p'` and fired eq. (3) on `small-obstacle`;
+/// see `docs/PERFORMANCE.md`.)
+pub const QUICK_GROWTH_ITERATIONS: u64 = 1_000;
 
 /// Mixed into the run's seed, times the event count, for a from-scratch correction's growth.
 const SCRATCH_SEED_MIX: u64 = 0x9E37_79B9_7F4A_7C15;
@@ -375,7 +362,8 @@ impl Sim<'_> {
     }
 
     /// The corrected path from the hold `q` to the move's goal (the repair of `T_new`, or the from-scratch
-    /// baseline), cut short by the quick shortcut, and its work in units; what the robot waits for.
+    /// baseline; a tree path cut short by the quick shortcut, a quick detour post-processed in its short
+    /// piece), and its work in units; what the robot waits for.
     fn local_path(&mut self, q: Point) -> (Option<Vec<Point>>, u64) {
         let scratch = self.config.local_from_scratch;
         let seed = self.config.base.seed ^ (self.events.len() as u64).wrapping_mul(SCRATCH_SEED_MIX);
@@ -397,18 +385,23 @@ impl Sim<'_> {
         // Only what this correction does counts: `T_new`'s assembly and its background updates are not
         // charged.
         repair.take_work();
-        let (raw, mut work) = if scratch {
-            repair.correct_from_scratch(&self.sensed, q, goal, config, seed)
-        } else {
-            let (raw, grown) = repair.correct(&self.sensed, q, goal, (config, seed));
-            (raw, grown + repair.take_work())
-        };
-        let path = raw.map(|raw| {
-            let (path, w) = quick_shortcut(&raw, repair.space());
-            work += w;
-            path
-        });
-        (path, work)
+        if scratch {
+            let (raw, mut work) = repair.correct_from_scratch(&self.sensed, q, goal, config, seed);
+            let path = raw.map(|raw| {
+                let (path, w) = quick_shortcut(&raw, repair.space());
+                work += w;
+                path
+            });
+            return (path, work);
+        }
+        // The followed path from the hold on, starting at the hold itself (not its projection).
+        let mut rest = remainder_from(&active.given, q);
+        match rest.first_mut() {
+            Some(first) => *first = q,
+            None => rest = vec![q, goal],
+        }
+        let (path, work) = repair.correct(&self.sensed, &rest, (config, seed));
+        (path, work + repair.take_work())
     }
 
     /// After a scan that changed the robot's map without blocking the path ahead: `T_new` is brought up to

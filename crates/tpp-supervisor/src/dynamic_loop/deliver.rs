@@ -120,7 +120,8 @@ impl Sim<'_> {
         self.events.push(e);
         self.expect_local = 0.5 * self.expect_local + 0.5 * (now - scan_t);
         if let (Some(full), Some(active)) = (full.filter(|_| valid), self.current.as_mut()) {
-            active.follower = Follower::new(full);
+            active.follower = Follower::new(full.clone());
+            active.given = full;
             active.held = false;
             self.log_path();
         }

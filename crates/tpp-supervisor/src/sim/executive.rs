@@ -71,7 +71,8 @@ impl Sim<'_> {
         let repair = LocalRepair::new(&self.layer, from, mv.to.index());
         self.current = Some(Active {
             mv,
-            follower: Follower::new(path),
+            follower: Follower::new(path.clone()),
+            given: path,
             held: false,
             repair,
             started_at: self.executed.len().saturating_sub(1),

@@ -163,6 +163,8 @@ pub(crate) struct Active {
     pub mv: Move,
     /// What the robot follows: the original path, a correction, or either cut at a hold.
     pub follower: Follower,
+    /// The last path handed to the follower, uncut by a hold: what a quick detour rejoins.
+    pub given: Vec<Point>,
     /// True when the follower ends at a hold (not at the move's target): the robot brakes toward it.
     pub held: bool,
     /// The local repair state `T_new` of this move, built at its first obstruction.
