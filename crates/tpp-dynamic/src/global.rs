@@ -10,7 +10,7 @@
 //!    invalid end are dropped, and for every pair whose cost rose (or, after a removal, every pair still
 //!    unconnected: a removal only lowers costs, the kept links are re-costed, and cheaper new links come with
 //!    the trees' growth) the link search is re-run over the vertices of the smaller tree
-//!    ([`MultiTree::relink_pair`]), which finds the new connecting vertices; pair costs are then recomputed;
+//!    ([`MultiTree::relink_pairs`]), which finds the new connecting vertices; pair costs are then recomputed;
 //! 3. a temporary landmark `l_temp` at the robot's position gets, from every landmark tree, the cheapest
 //!    connection `g_i(u) + c(u, q_rob)` over free segments to vertices `u` within `R` (R doubling up to the
 //!    map's diagonal, [`crate::connect_point`]) with its path; `+inf` where none exists, which the task layer
@@ -158,7 +158,7 @@ impl GlobalReplanner {
         let links_dropped = multi.drop_broken_links();
         let removal = changes.iter().any(|c| c.kind == ChangeKind::Removed);
         let after = multi.best_costs();
-        let mut links_added = 0;
+        let mut relink = Vec::new();
         for (old, new) in before.iter().zip(&after) {
             let rose = match (old.cost, new.cost) {
                 (Some(a), Some(b)) => b > a,
@@ -168,9 +168,11 @@ impl GlobalReplanner {
             // A removal only lowers costs: the kept links are re-costed already, cheaper new ones come with
             // the trees' growth; only a pair still unconnected is searched again at once.
             if rose || (removal && new.cost.is_none()) {
-                links_added += multi.relink_pair(new.pair.0, new.pair.1, space);
+                relink.push(new.pair);
             }
         }
+        // The pairs side by side (the same links as one after the other).
+        let links_added = multi.relink_pairs(&relink, space);
         let temporary = self.temporary_landmark(multi, q_rob, space);
         Ok(GlobalReplan {
             repairs,

@@ -34,6 +34,7 @@
 
 mod batch;
 mod pairs;
+mod relink;
 mod report;
 
 pub use pairs::{Improvement, LandmarkId, Link, PairCost, PairPath};
@@ -45,11 +46,10 @@ use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use tpp_geom::{CostSpace, Point, Real};
 
-use crate::config::{Config, ConfigError, NeighbourRule};
+use crate::config::{Config, ConfigError};
 use crate::extend::{sample_bridge, sample_uniform, Extender, Extension, GrowingTree};
 use crate::tree::{Tree, VertexId};
 use pairs::{link_value, slot, Components, Pair};
-use tpp_geom::cost::segment_cost_below;
 
 /// Iterations between two pruning refreshes of the pair table inside [`MultiTree::step`].
 const REFRESH_PERIOD: u64 = 256;
@@ -73,8 +73,7 @@ pub struct MultiTree {
     pairs: Vec<Pair>,
     components: Components,
     extender: Extender,
-    near: Vec<(Real, u32)>,
-    candidates: Vec<(Real, Real, u32)>,
+    scratch: relink::Scratch,
     next_tree: usize,
     iterations: u64,
     iterations_to_connected: Option<u64>,
@@ -92,8 +91,7 @@ impl MultiTree {
             pairs: Vec::new(),
             components: Components::default(),
             extender: Extender::default(),
-            near: Vec::new(),
-            candidates: Vec::new(),
+            scratch: relink::Scratch::default(),
             next_tree: 0,
             iterations: 0,
             iterations_to_connected: None,
@@ -322,7 +320,15 @@ impl MultiTree {
             if limit <= 0.0 || w_b * (p - self.trees[j].tree.point(VertexId::ROOT)).norm() >= limit {
                 continue;
             }
-            let Some((u, c, _)) = self.best_connection(j, p, w_b, limit, space) else {
+            let found = relink::connection(
+                &self.trees[j].tree,
+                &self.config,
+                &mut self.scratch,
+                p,
+                (w_b, limit),
+                space,
+            );
+            let Some((u, c, _)) = found else {
                 continue;
             };
             // The pair cost through the link, summed as every later recomputation sums it.
@@ -353,114 +359,6 @@ impl MultiTree {
                 if self.components.connected() && self.iterations_to_connected.is_none() {
                     self.iterations_to_connected = Some(self.iterations);
                 }
-            }
-        }
-        made
-    }
-
-    /// The vertex `u` of tree `j` near `p` minimising `g_j(u) + c(p, u) < limit` over a valid segment, as
-    /// (u, c, g_j(u) + c).
-    fn best_connection(
-        &mut self,
-        j: usize,
-        p: Point,
-        w_b: Real,
-        limit: Real,
-        space: &impl CostSpace,
-    ) -> Option<(VertexId, Real, Real)> {
-        let tree = &self.trees[j].tree;
-        self.near.clear();
-        let n = tree.valid_count();
-        match self.config.neighbours {
-            NeighbourRule::Radius => tree.within_approx(p, self.config.rewire_radius(n), &mut self.near),
-            NeighbourRule::KNearest => {
-                tree.k_nearest_raw(p, self.config.rewire_k(n), &mut self.near);
-                let eta = self.config.step_size;
-                self.near.retain(|&(d, _)| d <= eta);
-            }
-        }
-        self.candidates.clear();
-        let slack = tree.query_slack(p, self.config.step_size);
-        for &(d, u) in &self.near {
-            let g = tree.cost(VertexId(u));
-            let lower_bound = g + w_b * (d - slack).max(0.0);
-            if g.is_finite() && lower_bound < limit {
-                self.candidates.push((lower_bound, g, u));
-            }
-        }
-        self.candidates
-            .sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.2.cmp(&b.2)));
-        let mut best: Option<(VertexId, Real, Real)> = None;
-        let mut bound = limit;
-        for &(lower_bound, g, u) in &self.candidates {
-            if lower_bound >= bound {
-                break;
-            }
-            let q = tree.point(VertexId(u));
-            let c = segment_cost_below(space, p, q, bound - g);
-            if g + c < bound && space.segment_valid(p, q) {
-                bound = g + c;
-                best = Some((VertexId(u), c, g + c));
-            }
-        }
-        best
-    }
-
-    /// Re-runs the link search of pair `(a, b)` after its trees were repaired (global re-planning in
-    /// `tpp-dynamic`): every valid vertex of the smaller tree with a finite cost looks for a connection into
-    /// the other tree exactly as a newly grown vertex does, and the pair's cost and the connectivity follow.
-    /// Returns the links made. Panics when `a == b` or either is out of range.
-    pub fn relink_pair(&mut self, a: LandmarkId, b: LandmarkId, space: &impl CostSpace) -> usize {
-        let s = self.pair_slot(a, b);
-        let (lo, hi) = (a.index().min(b.index()), a.index().max(b.index()));
-        let (small, other) = if self.trees[lo].tree.valid_count() <= self.trees[hi].tree.valid_count() {
-            (lo, hi)
-        } else {
-            (hi, lo)
-        };
-        let w_b = space.cost_params().w_b;
-        let root_other = self.trees[other].tree.point(VertexId::ROOT);
-        let mut made = 0;
-        for k in 0..self.trees[small].tree.len() {
-            let v = VertexId(k as u32);
-            let (p, g_v) = (self.trees[small].tree.point(v), self.trees[small].tree.cost(v));
-            if !self.trees[small].tree.is_valid(v) || !g_v.is_finite() {
-                continue;
-            }
-            let best = self.pairs[s].best;
-            let limit = if best.is_finite() {
-                self.config.link_keep_factor * best - g_v
-            } else {
-                Real::INFINITY
-            };
-            if limit <= 0.0 || w_b * (p - root_other).norm() >= limit {
-                continue;
-            }
-            let Some((u, c, value)) = self.best_connection(other, p, w_b, limit, space) else {
-                continue;
-            };
-            let pair = &mut self.pairs[s];
-            pair.links.push(if small < other {
-                Link { u: v, v: u, cost: c }
-            } else {
-                Link { u, v, cost: c }
-            });
-            made += 1;
-            if g_v + value < pair.best {
-                pair.best = g_v + value;
-                pair.best_link = Some(pair.links.len() - 1);
-            }
-        }
-        let pair = &mut self.pairs[s];
-        let (t_lo, t_hi) = (&self.trees[lo].tree, &self.trees[hi].tree);
-        let (keep, cap) = (self.config.link_keep_factor, self.config.links_per_pair);
-        pair.recompute(|x| t_lo.cost(x), |x| t_hi.cost(x), keep, cap, true);
-        pair.epochs = (t_lo.cost_epoch(), t_hi.cost_epoch());
-        self.connected_pairs = self.pairs.iter().filter(|p| p.best.is_finite()).count();
-        if self.pairs[s].best.is_finite() {
-            self.components.union(lo, hi);
-            if self.components.connected() && self.iterations_to_connected.is_none() {
-                self.iterations_to_connected = Some(self.iterations);
             }
         }
         made
