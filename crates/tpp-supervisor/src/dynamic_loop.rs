@@ -249,10 +249,10 @@ pub(crate) fn splice(bridge: &[Point], path: &[Point]) -> Vec<Point> {
     out
 }
 
-/// The most T-RRT* iterations of a quick detour ([`quick`]) when `T_new` offers no detour, before `T_new` is
-/// repaired on the robot's clock. (Grown to the move's target, not back onto the followed path, and not
-/// post-processed, the raw path cost more than `(1 + eta_d) c_p'` and fired eq. (3) on `small-obstacle`;
-/// see `docs/PERFORMANCE.md`.)
+/// The most T-RRT* iterations of a quick detour (`dynamic_loop/quick.rs`) when `T_new` offers no detour,
+/// before `T_new` is repaired on the robot's clock. (Grown to the move's target, not back onto the followed
+/// path, and not post-processed, the raw path cost more than `(1 + eta_d) c_p'` and fired eq. (3) on
+/// `small-obstacle`; see `docs/PERFORMANCE.md`.)
 pub const QUICK_GROWTH_ITERATIONS: u64 = 1_000;
 
 /// Mixed into the run's seed, times the event count, for a from-scratch correction's growth.
