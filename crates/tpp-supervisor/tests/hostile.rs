@@ -177,11 +177,9 @@ fn checkerboard_pgm(n: usize, free: usize) -> Vec<u8> {
     pgm
 }
 
-#[test]
-fn class_1_a_checkerboard_map_stays_small() {
-    // 1000 x 1000 cells, 500,000 one-cell obstacles: it took 1 GB (an `--as` of 1 GiB aborted it,
-    // exit 134) and 43 s to validate; now about 240 MB.
-    let d = Dir::new();
+/// A world on the 1000 x 1000 checkerboard of [`checkerboard_pgm`] (500,000 one-cell obstacles) with a free
+/// 60 m corner holding its two landmarks: the image, map YAML and world files written in `d`.
+fn board_world(d: &Dir) -> (PathBuf, PathBuf, PathBuf) {
     let img = d.write("board.pgm", checkerboard_pgm(1000, 60));
     let yaml = d.write("board.yaml", map_yaml("board.pgm"));
     let text = map_world("board.yaml").replace("[0.5, 0.5]", "[10, 10]");
@@ -192,6 +190,15 @@ fn class_1_a_checkerboard_map_stays_small() {
             "[[landmarks]]\nname = \"b\"\nat = [40, 40]\ntasks = [\"t\"]\n\n[mission]",
         ),
     );
+    (img, yaml, world)
+}
+
+#[test]
+fn class_1_a_checkerboard_map_stays_small() {
+    // 1000 x 1000 cells, 500,000 one-cell obstacles: it took 1 GB (an `--as` of 1 GiB aborted it,
+    // exit 134) and 43 s to validate; now about 240 MB.
+    let d = Dir::new();
+    let (img, yaml, world) = board_world(&d);
     let before = Instant::now();
     let out = command_limited("--as=1073741824", &["validate", s(&world)])
         .output()
@@ -213,16 +220,7 @@ fn class_5_plan_and_paths_answer_whole_on_a_checkerboard_map() {
     // map twice and free it before printing (8 s at --time 1). Whether the planner or the deadline's
     // watchdog answers, stdout is one whole JSON document and the exit code is the contract's.
     let d = Dir::new();
-    let img = d.write("board.pgm", checkerboard_pgm(1000, 60));
-    let yaml = d.write("board.yaml", map_yaml("board.pgm"));
-    let text = map_world("board.yaml").replace("[0.5, 0.5]", "[10, 10]");
-    let world = d.write(
-        "board.toml",
-        text.replace(
-            "[mission]",
-            "[[landmarks]]\nname = \"b\"\nat = [40, 40]\ntasks = [\"t\"]\n\n[mission]",
-        ),
-    );
+    let (img, yaml, world) = board_world(&d);
     for (cmd, codes) in [("paths", &[0][..]), ("plan", &[0, 4][..])] {
         let out = command_limited(MEMORY_LIMIT, &[cmd, s(&world), "--time", "0.3", "--json"])
             .output()

@@ -392,12 +392,11 @@ impl MultiTree {
 mod tests {
     use super::*;
     use rand::SeedableRng;
-    use tpp_geom::{point, Bounds, CostParams, Shape, Space};
+    use tpp_geom::{point, Bounds, CostParams, Point, Shape, Space};
 
-    /// Regression: a link's pair cost was summed `g_v + (g_u + c)` when made and `(g_lo + c) + g_hi` when
-    /// recomputed, so a refresh could raise a pair's cost by one ulp. Both now sum in one order.
-    #[test]
-    fn link_costs_are_summed_as_recomputation_sums_them() {
+    /// A 20 m square with a disc of 3 m in the middle and five landmarks round it (the forests of these
+    /// tests and of `relink`'s).
+    pub(super) fn disc_world() -> (Space, [Point; 5]) {
         let mut space = Space::new(
             Bounds::new(point(0.0, 0.0), point(20.0, 20.0)),
             0.3,
@@ -414,6 +413,14 @@ mod tests {
             point(18.0, 2.0),
             point(10.0, 1.0),
         ];
+        (space, landmarks)
+    }
+
+    /// Regression: a link's pair cost was summed `g_v + (g_u + c)` when made and `(g_lo + c) + g_hi` when
+    /// recomputed, so a refresh could raise a pair's cost by one ulp. Both now sum in one order.
+    #[test]
+    fn link_costs_are_summed_as_recomputation_sums_them() {
+        let (space, landmarks) = disc_world();
         let mut checked = 0;
         for seed in 0..12 {
             let mut planner = MultiTree::new(Config::for_space(&space), &landmarks, &space).unwrap();

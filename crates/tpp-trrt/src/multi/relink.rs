@@ -212,27 +212,12 @@ mod tests {
     use super::*;
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
-    use tpp_geom::{point, Bounds, CostParams, Shape, Space};
+    use tpp_geom::Space;
 
     /// A grown forest of five trees round a disc, every pair's links then dropped (as after a change that
     /// blocked them all).
     fn unlinked() -> (MultiTree, Space) {
-        let mut space = Space::new(
-            Bounds::new(point(0.0, 0.0), point(20.0, 20.0)),
-            0.3,
-            CostParams::default(),
-        );
-        space.add_obstacle(&Shape::Circle {
-            center: point(10.0, 10.0),
-            radius: 3.0,
-        });
-        let landmarks = [
-            point(2.0, 2.0),
-            point(18.0, 18.0),
-            point(2.0, 18.0),
-            point(18.0, 2.0),
-            point(10.0, 1.0),
-        ];
+        let (space, landmarks) = crate::multi::tests::disc_world();
         let mut planner = MultiTree::new(Config::for_space(&space), &landmarks, &space).unwrap();
         let mut rng = ChaCha8Rng::seed_from_u64(7);
         for _ in 0..1_500 {
