@@ -69,7 +69,7 @@ impl Perception {
             truth: TrueWorld::new(world),
             scanner: Scanner::of_robot(&world.robot),
             statics: Space::from_world(world, tpp_geom::ObstacleSet::Known),
-            map: SensedMap::new(world.bounds, world.robot.sensor_cell),
+            map: SensedMap::new(world.bounds, world.robot.sensor_cell).with_noise(world.robot.sensor_noise),
             held: SensedObstacles::new(),
         }
     }
@@ -82,6 +82,11 @@ impl Perception {
     /// The sensed cells.
     pub fn map(&self) -> &SensedMap {
         &self.map
+    }
+
+    /// Drops the motion tags of `cells` in the sensed map (they are believed standing from now on).
+    pub fn forget_motion(&mut self, cells: &[(i64, i64)]) {
+        self.map.forget_motion(cells);
     }
 
     /// The sensed cells now, as the rect shapes that cover them (the rectangles held in the robot's map).

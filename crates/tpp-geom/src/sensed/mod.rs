@@ -20,6 +20,7 @@
 //! [`SensedObstacles`] applies such changes to a [`Space`] (and thereby to its [`crate::ClearanceField`]),
 //! remembering which obstacle id holds which rectangle.
 
+mod motion;
 mod rects;
 mod traverse;
 mod window;
@@ -27,6 +28,7 @@ mod window;
 use std::collections::{BTreeMap, HashMap};
 use std::hash::{BuildHasherDefault, Hasher};
 
+pub use motion::{Motion, MIN_APPEARED, TRACK_REACH};
 pub use rects::{tile_rects, CellRect, TILE};
 pub use traverse::traverse;
 use window::{clip, Window};
@@ -70,6 +72,11 @@ pub struct SensedMap {
     /// Scratch of one scan: the cells returns mark, and the occupied cells seen free.
     hits: Vec<(i64, i64)>,
     seen_free: Vec<(i64, i64)>,
+    /// Scratch of one scan: the cells it newly marked and those it cleared.
+    marked: Vec<(i64, i64)>,
+    cleared: Vec<(i64, i64)>,
+    /// Which occupied cells move ([`Motion`]).
+    motion: Motion,
 }
 
 /// A multiply-rotate hasher for tile keys (lookups only: no iteration order depends on it, since every
@@ -122,7 +129,35 @@ impl SensedMap {
             window: Window::default(),
             hits: Vec::new(),
             seen_free: Vec::new(),
+            marked: Vec::new(),
+            cleared: Vec::new(),
+            motion: Motion::new(cell, 0.0),
         }
+    }
+
+    /// The same map for a laser with range noise of standard deviation `noise` (the motion tags' seen-free
+    /// tolerance grows with it, [`Motion`]).
+    pub fn with_noise(mut self, noise: Real) -> Self {
+        self.motion = Motion::new(self.cell, noise);
+        self
+    }
+
+    /// The motion tags of the occupied cells.
+    pub fn motion(&self) -> &Motion {
+        &self.motion
+    }
+
+    /// Drops the motion tags of `cells` ([`Motion::forget`]).
+    pub fn forget_motion(&mut self, cells: &[(i64, i64)]) {
+        self.motion.forget(cells);
+    }
+
+    /// The centre of cell `(i, j)`.
+    pub fn cell_center(&self, i: i64, j: i64) -> Point {
+        point(
+            self.origin.x + (i as Real + 0.5) * self.cell,
+            self.origin.y + (j as Real + 0.5) * self.cell,
+        )
     }
 
     /// The side of a cell.
@@ -232,7 +267,21 @@ impl SensedMap {
         self.window = window;
         self.seen_free.sort_unstable();
         self.seen_free.dedup();
-        self.apply_scan()
+        let change = self.apply_scan();
+        let (marked, cleared) = (std::mem::take(&mut self.marked), std::mem::take(&mut self.cleared));
+        let cells = motion::ScanCells {
+            origin,
+            dirs,
+            ranges,
+            max_range,
+            added: &marked,
+            removed: &cleared,
+        };
+        let (o, side) = (self.origin, self.cell);
+        let center = |i: i64, j: i64| point(o.x + (i as Real + 0.5) * side, o.y + (j as Real + 0.5) * side);
+        self.motion.update(&cells, center);
+        (self.marked, self.cleared) = (marked, cleared);
+        change
     }
 
     /// Records the occupied cells that the beam from `a` to `b` passes through (all but the cell of `b` when
@@ -268,6 +317,8 @@ impl SensedMap {
     fn apply_scan(&mut self) -> MapChange {
         let mut before: BTreeMap<(i64, i64), [u16; 16]> = BTreeMap::new();
         let mut change = MapChange::default();
+        self.marked.clear();
+        self.cleared.clear();
         for &(i, j) in &self.hits {
             let (t, x, y) = split(i, j);
             let rows = self.tiles.entry(t).or_insert([0; 16]);
@@ -275,6 +326,7 @@ impl SensedMap {
                 before.entry(t).or_insert(*rows);
                 rows[y] |= 1 << x;
                 change.added += 1;
+                self.marked.push((i, j));
             }
         }
         for &(i, j) in &self.seen_free {
@@ -287,6 +339,7 @@ impl SensedMap {
                     before.entry(t).or_insert(*rows);
                     rows[y] &= !(1 << x);
                     change.removed += 1;
+                    self.cleared.push((i, j));
                 }
             }
         }

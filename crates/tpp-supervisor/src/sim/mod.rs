@@ -34,6 +34,7 @@
 
 mod executive;
 mod freed;
+mod guard;
 pub mod log;
 pub mod motion;
 mod perceive;
@@ -225,6 +226,12 @@ pub(crate) struct Sim<'w> {
     pub sealed: Vec<LandmarkId>,
     pub position: Point,
     pub speed_now: Real,
+    /// The moving cells believed now near the robot, and their centres (`guard.rs`).
+    pub movers: Vec<((i64, i64), Point)>,
+    /// While the mover guard holds the robot: since when, and the distance it may still drive.
+    pub guard: Option<guard::Yield>,
+    /// The last scan found the path ahead blocked only by a mover's cells (no local correction started).
+    pub mover_block: bool,
     pub tick: Real,
     pub time: Real,
     pub scan_period: Real,

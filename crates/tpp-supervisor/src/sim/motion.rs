@@ -123,16 +123,23 @@ impl Sim<'_> {
         let dt = self.tick;
         let (v_max, braking) = (self.world.robot.speed, self.world.robot.braking);
         let v = self.speed_now;
+        // The mover guard's limit (`guard.rs`): braking at the limit while something moving is near.
+        let guard = if self.current.is_some() {
+            self.guard_limit()
+        } else {
+            Real::INFINITY
+        };
         let Some(active) = self.current.as_mut() else {
             self.speed_now = 0.0;
             self.stood(t0 + dt);
             return;
         };
-        let ahead = if active.held {
+        let held = if active.held {
             active.follower.remaining_length()
         } else {
             Real::INFINITY
         };
+        let ahead = held.min(guard);
         let (distance, speed) = brake_advance(v, v_max, braking, ahead, dt);
         let mut from = active.follower.position();
         let waypoints = active.follower.advance(distance);
@@ -156,6 +163,9 @@ impl Sim<'_> {
         }
         let arrival = points.last().map_or(t0, |&(t, _)| t);
         self.speed_now = speed;
+        if let Some(hold) = self.guard.as_mut() {
+            hold.left = (hold.left - distance).max(0.0);
+        }
         for &(t, p) in &points {
             self.record(t, p);
         }

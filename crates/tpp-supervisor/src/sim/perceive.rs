@@ -45,15 +45,26 @@ fn corners(shape: &Shape) -> (Point, Point) {
 impl Sim<'_> {
     /// One scan: perceives, writes an `obstacle_detected` event when the map changed, and starts a local
     /// correction when the path ahead is now blocked and none is pending.
+    ///
+    /// A path blocked only by a mover's cells starts no correction: the mover guard (`guard.rs`) holds the
+    /// robot until the mover has gone; when its tags age out while the path stays blocked, the block is a
+    /// standing obstacle and is corrected for at once, even by a scan that changed nothing.
     pub(crate) fn scan(&mut self) {
         let started = Instant::now();
         let change = self.perceive();
+        self.refresh_movers();
+        let ahead = self.path_ahead();
+        let block = blocked_at(&ahead, &self.memory);
+        let by_mover = block.is_some_and(|s| self.blocked_by_mover(&ahead, s));
+        let was_mover = std::mem::replace(&mut self.mover_block, by_mover);
         if !change.changed() {
+            if was_mover && block.is_some() && !by_mover {
+                self.obstructed(self.now());
+            }
             return;
         }
         self.map_version += 1;
-        let ahead = self.path_ahead();
-        let blocks = blocked_at(&ahead, &self.memory).is_some();
+        let blocks = block.is_some();
         let mut e = Event::new(self.now(), EventKind::ObstacleDetected)
             .at_position(self.position)
             .latency(started.elapsed().as_secs_f64());
@@ -61,7 +72,7 @@ impl Sim<'_> {
         e.removed = Some(change.removed);
         e.blocks_path = Some(blocks);
         self.events.push(e);
-        if blocks {
+        if blocks && !by_mover {
             self.obstructed(self.now());
         } else {
             self.map_changed();
