@@ -14,8 +14,9 @@
 //! a standing obstacle like any other, and the next scan corrects around them.
 //!
 //! A yield never deadlocks the mission: after [`YIELD_LIMIT_S`] seconds held by the guard, the tags of the
-//! movers near the robot are dropped (they are believed standing: a mover that keeps moving is tagged again
-//! by the next scans), and a path that they block is corrected for at once (local correction, then eq. (3)).
+//! movers near the robot are dropped (they are believed standing), the guard stands down for
+//! [`GUARD_REST_S`] (the robot gets past them as past standing obstacles, holding before what its map
+//! shows), and a path that they block is corrected for at once (local correction, then eq. (3)).
 
 use tpp_geom::{Point, Real};
 
@@ -31,6 +32,19 @@ pub(crate) const MOVER_MEMORY_S: Real = 8.0;
 pub(crate) const YIELD_LIMIT_S: Real = 15.0;
 /// Step of the guard's samples along the path, metres.
 const GUARD_STEP: Real = 0.05;
+
+/// How long the guard stands down after a yield timed out, simulated seconds: the robot gets past what held
+/// it, braking only for what its map shows (as for standing obstacles).
+pub(crate) const GUARD_REST_S: Real = MOVER_MEMORY_S;
+
+/// The guard's state in a run.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct Guard {
+    /// The yield in progress, if any.
+    pub hold: Option<Yield>,
+    /// Until when the guard stands down (after a yield that timed out), simulated seconds.
+    pub rest_until: Real,
+}
 
 /// A yield in progress.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -118,6 +132,10 @@ impl Sim<'_> {
             + self.world.robot.radius
             + 2.0 * self.cell_slack();
         let here = self.position;
+        if self.now() < self.guard.rest_until {
+            self.movers.clear();
+            return;
+        }
         self.movers = map
             .motion()
             .moving_since(since)
@@ -154,12 +172,12 @@ impl Sim<'_> {
         let ahead = self.path_ahead();
         let fails = ahead.len() >= 2 && self.guard_fails(&ahead);
         if !fails {
-            self.guard = None;
+            self.guard.hold = None;
             return Real::INFINITY;
         }
         let now = self.now();
         let stop = self.stopping_distance();
-        let hold = *self.guard.get_or_insert(Yield { since: now, left: stop });
+        let hold = *self.guard.hold.get_or_insert(Yield { since: now, left: stop });
         if now - hold.since < YIELD_LIMIT_S {
             return hold.left;
         }
@@ -167,14 +185,17 @@ impl Sim<'_> {
         Real::INFINITY
     }
 
-    /// Ends a yield that lasted too long: the movers near the robot are believed standing from now on, and
-    /// when their cells block the path ahead, a correction starts at once (its hold lies before the block,
-    /// so the robot still never drives into what its map shows).
+    /// Ends a yield that lasted too long: the movers near the robot are believed standing from now on, the
+    /// guard stands down for [`GUARD_REST_S`], and when their cells block the path ahead, a correction starts
+    /// at once (its hold lies before the block, so the robot still never drives into what its map shows).
     fn end_yield(&mut self) {
         let cells: Vec<(i64, i64)> = self.movers.iter().map(|&(c, _)| c).collect();
         self.perception.forget_motion(&cells);
         self.movers.clear();
-        self.guard = None;
+        self.guard = Guard {
+            hold: None,
+            rest_until: self.now() + GUARD_REST_S,
+        };
         self.mover_block = false;
         if blocked_at(&self.path_ahead(), &self.memory).is_some() {
             self.obstructed(self.now());

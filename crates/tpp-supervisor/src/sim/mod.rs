@@ -228,8 +228,8 @@ pub(crate) struct Sim<'w> {
     pub speed_now: Real,
     /// The moving cells believed now near the robot, and their centres (`guard.rs`).
     pub movers: Vec<((i64, i64), Point)>,
-    /// While the mover guard holds the robot: since when, and the distance it may still drive.
-    pub guard: Option<guard::Yield>,
+    /// The mover guard: the yield in progress, and until when the guard stands down.
+    pub guard: guard::Guard,
     /// The last scan found the path ahead blocked only by a mover's cells (no local correction started).
     pub mover_block: bool,
     pub tick: Real,
@@ -380,7 +380,8 @@ impl Sim<'_> {
         let Some(since) = self.waiting_since else {
             return;
         };
-        if self.fix.is_some() || self.speed_now > 0.0 {
+        // A yield to a mover (`guard.rs`) is not a wait for a way forward.
+        if self.fix.is_some() || self.speed_now > 0.0 || self.guard.hold.is_some() {
             return;
         }
         if self.now() - since > SIM_WAIT_LIMIT_S {

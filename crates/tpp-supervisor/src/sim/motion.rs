@@ -163,7 +163,7 @@ impl Sim<'_> {
         }
         let arrival = points.last().map_or(t0, |&(t, _)| t);
         self.speed_now = speed;
-        if let Some(hold) = self.guard.as_mut() {
+        if let Some(hold) = self.guard.hold.as_mut() {
             hold.left = (hold.left - distance).max(0.0);
         }
         for &(t, p) in &points {

@@ -115,7 +115,7 @@ fn fresh<'w>(
         position: start,
         speed_now: 0.0,
         movers: Vec::new(),
-        guard: None,
+        guard: super::guard::Guard::default(),
         mover_block: false,
         tick,
         time: 0.0,
