@@ -218,7 +218,8 @@ mod tests {
         assert!((l.horizon() - 0.7).abs() < 1e-12);
         assert!((l.tau(0.1) - 0.1).abs() < 1e-12);
         assert!((l.tau(0.2) - 0.2).abs() < 1e-12);
-        assert!((l.tau(0.7) - 1.2).abs() < 1e-9, "stands after T + v/b");
+        // The square root near the stop turns rounding of 1e-16 into 1e-8.
+        assert!((l.tau(0.7) - 1.2).abs() < 1e-6, "stands after T + v/b");
         assert!(l.tau(0.45) > l.tau(0.3) && l.tau(0.45) < 1.2);
     }
 
