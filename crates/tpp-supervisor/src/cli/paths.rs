@@ -284,7 +284,7 @@ fn nothing_connected(world: &World, args: &PathsArgs) -> Result<String, CliError
     format_out(&out, args.json)
 }
 
-/// Runs `da-tpp paths`. Under `--time`, a [`Watchdog`] prints [`nothing_connected`] at the deadline if
+/// Runs `da-tpp paths`. Under `--time`, a [`Watchdog`] prints the nothing-connected answer at the deadline if
 /// loading a huge map left the planner no time to answer.
 pub fn run(args: &PathsArgs) -> CliResult {
     let start = Instant::now();
