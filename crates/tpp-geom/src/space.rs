@@ -125,7 +125,9 @@ pub struct Space {
     radius: Real,
     params: CostParams,
     shapes: Vec<Option<Arc<PlacedShape>>>,
-    index: RTree<Entry>,
+    /// Shared between clones until one of them changes its obstacles (copy on write): the simulator's
+    /// maps start as one map of a large world, not one copy each.
+    index: Arc<RTree<Entry>>,
     field: Option<ClearanceField>,
 }
 
@@ -137,7 +139,7 @@ impl Space {
             radius: robot_radius,
             params,
             shapes: Vec::new(),
-            index: RTree::new(),
+            index: Arc::new(RTree::new()),
             field: None,
         }
     }
@@ -161,7 +163,7 @@ impl Space {
             radius: world.robot.radius,
             params: world.cost,
             shapes,
-            index: RTree::bulk_load(entries),
+            index: Arc::new(RTree::bulk_load(entries)),
             field: None,
         }
     }
@@ -204,7 +206,7 @@ impl Space {
         let id = ObstacleId::from_index(self.shapes.len());
         let placed = Arc::new(PlacedShape::new(shape));
         self.shapes.push(Some(Arc::clone(&placed)));
-        self.index.insert(Entry::new(id, Arc::clone(&placed)));
+        Arc::make_mut(&mut self.index).insert(Entry::new(id, Arc::clone(&placed)));
         if let Some(mut field) = self.field.take() {
             field.insert_obstacle(&placed, self.radius);
             self.field = Some(field);
@@ -218,7 +220,7 @@ impl Space {
         let Some(placed) = self.shapes.get_mut(id.index()).and_then(Option::take) else {
             return false;
         };
-        self.index.remove(&Entry::new(id, Arc::clone(&placed)));
+        Arc::make_mut(&mut self.index).remove(&Entry::new(id, Arc::clone(&placed)));
         if let Some(mut field) = self.field.take() {
             field.remove_obstacle(&placed, self.radius, |q| self.clearance(q));
             self.field = Some(field);
@@ -452,6 +454,19 @@ impl Space {
         self.field = Some(field);
     }
 
+    /// This space without its clearance field: the same obstacles (shared with `self` until either changes
+    /// them), exact queries only, and no field to patch when obstacles change.
+    pub fn without_field(&self) -> Self {
+        Self {
+            bounds: self.bounds,
+            radius: self.radius,
+            params: self.params,
+            shapes: self.shapes.clone(),
+            index: Arc::clone(&self.index),
+            field: None,
+        }
+    }
+
     /// The clearance field, when built.
     pub fn field(&self) -> Option<&ClearanceField> {
         self.field.as_ref()
@@ -524,74 +539,4 @@ impl CostSpace for FastSpace<'_> {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn influence_region_holds_every_changed_point() {
-        let mut space = Space::new(
-            Bounds::new(point(0.0, 0.0), point(40.0, 30.0)),
-            0.5,
-            CostParams::default(),
-        );
-        space.add_obstacle(&Shape::Rect {
-            min: point(5.0, 5.0),
-            max: point(9.0, 8.0),
-        });
-        space.add_obstacle(&Shape::Circle {
-            center: point(30.0, 20.0),
-            radius: 3.0,
-        });
-        space.add_obstacle(&Shape::Rect {
-            min: point(18.0, 0.0),
-            max: point(19.0, 12.0),
-        });
-        space.build_field(0.25);
-        let before = space.clone();
-        let new = Shape::Circle {
-            center: point(12.0, 20.0),
-            radius: 1.0,
-        };
-        let (lo, hi) = space.influence_region(&new);
-        space.add_obstacle(&new);
-        let mut changed = 0;
-        for j in 0..=300 {
-            for i in 0..=400 {
-                let p = point(i as Real * 0.1, j as Real * 0.1);
-                let exact_changed = before.clearance(p) != space.clearance(p);
-                let field_changed = before.fast_clearance(p) != space.fast_clearance(p);
-                if exact_changed || field_changed {
-                    changed += 1;
-                    assert!(
-                        p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y,
-                        "{p} outside {lo} {hi}"
-                    );
-                }
-            }
-        }
-        assert!(changed > 100, "the test must see changes");
-        assert!(hi.x - lo.x < 40.0, "the region is local, not the whole map");
-    }
-
-    #[test]
-    fn min_clearance_and_validity_agree() {
-        let mut space = Space::new(
-            Bounds::new(point(0.0, 0.0), point(20.0, 20.0)),
-            0.5,
-            CostParams::default(),
-        );
-        space.add_obstacle(&Shape::Rect {
-            min: point(8.0, 8.0),
-            max: point(12.0, 12.0),
-        });
-        // A segment parallel to the box's top at 1.5 m: clearance 1.0 along it.
-        let (a, b) = (point(2.0, 13.5), point(18.0, 13.5));
-        assert!((space.segment_min_clearance(a, b) - 1.0).abs() < 1e-12);
-        assert!(space.segment_valid(a, b));
-        // Grazing a corner between samples: both endpoints free, the middle is not.
-        let (c, d) = (point(7.0, 13.0), point(13.0, 7.0));
-        assert!(space.is_free(c) && space.is_free(d));
-        assert!(!space.segment_valid(c, d));
-        assert!(space.segment_min_clearance(c, d) < 0.0);
-    }
-}
+mod tests;

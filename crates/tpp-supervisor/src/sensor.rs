@@ -65,10 +65,16 @@ impl Perception {
     /// Perception in `world`: its true world, the robot's laser (`sensor_rays`, `sensor_range`,
     /// `sensor_noise`), cells of `sensor_cell`, and the static map (the known obstacles).
     pub fn new(world: &World) -> Self {
+        Self::with_statics(world, Space::from_world(world, tpp_geom::ObstacleSet::Known))
+    }
+
+    /// Like [`Perception::new`], with `statics`, the space of `world`'s known obstacles already built (the
+    /// simulator shares the path layer's: on a map of half a million obstacles a copy is 100 MB or more).
+    pub fn with_statics(world: &World, statics: Space) -> Self {
         Self {
             truth: TrueWorld::new(world),
             scanner: Scanner::of_robot(&world.robot),
-            statics: Space::from_world(world, tpp_geom::ObstacleSet::Known),
+            statics,
             map: SensedMap::new(world.bounds, world.robot.sensor_cell).with_noise(world.robot.sensor_noise),
             held: SensedObstacles::new(),
         }

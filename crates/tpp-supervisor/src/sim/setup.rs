@@ -5,7 +5,7 @@ use std::time::Instant;
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use tpp_geom::{ObstacleSet, Real, Space, World};
+use tpp_geom::{Real, World};
 
 use super::trace::{Event, EventKind, Trace};
 use super::{names, Charge, Sim, SimConfig, SimError, SimHooks};
@@ -93,9 +93,10 @@ fn fresh<'w>(
         solver,
         hooks,
         charge,
-        perception: Perception::new(world),
+        // The static map and the robot's map start as the path layer's obstacles, shared until changed.
+        perception: Perception::with_statics(world, layer.space.without_field()),
         rng: ChaCha8Rng::seed_from_u64(config.base.seed ^ LASER_SEED_SALT),
-        memory: Space::from_world(world, ObstacleSet::Known),
+        memory: layer.space.without_field(),
         sensed: Vec::new(),
         memory_ids: std::collections::BTreeMap::new(),
         map_version: 0,
