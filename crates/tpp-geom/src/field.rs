@@ -114,14 +114,17 @@ fn fill_band(space: &Space, grid: Grid, j0: usize, band: &mut [Real]) {
         cands.clear();
         if reach.is_finite() {
             let (lo_r, hi_r) = (point(lo.x - reach, lo.y - reach), point(hi.x + reach, hi.y + reach));
-            for shape in space.obstacles_in_box(lo_r, hi_r) {
+            // Past DENSE_TILE candidates the tile goes node by node: stop gathering there, sort nothing.
+            for shape in space.obstacles_in_box(lo_r, hi_r).take(DENSE_TILE + 1) {
                 let b = shape.aabb();
                 let (blo, bhi) = (point(b.mins.x, b.mins.y), point(b.maxs.x, b.maxs.y));
                 cands.push((box_distance(centre, blo, bhi), blo, bhi, shape));
             }
-            cands.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
         }
         let dense = cands.len() > DENSE_TILE;
+        if !dense {
+            cands.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+        }
         for r in 0..rows {
             for i in i0..i1 {
                 let p = grid.node(i, j0 + r);

@@ -348,12 +348,9 @@ impl Space {
     }
 
     /// The obstacles whose bounding box meets the box `lo`-`hi` (the clearance field's build tiles).
-    pub(crate) fn obstacles_in_box(&self, lo: Point, hi: Point) -> Vec<&PlacedShape> {
+    pub(crate) fn obstacles_in_box(&self, lo: Point, hi: Point) -> impl Iterator<Item = &PlacedShape> {
         let env = AABB::from_corners([lo.x, lo.y], [hi.x, hi.y]);
-        self.index
-            .locate_in_envelope_intersecting(&env)
-            .map(|e| &*e.shape)
-            .collect()
+        self.index.locate_in_envelope_intersecting(&env).map(|e| &*e.shape)
     }
 
     /// True when some obstacle (walls not counted) comes within `margin` of `p`.
