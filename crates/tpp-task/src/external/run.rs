@@ -58,7 +58,7 @@ pub(crate) fn run(invocation: &Invocation, args: &[OsString], dir: &Path, limit:
         use std::os::unix::process::CommandExt;
         command.process_group(0);
     }
-    let mut child = command.spawn()?;
+    let mut child = spawn(&mut command)?;
     let started = Instant::now();
     let mut poll = Duration::from_millis(1);
     let (status, timed_out) = loop {
@@ -80,6 +80,25 @@ pub(crate) fn run(invocation: &Invocation, args: &[OsString], dir: &Path, limit:
         stderr: read(&err_path)?,
         timed_out,
     })
+}
+
+/// How long [`spawn`] keeps retrying a program that is still open for writing.
+const BUSY_RETRY: Duration = Duration::from_millis(500);
+
+/// Starts `command`, retrying for up to [`BUSY_RETRY`] while the kernel says the executable is busy
+/// (`ETXTBSY`). That happens when the program file was just written and some process still holds it open for
+/// writing: a concurrent `fork` in this process inherits the writer's descriptor until its `exec`, and an
+/// installer may still be closing the file.
+fn spawn(command: &mut Command) -> io::Result<Child> {
+    let started = Instant::now();
+    loop {
+        match command.spawn() {
+            Err(e) if e.kind() == io::ErrorKind::ExecutableFileBusy && started.elapsed() < BUSY_RETRY => {
+                std::thread::sleep(Duration::from_millis(5));
+            }
+            other => return other,
+        }
+    }
 }
 
 /// Kills the child's process group (Unix) and the child itself.
@@ -134,6 +153,36 @@ mod tests {
         assert!(out.timed_out);
         assert!(out.stdout.is_empty());
         assert!(started.elapsed() < Duration::from_secs(20));
+    }
+
+    #[test]
+    fn a_program_still_open_for_writing_is_retried() {
+        use std::io::Write;
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().unwrap();
+        let program = dir.path().join("busy");
+        let mut writer = File::create(&program).unwrap();
+        writer.write_all(b"#!/bin/sh\necho ran\n").unwrap();
+        std::fs::set_permissions(&program, std::fs::Permissions::from_mode(0o755)).unwrap();
+        // While `writer` is open, exec fails with ETXTBSY; close it shortly after the run starts.
+        let closer = std::thread::spawn(move || {
+            std::thread::sleep(Duration::from_millis(60));
+            drop(writer);
+        });
+        let out = run(&Invocation::program(&program), &[], dir.path(), Duration::from_secs(20)).unwrap();
+        closer.join().unwrap();
+        assert_eq!(out.stdout, "ran\n");
+    }
+
+    #[test]
+    fn a_program_busy_for_ever_is_an_error() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().unwrap();
+        let program = dir.path().join("busy");
+        let _writer = File::create(&program).unwrap();
+        std::fs::set_permissions(&program, std::fs::Permissions::from_mode(0o755)).unwrap();
+        let err = run(&Invocation::program(&program), &[], dir.path(), Duration::from_secs(20)).unwrap_err();
+        assert_eq!(err.kind(), io::ErrorKind::ExecutableFileBusy);
     }
 
     #[test]
