@@ -349,8 +349,15 @@ impl Space {
 
     /// The obstacles whose bounding box meets the box `lo`-`hi` (the clearance field's build tiles).
     pub(crate) fn obstacles_in_box(&self, lo: Point, hi: Point) -> impl Iterator<Item = &PlacedShape> {
+        self.entries_in_box(lo, hi).map(|(_, s)| s)
+    }
+
+    /// Like [`Space::obstacles_in_box`], with each obstacle's id.
+    pub(crate) fn entries_in_box(&self, lo: Point, hi: Point) -> impl Iterator<Item = (ObstacleId, &PlacedShape)> {
         let env = AABB::from_corners([lo.x, lo.y], [hi.x, hi.y]);
-        self.index.locate_in_envelope_intersecting(&env).map(|e| &*e.shape)
+        self.index
+            .locate_in_envelope_intersecting(&env)
+            .map(|e| (e.id, &*e.shape))
     }
 
     /// True when some obstacle (walls not counted) comes within `margin` of `p`.

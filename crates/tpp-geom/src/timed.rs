@@ -105,16 +105,45 @@ impl Mover {
 #[derive(Clone, Debug)]
 pub struct TrueWorld {
     bounds: Bounds,
+    /// The standing obstacles that `known` does not hold.
     index: RTree<Standing>,
+    /// The static map's space, shared (see [`TrueWorld::sharing`]): its obstacles are part of the true world,
+    /// those listed in `known_transient` aside.
+    known: Option<Space>,
+    /// Ids (sorted) of `known`'s obstacles that come and go: `index` holds them with their presence.
+    known_transient: Vec<usize>,
     movers: Vec<Mover>,
 }
 
 impl TrueWorld {
     /// The true world of `world`: every obstacle, known or not, with its presence and route.
     pub fn new(world: &World) -> Self {
+        Self::build(world, None)
+    }
+
+    /// Like [`TrueWorld::new`], sharing the obstacles of `statics`, which must be
+    /// `Space::from_world(world, ObstacleSet::Known)` (or a space that shares its R-tree): the static map is
+    /// not indexed a second time, which on a map of half a million obstacles saves some 300 MB. A `statics`
+    /// whose obstacle count does not match `world`'s known obstacles is not shared.
+    pub fn sharing(world: &World, statics: &Space) -> Self {
+        let known = world.obstacles.iter().filter(|o| o.known).count();
+        let shared = (statics.obstacle_count() == known).then(|| statics.without_field());
+        Self::build(world, shared)
+    }
+
+    fn build(world: &World, known: Option<Space>) -> Self {
         let mut standing = Vec::new();
         let mut movers = Vec::new();
+        let mut known_transient = Vec::new();
+        let mut known_id = 0;
         for o in &world.obstacles {
+            if known.is_some() && o.known {
+                known_id += 1;
+                if o.is_static() {
+                    continue;
+                }
+                known_transient.push(known_id - 1);
+            }
             let shape = PlacedShape::new(&o.shape);
             match &o.route {
                 None => standing.push(Standing {
@@ -140,8 +169,26 @@ impl TrueWorld {
         Self {
             bounds: world.bounds,
             index: RTree::bulk_load(standing),
+            known,
+            known_transient,
             movers,
         }
+    }
+
+    /// The standing obstacles present at `t` whose bounding box meets `env`, in no particular order.
+    fn standing_in(&self, env: AABB<[Real; 2]>, t: Real) -> impl Iterator<Item = &PlacedShape> {
+        let own = self
+            .index
+            .locate_in_envelope_intersecting(&env)
+            .filter(move |e| e.there(t))
+            .map(|e| &e.shape);
+        let [lo, hi] = [env.lower(), env.upper()];
+        let shared = self.known.iter().flat_map(move |s| {
+            s.entries_in_box(point(lo[0], lo[1]), point(hi[0], hi[1]))
+                .filter(|(id, _)| self.known_transient.binary_search(&id.index()).is_err())
+                .map(|(_, shape)| shape)
+        });
+        own.chain(shared)
     }
 
     /// The walls.
@@ -154,7 +201,8 @@ impl TrueWorld {
         self.movers.len()
     }
 
-    /// Every obstacle present at `t`, placed where it is then: standing ones in R-tree order, then movers.
+    /// Every obstacle present at `t`, placed where it is then: standing ones in R-tree order (the shared static
+    /// map's after the others), then movers.
     pub fn shapes_at(&self, t: Real) -> Vec<Shape> {
         let mut out: Vec<Shape> = self
             .index
@@ -162,6 +210,12 @@ impl TrueWorld {
             .filter(|e| e.there(t))
             .map(|e| e.shape.shape().clone())
             .collect();
+        if let Some(s) = &self.known {
+            let statics = s
+                .obstacles()
+                .filter(|(id, _)| self.known_transient.binary_search(&id.index()).is_err());
+            out.extend(statics.map(|(_, shape)| shape.shape().clone()));
+        }
         out.extend(
             self.movers
                 .iter()
@@ -198,9 +252,8 @@ impl TrueWorld {
             [center.x + radius, center.y + radius],
         );
         let standing = self
-            .index
-            .locate_in_envelope_intersecting(&env)
-            .any(|e| e.there(t) && e.shape.distance_to_point(center) <= radius);
+            .standing_in(env, t)
+            .any(|shape| shape.distance_to_point(center) <= radius);
         standing
             || self.movers.iter().any(|m| {
                 m.offset_at(t)
@@ -252,11 +305,8 @@ impl TrueWorld {
             let (a, b) = (origin + dir * start, origin + dir * end);
             let env = AABB::from_corners([a.x.min(b.x), a.y.min(b.y)], [a.x.max(b.x), a.y.max(b.y)]);
             let mut best: Option<Real> = None;
-            for e in self.index.locate_in_envelope_intersecting(&env) {
-                if !e.there(t) {
-                    continue;
-                }
-                if let Some(r) = e.shape.cast_ray(origin, dir, end) {
+            for shape in self.standing_in(env, t) {
+                if let Some(r) = shape.cast_ray(origin, dir, end) {
                     best = Some(best.map_or(r, |b| b.min(r)));
                 }
             }
@@ -389,5 +439,58 @@ mod tests {
         let wall = 10.0 / a.sin();
         let got = truth.cast_ray(o, dir, 30.0, 0.0).expect("the wall");
         assert!((got - wall).abs() < 1e-9, "{got} vs the wall at {wall}");
+    }
+
+    #[test]
+    fn sharing_the_static_map_sees_the_same_world() {
+        // Known static, known transient (a door the map shows), unknown static and unknown transient obstacles:
+        // the true world that shares the static map's space answers every query as the one that indexes all.
+        let obstacles: Vec<Obstacle> = (0..80)
+            .map(|k| {
+                let (x, y) = (1.0 + (k * 7 % 37) as Real, 1.0 + (k * 11 % 17) as Real);
+                let mut o = Obstacle::fixed(
+                    Shape::Rect {
+                        min: point(x, y),
+                        max: point(x + 0.4 + (k % 3) as Real * 0.3, y + 0.5),
+                    },
+                    k % 2 == 0,
+                    ObstacleSource::Generated,
+                );
+                if k % 5 == 0 {
+                    o.present = Some(Presence {
+                        from: 0.0,
+                        until: Some(20.0),
+                    });
+                }
+                o
+            })
+            .collect();
+        let w = world(obstacles);
+        let statics = Space::from_world(&w, crate::space::ObstacleSet::Known);
+        let (alone, shared) = (TrueWorld::new(&w), TrueWorld::sharing(&w, &statics));
+        assert!(shared.known.is_some());
+        assert_eq!(
+            shared.index.size() + statics.obstacle_count() - shared.known_transient.len(),
+            80
+        );
+        let dirs: Vec<Vector> = (0..360)
+            .map(|k| Vector::new((k as Real).to_radians().cos(), (k as Real).to_radians().sin()))
+            .collect();
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        for t in [0.0, 30.0] {
+            assert_eq!(alone.shapes_at(t).len(), shared.shapes_at(t).len());
+            for o in [point(20.05, 9.93), point(3.3, 2.2), point(33.0, 15.5)] {
+                alone.cast_fan(o, &dirs, 30.0, t, &mut a);
+                shared.cast_fan(o, &dirs, 30.0, t, &mut b);
+                assert_eq!(a, b);
+                for &d in &dirs {
+                    assert_eq!(alone.cast_ray(o, d, 30.0, t), shared.cast_ray(o, d, 30.0, t));
+                }
+            }
+            for i in 0..400 {
+                let c = point(0.1 * (i % 40) as Real * 9.7, 0.05 * (i / 40) as Real * 37.0);
+                assert_eq!(alone.disc_hits(c, 0.4, t), shared.disc_hits(c, 0.4, t), "{c} at {t}");
+            }
+        }
     }
 }

@@ -72,7 +72,7 @@ impl Perception {
     /// simulator shares the path layer's: on a map of half a million obstacles a copy is 100 MB or more).
     pub fn with_statics(world: &World, statics: Space) -> Self {
         Self {
-            truth: TrueWorld::new(world),
+            truth: TrueWorld::sharing(world, &statics),
             scanner: Scanner::of_robot(&world.robot),
             statics,
             map: SensedMap::new(world.bounds, world.robot.sensor_cell).with_noise(world.robot.sensor_noise),

@@ -245,6 +245,31 @@ fn class_5_plan_and_paths_answer_whole_on_a_checkerboard_map() {
 }
 
 #[test]
+fn class_1_simulate_on_a_checkerboard_map_stays_under_1_gib() {
+    // The simulator's true world indexed the 500,000 static obstacles a second time (its own R-tree): 1.19 GB
+    // peak. It now shares the static map's space: about 230 MB, so a 1 GiB address-space limit holds.
+    let d = Dir::new();
+    let (img, yaml, world) = board_world(&d);
+    let trace = d.path("trace.json");
+    let out = command_limited(
+        "--as=1073741824",
+        &["simulate", s(&world), "--time", "0.3", "--trace", s(&trace)],
+    )
+    .output()
+    .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&trace).unwrap()).expect("a whole trace");
+    assert_eq!(v["completed"].as_bool(), Some(true), "{v}");
+    assert_eq!(v["collisions"].as_u64(), Some(0), "{v}");
+    assert_eq!(
+        std::fs::read(&img).unwrap(),
+        checkerboard_pgm(1000, 60),
+        "image unchanged"
+    );
+    drop(yaml);
+}
+
+#[test]
 fn class_4_plan_refuses_what_validate_refuses_with_the_same_sentence() {
     // A landmark inside the checkerboard: free by the exact rule with a 0.1 m robot, not in the
     // planner's 2.5 m field. `plan` exited 1 after 44 s; now it says what `validate` says, exit 2.

@@ -56,10 +56,8 @@ impl TrueWorld {
             [origin.x + range, origin.y + range],
         );
         let mut out = Vec::new();
-        for e in self.index.locate_in_envelope_intersecting(&env) {
-            if e.there(t) {
-                out.extend(candidate(origin, range, &e.shape, Vector::zeros()));
-            }
+        for shape in self.standing_in(env, t) {
+            out.extend(candidate(origin, range, shape, Vector::zeros()));
         }
         for m in &self.movers {
             if let Some(v) = m.offset_at(t) {
