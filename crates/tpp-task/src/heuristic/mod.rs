@@ -2,7 +2,9 @@
 //!
 //! 1. **Construction**: nearest neighbour and cheapest insertion (Rosenkrantz, Stearns and Lewis 1977); the
 //!    cheaper route is kept. A warm start (the previous plan's order, completed by cheapest insertion) competes
-//!    with them.
+//!    with them. Beyond [`FULL_UP_TO`] task landmarks on asymmetric costs, the assignment dive (Zhang's
+//!    truncated branch and bound, the `dive` module) competes too: on random asymmetric costs it starts within a
+//!    fraction of a percent of the optimum, where the kicks alone stayed about 1% above LKH-3 at 200 landmarks.
 //! 2. **Local search** to a local optimum of Or-opt, 2-opt and Or-3opt, all evaluated with directed costs
 //!    (see the `local` module).
 //! 3. **Chained local search** in the manner of chained Lin-Kernighan (Martin, Otto and Felten 1991;
@@ -14,6 +16,7 @@
 //! Complexity per local search pass: O(m^2) for Or-opt and 2-opt, O(m^3) for Or-3opt.
 
 pub(crate) mod construct;
+pub(crate) mod dive;
 pub(crate) mod fast;
 pub(crate) mod local;
 
@@ -136,7 +139,8 @@ fn finite_route(instance: &PathInstance, cost: f64, route: &[u32]) -> Option<Rou
 }
 
 /// [`solve_path`] beyond [`FULL_UP_TO`] task landmarks: nearest neighbour (and cheapest insertion up to
-/// [`INSERTION_UP_TO`]), neighbour-list local search, then chained local kicks.
+/// [`INSERTION_UP_TO`], and the assignment dive on asymmetric costs), neighbour-list local search, then chained
+/// local kicks.
 fn solve_large(
     instance: &PathInstance,
     config: &HeuristicConfig,
@@ -152,6 +156,10 @@ fn solve_large(
     starts.push(construct::nearest_neighbour(instance));
     if m <= INSERTION_UP_TO && warm.is_none() {
         starts.push(construct::cheapest_insertion(instance));
+    }
+    if !crate::bnb::is_symmetric(instance) {
+        // On asymmetric costs the assignment dive starts close to the optimum (see the `dive` module).
+        starts.extend(dive::assignment_dive(instance, budget));
     }
     let mut best: Option<(f64, Vec<u32>)> = None;
     for route in starts {
