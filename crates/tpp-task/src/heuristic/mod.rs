@@ -10,7 +10,8 @@
 //! 3. **Chained local search** in the manner of chained Lin-Kernighan (Martin, Otto and Felten 1991;
 //!    Applegate, Cook and Rohe 2003): a random double-bridge kick (the segment exchange `A B C D -> A C B D`,
 //!    which needs no reversal and so suits asymmetric costs), local search again, and keep the result when it
-//!    is no worse. The number of kicks is an iteration budget, so the result depends only on the instance, the
+//!    is no worse; from 31 to 300 task landmarks two such chains from the same start share the kicks and the
+//!    time, and the cheaper result is kept. The number of kicks is an iteration budget, so the result depends only on the instance, the
 //!    configuration and the seed; the time budget is only a cap.
 //!
 //! Complexity per local search pass: O(m^2) for Or-opt and 2-opt, O(m^3) for Or-3opt.
@@ -62,6 +63,12 @@ pub fn default_kicks(m: usize) -> u32 {
 /// The most task landmarks searched with the full neighbourhoods of the `local` module; larger instances use
 /// the neighbour-list search of the `fast` module, whose kicks cost about O(m) instead of O(m^3).
 pub const FULL_UP_TO: usize = 30;
+
+/// Independent chains of kicks from [`FULL_UP_TO`] to [`CHAINS_UP_TO`] task landmarks (see `solve_large`).
+const CHAINS: u32 = 2;
+/// Beyond this many task landmarks one chain: there the time limit, not the kicks, ends the search, and two
+/// chains of half the time each ended higher at 1,000 landmarks.
+const CHAINS_UP_TO: usize = 300;
 
 /// Up to this many task landmarks the cheapest insertion (O(m^3)) competes with nearest neighbour.
 const INSERTION_UP_TO: usize = 200;
@@ -173,10 +180,22 @@ fn solve_large(
         }
     }
     let (_, route) = best?;
-    let mut search = fast::Search::new(instance, route);
     let kicks = config.kicks.unwrap_or_else(|| default_kicks(m));
-    let cost = search.chain(kicks, rng, budget);
-    finite_route(instance, cost, search.route())
+    // Independent chains from the same start, each with its share of the kicks and of the time left: one long
+    // chain tends to settle in one deep basin, and two halves end lower on average (about 0.03% of the cost at
+    // 200 landmarks, measured on 10 problems of each kind).
+    let chains = if m <= CHAINS_UP_TO { CHAINS } else { 1 };
+    let mut top: Option<(f64, Vec<u32>)> = None;
+    for run in 0..chains {
+        let mut search = fast::Search::new(instance, route.clone());
+        let share = budget.share(1.0 / f64::from(chains - run));
+        let cost = search.chain(kicks / chains + u32::from(run < kicks % chains), rng, &share);
+        if top.as_ref().is_none_or(|(c, _)| cost < *c) {
+            top = Some((cost, search.route().to_vec()));
+        }
+    }
+    let (cost, r) = top?;
+    finite_route(instance, cost, &r)
 }
 
 /// A double-bridge kick on the interior: three random cut points `a < b < c` and `A B C D -> A C B D`.
