@@ -28,6 +28,7 @@ const MAX_CYCLES_PER_LN: f64 = 2.0;
 const MAX_CYCLES_EXTRA: f64 = 8.0;
 
 /// The moves the dive has forbidden and kept.
+#[derive(Clone)]
 struct Rules {
     n: usize,
     forbidden: Vec<bool>,
@@ -52,6 +53,17 @@ impl Rules {
             kept_out: vec![NONE; n],
             kept_in: vec![NONE; n],
             big: (finite_max.abs() + 1.0) * (n as f64 + 1.0),
+        }
+    }
+
+    /// Rules of no instance (what is left where one was moved out).
+    fn empty() -> Self {
+        Self {
+            n: 0,
+            forbidden: Vec::new(),
+            kept_out: Vec::new(),
+            kept_in: Vec::new(),
+            big: 0.0,
         }
     }
 
@@ -226,20 +238,48 @@ fn shortest_cycle(succ: &[usize], rules: &Rules) -> Option<Vec<(usize, usize)>> 
     best.map(|(_, c)| c)
 }
 
-/// The route (`[0, ..., n - 1]`) of the dive's single-cycle assignment; `None` when it uses a forbidden or
-/// infinite move, or the budget or the level limit ran out first.
-pub(crate) fn assignment_dive(inst: &PathInstance, budget: &Budget) -> Option<Vec<u32>> {
+/// The routes (`[0, ..., n - 1]`) of up to `dives` dives: the first always goes into the cheapest child, dive
+/// `k > 0` into the second cheapest at level `k - 1` and the cheapest elsewhere (a little of the search that
+/// the truncation leaves out, near the root where the children differ most). A dive
+/// yields nothing when its route uses a forbidden or infinite move, or the budget or the level limit runs out.
+pub(crate) fn assignment_dives(inst: &PathInstance, budget: &Budget, dives: usize) -> Vec<Vec<u32>> {
     let n = inst.len();
     if n < 3 {
-        return None;
+        return Vec::new();
     }
     let mut rules = Rules::new(inst);
     rules.keep((n - 1, 0), true);
-    let mut a = Assignment::solve(inst, &rules);
-    if count_cycles(&a.successors()) as f64 > MAX_CYCLES_PER_LN * (n as f64).ln() + MAX_CYCLES_EXTRA {
-        return None;
+    let root = Assignment::solve(inst, &rules);
+    if count_cycles(&root.successors()) as f64 > MAX_CYCLES_PER_LN * (n as f64).ln() + MAX_CYCLES_EXTRA {
+        return Vec::new();
     }
-    for _ in 0..LEVELS_PER_NODE * n {
+    let mut routes: Vec<Vec<u32>> = Vec::new();
+    for k in 0..dives {
+        let swerve = k.checked_sub(1);
+        let rules = if k + 1 == dives {
+            std::mem::replace(&mut rules, Rules::empty())
+        } else {
+            rules.clone()
+        };
+        if let Some(r) = dive(inst, budget, rules, root.clone(), swerve) {
+            if !routes.contains(&r) {
+                routes.push(r);
+            }
+        }
+    }
+    routes
+}
+
+/// The route of one dive from `a` under `rules`, into the second cheapest child at level `swerve`.
+fn dive(
+    inst: &PathInstance,
+    budget: &Budget,
+    mut rules: Rules,
+    mut a: Assignment,
+    swerve: Option<usize>,
+) -> Option<Vec<u32>> {
+    let n = rules.n;
+    for level in 0..LEVELS_PER_NODE * n {
         if budget.is_exhausted() {
             return None;
         }
@@ -247,7 +287,8 @@ pub(crate) fn assignment_dive(inst: &PathInstance, budget: &Budget) -> Option<Ve
         let Some(cycle) = shortest_cycle(&succ, &rules) else {
             return route_of(&succ, a.total(inst, &rules) < rules.big);
         };
-        let (_, t, child) = cheapest_child(inst, &mut rules, &a, &cycle)?;
+        let rank = if swerve == Some(level) { 2 } else { 1 };
+        let (_, t, child) = cheapest_child(inst, &mut rules, &a, &cycle, rank)?;
         for &mv in &cycle[..t] {
             if rules.kept_out[mv.0] == NONE {
                 rules.keep(mv, true);
@@ -259,15 +300,17 @@ pub(crate) fn assignment_dive(inst: &PathInstance, budget: &Budget) -> Option<Ve
     None
 }
 
-/// Child `t` of `a`: forbid the cycle's move `t`, keep its free moves before `t`. Returns the cheapest child
-/// `(cost, t, assignment)`. Children are tried in the order of a lower bound (the parent's cost plus the least
-/// reduced cost of another move out of the forbidden move's tail) and the rest skipped once the bound reaches
-/// the best child's cost; `rules` is left as it was.
+/// Child `t` of `a`: forbid the cycle's move `t`, keep its free moves before `t`. Returns the `rank`-th
+/// cheapest child (1 or 2; the cheapest when there is no other) as `(cost, t, assignment)`. Children are tried
+/// in the order of a lower bound (the parent's cost plus the least reduced cost of another move out of the
+/// forbidden move's tail) and the rest skipped once the bound reaches the `rank`-th best cost so far; `rules`
+/// is left as it was.
 fn cheapest_child(
     inst: &PathInstance,
     rules: &mut Rules,
     a: &Assignment,
     cycle: &[(usize, usize)],
+    rank: usize,
 ) -> Option<(f64, usize, Assignment)> {
     let n = rules.n;
     let parent = a.total(inst, rules);
@@ -286,9 +329,10 @@ fn cheapest_child(
         })
         .collect();
     order.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
-    let mut best: Option<(f64, usize, Assignment)> = None;
+    // The best `rank` children so far, cheapest first (ties: the first found).
+    let mut best: Vec<(f64, usize, Assignment)> = Vec::with_capacity(rank + 1);
     for (bound, t) in order {
-        if best.as_ref().is_some_and(|(b, _, _)| bound >= *b) {
+        if best.len() == rank && bound >= best[rank - 1].0 {
             break;
         }
         let before: Vec<(usize, usize)> = free.iter().filter(|&&s| s < t).map(|&s| cycle[s]).collect();
@@ -299,11 +343,11 @@ fn cheapest_child(
         let total = child.total(inst, rules);
         rules.forbidden[mv.0 * n + mv.1] = false;
         before.iter().for_each(|&mv| rules.keep(mv, false));
-        if best.as_ref().is_none_or(|(b, _, _)| total < *b) {
-            best = Some((total, t, child));
-        }
+        let at = best.iter().position(|(b, _, _)| total < *b).unwrap_or(best.len());
+        best.insert(at, (total, t, child));
+        best.truncate(rank);
     }
-    best
+    best.pop()
 }
 
 fn route_of(succ: &[usize], allowed: bool) -> Option<Vec<u32>> {
@@ -392,7 +436,7 @@ mod tests {
             let Some(cycle) = shortest_cycle(&succ, &rules) else {
                 continue;
             };
-            let (cost, t, child) = cheapest_child(&inst, &mut rules, &a, &cycle).unwrap();
+            let (cost, t, child) = cheapest_child(&inst, &mut rules, &a, &cycle, 1).unwrap();
             // Every child from scratch: the pruned search found the cheapest, and left the rules as they were.
             let mut cheapest = f64::INFINITY;
             for (s, &mv) in cycle.iter().enumerate() {
@@ -420,7 +464,7 @@ mod tests {
             let opt = held_karp(&inst, &ExactConfig::default(), &Budget::unlimited())
                 .unwrap()
                 .unwrap();
-            if let Some(r) = assignment_dive(&inst, &Budget::unlimited()) {
+            if let Some(r) = assignment_dives(&inst, &Budget::unlimited(), 1).pop() {
                 assert!(is_route(&r, 11));
                 assert!(inst.route_cost(&r) >= opt.cost - 1e-9);
                 found += 1;
@@ -433,7 +477,7 @@ mod tests {
     fn close_to_the_best_route_at_scale() {
         // At 150 nodes the dive alone is within 3% of the chained local search.
         let inst = uniform(150, 3);
-        let dive = assignment_dive(&inst, &Budget::unlimited()).unwrap();
+        let dive = assignment_dives(&inst, &Budget::unlimited(), 1).pop().unwrap();
         assert!(is_route(&dive, 152));
         let chained = crate::heuristic::solve_path(
             &inst,
@@ -447,6 +491,20 @@ mod tests {
     }
 
     #[test]
+    fn several_dives_give_distinct_routes_the_first_the_single_dive() {
+        let inst = uniform(120, 8);
+        let single = assignment_dives(&inst, &Budget::unlimited(), 1);
+        let four = assignment_dives(&inst, &Budget::unlimited(), 4);
+        assert_eq!(single.len(), 1);
+        assert_eq!(four[0], single[0]);
+        assert!(four.len() >= 2, "{} routes", four.len());
+        for (k, r) in four.iter().enumerate() {
+            assert!(is_route(r, 122));
+            assert!(four[..k].iter().all(|o| o != r));
+        }
+    }
+
+    #[test]
     fn gives_up_on_nearly_symmetric_and_impossible_instances() {
         let mut rng = rng_from_seed(5);
         let pts: Vec<(f64, f64)> = (0..202).map(|_| (rng.random::<f64>(), rng.random::<f64>())).collect();
@@ -454,9 +512,9 @@ mod tests {
         let near = PathInstance::new(200, |i, j| {
             (pts[i].0 - pts[j].0).hypot(pts[i].1 - pts[j].1) * skew[i * 202 + j]
         });
-        assert_eq!(assignment_dive(&near, &Budget::unlimited()), None);
+        assert_eq!(assignment_dives(&near, &Budget::unlimited(), 1).pop(), None);
         // Node 1 cannot be entered: no route, and the dive says so instead of using the move.
         let walled = PathInstance::new(4, |_, j| if j == 1 { f64::INFINITY } else { 1.0 });
-        assert_eq!(assignment_dive(&walled, &Budget::unlimited()), None);
+        assert_eq!(assignment_dives(&walled, &Budget::unlimited(), 1).pop(), None);
     }
 }
