@@ -105,9 +105,16 @@ struct Assignment {
 }
 
 impl Assignment {
-    /// The optimal assignment under `rules`: column and row reduction, a greedy matching of the moves of zero
-    /// reduced cost, then one augmenting path per row left free.
+    /// `solve_within` with no time limit.
+    #[cfg(test)]
     fn solve(inst: &PathInstance, rules: &Rules) -> Self {
+        Self::solve_within(inst, rules, &Budget::unlimited()).unwrap_or_else(|| unreachable!("no time limit"))
+    }
+
+    /// The optimal assignment under `rules`: column and row reduction, a greedy matching of the moves of zero
+    /// reduced cost, then one augmenting path per row left free; `None` when the budget runs out first (checked
+    /// between augmenting paths).
+    fn solve_within(inst: &PathInstance, rules: &Rules, budget: &Budget) -> Option<Self> {
         let n = rules.n;
         let mut a = Self {
             u: vec![0.0; n + 1],
@@ -138,9 +145,12 @@ impl Assignment {
             }
         }
         for r in free {
+            if budget.is_exhausted() {
+                return None;
+            }
             a.augment(inst, rules, r);
         }
-        a
+        Some(a)
     }
 
     /// Assigns the free row `r` along a shortest augmenting path (Jonker and Volgenant 1987), keeping the
@@ -249,7 +259,9 @@ pub(crate) fn assignment_dives(inst: &PathInstance, budget: &Budget, dives: usiz
     }
     let mut rules = Rules::new(inst);
     rules.keep((n - 1, 0), true);
-    let root = Assignment::solve(inst, &rules);
+    let Some(root) = Assignment::solve_within(inst, &rules, budget) else {
+        return Vec::new();
+    };
     if count_cycles(&root.successors()) as f64 > MAX_CYCLES_PER_LN * (n as f64).ln() + MAX_CYCLES_EXTRA {
         return Vec::new();
     }
@@ -288,7 +300,7 @@ fn dive(
             return route_of(&succ, a.total(inst, &rules) < rules.big);
         };
         let rank = if swerve == Some(level) { 2 } else { 1 };
-        let (_, t, child) = cheapest_child(inst, &mut rules, &a, &cycle, rank)?;
+        let (_, t, child) = cheapest_child(inst, &mut rules, &a, &cycle, rank, budget)?;
         for &mv in &cycle[..t] {
             if rules.kept_out[mv.0] == NONE {
                 rules.keep(mv, true);
@@ -311,6 +323,7 @@ fn cheapest_child(
     a: &Assignment,
     cycle: &[(usize, usize)],
     rank: usize,
+    budget: &Budget,
 ) -> Option<(f64, usize, Assignment)> {
     let n = rules.n;
     let parent = a.total(inst, rules);
@@ -332,6 +345,9 @@ fn cheapest_child(
     // The best `rank` children so far, cheapest first (ties: the first found).
     let mut best: Vec<(f64, usize, Assignment)> = Vec::with_capacity(rank + 1);
     for (bound, t) in order {
+        if budget.is_exhausted() {
+            return None;
+        }
         if best.len() == rank && bound >= best[rank - 1].0 {
             break;
         }
@@ -436,7 +452,7 @@ mod tests {
             let Some(cycle) = shortest_cycle(&succ, &rules) else {
                 continue;
             };
-            let (cost, t, child) = cheapest_child(&inst, &mut rules, &a, &cycle, 1).unwrap();
+            let (cost, t, child) = cheapest_child(&inst, &mut rules, &a, &cycle, 1, &Budget::unlimited()).unwrap();
             // Every child from scratch: the pruned search found the cheapest, and left the rules as they were.
             let mut cheapest = f64::INFINITY;
             for (s, &mv) in cycle.iter().enumerate() {
@@ -513,6 +529,10 @@ mod tests {
             (pts[i].0 - pts[j].0).hypot(pts[i].1 - pts[j].1) * skew[i * 202 + j]
         });
         assert_eq!(assignment_dives(&near, &Budget::unlimited(), 1).pop(), None);
+        // No time: no route, however easy the instance.
+        let spent = Budget::with_time_limit(std::time::Duration::ZERO);
+        assert!(assignment_dives(&uniform(50, 1), &spent, 4).is_empty());
+        assert!(!assignment_dives(&uniform(50, 1), &Budget::unlimited(), 4).is_empty());
         // Node 1 cannot be entered: no route, and the dive says so instead of using the move.
         let walled = PathInstance::new(4, |_, j| if j == 1 { f64::INFINITY } else { 1.0 });
         assert_eq!(assignment_dives(&walled, &Budget::unlimited(), 1).pop(), None);
