@@ -2,18 +2,22 @@
 //!
 //! 1. **Construction**: nearest neighbour and cheapest insertion (Rosenkrantz, Stearns and Lewis 1977); the
 //!    cheaper route is kept. A warm start (the previous plan's order, completed by cheapest insertion) competes
-//!    with them.
+//!    with them. Beyond [`FULL_UP_TO`] task landmarks on asymmetric costs, the assignment dive (Zhang's
+//!    truncated branch and bound, the `dive` module) competes too: on random asymmetric costs it starts within a
+//!    fraction of a percent of the optimum, where the kicks alone stayed about 1% above LKH-3 at 200 landmarks.
 //! 2. **Local search** to a local optimum of Or-opt, 2-opt and Or-3opt, all evaluated with directed costs
 //!    (see the `local` module).
 //! 3. **Chained local search** in the manner of chained Lin-Kernighan (Martin, Otto and Felten 1991;
 //!    Applegate, Cook and Rohe 2003): a random double-bridge kick (the segment exchange `A B C D -> A C B D`,
 //!    which needs no reversal and so suits asymmetric costs), local search again, and keep the result when it
-//!    is no worse. The number of kicks is an iteration budget, so the result depends only on the instance, the
+//!    is no worse; from 31 to 300 task landmarks two such chains from the same start share the kicks and the
+//!    time, and the cheaper result is kept. The number of kicks is an iteration budget, so the result depends only on the instance, the
 //!    configuration and the seed; the time budget is only a cap.
 //!
 //! Complexity per local search pass: O(m^2) for Or-opt and 2-opt, O(m^3) for Or-3opt.
 
 pub(crate) mod construct;
+pub(crate) mod dive;
 pub(crate) mod fast;
 pub(crate) mod local;
 
@@ -59,6 +63,15 @@ pub fn default_kicks(m: usize) -> u32 {
 /// The most task landmarks searched with the full neighbourhoods of the `local` module; larger instances use
 /// the neighbour-list search of the `fast` module, whose kicks cost about O(m) instead of O(m^3).
 pub const FULL_UP_TO: usize = 30;
+
+/// Assignment dives up to [`CHAINS_UP_TO`] task landmarks on asymmetric costs (see `solve_large`).
+const DIVES: usize = 4;
+
+/// Independent chains of kicks from [`FULL_UP_TO`] to [`CHAINS_UP_TO`] task landmarks (see `solve_large`).
+const CHAINS: u32 = 2;
+/// Beyond this many task landmarks one chain: there the time limit, not the kicks, ends the search, and two
+/// chains of half the time each ended higher at 1,000 landmarks.
+const CHAINS_UP_TO: usize = 300;
 
 /// Up to this many task landmarks the cheapest insertion (O(m^3)) competes with nearest neighbour.
 const INSERTION_UP_TO: usize = 200;
@@ -136,7 +149,8 @@ fn finite_route(instance: &PathInstance, cost: f64, route: &[u32]) -> Option<Rou
 }
 
 /// [`solve_path`] beyond [`FULL_UP_TO`] task landmarks: nearest neighbour (and cheapest insertion up to
-/// [`INSERTION_UP_TO`]), neighbour-list local search, then chained local kicks.
+/// [`INSERTION_UP_TO`], and the assignment dive on asymmetric costs), neighbour-list local search, then chained
+/// local kicks.
 fn solve_large(
     instance: &PathInstance,
     config: &HeuristicConfig,
@@ -153,6 +167,14 @@ fn solve_large(
     if m <= INSERTION_UP_TO && warm.is_none() {
         starts.push(construct::cheapest_insertion(instance));
     }
+    if !crate::bnb::is_symmetric(instance) {
+        // On asymmetric costs the assignment dives start close to the optimum (see the `dive` module). Four
+        // dives instead of one took the worst gap to LKH-3 on 10 uniform random problems of 200 landmarks from
+        // +0.48% to +0.06% (mean +0.048% to +0.006%); beyond 300 landmarks one dive costs a good part of the
+        // time.
+        let dives = if m <= CHAINS_UP_TO { DIVES } else { 1 };
+        starts.extend(dive::assignment_dives(instance, budget, dives));
+    }
     let mut best: Option<(f64, Vec<u32>)> = None;
     for route in starts {
         let mut search = fast::Search::new(instance, route);
@@ -165,10 +187,22 @@ fn solve_large(
         }
     }
     let (_, route) = best?;
-    let mut search = fast::Search::new(instance, route);
     let kicks = config.kicks.unwrap_or_else(|| default_kicks(m));
-    let cost = search.chain(kicks, rng, budget);
-    finite_route(instance, cost, search.route())
+    // Independent chains from the same start, each with its share of the kicks and of the time left: one long
+    // chain tends to settle in one deep basin, and two halves end lower on average (about 0.03% of the cost at
+    // 200 landmarks, measured on 10 problems of each kind).
+    let chains = if m <= CHAINS_UP_TO { CHAINS } else { 1 };
+    let mut top: Option<(f64, Vec<u32>)> = None;
+    for run in 0..chains {
+        let mut search = fast::Search::new(instance, route.clone());
+        let share = budget.share(1.0 / f64::from(chains - run));
+        let cost = search.chain(kicks / chains + u32::from(run < kicks % chains), rng, &share);
+        if top.as_ref().is_none_or(|(c, _)| cost < *c) {
+            top = Some((cost, search.route().to_vec()));
+        }
+    }
+    let (cost, r) = top?;
+    finite_route(instance, cost, &r)
 }
 
 /// A double-bridge kick on the interior: three random cut points `a < b < c` and `A B C D -> A C B D`.
