@@ -112,6 +112,9 @@ pub struct Config {
     /// Extensions toward bridge-test samples skip the transition test (see
     /// [`crate::extend::Extender::extend_with`]). Default [`defaults::BRIDGE_SKIPS_TRANSITION`].
     pub bridge_skips_transition: bool,
+    /// Extra turns per round-robin cycle of each tree outside the largest component of found pairs (see
+    /// [`crate::MultiTree`]). Default [`defaults::ISOLATED_TURNS`].
+    pub isolated_turns: usize,
     /// Links between trees are kept while below this factor (>= 1) times the pair's best cost. Default
     /// [`defaults::LINK_KEEP_FACTOR`].
     pub link_keep_factor: Real,
@@ -261,6 +264,7 @@ impl Config {
             bridge_sigma: (defaults::BRIDGE_SIGMA_RADII * space.robot_radius()).min(step_size),
             bridge_tries: defaults::BRIDGE_TRIES,
             bridge_skips_transition: defaults::BRIDGE_SKIPS_TRANSITION,
+            isolated_turns: defaults::ISOLATED_TURNS,
             link_keep_factor: defaults::LINK_KEEP_FACTOR,
             links_per_pair: defaults::LINKS_PER_PAIR,
             transition: TransitionConfig::default(),

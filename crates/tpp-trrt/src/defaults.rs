@@ -33,6 +33,11 @@ pub const BRIDGE_TRIES: usize = 8;
 /// tree's temperature is low. Measured in `docs/PERFORMANCE.md`.
 pub const BRIDGE_SKIPS_TRANSITION: bool = true;
 
+/// Extra turns per round-robin cycle of a multi-tree's tree that is not in the largest component of the
+/// landmark graph (when that component holds at least half the trees): a landmark behind a narrow door
+/// gets more growth while the trees already joined wait a little.
+pub const ISOLATED_TURNS: usize = 3;
+
 /// Share of the uniform samples of a multi-tree's tree drawn near its own root (`Config::local_bias`). On a 300 m
 /// cluttered world with 100 landmarks it lowers the cost of the task plan after 55,000 iterations from 3367
 /// to 3195 (0.3) and 3128 (0.6), below that of 243,000 iterations without it (3207); on 100 m worlds with 8

@@ -2,7 +2,10 @@
 //! grown together, tracking for every landmark pair the best connection found so far.
 //!
 //! # Algorithm
-//! Trees take turns (round-robin: fair and deterministic; the seed is the only randomness). In its turn a
+//! Trees take turns (round-robin: deterministic; the seed is the only randomness), each tree outside the
+//! largest component of the landmark graph [`Config::isolated_turns`] times more per cycle once that
+//! component holds half the trees (a landmark behind a narrow door needs growth more than one already
+//! joined to its neighbours). In its turn a
 //! tree samples a point (uniform over the map; with probability `landmark_bias` another tree's root; with
 //! probability `bridge_bias` the midpoint of a bridge test, which lands in doorways and narrow aisles; with
 //! probability `local_bias` a point near its own root, see [`MultiTree::local_reach`]) and
@@ -80,6 +83,7 @@ pub struct MultiTree {
     iterations_to_connected: Option<u64>,
     connected_pairs: usize,
     reach: Vec<Real>,
+    extra_turns: Vec<u32>,
 }
 
 impl MultiTree {
@@ -99,6 +103,7 @@ impl MultiTree {
             iterations_to_connected: None,
             connected_pairs: 0,
             reach: Vec::new(),
+            extra_turns: Vec::new(),
         };
         for &q in landmarks {
             planner.add_landmark(q, space)?;
@@ -237,8 +242,7 @@ impl MultiTree {
                 new_links: 0,
             };
         }
-        let i = self.next_tree;
-        self.next_tree = (i + 1) % m;
+        let i = self.next_turn(m);
         let (q_rand, bridge) = self.sample(i, space, rng);
         let test = !(bridge && self.config.bridge_skips_transition);
         let extension = self
@@ -272,6 +276,49 @@ impl MultiTree {
         crate::clock::run_for(budget, || {
             self.step(space, rng);
         })
+    }
+
+    /// The tree whose turn it is (see [`Config::isolated_turns`]): every tree once, then each tree outside
+    /// the largest component that many times more, when that component holds at least half the trees (the
+    /// list is made anew at the start of each cycle, from the pairs found so far).
+    fn next_turn(&mut self, m: usize) -> usize {
+        if self.next_tree >= m + self.extra_turns.len() {
+            self.next_tree = 0;
+            self.plan_extra_turns(m);
+        }
+        let t = self.next_tree;
+        self.next_tree += 1;
+        if t < m {
+            t
+        } else {
+            self.extra_turns[t - m] as usize
+        }
+    }
+
+    /// Fills the extra turns of the next cycle (see [`MultiTree::next_turn`]).
+    fn plan_extra_turns(&mut self, m: usize) {
+        self.extra_turns.clear();
+        let turns = self.config.isolated_turns;
+        if turns == 0 || self.components.connected() {
+            return;
+        }
+        let roots: Vec<usize> = (0..m).map(|i| self.components.find(i)).collect();
+        let mut size = vec![0usize; m];
+        for &r in &roots {
+            size[r] += 1;
+        }
+        let (big, &most) = size
+            .iter()
+            .enumerate()
+            .max_by_key(|&(r, &n)| (n, std::cmp::Reverse(r)))
+            .unwrap_or((0, &0));
+        if 2 * most < m {
+            return;
+        }
+        for _ in 0..turns {
+            self.extra_turns
+                .extend((0..m).filter(|&i| roots[i] != big).map(|i| i as u32));
+        }
     }
 
     /// Links vertex `v` of tree `i` to every other tree where a promising valid connection exists; returns
@@ -414,6 +461,38 @@ mod tests {
             point(10.0, 1.0),
         ];
         (space, landmarks)
+    }
+
+    /// Two rooms, one behind a wall: once the trees of the open room are joined, the walled-in tree takes
+    /// the extra turns of every cycle; with no extra turns every tree has one turn per cycle.
+    #[test]
+    fn trees_outside_the_largest_component_get_extra_turns() {
+        let (mut space, mut landmarks) = disc_world();
+        space.add_obstacle(&tpp_geom::Shape::Rect {
+            min: tpp_geom::point(6.0, 0.0),
+            max: tpp_geom::point(6.5, 6.0),
+        });
+        space.add_obstacle(&tpp_geom::Shape::Rect {
+            min: tpp_geom::point(0.0, 5.5),
+            max: tpp_geom::point(6.5, 6.0),
+        });
+        landmarks[0] = point(3.0, 3.0);
+        for turns in [0, 3] {
+            let mut config = Config::for_space(&space);
+            config.isolated_turns = turns;
+            let mut planner = MultiTree::new(config, &landmarks, &space).unwrap();
+            let mut rng = ChaCha8Rng::seed_from_u64(2);
+            planner.run_iterations(4000, &space, &mut rng);
+            let mut count = [0usize; 5];
+            // 20 cycles of 5 + turns steps, begun anywhere in a cycle.
+            for _ in 0..(5 + turns) * 20 {
+                count[planner.step(&space, &mut rng).tree.index()] += 1;
+            }
+            assert!(!planner.is_connected(), "the box has no door");
+            assert!(count[1..].iter().all(|&c| (19..=21).contains(&c)), "{count:?}");
+            let boxed = (1 + turns) * 19..=(1 + turns) * 21;
+            assert!(boxed.contains(&count[0]), "{count:?}");
+        }
     }
 
     /// Regression: a link's pair cost was summed `g_v + (g_u + c)` when made and `(g_lo + c) + g_hi` when
