@@ -6,8 +6,11 @@
 //! [`PlanBudget::WallClock`] (`--time SECS`) is a deadline counted from the start of the command
 //! ([`Deadline`]): the proof of sealed landmarks ([`tpp_geom::seal`]) may use the first
 //! [`SEAL_SHARE`] of it, the trees grow until [`GROW_SHARE`] of it (on until [`LATE_GROW_SHARE`] while the
-//! required landmarks are not connected), and post-processing of the pairs the task plan uses, alternating
-//! with the task planner, runs until [`POST_SHARE`]; the rest is the slack of expansion and output. Nothing grows past the deadline. [`PlanBudget::Iterations`] is the same work
+//! required landmarks are not connected), both ending earlier with many landmarks ([`growth_shares`]: the
+//! post-processing needs time per pair), and post-processing of the pairs the task plan uses, alternating
+//! with the task planner, runs until [`POST_SHARE`]; pairs whose post-processing that cut off are scored
+//! exactly for a last solve until [`SETTLE_SHARE`] (`base/tasks.rs`); the rest is the slack of expansion
+//! and output. Nothing grows past the deadline. [`PlanBudget::Iterations`] is the same work
 //! without a clock: exactly that many iterations, then post-processing to the end, so a run is
 //! reproducible byte for byte.
 //!
@@ -18,8 +21,9 @@
 //! # Post-processing that does not grow with N^2
 //! The task planner first sees the search costs of the raw tree paths; the pairs its order uses are then
 //! post-processed (side by side, [`MultiTree::best_paths_of`]) and scored exactly, and the task planner runs
-//! again on the improved costs, until its order uses only post-processed pairs or the time is up (at most
-//! [`POST_ROUNDS`] rounds). Only pairs that matter, and only those that changed, are post-processed.
+//! again on the improved costs (warm, from the order before), until its order uses only post-processed
+//! pairs or the time is up (at most [`POST_ROUNDS`] rounds; the first solve at most [`FIRST_SOLVE_SHARE`]).
+//! Only pairs that matter, and only those that changed, are post-processed.
 //!
 //! Landmarks without tasks are not needed for connectivity: the robot may pass through them, but a walled-in
 //! landmark that nobody must visit does not hold the plan back.
@@ -37,12 +41,15 @@ use tpp_task::{ProblemError, TaskError, TaskPlan, TaskProblem};
 use tpp_trrt::{field_spacing, ChaCha8Rng, Config, ConfigError, MultiTree, PlannedPath};
 
 mod budget;
+mod tasks;
 pub use budget::{
-    Deadline, PlanBudget, GROW_SHARE, LATE_CHECK_MS, LATE_GROW_SHARE, POST_ROUNDS, POST_SHARE, SEALED_GROWTH_S,
-    SEAL_CELL_CAP, SEAL_SHARE, TASK_MIN_MS,
+    growth_shares, Deadline, PlanBudget, FIRST_SOLVE_SHARE, GROW_SHARE, LATE_CHECK_MS, LATE_GROW_SHARE,
+    POST_RESERVE_MAX, POST_RESERVE_PER_LANDMARK, POST_ROUNDS, POST_SHARE, SEALED_GROWTH_S, SEAL_CELL_CAP, SEAL_SHARE,
+    SETTLE_ROUNDS, SETTLE_SHARE, TASK_MIN_MS,
 };
+use tasks::plan_tasks;
 
-use crate::mission::{expand, task_problem, ExpandError, PairPaths, RobotAt, TaskBook};
+use crate::mission::{expand, ExpandError, PairPaths, RobotAt, TaskBook};
 use crate::plan::{ActionSequence, PlanMeta};
 use crate::solver::{Solved, TaskSolver};
 
@@ -396,7 +403,9 @@ pub fn plan_in(
     let deadline = Deadline::new(started, config.budget).rest_from(Instant::now());
     let start = world.mission.start.index();
     let sealed = layer.sealed_required(start, deadline.at(SEAL_SHARE));
-    let mut grow_until = deadline.at(GROW_SHARE);
+    // Many landmarks need more time for post-processing and task planning: growth ends earlier.
+    let (grow_share, late_share) = growth_shares(layer.required.len());
+    let mut grow_until = deadline.at(grow_share);
     if !sealed.is_empty() {
         let soon = Instant::now() + Duration::from_secs_f64(SEALED_GROWTH_S);
         grow_until = grow_until.map(|g| g.min(soon));
@@ -404,13 +413,13 @@ pub fn plan_in(
     let mut growth = layer.grow_for_plan(config.budget, grow_until);
     // The budget adapts: while the required landmarks are not connected, growth takes time from
     // post-processing (which would have nothing to work on) up to LATE_GROW_SHARE.
-    if let (true, false, Some(late)) = (sealed.is_empty(), growth.connected, deadline.at(LATE_GROW_SHARE)) {
+    if let (true, false, Some(late)) = (sealed.is_empty(), growth.connected, deadline.at(late_share)) {
         growth.iterations += layer.grow_until_connected(late);
         growth.connected = layer.required_connected();
     }
     let book = TaskBook::new(world);
     let at = RobotAt::Landmark(world.mission.start);
-    let (pairs, problem, solved) = plan_tasks(world, &mut layer, &book, &at, solver, deadline.at(POST_SHARE))?;
+    let (pairs, problem, solved) = plan_tasks(world, &mut layer, &book, &at, solver, &deadline)?;
     let Solved {
         plan: task_plan,
         planner,
@@ -440,49 +449,6 @@ pub fn plan_in(
         layer,
         meta,
     })
-}
-
-/// The landmark pairs (lower index first) that the moves of `plan` use, in order, without repeats.
-fn used_pairs(plan: &TaskPlan, n: usize) -> Vec<(usize, usize)> {
-    let mut used: Vec<(usize, usize)> = Vec::new();
-    for w in plan.order.windows(2) {
-        let (a, b) = (w[0].index(), w[1].index());
-        if a < n && b < n && a != b && !used.contains(&(a.min(b), a.max(b))) {
-            used.push((a.min(b), a.max(b)));
-        }
-    }
-    used
-}
-
-/// Task planning alternating with the post-processing of the pairs its order uses (see the module docs),
-/// until the order uses only post-processed pairs, [`POST_ROUNDS`] rounds or `until`.
-fn plan_tasks(
-    world: &World,
-    layer: &mut PathLayer,
-    book: &TaskBook,
-    at: &RobotAt,
-    solver: &TaskSolver,
-    until: Option<Instant>,
-) -> Result<(PairPaths, TaskProblem, Solved), BaseError> {
-    let n = layer.landmark_count();
-    let mut pairs = layer.pair_estimates();
-    let task_until = until.map(|u| u.max(Instant::now() + Duration::from_millis(TASK_MIN_MS)));
-    let mut round = 0;
-    loop {
-        let began = Instant::now();
-        let problem = task_problem(world, &pairs, book, at)?;
-        // The task planner may use the time up to the final share; later rounds only what is left.
-        let solved = solver.solve_by(&problem, None, task_until)?;
-        let used = used_pairs(&solved.plan, n);
-        round += 1;
-        // Another round needs time for post-processing and one more solve like this one.
-        let solve_time = began.elapsed();
-        let late = until.is_some_and(|u| Instant::now() + solve_time.mul_f64(2.0) >= u);
-        let changed = layer.process_pairs(&used, &mut pairs, until);
-        if changed == 0 || round >= POST_ROUNDS || late {
-            return Ok((pairs, problem, solved));
-        }
-    }
 }
 
 #[cfg(test)]

@@ -15,6 +15,26 @@ pub const GROW_SHARE: Real = 0.55;
 /// landmarks are not yet connected (post-processing then has less time, but there is something to plan).
 pub const LATE_GROW_SHARE: Real = 0.7;
 
+/// Share of a wall-clock budget kept for task planning and post-processing per required landmark (each adds
+/// about one pair to post-process): growth, late growth included, ends this far before [`POST_SHARE`]. On a
+/// 300 m structured world with 100 landmarks (2 cores, loaded) post-processing the 100 pairs of the order
+/// took 0.28 s and the first solve 0.09 s of a 2 s budget; late growth until [`LATE_GROW_SHARE`] left
+/// 0.36 s, and the pairs whose post-processing was cut off left as raw tree paths cost many times more.
+pub const POST_RESERVE_PER_LANDMARK: Real = 0.004;
+
+/// Most share of a wall-clock budget kept for task planning and post-processing (see
+/// [`POST_RESERVE_PER_LANDMARK`]).
+pub const POST_RESERVE_MAX: Real = 0.4;
+
+/// The shares after which growth stops, and late growth (while the required landmarks are not connected)
+/// stops, for `required` landmarks: [`GROW_SHARE`] and [`LATE_GROW_SHARE`], each at most [`POST_SHARE`]
+/// less the reserve of [`POST_RESERVE_PER_LANDMARK`].
+pub fn growth_shares(required: usize) -> (Real, Real) {
+    let reserve = (required as Real * POST_RESERVE_PER_LANDMARK).min(POST_RESERVE_MAX);
+    let end = POST_SHARE - reserve;
+    (GROW_SHARE.min(end), LATE_GROW_SHARE.min(end))
+}
+
 /// Milliseconds between two looks at the connectivity while growing past [`GROW_SHARE`].
 pub const LATE_CHECK_MS: u64 = 10;
 
@@ -23,8 +43,20 @@ pub const LATE_CHECK_MS: u64 = 10;
 /// same iterations without a clock); at 0.9 it finishes (9,500) and the run answers after 1.8 s.
 pub const POST_SHARE: Real = 0.9;
 
+/// Share of a wall-clock budget after which the task planner no longer runs again on exactly scored raw
+/// paths (the parent module's `settle`: the order used pairs whose post-processing the deadline cut off).
+pub const SETTLE_SHARE: Real = 0.95;
+
+/// Times the task planner runs again at most on exactly scored raw paths.
+pub const SETTLE_ROUNDS: usize = 4;
+
 /// Rounds of task planning and post-processing of the pairs its order uses.
 pub const POST_ROUNDS: usize = 4;
+
+/// Share of a wall-clock budget the first solve of the task planner may use at most: it sees only the raw
+/// search costs, and its order only picks the pairs to post-process (on 100 landmarks its full run took
+/// 0.3 s of a 2 s budget, which post-processing then lacked).
+pub const FIRST_SOLVE_SHARE: Real = 0.05;
 
 /// Milliseconds the task planner always gets, even when post-processing used its share.
 pub const TASK_MIN_MS: u64 = 20;
@@ -76,6 +108,14 @@ impl Deadline {
         }
     }
 
+    /// The instant `share` of a wall-clock budget after `from`; `None` for an iteration budget.
+    pub fn after(&self, from: Instant, share: Real) -> Option<Instant> {
+        match self.budget {
+            PlanBudget::Iterations(_) => None,
+            PlanBudget::WallClock(d) => Some(from + d.mul_f64(share.clamp(0.0, 1.0))),
+        }
+    }
+
     /// What is left of this deadline from `now` on, as a deadline of its own: its shares split the time
     /// that loading the map and building its clearance field left (a deadline already past stays past).
     /// An iteration budget is unchanged.
@@ -105,6 +145,15 @@ mod tests {
         let d = Deadline::new(t0, PlanBudget::from_secs(2.0));
         assert_eq!(d.at(0.5), Some(t0 + Duration::from_secs(1)));
         assert_eq!(Deadline::new(t0, PlanBudget::Iterations(5)).at(0.5), None);
+    }
+
+    #[test]
+    fn many_landmarks_keep_time_for_post_processing() {
+        assert_eq!(growth_shares(5), (GROW_SHARE, LATE_GROW_SHARE));
+        let (grow, late) = growth_shares(100);
+        assert!(grow < GROW_SHARE && late <= grow, "{grow} {late}");
+        assert_eq!(growth_shares(100_000), growth_shares(1_000_000));
+        assert!(POST_SHARE - growth_shares(100_000).1 <= POST_RESERVE_MAX + 1e-12);
     }
 
     #[test]
