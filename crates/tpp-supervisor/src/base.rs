@@ -36,7 +36,7 @@
 use std::time::{Duration, Instant};
 
 use rand::SeedableRng;
-use tpp_geom::{LandmarkId, ObstacleSet, Point, Space, World};
+use tpp_geom::{LandmarkId, ObstacleSet, Point, Real, Space, World};
 use tpp_task::{ProblemError, TaskError, TaskPlan, TaskProblem};
 use tpp_trrt::{field_spacing, ChaCha8Rng, Config, ConfigError, MultiTree, PlannedPath};
 
@@ -44,7 +44,7 @@ mod budget;
 mod tasks;
 pub use budget::{
     growth_shares, Deadline, PlanBudget, FIRST_SOLVE_SHARE, GROW_SHARE, LATE_CHECK_MS, LATE_GROW_SHARE,
-    POST_RESERVE_MAX, POST_RESERVE_PER_LANDMARK, POST_ROUNDS, POST_SHARE, SEALED_GROWTH_S, SEAL_CELL_CAP, SEAL_SHARE,
+    POST_RESERVE_MAX, POST_RESERVE_PER_LANDMARK_S, POST_ROUNDS, POST_SHARE, SEALED_GROWTH_S, SEAL_CELL_CAP, SEAL_SHARE,
     SETTLE_ROUNDS, SETTLE_SHARE, TASK_MIN_MS,
 };
 use tasks::plan_tasks;
@@ -404,7 +404,11 @@ pub fn plan_in(
     let start = world.mission.start.index();
     let sealed = layer.sealed_required(start, deadline.at(SEAL_SHARE));
     // Many landmarks need more time for post-processing and task planning: growth ends earlier.
-    let (grow_share, late_share) = growth_shares(layer.required.len());
+    let budget_s = match deadline.budget {
+        PlanBudget::WallClock(d) => d.as_secs_f64(),
+        PlanBudget::Iterations(_) => Real::INFINITY,
+    };
+    let (grow_share, late_share) = growth_shares(layer.required.len(), budget_s);
     let mut grow_until = deadline.at(grow_share);
     if !sealed.is_empty() {
         let soon = Instant::now() + Duration::from_secs_f64(SEALED_GROWTH_S);

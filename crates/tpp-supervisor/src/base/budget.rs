@@ -15,23 +15,23 @@ pub const GROW_SHARE: Real = 0.55;
 /// landmarks are not yet connected (post-processing then has less time, but there is something to plan).
 pub const LATE_GROW_SHARE: Real = 0.7;
 
-/// Share of a wall-clock budget kept for task planning and post-processing per required landmark (each adds
-/// about one pair to post-process): growth, late growth included, ends this far before [`POST_SHARE`]. On a
-/// 300 m structured world with 100 landmarks (2 cores, loaded) post-processing the 100 pairs of the order
-/// took 0.28 s and the first solve 0.09 s of a 2 s budget; late growth until [`LATE_GROW_SHARE`] left
-/// 0.36 s, and the pairs whose post-processing was cut off left as raw tree paths cost many times more.
-pub const POST_RESERVE_PER_LANDMARK: Real = 0.004;
+/// Seconds of a wall-clock budget kept for task planning and post-processing per required landmark (each
+/// adds about one pair to post-process): growth, late growth included, ends this far before [`POST_SHARE`].
+/// On a 300 m structured world with 100 landmarks (2 cores, loaded) post-processing the 100 pairs of the
+/// order took 0.28 s and the first solve 0.09 s of a 2 s budget; late growth until [`LATE_GROW_SHARE`] left
+/// 0.36 s, and the pairs whose post-processing was cut off, left as raw tree paths, cost many times more.
+pub const POST_RESERVE_PER_LANDMARK_S: Real = 0.008;
 
 /// Most share of a wall-clock budget kept for task planning and post-processing (see
-/// [`POST_RESERVE_PER_LANDMARK`]).
+/// [`POST_RESERVE_PER_LANDMARK_S`]).
 pub const POST_RESERVE_MAX: Real = 0.4;
 
 /// The shares after which growth stops, and late growth (while the required landmarks are not connected)
-/// stops, for `required` landmarks: [`GROW_SHARE`] and [`LATE_GROW_SHARE`], each at most [`POST_SHARE`]
-/// less the reserve of [`POST_RESERVE_PER_LANDMARK`].
-pub fn growth_shares(required: usize) -> (Real, Real) {
-    let reserve = (required as Real * POST_RESERVE_PER_LANDMARK).min(POST_RESERVE_MAX);
-    let end = POST_SHARE - reserve;
+/// stops, for `required` landmarks and a budget of `budget_s` seconds: [`GROW_SHARE`] and
+/// [`LATE_GROW_SHARE`], each at most [`POST_SHARE`] less the reserve of [`POST_RESERVE_PER_LANDMARK_S`].
+pub fn growth_shares(required: usize, budget_s: Real) -> (Real, Real) {
+    let reserve = required as Real * POST_RESERVE_PER_LANDMARK_S / budget_s.max(Real::MIN_POSITIVE);
+    let end = POST_SHARE - reserve.min(POST_RESERVE_MAX);
     (GROW_SHARE.min(end), LATE_GROW_SHARE.min(end))
 }
 
@@ -149,11 +149,12 @@ mod tests {
 
     #[test]
     fn many_landmarks_keep_time_for_post_processing() {
-        assert_eq!(growth_shares(5), (GROW_SHARE, LATE_GROW_SHARE));
-        let (grow, late) = growth_shares(100);
+        assert_eq!(growth_shares(5, 2.0), (GROW_SHARE, LATE_GROW_SHARE));
+        let (grow, late) = growth_shares(100, 2.0);
         assert!(grow < GROW_SHARE && late <= grow, "{grow} {late}");
-        assert_eq!(growth_shares(100_000), growth_shares(1_000_000));
-        assert!(POST_SHARE - growth_shares(100_000).1 <= POST_RESERVE_MAX + 1e-12);
+        assert_eq!(growth_shares(100, 20.0), (GROW_SHARE, LATE_GROW_SHARE));
+        assert_eq!(growth_shares(100_000, 2.0), growth_shares(1_000_000, 2.0));
+        assert!(POST_SHARE - growth_shares(100_000, 2.0).1 <= POST_RESERVE_MAX + 1e-12);
     }
 
     #[test]
