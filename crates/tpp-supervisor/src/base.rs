@@ -9,8 +9,9 @@
 //! required landmarks are not connected), both ending earlier with many landmarks ([`growth_shares`]: the
 //! post-processing needs time per pair), and post-processing of the pairs the task plan uses, alternating
 //! with the task planner, runs until [`POST_SHARE`]; pairs whose post-processing that cut off are scored
-//! exactly for a last solve until [`SETTLE_SHARE`] (`base/tasks.rs`); the rest is the slack of expansion
-//! and output. Nothing grows past the deadline. [`PlanBudget::Iterations`] is the same work
+//! exactly for a last solve until [`SETTLE_SHARE`] (`base/tasks.rs`); when planning left time before
+//! [`POST_SHARE`] (a long budget), the trees grow into it and planning runs again ([`SPARE_ROUNDS`]). The
+//! rest is the slack of expansion and output. Nothing grows past the deadline. [`PlanBudget::Iterations`] is the same work
 //! without a clock: exactly that many iterations, then post-processing to the end, so a run is
 //! reproducible byte for byte.
 //!
@@ -45,9 +46,9 @@ mod tasks;
 pub use budget::{
     growth_shares, Deadline, PlanBudget, FIRST_SOLVE_SHARE, GROW_SHARE, LATE_CHECK_MS, LATE_GROW_SHARE,
     POST_RESERVE_MAX, POST_RESERVE_PER_LANDMARK_S, POST_ROUNDS, POST_SHARE, SEALED_GROWTH_S, SEAL_CELL_CAP, SEAL_SHARE,
-    SETTLE_ROUNDS, SETTLE_SHARE, TASK_MIN_MS,
+    SETTLE_ROUNDS, SETTLE_SHARE, SPARE_MARGIN, SPARE_ROUNDS, TASK_MIN_MS,
 };
-use tasks::plan_tasks;
+use tasks::plan_with_spare_time;
 
 use crate::mission::{expand, ExpandError, PairPaths, RobotAt, TaskBook};
 use crate::plan::{ActionSequence, PlanMeta};
@@ -423,7 +424,10 @@ pub fn plan_in(
     }
     let book = TaskBook::new(world);
     let at = RobotAt::Landmark(world.mission.start);
-    let (pairs, problem, solved) = plan_tasks(world, &mut layer, &book, &at, solver, &deadline)?;
+    let may_grow = sealed.is_empty();
+    let ((pairs, problem, solved), spare) =
+        plan_with_spare_time(world, &mut layer, (&book, &at), solver, &deadline, may_grow)?;
+    growth.iterations += spare;
     let Solved {
         plan: task_plan,
         planner,

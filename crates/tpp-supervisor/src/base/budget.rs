@@ -50,6 +50,12 @@ pub const SETTLE_SHARE: Real = 0.95;
 /// Times the task planner runs again at most on exactly scored raw paths.
 pub const SETTLE_ROUNDS: usize = 4;
 
+/// Times a wall-clock plan grows into time left before [`POST_SHARE`] and plans again at most.
+pub const SPARE_ROUNDS: usize = 2;
+
+/// Time kept for planning again after growing into spare time, in times what the last planning took.
+pub const SPARE_MARGIN: Real = 1.5;
+
 /// Rounds of task planning and post-processing of the pairs its order uses.
 pub const POST_ROUNDS: usize = 4;
 

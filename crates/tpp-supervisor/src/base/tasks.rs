@@ -5,12 +5,12 @@ use std::collections::BTreeSet;
 use std::time::{Duration, Instant};
 
 use tpp_geom::{LandmarkId, Real, World};
-use tpp_task::{TaskPlan, TaskProblem};
+use tpp_task::{Node, TaskPlan, TaskProblem};
 use tpp_trrt::PlannedPath;
 
 use super::{
     BaseError, Deadline, PathLayer, FIRST_SOLVE_SHARE, POST_ROUNDS, POST_SHARE, SETTLE_ROUNDS, SETTLE_SHARE,
-    TASK_MIN_MS,
+    SPARE_MARGIN, SPARE_ROUNDS, TASK_MIN_MS,
 };
 use crate::mission::{task_problem, PairPaths, RobotAt, TaskBook};
 use crate::solver::{Solved, TaskSolver};
@@ -38,13 +38,14 @@ pub(super) fn plan_tasks(
     at: &RobotAt,
     solver: &TaskSolver,
     deadline: &Deadline,
+    warm: Option<&[Node]>,
 ) -> Result<(PairPaths, TaskProblem, Solved), BaseError> {
     let n = layer.landmark_count();
     let until = deadline.at(POST_SHARE);
     let mut pairs = layer.pair_estimates();
     let min_end = || Instant::now() + Duration::from_millis(TASK_MIN_MS);
     let task_until = until.map(|u| u.max(min_end()));
-    let mut warm: Option<Vec<tpp_task::Node>> = None;
+    let mut warm: Option<Vec<Node>> = warm.map(<[Node]>::to_vec);
     let mut round = 0;
     loop {
         let began = Instant::now();
@@ -66,6 +67,51 @@ pub(super) fn plan_tasks(
         }
         warm = Some(solved.plan.order.clone());
     }
+}
+
+/// [`plan_tasks`], then, with a wall-clock budget, while what is left before [`POST_SHARE`] exceeds
+/// [`SPARE_MARGIN`] times what the last planning took by at least half of that: growth into the spare time
+/// (when `may_grow`) and planning again, warm; at most [`SPARE_ROUNDS`] times. The plan that serves the
+/// most landmarks, then the cheapest in exact costs, is kept. Returns it and the iterations grown.
+pub(super) fn plan_with_spare_time(
+    world: &World,
+    layer: &mut PathLayer,
+    (book, at): (&TaskBook, &RobotAt),
+    solver: &TaskSolver,
+    deadline: &Deadline,
+    may_grow: bool,
+) -> Result<((PairPaths, TaskProblem, Solved), u64), BaseError> {
+    let began = Instant::now();
+    let mut best = plan_tasks(world, layer, book, at, solver, deadline, None)?;
+    let mut phase = began.elapsed();
+    let mut grown = 0;
+    let Some(post_end) = deadline.at(POST_SHARE).filter(|_| may_grow) else {
+        return Ok((best, grown));
+    };
+    let n = layer.landmark_count();
+    for _ in 0..SPARE_ROUNDS {
+        let Some(grow_end) = post_end.checked_sub(phase.mul_f64(SPARE_MARGIN)) else {
+            break;
+        };
+        if grow_end <= Instant::now() + phase.mul_f64(0.5) {
+            break;
+        }
+        grown += layer.grow_for_plan(deadline.budget, Some(grow_end)).iterations;
+        let again_began = Instant::now();
+        let warm = best.2.plan.order.clone();
+        let again = plan_tasks(world, layer, book, at, solver, deadline, Some(&warm))?;
+        phase = again_began.elapsed();
+        if plan_key(&again, n) < plan_key(&best, n) {
+            best = again;
+        }
+    }
+    Ok((best, grown))
+}
+
+/// (landmarks not served, cost of the order's pairs as `pairs` prices them): smaller is better.
+fn plan_key((pairs, _, solved): &(PairPaths, TaskProblem, Solved), n: usize) -> (usize, Real) {
+    let cost = used_pairs(&solved.plan, n).iter().map(|&(a, b)| pairs.cost(a, b)).sum();
+    (solved.plan.unreachable.len(), cost)
 }
 
 /// The last word of [`plan_tasks`]: while the order uses pairs whose post-processing the deadline cut off
@@ -221,6 +267,25 @@ mod tests {
         .unwrap();
         for p in used_pairs(&solved.plan, n) {
             assert_eq!(exact_cost(&layer, &pairs, p), pairs.cost(p.0, p.1), "pair {p:?}");
+        }
+    }
+
+    /// A wall-clock plan that planned in milliseconds grows into the rest of its budget and plans again,
+    /// answering before the deadline; with a sealed landmark (`may_grow` false) it does not grow.
+    #[test]
+    fn spare_time_goes_into_growth() {
+        let world = tpp_geom::parse_world(WORLD, std::path::Path::new("gap.toml")).unwrap();
+        let (book, at) = (TaskBook::new(&world), RobotAt::Landmark(world.mission.start));
+        let solver = TaskSolver::new(TaskPlannerKind::Native, 1);
+        for may_grow in [false, true] {
+            let mut layer = PathLayer::new(&world, 3).unwrap();
+            layer.grow(6000);
+            let began = Instant::now();
+            let deadline = Deadline::new(began, PlanBudget::from_secs(0.5));
+            let (_, grown) =
+                plan_with_spare_time(&world, &mut layer, (&book, &at), &solver, &deadline, may_grow).unwrap();
+            assert!(began.elapsed() < Duration::from_millis(500), "{:?}", began.elapsed());
+            assert_eq!(grown > 0, may_grow, "{grown}");
         }
     }
 }
