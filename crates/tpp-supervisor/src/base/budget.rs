@@ -20,7 +20,7 @@ pub const LATE_GROW_SHARE: Real = 0.7;
 /// On a 300 m structured world with 100 landmarks (2 cores, loaded) post-processing the 100 pairs of the
 /// order took 0.28 s and the first solve 0.09 s of a 2 s budget; late growth until [`LATE_GROW_SHARE`] left
 /// 0.36 s, and the pairs whose post-processing was cut off, left as raw tree paths, cost many times more.
-pub const POST_RESERVE_PER_LANDMARK_S: Real = 0.008;
+pub const POST_RESERVE_PER_LANDMARK_S: Real = 0.006;
 
 /// Most share of a wall-clock budget kept for task planning and post-processing (see
 /// [`POST_RESERVE_PER_LANDMARK_S`]).
@@ -54,7 +54,7 @@ pub const SETTLE_ROUNDS: usize = 4;
 pub const SPARE_ROUNDS: usize = 2;
 
 /// Time kept for planning again after growing into spare time, in times what the last planning took.
-pub const SPARE_MARGIN: Real = 1.5;
+pub const SPARE_MARGIN: Real = 1.2;
 
 /// Rounds of task planning and post-processing of the pairs its order uses.
 pub const POST_ROUNDS: usize = 4;

@@ -93,7 +93,7 @@ pub(super) fn plan_with_spare_time(
         let Some(grow_end) = post_end.checked_sub(phase.mul_f64(SPARE_MARGIN)) else {
             break;
         };
-        if grow_end <= Instant::now() + phase.mul_f64(0.5) {
+        if grow_end <= Instant::now() + phase.mul_f64(0.25) {
             break;
         }
         grown += layer.grow_for_plan(deadline.budget, Some(grow_end)).iterations;
