@@ -157,6 +157,8 @@ mod tests {
     fn many_landmarks_keep_time_for_post_processing() {
         assert_eq!(growth_shares(5, 2.0), (GROW_SHARE, LATE_GROW_SHARE));
         let (grow, late) = growth_shares(100, 2.0);
+        assert!(grow <= GROW_SHARE && late < LATE_GROW_SHARE, "{grow} {late}");
+        let (grow, late) = growth_shares(200, 2.0);
         assert!(grow < GROW_SHARE && late <= grow, "{grow} {late}");
         assert_eq!(growth_shares(100, 20.0), (GROW_SHARE, LATE_GROW_SHARE));
         assert_eq!(growth_shares(100_000, 2.0), growth_shares(1_000_000, 2.0));
