@@ -276,10 +276,9 @@ impl SensedMap {
             max_range,
             added: &marked,
             removed: &cleared,
+            grid: self.origin,
         };
-        let (o, side) = (self.origin, self.cell);
-        let center = |i: i64, j: i64| point(o.x + (i as Real + 0.5) * side, o.y + (j as Real + 0.5) * side);
-        self.motion.update(&cells, center);
+        self.motion.update(&cells);
         (self.marked, self.cleared) = (marked, cleared);
         change
     }

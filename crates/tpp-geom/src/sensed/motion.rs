@@ -1,14 +1,18 @@
 //! Motion seen in the sensed cells: which occupied cells belong to something that moves.
 //!
 //! The robot sees only cells, so motion is inferred, deterministically, from two consecutive scans:
-//! - a cell newly marked occupied *appeared* when a beam of the previous scan passed through it (its ray within
-//!   half a cell of the cell's centre) and returned at least [`Motion::tolerance`] farther (or not at all):
-//!   the previous scan saw free space there;
+//! - a return of this scan *appeared* when the previous scan saw free space at its hit point: both beams of
+//!   the previous scan that bracket the hit point's direction (seen from the previous origin) passed within
+//!   [`MAX_GAP_CELLS`] cells of it and went on past it by more than [`Motion::tolerance`] (or returned nothing).
+//!   A standing face seen from a new angle never passes this test away from its ends: of the two bracketing
+//!   beams, the one toward the face's nearest point meets the face before the hit point. (A test on cell
+//!   centres does not have this property: a beam grazing a face passes within half a cell of the centres of
+//!   cells that the face only partly fills.) A cell newly marked occupied appeared when a return that
+//!   appeared lies in it;
 //! - the cells marked by one scan are grouped into 8-connected clusters; a cluster *moves* when it holds at
-//!   least [`MIN_APPEARED`] appeared cells (a single appeared cell is no evidence: a beam grazing a standing
-//!   face passes over a cell that the face only partly fills, and a later beam hits the face inside it), or
-//!   when it comes within [`TRACK_REACH`] cells of a cell tagged moving before this scan (the same mover, scan after
-//!   scan, even when it walks away and no cell appears in seen-free space).
+//!   least [`MIN_APPEARED`] appeared cells (a lone one may be the end of a face), or when it comes within
+//!   [`TRACK_REACH`] cells of a cell tagged moving before this scan (the same mover, scan after scan, even
+//!   when it walks away and no cell appears in seen-free space).
 //!
 //! Every cell of a moving cluster is tagged with the number of the scan that tagged it; a tag goes with its
 //! cell when the cell is cleared. [`Motion::moving_since`] lists the cells tagged at or after a scan, so the
@@ -22,6 +26,9 @@ use crate::math::{Point, Real, Vector};
 pub const MIN_APPEARED: usize = 3;
 /// How near (in cells, Chebyshev) a new cluster must come to a cell tagged earlier to be the same mover.
 pub const TRACK_REACH: i64 = 2;
+/// How far (in cells) a bracketing beam of the previous scan may pass from a hit point for the point to count
+/// as seen free: beyond it (far from the laser, where beams fan out) the scans cannot tell.
+pub const MAX_GAP_CELLS: Real = 2.0;
 
 /// The previous scan, for the appeared test.
 #[derive(Clone, Debug)]
@@ -40,8 +47,9 @@ pub struct Motion {
     /// Moving cells and the scan that tagged each.
     tags: BTreeMap<(i64, i64), u64>,
     last: Option<LastScan>,
-    /// How much farther than a cell a beam of the previous scan must have returned for the cell to count
-    /// as seen free, metres (one cell plus three standard deviations of the range noise).
+    /// How much farther than a hit point both bracketing beams of the previous scan must have returned for
+    /// the point to count as seen free, metres (a quarter cell plus three standard deviations of the range
+    /// noise).
     tolerance: Real,
     /// The cell side.
     cell: Real,
@@ -61,13 +69,25 @@ pub(super) struct ScanCells<'a> {
     pub added: &'a [(i64, i64)],
     /// Cells cleared, sorted.
     pub removed: &'a [(i64, i64)],
+    /// The corner of cell `(0, 0)`.
+    pub grid: Point,
+}
+
+impl ScanCells<'_> {
+    /// The cell holding `p`, on a grid of side `cell`.
+    fn cell_of(&self, p: Point, cell: Real) -> (i64, i64) {
+        (
+            ((p.x - self.grid.x) / cell).floor() as i64,
+            ((p.y - self.grid.y) / cell).floor() as i64,
+        )
+    }
 }
 
 impl Motion {
     /// No scan yet; `cell` the cell side, `noise` the standard deviation of the range noise.
     pub fn new(cell: Real, noise: Real) -> Self {
         Self {
-            tolerance: cell + 3.0 * noise.max(0.0),
+            tolerance: 0.25 * cell + 3.0 * noise.max(0.0),
             cell,
             ..Self::default()
         }
@@ -101,9 +121,9 @@ impl Motion {
         self.tags.iter().filter(|(_, &s)| s >= since).map(|(&c, _)| c).collect()
     }
 
-    /// Folds in one scan: drops the tags of cleared cells, tags the moving clusters among the added cells
-    /// (`center` gives a cell's centre), and keeps the scan for the next appeared test.
-    pub(super) fn update(&mut self, scan: &ScanCells<'_>, center: impl Fn(i64, i64) -> Point) {
+    /// Folds in one scan: drops the tags of cleared cells, tags the moving clusters among the added cells,
+    /// and keeps the scan for the next appeared test.
+    pub(super) fn update(&mut self, scan: &ScanCells<'_>) {
         let scan_no = self.scans;
         self.scans += 1;
         // Tags before this scan, cleared cells included (a mover's old cells are the track).
@@ -112,6 +132,7 @@ impl Motion {
             self.tags.remove(c);
         }
         let added: BTreeSet<(i64, i64)> = scan.added.iter().copied().collect();
+        let appeared = self.appeared_cells(scan, &added);
         let mut done: BTreeSet<(i64, i64)> = BTreeSet::new();
         for &start in scan.added {
             if done.contains(&start) {
@@ -119,9 +140,9 @@ impl Motion {
             }
             let cluster = flood(start, &added);
             done.extend(cluster.iter().copied());
-            let appeared = cluster.iter().filter(|&&(i, j)| self.appeared(center(i, j))).count();
+            let seen_free = cluster.iter().filter(|c| appeared.contains(c)).count();
             let tracked = || cluster.iter().any(|&c| near_any(c, &before));
-            if appeared >= MIN_APPEARED || tracked() {
+            if seen_free >= MIN_APPEARED || tracked() {
                 for c in cluster {
                     self.tags.insert(c, scan_no);
                 }
@@ -135,9 +156,26 @@ impl Motion {
         });
     }
 
-    /// True when a beam of the previous scan passed through the cell centred at `q` (within half a cell of
-    /// its ray) and went on past it by more than the tolerance.
-    fn appeared(&self, q: Point) -> bool {
+    /// The cells of `added` that hold a return of `scan` whose hit point the previous scan saw free.
+    fn appeared_cells(&self, scan: &ScanCells<'_>, added: &BTreeSet<(i64, i64)>) -> BTreeSet<(i64, i64)> {
+        let mut out = BTreeSet::new();
+        if self.last.is_none() || added.is_empty() {
+            return out;
+        }
+        for (dir, range) in scan.dirs.iter().zip(scan.ranges) {
+            let Some(r) = *range else { continue };
+            let p = scan.origin + dir * r;
+            let c = scan.cell_of(p, self.cell);
+            if added.contains(&c) && !out.contains(&c) && self.seen_free(p) {
+                out.insert(c);
+            }
+        }
+        out
+    }
+
+    /// True when both beams of the previous scan that bracket the direction of `p` passed within
+    /// [`MAX_GAP_CELLS`] cells of it and went on past it by more than the tolerance.
+    fn seen_free(&self, p: Point) -> bool {
         let Some(last) = &self.last else {
             return false;
         };
@@ -145,16 +183,16 @@ impl Motion {
         if n == 0 {
             return false;
         }
-        let d = q - last.origin;
+        let d = p - last.origin;
         let angle = d.y.atan2(d.x).rem_euclid(std::f64::consts::TAU);
         let k = (angle / std::f64::consts::TAU * n as Real).floor() as usize;
-        let half = 0.5 * self.cell;
-        [k % n, (k + 1) % n].into_iter().any(|b| {
+        let gap = MAX_GAP_CELLS * self.cell;
+        [k % n, (k + 1) % n].into_iter().all(|b| {
             let dir = last.dirs[b];
             let along = dir.dot(&d);
             let across = (dir.x * d.y - dir.y * d.x).abs();
             let reach = last.ranges[b].unwrap_or(last.max_range);
-            along > 0.0 && across <= half && reach > along + self.tolerance
+            along > 0.0 && across <= gap && reach > along + self.tolerance
         })
     }
 }

@@ -124,6 +124,71 @@ fn the_first_scan_tags_nothing_and_tolerance_grows_with_noise() {
         map.motion().moving_since(0).is_empty(),
         "a lone scan has nothing to compare with"
     );
-    assert!((Motion::new(0.1, 0.0).tolerance() - 0.1).abs() < 1e-12);
-    assert!((Motion::new(0.1, 0.02).tolerance() - 0.16).abs() < 1e-12);
+    assert!((Motion::new(0.1, 0.0).tolerance() - 0.025).abs() < 1e-12);
+    assert!((Motion::new(0.1, 0.02).tolerance() - 0.085).abs() < 1e-12);
+}
+
+/// Three stretches the robot drove in a generated 100 m rooms world (seed 1, a fifth of the obstacles
+/// unknown, nothing moves), one scan every 0.2 s: the old cell-centre test tagged standing faces seen from
+/// each new angle, and the robot yielded to them for 8 s at the end of each stretch.
+const DRIVEN: [[(Real, Real); 10]; 3] = [
+    [
+        (34.76, 66.42),
+        (35.13, 66.59),
+        (35.49, 66.75),
+        (35.86, 66.91),
+        (36.22, 67.08),
+        (36.59, 67.24),
+        (36.95, 67.40),
+        (37.32, 67.57),
+        (38.05, 67.89),
+        (39.48, 68.19),
+    ],
+    [
+        (55.87, 82.71),
+        (55.92, 82.31),
+        (55.97, 81.92),
+        (56.01, 81.52),
+        (56.06, 81.12),
+        (56.10, 80.73),
+        (56.15, 80.33),
+        (56.20, 79.93),
+        (56.41, 78.14),
+        (56.49, 77.45),
+    ],
+    [
+        (93.08, 55.80),
+        (92.69, 55.87),
+        (92.29, 55.90),
+        (91.89, 55.93),
+        (91.50, 55.85),
+        (91.12, 55.73),
+        (90.77, 55.55),
+        (90.43, 55.34),
+        (89.92, 54.72),
+        (89.34, 53.13),
+    ],
+];
+
+#[test]
+fn a_robot_driving_through_standing_rooms_tags_nothing() {
+    use crate::generate::{generate, GeneratorConfig, Layout, WorldKind};
+    let mut config = GeneratorConfig::for_size(WorldKind::Structured(Layout::Rooms), 100.0);
+    config.unknown_fraction = 0.2;
+    config.seed = 1;
+    let world = generate(&config).unwrap();
+    for (k, stretch) in DRIVEN.iter().enumerate() {
+        // Ten more points between each two of the stretch: a scan every 0.2 s at up to 1 m/s.
+        let mut at = Vec::new();
+        for w in stretch.windows(2) {
+            let (a, b) = (point(w[0].0, w[0].1), point(w[1].0, w[1].1));
+            let n = ((b - a).norm() / 0.2).ceil().max(1.0) as usize;
+            at.extend((0..n).map(|s| a + (b - a) * (s as Real / n as Real)));
+        }
+        let times: Vec<(Point, Real)> = at.iter().enumerate().map(|(s, &q)| (q, 0.2 * s as Real)).collect();
+        let map = scans(&world, &times, 1);
+        assert!(map.occupied_count() > 50, "stretch {k}: the unknown faces are seen");
+        let tagged = map.motion().moving_since(0);
+        assert!(tagged.is_empty(), "stretch {k}: {} cells tagged", tagged.len());
+    }
 }
