@@ -101,10 +101,14 @@ fn a_yield_to_a_person_who_never_leaves_times_out() {
         assert_eq!(t.collisions, 0, "seed {seed}");
         // Without the yield's time-out the robot would stand before the pacing person until the time limit.
         assert!(t.completed, "seed {seed}: {:?}", t.end_reason);
-        // The driven cost is not asserted finite here: the person paces *into* the corridor the robot drives,
-        // and on seed 2 (after the quick detour and root-local sampling changed the path) its cells reach the
-        // robot while it brakes, 0.7 s of braking steps through cells of its map, which eq. (1) scores as
-        // infinite (`CONTRACTS.md` section 5 allows it; no true collision). The guard tags a mover only from
-        // its second scan: see issue 12's note.
+        // The person paces *into* the corridor the robot drives: after the yield's time-out the eased guard
+        // must still hold the robot while the person walks at it, or the robot brakes into the person's cells
+        // (seed 2 did, when the time-out stood the guard down: 0.7 s of braking steps through cells of its
+        // map, which eq. (1) scores as infinite).
+        assert!(
+            t.executed_cost.is_finite(),
+            "seed {seed}: executed cost {}",
+            t.executed_cost
+        );
     }
 }

@@ -13,10 +13,15 @@
 //! local correction ([`Sim::blocked_by_mover`]); when the tags age out (a mover that stopped) the cells are
 //! a standing obstacle like any other, and the next scan corrects around them.
 //!
-//! A yield never deadlocks the mission: after [`YIELD_LIMIT_S`] seconds held by the guard, the tags of the
-//! movers near the robot are dropped (they are believed standing), the guard stands down for
-//! [`GUARD_REST_S`] (the robot gets past them as past standing obstacles, holding before what its map
-//! shows), and a path that they block is corrected for at once (local correction, then eq. (3)).
+//! A yield never deadlocks the mission: after [`YIELD_LIMIT_S`] seconds held by the guard, it *eases* for
+//! [`GUARD_REST_S`]: the test assumes [`REST_MOVER_SPEED`] (a walking person) instead of [`MOVER_SPEED`],
+//! and a path that the movers' cells block is corrected for at once (local correction, then eq. (3)). The
+//! robot then gets past a person who keeps near its path (one pacing across it), but still does not drive
+//! on while one walks at it: the eased test is applied in the tick of the time-out already, so the robot
+//! never starts at full speed toward a person the eased test would hold it for. (The first version dropped
+//! the movers' tags and stood the guard down; the robot then drove on blind and, on a pacing person,
+//! braked into it.) Until a scan tags them again, cells that stopped moving are standing obstacles: a tag
+//! is believed [`MOVER_MEMORY_S`].
 
 use tpp_geom::{Point, Real};
 
@@ -30,11 +35,13 @@ pub(crate) const MOVER_SPEED: Real = 2.0;
 pub(crate) const MOVER_MEMORY_S: Real = 8.0;
 /// The longest yield, simulated seconds: past it the cells that hold the robot are believed standing.
 pub(crate) const YIELD_LIMIT_S: Real = 15.0;
+/// The speed assumed for what moves while the guard eases after a time-out, m/s (a walking person).
+pub(crate) const REST_MOVER_SPEED: Real = 0.5;
 /// Step of the guard's samples along the path, metres.
 const GUARD_STEP: Real = 0.05;
 
-/// How long the guard stands down after a yield timed out, simulated seconds: the robot gets past what held
-/// it, braking only for what its map shows (as for standing obstacles).
+/// How long the guard eases after a yield timed out, simulated seconds: the robot gets past what held it,
+/// braking for what its map shows (as for standing obstacles) and for what moves toward it since.
 pub(crate) const GUARD_REST_S: Real = MOVER_MEMORY_S;
 
 /// The guard's state in a run.
@@ -42,7 +49,7 @@ pub(crate) const GUARD_REST_S: Real = MOVER_MEMORY_S;
 pub(crate) struct Guard {
     /// The yield in progress, if any.
     pub hold: Option<Yield>,
-    /// Until when the guard stands down (after a yield that timed out), simulated seconds.
+    /// Until when the guard eases (after a yield that timed out), simulated seconds.
     pub rest_until: Real,
 }
 
@@ -132,10 +139,6 @@ impl Sim<'_> {
             + self.world.robot.radius
             + 2.0 * self.cell_slack();
         let here = self.position;
-        if self.now() < self.guard.rest_until {
-            self.movers.clear();
-            return;
-        }
         self.movers = map
             .motion()
             .moving_since(since)
@@ -145,6 +148,11 @@ impl Sim<'_> {
             .collect();
     }
 
+    /// True while the guard eases after a yield that timed out.
+    fn resting(&self) -> bool {
+        self.now() < self.guard.rest_until
+    }
+
     /// True when the robot may not go on along `ahead` for one more scan period (see the module docs).
     pub(crate) fn guard_fails(&self, ahead: &[Point]) -> bool {
         if self.movers.is_empty() {
@@ -152,8 +160,9 @@ impl Sim<'_> {
         }
         let limits = self.limits();
         let (radius, slack) = (self.world.robot.radius, self.cell_slack());
+        let speed = if self.resting() { REST_MOVER_SPEED } else { MOVER_SPEED };
         samples(ahead, limits.horizon(), GUARD_STEP).into_iter().any(|(s, q)| {
-            let margin = radius + slack + MOVER_SPEED * limits.tau(s);
+            let margin = radius + slack + speed * limits.tau(s);
             self.movers.iter().any(|(_, c)| (c - q).norm() < margin)
         })
     }
@@ -182,16 +191,14 @@ impl Sim<'_> {
             return hold.left;
         }
         self.end_yield();
-        Real::INFINITY
+        // The same tick under the eased test: a mover that walks at the robot still holds it.
+        self.guard_limit()
     }
 
-    /// Ends a yield that lasted too long: the movers near the robot are believed standing from now on, the
-    /// guard stands down for [`GUARD_REST_S`], and when their cells block the path ahead, a correction starts
-    /// at once (its hold lies before the block, so the robot still never drives into what its map shows).
+    /// Ends a yield that lasted too long: the guard eases for [`GUARD_REST_S`], and when the movers' cells
+    /// block the path ahead, a correction starts at once (its hold lies before the block, so the robot still
+    /// never drives into what its map shows).
     fn end_yield(&mut self) {
-        let cells: Vec<(i64, i64)> = self.movers.iter().map(|&(c, _)| c).collect();
-        self.perception.forget_motion(&cells);
-        self.movers.clear();
         self.guard = Guard {
             hold: None,
             rest_until: self.now() + GUARD_REST_S,
