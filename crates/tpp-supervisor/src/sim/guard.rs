@@ -20,8 +20,9 @@
 //! on while one walks at it: the eased test is applied in the tick of the time-out already, so the robot
 //! never starts at full speed toward a person the eased test would hold it for. (The first version dropped
 //! the movers' tags and stood the guard down; the robot then drove on blind and, on a pacing person,
-//! braked into it.) Until a scan tags them again, cells that stopped moving are standing obstacles: a tag
-//! is believed [`MOVER_MEMORY_S`].
+//! braked into it.) The time-out of a yield begun while the guard eased drops the tags of the movers that
+//! hold the robot (they are believed standing until new evidence tags them again): no mover holds it for
+//! ever.
 
 use tpp_geom::{Point, Real};
 
@@ -33,7 +34,8 @@ pub(crate) const MOVER_SPEED: Real = 2.0;
 /// How long a motion tag is believed, simulated seconds: a mover that stood still longer is a standing
 /// obstacle.
 pub(crate) const MOVER_MEMORY_S: Real = 8.0;
-/// The longest yield, simulated seconds: past it the cells that hold the robot are believed standing.
+/// The longest yield, simulated seconds: past it the guard eases ([`GUARD_REST_S`]), and past a yield begun
+/// while it eased the cells that hold the robot are believed standing.
 pub(crate) const YIELD_LIMIT_S: Real = 15.0;
 /// The speed assumed for what moves while the guard eases after a time-out, m/s (a walking person).
 pub(crate) const REST_MOVER_SPEED: Real = 0.5;
@@ -60,6 +62,8 @@ pub(crate) struct Yield {
     pub since: Real,
     /// The distance the robot may still drive (its stopping distance then, braking at the limit).
     pub left: Real,
+    /// True when it began while the guard eased (after an earlier time-out).
+    pub eased: bool,
 }
 
 /// The robot's motion limits: top speed, braking, scan period.
@@ -186,19 +190,32 @@ impl Sim<'_> {
         }
         let now = self.now();
         let stop = self.stopping_distance();
-        let hold = *self.guard.hold.get_or_insert(Yield { since: now, left: stop });
+        let eased = self.resting();
+        let hold = *self.guard.hold.get_or_insert(Yield {
+            since: now,
+            left: stop,
+            eased,
+        });
         if now - hold.since < YIELD_LIMIT_S {
             return hold.left;
         }
-        self.end_yield();
+        self.end_yield(hold.eased);
         // The same tick under the eased test: a mover that walks at the robot still holds it.
         self.guard_limit()
     }
 
-    /// Ends a yield that lasted too long: the guard eases for [`GUARD_REST_S`], and when the movers' cells
-    /// block the path ahead, a correction starts at once (its hold lies before the block, so the robot still
-    /// never drives into what its map shows).
-    fn end_yield(&mut self) {
+    /// Ends a yield that lasted too long: the guard eases for [`GUARD_REST_S`] (the time-out of a yield begun
+    /// while it eased, `eased`, drops the holding movers' tags), and when the movers' cells block the path
+    /// ahead, a correction starts at once (its hold lies before the block, so the robot still never drives
+    /// into what its map shows).
+    fn end_yield(&mut self, eased: bool) {
+        if eased {
+            // A yield begun while the guard eased timed out too: the movers that still hold the robot are
+            // believed standing (a scan tags them again only on new evidence), so that none holds it for ever.
+            let cells: Vec<(i64, i64)> = self.movers.iter().map(|&(c, _)| c).collect();
+            self.perception.forget_motion(&cells);
+            self.movers.clear();
+        }
         self.guard = Guard {
             hold: None,
             rest_until: self.now() + GUARD_REST_S,
