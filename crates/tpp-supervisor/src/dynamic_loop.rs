@@ -47,14 +47,14 @@ use tpp_trrt::path::optimize_path;
 use tpp_trrt::PlannedPath;
 
 use crate::base::PathLayer;
-use crate::defaults::TEMPORARY_LANDMARK_NAME;
-use crate::mission::{temporary_name, RobotAt};
+use crate::mission::RobotAt;
 use crate::plan::Place;
 use crate::sim::motion::{blocked_at, prefix, HOLD_MARGIN};
 use crate::sim::robot::{remainder_from, Follower};
 use crate::sim::{Charge, Sensed, Sim};
 
 mod deliver;
+mod pairs;
 mod quick;
 mod scratch;
 
@@ -433,8 +433,12 @@ impl Sim<'_> {
         let started = Instant::now();
         let made_permanent = self.temporary_obstacles();
         let (temporary, mut work) = self.make_permanent(&made_permanent, q);
-        self.pairs = self.layer.kept_pair_paths();
+        let old = std::mem::replace(&mut self.pairs, self.layer.kept_pair_paths());
+        work += self.keep_valid_pairs(&old);
         let at = self.robot_at(q, temporary, correction);
+        if let RobotAt::Temporary { paths, .. } = &at {
+            work += self.pairs_through(&paths.clone());
+        }
         let solve_start = Instant::now();
         let plan = self.plan_from(&at);
         let n = self.world.landmarks.len() as u64 + 1;
@@ -455,43 +459,6 @@ impl Sim<'_> {
                 solve_wall: solve,
             },
         });
-    }
-
-    /// Where the robot stands for the task planner: at a landmark, or at a temporary one with a path to every
-    /// landmark (the correction among them when it is the cheapest way to its goal).
-    fn robot_at(
-        &mut self,
-        q: Point,
-        mut temporary: Vec<Option<PlannedPath>>,
-        correction: Option<(LandmarkId, Vec<Point>)>,
-    ) -> RobotAt {
-        let here = self.world.landmark_ids().find(|&id| self.world.landmark(id).at == q);
-        if let Some((goal, path)) = correction {
-            let from_q = remainder_from(&path, q);
-            // The correction was planned with the obstacles just made permanent, so it is valid in the new map.
-            if let Some(corrected) = PlannedPath::score(from_q, &self.layer.space) {
-                match here {
-                    Some(a) if corrected.cost < self.pairs.cost(a.index(), goal.index()) => {
-                        self.pairs.set(a.index(), goal.index(), Some(corrected));
-                    }
-                    Some(_) => {}
-                    None => {
-                        let slot = &mut temporary[goal.index()];
-                        if slot.as_ref().is_none_or(|p| corrected.cost < p.cost) {
-                            *slot = Some(corrected);
-                        }
-                    }
-                }
-            }
-        }
-        match here {
-            Some(id) => RobotAt::Landmark(id),
-            None => RobotAt::Temporary {
-                name: temporary_name(self.world, TEMPORARY_LANDMARK_NAME),
-                at: q,
-                paths: temporary,
-            },
-        }
     }
 
     /// Builds the repair state of every landmark tree (at the first global re-plan, charged to it), or brings

@@ -4,7 +4,7 @@
 use tpp_geom::{Point, Real};
 
 use super::{needs_global_replan, splice};
-use crate::plan::ActionSequence;
+use crate::plan::{Action, ActionSequence};
 use crate::sim::motion::blocked_at;
 use crate::sim::robot::Follower;
 use crate::sim::trace::{Event, EventKind};
@@ -175,9 +175,13 @@ impl Sim<'_> {
         self.bridge = self.current.as_ref().map(|_| self.bridge_now());
         self.pending = None;
         self.current = None;
+        // The wait for a way forward ends when nothing is lost or the plan has tasks to do: a landmark not
+        // yet connected does not count the minutes while the robot drives to the others (it did, and the
+        // wait limit gave up the whole mission part-way).
         let lost = self.loses_work(&plan.unreachable);
+        let serves = plan.steps.iter().any(|s| matches!(s, Action::Task(_)));
         self.adopt(plan);
-        if !lost {
+        if !lost || serves {
             self.waiting_since = None;
         }
         self.start_next_action();
