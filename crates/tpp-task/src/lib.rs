@@ -67,6 +67,7 @@
 //! Runnable example: `examples/order_from_matrix.rs`, a task order from a cost matrix
 //! (`cargo run -p tpp-task --example order_from_matrix`).
 
+mod augment;
 pub mod bnb;
 pub mod budget;
 pub mod closure;

@@ -45,50 +45,9 @@ fn cell(inst: &PathInstance, nodes: &[usize], r: usize, c: usize) -> f64 {
 fn hungarian(s: usize, cost: impl Fn(usize, usize) -> f64) -> f64 {
     // Potentials u (rows) and v (columns), p[c] = row matched to column c, all 1-based with 0 a sentinel.
     let (mut u, mut v) = (vec![0.0; s + 1], vec![0.0; s + 1]);
-    let (mut p, mut way) = (vec![0usize; s + 1], vec![0usize; s + 1]);
+    let mut p = vec![0usize; s + 1];
     for row in 1..=s {
-        p[0] = row;
-        let mut j0 = 0;
-        let mut minv = vec![f64::INFINITY; s + 1];
-        let mut used = vec![false; s + 1];
-        loop {
-            used[j0] = true;
-            let i0 = p[j0];
-            let (mut delta, mut j1) = (f64::INFINITY, 0);
-            for j in 1..=s {
-                if !used[j] {
-                    let cur = cost(i0 - 1, j) - u[i0] - v[j];
-                    if cur < minv[j] {
-                        minv[j] = cur;
-                        way[j] = j0;
-                    }
-                    if minv[j] < delta {
-                        delta = minv[j];
-                        j1 = j;
-                    }
-                }
-            }
-            for j in 0..=s {
-                if used[j] {
-                    u[p[j]] += delta;
-                    v[j] -= delta;
-                } else {
-                    minv[j] -= delta;
-                }
-            }
-            j0 = j1;
-            if p[j0] == 0 {
-                break;
-            }
-        }
-        loop {
-            let j1 = way[j0];
-            p[j0] = p[j1];
-            j0 = j1;
-            if j0 == 0 {
-                break;
-            }
-        }
+        crate::augment::augment(&mut u, &mut v, &mut p, row, |i, j| cost(i - 1, j));
     }
     (1..=s).map(|j| cost(p[j] - 1, j)).sum()
 }

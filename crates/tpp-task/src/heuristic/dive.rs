@@ -153,49 +153,11 @@ impl Assignment {
         Some(a)
     }
 
-    /// Assigns the free row `r` along a shortest augmenting path (Jonker and Volgenant 1987), keeping the
-    /// reduced costs `cost - u - v` non-negative.
+    /// Assigns the free row `r` along a shortest augmenting path, keeping the reduced costs non-negative.
     fn augment(&mut self, inst: &PathInstance, rules: &Rules, r: usize) {
-        let n = rules.n;
-        let (mut minv, mut used, mut way) = (vec![f64::INFINITY; n + 1], vec![false; n + 1], vec![0usize; n + 1]);
-        self.row[0] = r;
-        let mut j0 = 0;
-        loop {
-            used[j0] = true;
-            let i0 = self.row[j0];
-            let (mut delta, mut j1) = (f64::INFINITY, 0);
-            let ui = self.u[i0];
-            for j in 1..=n {
-                if !used[j] {
-                    let cur = rules.cost(inst, i0 - 1, j - 1) - ui - self.v[j];
-                    if cur < minv[j] {
-                        minv[j] = cur;
-                        way[j] = j0;
-                    }
-                    if minv[j] < delta {
-                        delta = minv[j];
-                        j1 = j;
-                    }
-                }
-            }
-            for j in 0..=n {
-                if used[j] {
-                    self.u[self.row[j]] += delta;
-                    self.v[j] -= delta;
-                } else {
-                    minv[j] -= delta;
-                }
-            }
-            j0 = j1;
-            if self.row[j0] == 0 {
-                break;
-            }
-        }
-        while j0 != 0 {
-            let j1 = way[j0];
-            self.row[j0] = self.row[j1];
-            j0 = j1;
-        }
+        crate::augment::augment(&mut self.u, &mut self.v, &mut self.row, r, |i, j| {
+            rules.cost(inst, i - 1, j - 1)
+        });
     }
 
     fn total(&self, inst: &PathInstance, rules: &Rules) -> f64 {
