@@ -497,6 +497,27 @@ fn class_7_an_interrupted_plan_exits_130_and_prints_nothing() {
 }
 
 #[test]
+fn class_7_an_interrupted_simulate_writes_the_trace_so_far() {
+    let d = Dir::new();
+    let fixture = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/cluttered-300.toml");
+    let world = d.write("w.toml", std::fs::read(fixture).unwrap());
+    let trace = d.path("trace.json");
+    let child = command(&["simulate", s(&world), "--trace", s(&trace)])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(2500));
+    let sent = Command::new("kill").args(["-INT", &child.id().to_string()]).status();
+    assert!(sent.is_ok_and(|s| s.success()));
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(130), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&trace).unwrap()).expect("a whole trace");
+    assert_eq!(v["interrupted"].as_bool(), Some(true), "{v}");
+    assert_eq!(v["completed"].as_bool(), Some(false), "{v}");
+}
+
+#[test]
 fn class_8_messages_are_one_escaped_sentence() {
     let d = Dir::new();
     let world = d.write(
