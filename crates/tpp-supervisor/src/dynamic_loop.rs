@@ -437,7 +437,7 @@ impl Sim<'_> {
         work += self.keep_valid_pairs(&old);
         let at = self.robot_at(q, temporary, correction);
         if let RobotAt::Temporary { paths, .. } = &at {
-            work += self.pairs_through(&paths.clone());
+            work += self.pairs_through(paths);
         }
         let solve_start = Instant::now();
         let plan = self.plan_from(&at);

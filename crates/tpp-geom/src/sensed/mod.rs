@@ -168,10 +168,7 @@ impl SensedMap {
     /// The cell holding `p`.
     #[inline]
     pub fn cell_of(&self, p: Point) -> (i64, i64) {
-        (
-            ((p.x - self.origin.x) / self.cell).floor() as i64,
-            ((p.y - self.origin.y) / self.cell).floor() as i64,
-        )
+        cell_index(self.origin, self.cell, p)
     }
 
     /// True when cell `(i, j)` is sensed occupied.
@@ -410,6 +407,15 @@ impl SensedObstacles {
     pub fn is_empty(&self) -> bool {
         self.ids.is_empty()
     }
+}
+
+/// The cell holding `p` on the grid of side `cell` whose cell `(0, 0)` has its corner at `origin`.
+#[inline]
+pub(super) fn cell_index(origin: Point, cell: Real, p: Point) -> (i64, i64) {
+    (
+        ((p.x - origin.x) / cell).floor() as i64,
+        ((p.y - origin.y) / cell).floor() as i64,
+    )
 }
 
 #[cfg(test)]

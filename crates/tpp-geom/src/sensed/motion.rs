@@ -73,16 +73,6 @@ pub(super) struct ScanCells<'a> {
     pub grid: Point,
 }
 
-impl ScanCells<'_> {
-    /// The cell holding `p`, on a grid of side `cell`.
-    fn cell_of(&self, p: Point, cell: Real) -> (i64, i64) {
-        (
-            ((p.x - self.grid.x) / cell).floor() as i64,
-            ((p.y - self.grid.y) / cell).floor() as i64,
-        )
-    }
-}
-
 impl Motion {
     /// No scan yet; `cell` the cell side, `noise` the standard deviation of the range noise.
     pub fn new(cell: Real, noise: Real) -> Self {
@@ -165,7 +155,7 @@ impl Motion {
         for (dir, range) in scan.dirs.iter().zip(scan.ranges) {
             let Some(r) = *range else { continue };
             let p = scan.origin + dir * r;
-            let c = scan.cell_of(p, self.cell);
+            let c = super::cell_index(scan.grid, self.cell, p);
             if added.contains(&c) && !out.contains(&c) && self.seen_free(p) {
                 out.insert(c);
             }

@@ -108,10 +108,7 @@ impl Deadline {
 
     /// The instant `share` of a wall-clock budget has passed; `None` for an iteration budget.
     pub fn at(&self, share: Real) -> Option<Instant> {
-        match self.budget {
-            PlanBudget::Iterations(_) => None,
-            PlanBudget::WallClock(d) => Some(self.started + d.mul_f64(share.clamp(0.0, 1.0))),
-        }
+        self.after(self.started, share)
     }
 
     /// The instant `share` of a wall-clock budget after `from`; `None` for an iteration budget.

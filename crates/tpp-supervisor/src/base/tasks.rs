@@ -110,8 +110,15 @@ pub(super) fn plan_with_spare_time(
 
 /// (landmarks not served, cost of the order's pairs as `pairs` prices them): smaller is better.
 fn plan_key((pairs, _, solved): &(PairPaths, TaskProblem, Solved), n: usize) -> (usize, Real) {
-    let cost = used_pairs(&solved.plan, n).iter().map(|&(a, b)| pairs.cost(a, b)).sum();
-    (solved.plan.unreachable.len(), cost)
+    (
+        solved.plan.unreachable.len(),
+        pairs_cost(pairs, &used_pairs(&solved.plan, n)),
+    )
+}
+
+/// The cost of the pairs `used` as `pairs` prices them.
+fn pairs_cost(pairs: &PairPaths, used: &[(usize, usize)]) -> Real {
+    used.iter().map(|&(a, b)| pairs.cost(a, b)).sum()
 }
 
 /// The last word of [`plan_tasks`]: while the order uses pairs whose post-processing the deadline cut off
@@ -151,7 +158,7 @@ fn settle(
     for (k, (_, solved)) in seen.iter().enumerate() {
         let used = used_pairs(&solved.plan, n);
         score_raw_pairs(layer, &mut pairs, &mut exact, &used);
-        let cost: Real = used.iter().map(|&(a, b)| pairs.cost(a, b)).sum();
+        let cost = pairs_cost(&pairs, &used);
         if best.is_none_or(|(c, _)| cost < c) {
             best = Some((cost, k));
         }

@@ -28,23 +28,7 @@ impl Sim<'_> {
     /// trees' map (scored exactly there); returns the scoring's work in units.
     pub(crate) fn keep_valid_pairs(&mut self, old: &PairPaths) -> u64 {
         let n = self.pairs.len().min(old.len());
-        let resolution = self.world.cost.resolution;
-        let mut work = 0;
-        for a in 0..n {
-            for b in a + 1..n {
-                if self.pairs.cost(a, b).is_finite() {
-                    continue;
-                }
-                let Some(path) = old.stored(a, b) else {
-                    continue;
-                };
-                work += scoring_work(&path.points, resolution);
-                if let Some(kept) = PlannedPath::score(path.points.clone(), &self.layer.space) {
-                    self.pairs.set(a, b, Some(kept));
-                }
-            }
-        }
-        work
+        self.fill_lost_pairs(n, |a, b| old.stored(a, b).map(|p| p.points.clone()))
     }
 
     /// Gives every pair `(a, b)` the trees do not connect the way through the robot's hold: `paths[a]`
@@ -52,20 +36,29 @@ impl Sim<'_> {
     /// scoring's work in units.
     pub(crate) fn pairs_through(&mut self, paths: &[Option<PlannedPath>]) -> u64 {
         let n = self.pairs.len().min(paths.len());
+        self.fill_lost_pairs(n, |a, b| match (&paths[a], &paths[b]) {
+            (Some(to_a), Some(to_b)) => Some(through(&to_a.points, &to_b.points)),
+            _ => None,
+        })
+    }
+
+    /// Gives every pair `(a, b)` of the first `n` landmarks that the trees do not connect the way `way(a, b)`
+    /// when it has one and that way is valid in the trees' map (scored exactly there); returns the scoring's
+    /// work in units.
+    fn fill_lost_pairs(&mut self, n: usize, way: impl Fn(usize, usize) -> Option<Vec<Point>>) -> u64 {
         let resolution = self.world.cost.resolution;
         let mut work = 0;
         for a in 0..n {
             for b in a + 1..n {
-                let (Some(to_a), Some(to_b)) = (&paths[a], &paths[b]) else {
-                    continue;
-                };
                 if self.pairs.cost(a, b).is_finite() {
                     continue;
                 }
-                let points = through(&to_a.points, &to_b.points);
+                let Some(points) = way(a, b) else {
+                    continue;
+                };
                 work += scoring_work(&points, resolution);
-                if let Some(joined) = PlannedPath::score(points, &self.layer.space) {
-                    self.pairs.set(a, b, Some(joined));
+                if let Some(path) = PlannedPath::score(points, &self.layer.space) {
+                    self.pairs.set(a, b, Some(path));
                 }
             }
         }

@@ -174,10 +174,6 @@ mod tests {
 
     #[test]
     fn boxes_overlap_only_in_an_area() {
-        let rect = |x0: f64, y0: f64, x1: f64, y1: f64| Shape::Rect {
-            min: point(x0, y0),
-            max: point(x1, y1),
-        };
         let a = rect(0.0, 0.0, 1.0, 1.0);
         assert!(overlap(&a, &rect(0.5, 0.5, 0.6, 0.6)), "inside");
         assert!(overlap(&a, &rect(0.9, -1.0, 2.0, 0.1)), "a corner");
