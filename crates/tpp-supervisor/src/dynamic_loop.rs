@@ -461,12 +461,14 @@ impl Sim<'_> {
         });
     }
 
-    /// Builds the repair state of every landmark tree (at the first global re-plan, charged to it), or brings
-    /// it up to date with the trees' growth (at every look of the anytime loop after that: background work
-    /// beside the robot, not charged), so that a later global re-plan is mostly the repair. Building
-    /// renumbers the trees' vertices ([`GlobalReplanner::new`]); nothing of the simulator keeps vertex ids
-    /// across it. (Built eagerly it would cost every run, most of which never re-plan globally, the full
-    /// neighbour graphs of every tree.)
+    /// Builds the repair state of every landmark tree, or brings it up to date with the trees' growth, so
+    /// that a global re-plan is mostly the repair. It is built at the first look of the anytime loop after the
+    /// laser found something the map did not show (background work beside the robot, not charged; a re-plan
+    /// before that builds it and is charged for it), and kept up at every look after. Building renumbers the
+    /// trees' vertices ([`GlobalReplanner::new`]); nothing of the simulator keeps vertex ids across it. (A
+    /// run that never senses anything never re-plans for it and is spared the full neighbour graphs of every
+    /// tree; built at the first re-plan instead, it was half a second of the 1.5 s a robot waited on a 100 m
+    /// cluttered world.)
     pub(crate) fn prepare_global(&mut self) {
         let fast = self.layer.space.fast();
         match self.global.as_mut() {

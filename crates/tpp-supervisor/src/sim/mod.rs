@@ -209,7 +209,8 @@ pub(crate) struct Sim<'w> {
     /// The map version when eq. (3) last fired (it fires again only on a newer map).
     pub eq3_version: Option<u64>,
     pub layer: PathLayer,
-    /// The repair state of every landmark tree, built at the first global re-plan.
+    /// The repair state of every landmark tree, built once the laser has found something (or at the first global
+    /// re-plan, when that comes first).
     pub global: Option<tpp_dynamic::GlobalReplanner>,
     pub pairs: PairPaths,
     pub monitor: AnytimeMonitor,
@@ -369,7 +370,9 @@ impl Sim<'_> {
             return;
         }
         self.next_anytime = self.now() + self.config.anytime_period_s;
-        if self.global.is_some() {
+        // Once the laser has found something the map did not show, a global re-plan may come: its repair
+        // state is built (and then kept up) here, beside the robot, not inside the re-plan it waits for.
+        if self.global.is_some() || !self.sensed.is_empty() {
             self.prepare_global();
         }
         self.anytime_look();
@@ -399,5 +402,42 @@ impl Sim<'_> {
                 self.start_global(self.now(), Real::INFINITY, None, 0.0);
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::base::{BaseConfig, PlanBudget};
+    use crate::solver::TaskPlannerKind;
+    use tpp_geom::point;
+
+    /// The global re-planner's repair states are built beside the robot at the first anytime look after the
+    /// laser found something, so that the first global re-plan waits only for the repair; a run that sensed
+    /// nothing is spared them.
+    #[test]
+    fn repair_states_are_built_at_the_first_look_after_something_was_sensed() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/small-obstacle.toml");
+        let world = tpp_geom::load_world(&path).unwrap();
+        let base = BaseConfig {
+            budget: PlanBudget::Iterations(500),
+            seed: 1,
+        };
+        let solver = TaskSolver::new(TaskPlannerKind::Native, 1);
+        let (mut sim, _) = setup::start(&world, &SimConfig::new(base), &solver, SimHooks::default()).unwrap();
+        sim.next_anytime = sim.now();
+        sim.anytime_tick();
+        assert!(sim.global.is_none(), "nothing sensed: not built");
+        sim.sensed.push(Sensed {
+            shape: Shape::Rect {
+                min: point(20.0, 1.0),
+                max: point(20.4, 1.4),
+            },
+            alive: true,
+            layer: None,
+        });
+        sim.next_anytime = sim.now();
+        sim.anytime_tick();
+        assert!(sim.global.is_some(), "built at the first look after a sensed rectangle");
     }
 }
