@@ -39,16 +39,12 @@
 use std::collections::BTreeMap;
 use std::time::Instant;
 
-use rayon::prelude::*;
-
-use tpp_dynamic::{add_obstacles, remove_obstacle, GlobalReplanner, LocalCorrector, ObstacleChange, RrtxConfig};
+use tpp_dynamic::{add_obstacles, remove_obstacle, LocalCorrector, ObstacleChange, RrtxConfig};
 use tpp_geom::{LandmarkId, ObstacleId, Point, Real, Shape, Space};
-use tpp_trrt::path::optimize_path;
-use tpp_trrt::PlannedPath;
 
 use crate::base::PathLayer;
-use crate::mission::RobotAt;
 use crate::plan::Place;
+use crate::planning::ReplanRequest;
 use crate::sim::motion::{blocked_at, prefix, HOLD_MARGIN};
 use crate::sim::robot::{remainder_from, Follower};
 use crate::sim::{Charge, Sensed, Sim};
@@ -336,7 +332,7 @@ impl Sim<'_> {
             return;
         };
         let remainder = remainder_from(&active.mv.path, q);
-        let c_prime = self.layer.space.score_path(&remainder).cost;
+        let c_prime = self.planner.layer.space.score_path(&remainder).cost;
         let mut score_work = scoring_work(&remainder, resolution);
         let c_corr = match (&path, active.repair.as_ref()) {
             (Some(p), Some(repair)) => {
@@ -367,7 +363,7 @@ impl Sim<'_> {
     fn local_path(&mut self, q: Point) -> (Option<Vec<Point>>, u64) {
         let scratch = self.config.local_from_scratch;
         let seed = self.config.base.seed ^ (self.events.len() as u64).wrapping_mul(SCRATCH_SEED_MIX);
-        let config = *self.layer.planner.config();
+        let config = *self.planner.layer.planner.config();
         let Some(active) = self.current.as_mut() else {
             return (None, 0);
         };
@@ -377,7 +373,7 @@ impl Sim<'_> {
                 Place::Landmark(a) => Some(a.index()),
                 Place::Temporary { .. } => None,
             };
-            active.repair = LocalRepair::new(&self.layer, from, active.mv.to.index());
+            active.repair = LocalRepair::new(&self.planner.layer, from, active.mv.to.index());
         }
         let Some(repair) = active.repair.as_mut() else {
             return (None, 0);
@@ -418,9 +414,10 @@ impl Sim<'_> {
     }
 
     /// Starts a global re-plan (see the module docs) for the scan at `scan_t` (`prior_wall` seconds of wall
-    /// time already spent on it): holds the robot ahead, makes the obstacles permanent, and schedules the new
-    /// plan from the hold after its charge. `c_before` is the cost that called for it (`+inf`: none) and
-    /// `correction` the corrected path to the current move's goal, which the new plan may use.
+    /// time already spent on it): holds the robot ahead, hands the planning half the obstacles to make
+    /// permanent and those to take out ([`crate::planning::Planning::replan`]), and schedules the new plan from the hold after
+    /// its charge. `c_before` is the cost that called for it (`+inf`: none) and `correction` the corrected
+    /// path to the current move's goal, which the new plan may use.
     pub(crate) fn start_global(
         &mut self,
         scan_t: Real,
@@ -429,119 +426,38 @@ impl Sim<'_> {
         prior_wall: Real,
     ) {
         let (v, b) = (self.world.robot.speed, self.world.robot.braking);
-        let q = self.hold_at(v * self.expect_global + v * v / (2.0 * b));
-        let started = Instant::now();
+        let hold = self.hold_at(v * self.expect_global + v * v / (2.0 * b));
         let made_permanent = self.temporary_obstacles();
-        let (temporary, mut work) = self.make_permanent(&made_permanent, q);
-        let old = std::mem::replace(&mut self.pairs, self.layer.kept_pair_paths());
-        work += self.keep_valid_pairs(&old);
-        let at = self.robot_at(q, temporary, correction);
-        if let RobotAt::Temporary { paths, .. } = &at {
-            work += self.pairs_through(paths);
-        }
-        let solve_start = Instant::now();
-        let plan = self.plan_from(&at);
-        let n = self.world.landmarks.len() as u64 + 1;
-        work += n * n + plan.as_ref().map_or(0, |p| p.steps.len() as u64);
-        let solve = solve_start.elapsed().as_secs_f64();
-        self.monitor.reset(&self.pairs, &mut self.layer);
-        let order = plan.as_ref().map(|p| p.order_names(self.world, &at.place()));
-        let wall = started.elapsed().as_secs_f64();
-        self.fix = Some(PendingFix {
-            ready_at: self.now() + self.charge.seconds(wall, work),
-            scan_t,
-            wall_s: prior_wall + wall,
-            kind: FixKind::Global {
-                plan,
-                order,
-                c_before,
-                made_permanent,
-                solve_wall: solve,
-            },
-        });
-    }
-
-    /// Builds the repair state of every landmark tree, or brings it up to date with the trees' growth, so
-    /// that a global re-plan is mostly the repair. It is built at the first look of the anytime loop after the
-    /// laser found something the map did not show (background work beside the robot, not charged; a re-plan
-    /// before that builds it and is charged for it), and kept up at every look after. Building renumbers the
-    /// trees' vertices ([`GlobalReplanner::new`]); nothing of the simulator keeps vertex ids across it. (A
-    /// run that never senses anything never re-plans for it and is spared the full neighbour graphs of every
-    /// tree; built at the first re-plan instead, it was half a second of the 1.5 s a robot waited on a 100 m
-    /// cluttered world.)
-    pub(crate) fn prepare_global(&mut self) {
-        let fast = self.layer.space.fast();
-        match self.global.as_mut() {
-            Some(g) => {
-                if g.sync(&mut self.layer.planner, &fast).is_err() {
-                    self.global = None;
-                }
-            }
-            None => {
-                self.global = GlobalReplanner::new(&mut self.layer.planner, tpp_dynamic::defaults::EPSILON, &fast).ok();
-            }
-        }
-    }
-
-    /// Adds the sensed rectangles `obstacles` (numbers) to the trees' map and removes those made permanent
-    /// earlier that left the robot's map since (one add/remove event), repairs every tree and re-links the
-    /// pairs (building the repair states at the first call), and returns the path from `q` to every world
-    /// landmark (the temporary landmark's paths), post-processed and scored exactly in the new map, with the
-    /// work it took in units.
-    fn make_permanent(&mut self, obstacles: &[usize], q: Point) -> (Vec<Option<PlannedPath>>, u64) {
-        let n = self.world.landmarks.len();
-        if self.global.is_none() {
-            self.prepare_global();
-        }
-        let mut changes = Vec::with_capacity(obstacles.len());
-        for s in self.sensed.iter_mut().filter(|s| !s.alive) {
-            if let Some(change) = s.layer.take().and_then(|id| remove_obstacle(&mut self.layer.space, id)) {
-                changes.push(change);
-            }
-        }
-        // One influence flood for the whole batch (a flood per rectangle was about 1 ms each).
-        let shapes: Vec<_> = obstacles.iter().map(|&k| self.sensed[k].shape.clone()).collect();
-        for (&k, (id, change)) in obstacles.iter().zip(add_obstacles(&mut self.layer.space, &shapes)) {
-            changes.push(change);
+        let remove: Vec<ObstacleId> = self
+            .sensed
+            .iter_mut()
+            .filter(|s| !s.alive)
+            .filter_map(|s| s.layer.take())
+            .collect();
+        let add: Vec<Shape> = made_permanent.iter().map(|&k| self.sensed[k].shape.clone()).collect();
+        let request = ReplanRequest {
+            hold,
+            remove,
+            add,
+            correction,
+            book: self.book.clone(),
+        };
+        let done = self.planner.replan(request);
+        for (&k, &id) in made_permanent.iter().zip(&done.added) {
             self.sensed[k].layer = Some(id);
         }
-        let layer = &mut self.layer;
-        let fast = layer.space.fast();
-        let replan = match self.global.as_mut() {
-            Some(g) => g.replan(&mut layer.planner, &fast, &layer.space, &changes, q).ok(),
-            None => {
-                // No repair state: the links are at least re-costed, so no pair keeps a blocked path.
-                layer.planner.space_changed(&fast, &layer.space);
-                None
-            }
-        };
-        let Some(replan) = replan else {
-            return (vec![None; n], layer.planner.landmark_count() as u64);
-        };
-        let repair_work: u64 = replan.repairs.iter().map(|r| r.work_units()).sum();
-        let config = layer.planner.config().path;
-        let resolution = self.world.cost.resolution;
-        // Each path from the robot is post-processed on its own, side by side.
-        let done: Vec<(u64, Option<PlannedPath>)> = (0..n)
-            .into_par_iter()
-            .map(|i| {
-                let Some(rp) = replan.temporary.paths.get(i) else {
-                    return (0, None);
-                };
-                if rp.points.len() < 2 || !rp.cost.is_finite() {
-                    return (0, None);
-                }
-                let mut points = rp.points.clone();
-                points.reverse();
-                let k = points.len() as u64;
-                let work = k * k + 2 * scoring_work(&points, resolution);
-                let path = PlannedPath::score(optimize_path(&points, &layer.space, &config), &layer.space);
-                (work, path)
-            })
-            .collect();
-        let work = repair_work + done.iter().map(|d| d.0).sum::<u64>();
-        let paths = done.into_iter().map(|d| d.1).collect();
-        (paths, work)
+        self.fix = Some(PendingFix {
+            ready_at: self.now() + self.charge.seconds(done.wall_s, done.work),
+            scan_t,
+            wall_s: prior_wall + done.wall_s,
+            kind: FixKind::Global {
+                plan: done.plan,
+                order: done.order,
+                c_before,
+                made_permanent,
+                solve_wall: done.solve_wall_s,
+            },
+        });
     }
 }
 #[cfg(test)]

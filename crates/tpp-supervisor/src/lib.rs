@@ -77,6 +77,7 @@ pub mod dynamic_loop;
 pub mod interrupt;
 pub mod mission;
 pub mod plan;
+pub mod planning;
 pub mod progress;
 pub mod sensor;
 pub mod sim;

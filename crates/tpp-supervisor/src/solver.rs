@@ -53,9 +53,10 @@ pub struct TaskSolver {
     external: Option<Box<dyn ExternalPlanner>>,
 }
 
-/// The external planners behind one object type.
-trait ExternalPlanner: TaskPlanner + std::fmt::Debug {}
-impl<T: TaskPlanner + std::fmt::Debug> ExternalPlanner for T {}
+/// The external planners behind one object type; `Send + Sync`, so that a [`TaskSolver`] (and the planning
+/// half that holds it, [`crate::planning::Planning`]) can work on another thread.
+trait ExternalPlanner: TaskPlanner + std::fmt::Debug + Send + Sync {}
+impl<T: TaskPlanner + std::fmt::Debug + Send + Sync> ExternalPlanner for T {}
 
 /// A solved task problem: the plan, who made it, and why the requested planner did not when it failed.
 #[derive(Clone, Debug, PartialEq)]

@@ -7,9 +7,9 @@
 //! planner then serves nothing (no route can end there) and the robot gives up the mission (the generated
 //! structured 300 m dynamic world, seed 2, did not complete for this). Two sources of valid paths are kept:
 //!
-//! - a pair's path before the re-plan, when it is still valid in the new map ([`Sim::keep_valid_pairs`]);
+//! - a pair's path before the re-plan, when it is still valid in the new map ([`Planning::keep_valid_pairs`]);
 //! - the way through the robot's hold: the temporary landmark's paths to `a` and to `b` joined at the hold
-//!   ([`Sim::pairs_through`]): the robot stands between them, so `a`-hold-`b` is a way between them.
+//!   ([`Planning::pairs_through`]): the robot stands between them, so `a`-hold-`b` is a way between them.
 //!
 //! Each is scored exactly in the trees' map (eq. 1) and used only for a pair the trees do not connect; the
 //! anytime loop replaces it as soon as the trees offer a cheaper one.
@@ -20,13 +20,13 @@ use tpp_trrt::PlannedPath;
 use super::scoring_work;
 use crate::defaults::TEMPORARY_LANDMARK_NAME;
 use crate::mission::{temporary_name, PairPaths, RobotAt};
+use crate::planning::Planning;
 use crate::sim::robot::remainder_from;
-use crate::sim::Sim;
 
-impl Sim<'_> {
+impl Planning<'_> {
     /// Gives every pair the trees do not connect its path in `old` when that path is still valid in the
     /// trees' map (scored exactly there); returns the scoring's work in units.
-    pub(crate) fn keep_valid_pairs(&mut self, old: &PairPaths) -> u64 {
+    pub fn keep_valid_pairs(&mut self, old: &PairPaths) -> u64 {
         let n = self.pairs.len().min(old.len());
         self.fill_lost_pairs(n, |a, b| old.stored(a, b).map(|p| p.points.clone()))
     }
@@ -34,7 +34,7 @@ impl Sim<'_> {
     /// Gives every pair `(a, b)` the trees do not connect the way through the robot's hold: `paths[a]`
     /// reversed, then `paths[b]` (both start at the hold), scored exactly in the trees' map; returns the
     /// scoring's work in units.
-    pub(crate) fn pairs_through(&mut self, paths: &[Option<PlannedPath>]) -> u64 {
+    pub fn pairs_through(&mut self, paths: &[Option<PlannedPath>]) -> u64 {
         let n = self.pairs.len().min(paths.len());
         self.fill_lost_pairs(n, |a, b| match (&paths[a], &paths[b]) {
             (Some(to_a), Some(to_b)) => Some(through(&to_a.points, &to_b.points)),
@@ -67,7 +67,7 @@ impl Sim<'_> {
 
     /// Where the robot stands for the task planner: at a landmark, or at a temporary one with a path to every
     /// landmark (the correction among them when it is the cheapest way to its goal).
-    pub(super) fn robot_at(
+    pub fn robot_at(
         &mut self,
         q: Point,
         mut temporary: Vec<Option<PlannedPath>>,

@@ -10,16 +10,14 @@ use super::robot::Follower;
 use super::trace::{Event, EventKind};
 use super::{names, Active, Sim};
 use crate::dynamic_loop::LocalRepair;
-use crate::mission::{expand, task_problem, RobotAt};
+use crate::mission::RobotAt;
 use crate::plan::{Action, ActionSequence, Move, Place};
 
 impl Sim<'_> {
     /// A new action-motion sequence from `at` with the current pair paths and tasks done (the task problem,
     /// the task planner, closure moves expanded); `None` when any step fails.
     pub(crate) fn plan_from(&self, at: &RobotAt) -> Option<ActionSequence> {
-        let problem = task_problem(self.world, &self.pairs, &self.book, at).ok()?;
-        let solved = self.solver.solve(&problem, None).ok()?;
-        expand(self.world, &solved.plan, &self.pairs, &self.book, at, &self.layer.space).ok()
+        self.planner.plan_from(&self.book, at)
     }
 
     /// Starts what comes after the current action: tasks are done at once, then the next move begins. When
@@ -52,8 +50,8 @@ impl Sim<'_> {
         if let Place::Landmark(a) = mv.from {
             // Space the scans freed since the last global re-plan goes back into the trees first.
             self.release_freed_space(self.position);
-            if let Some(best) = self.layer.pair_path(a.index(), mv.to.index()) {
-                let better = Move::scored(mv.from.clone(), mv.to, best.points, &self.layer.space);
+            if let Some(best) = self.planner.layer.pair_path(a.index(), mv.to.index()) {
+                let better = Move::scored(mv.from.clone(), mv.to, best.points, &self.planner.layer.space);
                 if better.cost < mv.cost {
                     mv = better;
                 }
@@ -68,7 +66,7 @@ impl Sim<'_> {
             Place::Landmark(a) => Some(a.index()),
             Place::Temporary { .. } => None,
         };
-        let repair = LocalRepair::new(&self.layer, from, mv.to.index());
+        let repair = LocalRepair::new(&self.planner.layer, from, mv.to.index());
         self.current = Some(Active {
             mv,
             follower: Follower::new(path.clone()),
@@ -191,7 +189,7 @@ impl Sim<'_> {
         };
         let target = active.mv.to;
         let started = Instant::now();
-        let triggers = self.monitor.look(&mut self.layer, &mut self.pairs);
+        let triggers = self.planner.look();
         let look = started.elapsed().as_secs_f64();
         if triggers.is_empty() {
             return;
@@ -209,7 +207,7 @@ impl Sim<'_> {
         let Some(plan) = self.plan_from(&at) else {
             return;
         };
-        self.monitor.reset(&self.pairs, &mut self.layer);
+        self.planner.reset_monitor();
         let before: Real = self
             .steps
             .iter()

@@ -36,19 +36,7 @@ impl Sim<'_> {
         if removed == 0 {
             return 0;
         }
-        let layer = &mut self.layer;
-        let fast = layer.space.fast();
-        let repaired = self
-            .global
-            .as_mut()
-            .is_some_and(|g| g.replan(&mut layer.planner, &fast, &layer.space, &changes, q).is_ok());
-        if !repaired {
-            // No repair state: the links are at least re-costed.
-            layer.planner.space_changed(&fast, &layer.space);
-        }
-        let old = std::mem::replace(&mut self.pairs, self.layer.pair_paths());
-        self.keep_valid_pairs(&old);
-        self.monitor.reset(&self.pairs, &mut self.layer);
+        self.planner.repair_for(&changes, q);
         removed
     }
 
@@ -59,7 +47,11 @@ impl Sim<'_> {
         let mut changes = Vec::new();
         let mut gone: Vec<Shape> = Vec::new();
         for s in self.sensed.iter_mut().filter(|s| !s.alive) {
-            if let Some(change) = s.layer.take().and_then(|id| remove_obstacle(&mut self.layer.space, id)) {
+            if let Some(change) = s
+                .layer
+                .take()
+                .and_then(|id| remove_obstacle(&mut self.planner.layer.space, id))
+            {
                 gone.push(s.shape.clone());
                 changes.push(change);
             }
@@ -74,7 +66,7 @@ impl Sim<'_> {
             })
             .collect();
         let shapes: Vec<Shape> = kept.iter().map(|&k| self.sensed[k].shape.clone()).collect();
-        for (&k, (id, change)) in kept.iter().zip(add_obstacles(&mut self.layer.space, &shapes)) {
+        for (&k, (id, change)) in kept.iter().zip(add_obstacles(&mut self.planner.layer.space, &shapes)) {
             self.sensed[k].layer = Some(id);
             changes.push(change);
         }
@@ -89,7 +81,6 @@ mod tests {
     use crate::sim::{setup, Sensed, SimConfig, SimHooks};
     use crate::solver::{TaskPlannerKind, TaskSolver};
     use tpp_geom::point;
-    use tpp_trrt::PlannedPath;
 
     fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Shape {
         Shape::Rect {
@@ -111,9 +102,9 @@ mod tests {
         let solver = TaskSolver::new(TaskPlannerKind::Native, 1);
         let config = SimConfig::new(base);
         let (mut sim, _) = setup::start(&world, &config, &solver, SimHooks::default()).unwrap();
-        let before = sim.layer.space.obstacle_count();
+        let before = sim.planner.layer.space.obstacle_count();
         let old = rect(10.0, 1.0, 10.8, 1.8);
-        let (id, _) = add_obstacles(&mut sim.layer.space, std::slice::from_ref(&old))[0].clone();
+        let (id, _) = add_obstacles(&mut sim.planner.layer.space, std::slice::from_ref(&old))[0].clone();
         let sensed = |shape: Shape, alive: bool, layer| Sensed { shape, alive, layer };
         sim.sensed.push(sensed(old, false, Some(id)));
         sim.sensed.push(sensed(rect(10.0, 1.0, 10.8, 1.5), true, None));
@@ -122,54 +113,12 @@ mod tests {
         assert_eq!(changes.len(), 2, "one removal, one addition");
         assert!(sim.sensed[0].layer.is_none() && sim.sensed[1].layer.is_some());
         assert!(sim.sensed[2].layer.is_none(), "not where a permanent one was");
-        assert_eq!(sim.layer.space.obstacle_count(), before + 1);
+        assert_eq!(sim.planner.layer.space.obstacle_count(), before + 1);
         assert!(
-            !sim.layer.space.is_free(point(10.4, 1.2)),
+            !sim.planner.layer.space.is_free(point(10.4, 1.2)),
             "still blocked in the trees' map"
         );
         assert!(sim.freed_changes().is_empty(), "nothing left to release");
-    }
-
-    /// A pair the repaired trees lost keeps its old path while that path is valid in the trees' map; the
-    /// way through the robot's hold joins two paths from it (`dynamic_loop/pairs.rs`).
-    #[test]
-    fn lost_pairs_keep_valid_old_paths_and_get_the_way_through_the_hold() {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/small-obstacle.toml");
-        let world = tpp_geom::load_world(&path).unwrap();
-        let base = BaseConfig {
-            budget: PlanBudget::Iterations(2_000),
-            seed: 1,
-        };
-        let solver = TaskSolver::new(TaskPlannerKind::Native, 1);
-        let (mut sim, _) = setup::start(&world, &SimConfig::new(base), &solver, SimHooks::default()).unwrap();
-        let old = sim.pairs.clone();
-        let cost = old.cost(0, 1);
-        assert!(cost.is_finite(), "the fixture's one pair is connected");
-        sim.pairs = crate::mission::PairPaths::new(2);
-        assert!(sim.keep_valid_pairs(&old) > 0, "scoring is work");
-        assert_eq!(sim.pairs.cost(0, 1), cost, "still valid: kept, exactly scored");
-        // A wall across the hall: the old path is no longer valid and is not kept.
-        let (wall, _) = add_obstacles(&mut sim.layer.space, &[rect(60.0, 0.0, 60.5, 12.0)])[0].clone();
-        sim.pairs = crate::mission::PairPaths::new(2);
-        sim.keep_valid_pairs(&old);
-        assert!(!sim.pairs.cost(0, 1).is_finite());
-        sim.layer.space.remove_obstacle(wall);
-        // The robot's hold at (30, 6) with straight paths to both landmarks: the pair goes through it.
-        let q = point(30.0, 6.0);
-        let to = |p: Point| PlannedPath::score(vec![q, p], &sim.layer.space);
-        let paths = [to(point(3.0, 6.0)), to(point(77.0, 6.0))];
-        sim.pairs_through(&paths);
-        let joined = sim.pairs.points(0, 1).expect("joined at the hold");
-        assert_eq!(joined, vec![point(3.0, 6.0), q, point(77.0, 6.0)]);
-        assert_eq!(sim.pairs.cost(0, 1), sim.layer.space.score_path(&joined).cost);
-        // A pair already connected is left alone (the way through another hold costs more).
-        let kept = sim.pairs.cost(0, 1);
-        let q2 = point(30.0, 8.0);
-        let other = |p: Point| PlannedPath::score(vec![q2, p], &sim.layer.space);
-        let via = [other(point(3.0, 6.0)), other(point(77.0, 6.0))];
-        assert!(via.iter().all(Option::is_some));
-        sim.pairs_through(&via);
-        assert_eq!(sim.pairs.cost(0, 1), kept);
     }
 
     #[test]

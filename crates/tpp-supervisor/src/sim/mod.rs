@@ -49,15 +49,15 @@ use std::time::Instant;
 use rand_chacha::ChaCha8Rng;
 use tpp_geom::{LandmarkId, ObstacleId, Point, Real, Shape, Space, World};
 
-use crate::anytime::AnytimeMonitor;
-use crate::base::{BaseConfig, BaseError, PathLayer, PlanBudget};
+use crate::base::{BaseConfig, BaseError, PlanBudget};
 use crate::defaults::{
     ANYTIME_PERIOD_S, NOMINAL_ITERATIONS_PER_SECOND, SIM_ITERATIONS_PER_SECOND, SIM_RETRY_PERIOD_S,
     SIM_TIME_LIMIT_PER_METRE, SIM_WAIT_LIMIT_S,
 };
 use crate::dynamic_loop::{LocalRepair, PendingFix};
-use crate::mission::{PairPaths, TaskBook};
+use crate::mission::TaskBook;
 use crate::plan::{Action, ActionSequence, Move};
+use crate::planning::Planning;
 use crate::sensor::Perception;
 use crate::solver::TaskSolver;
 pub use log::RunLog;
@@ -190,7 +190,6 @@ pub(crate) struct Sensed {
 pub(crate) struct Sim<'w> {
     pub world: &'w World,
     pub config: SimConfig,
-    pub solver: &'w TaskSolver,
     pub hooks: SimHooks<'w>,
     pub charge: Charge,
     /// The laser, the sensed cells and the true world at time `t` (collisions are checked against it).
@@ -208,12 +207,8 @@ pub(crate) struct Sim<'w> {
     pub map_version: u64,
     /// The map version when eq. (3) last fired (it fires again only on a newer map).
     pub eq3_version: Option<u64>,
-    pub layer: PathLayer,
-    /// The repair state of every landmark tree, built once the laser has found something (or at the first global
-    /// re-plan, when that comes first).
-    pub global: Option<tpp_dynamic::GlobalReplanner>,
-    pub pairs: PairPaths,
-    pub monitor: AnytimeMonitor,
+    /// The planning half: trees, repair states, pair paths, the anytime monitor and the task planner.
+    pub planner: Planning<'w>,
     pub book: TaskBook,
     /// The actions after the current one.
     pub steps: VecDeque<Action>,
@@ -352,7 +347,7 @@ impl Sim<'_> {
     fn plan_work(&mut self) {
         let per_tick = (self.config.iterations_per_second as Real * self.tick).round() as u64;
         if per_tick > 0 {
-            self.layer.grow(per_tick);
+            self.planner.grow(per_tick);
         }
     }
 
@@ -372,8 +367,8 @@ impl Sim<'_> {
         self.next_anytime = self.now() + self.config.anytime_period_s;
         // Once the laser has found something the map did not show, a global re-plan may come: its repair
         // state is built (and then kept up) here, beside the robot, not inside the re-plan it waits for.
-        if self.global.is_some() || !self.sensed.is_empty() {
-            self.prepare_global();
+        if self.planner.global.is_some() || !self.sensed.is_empty() {
+            self.planner.prepare_global();
         }
         self.anytime_look();
     }
@@ -396,7 +391,7 @@ impl Sim<'_> {
         }
         if self.now() + 1e-9 >= self.next_retry {
             self.next_retry = self.now() + SIM_RETRY_PERIOD_S;
-            let seen = (self.map_version, self.layer.planner.iterations() as usize);
+            let seen = (self.map_version, self.planner.iterations());
             if seen != self.retry_seen {
                 self.retry_seen = seen;
                 self.start_global(self.now(), Real::INFINITY, None, 0.0);
@@ -427,7 +422,7 @@ mod tests {
         let (mut sim, _) = setup::start(&world, &SimConfig::new(base), &solver, SimHooks::default()).unwrap();
         sim.next_anytime = sim.now();
         sim.anytime_tick();
-        assert!(sim.global.is_none(), "nothing sensed: not built");
+        assert!(sim.planner.global.is_none(), "nothing sensed: not built");
         sim.sensed.push(Sensed {
             shape: Shape::Rect {
                 min: point(20.0, 1.0),
@@ -438,6 +433,9 @@ mod tests {
         });
         sim.next_anytime = sim.now();
         sim.anytime_tick();
-        assert!(sim.global.is_some(), "built at the first look after a sensed rectangle");
+        assert!(
+            sim.planner.global.is_some(),
+            "built at the first look after a sensed rectangle"
+        );
     }
 }

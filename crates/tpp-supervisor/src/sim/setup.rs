@@ -14,6 +14,7 @@ use crate::base::{plan, BasePlan};
 use crate::defaults::SIM_MAX_TICK_DISTANCE;
 use crate::mission::TaskBook;
 use crate::plan::{ActionSequence, PlanMeta};
+use crate::planning::Planning;
 use crate::sensor::Perception;
 use crate::solver::TaskSolver;
 
@@ -90,7 +91,6 @@ fn fresh<'w>(
     Sim {
         world,
         config: *config,
-        solver,
         hooks,
         charge,
         // The static map and the robot's map start as the path layer's obstacles, shared until changed.
@@ -101,10 +101,7 @@ fn fresh<'w>(
         memory_ids: std::collections::BTreeMap::new(),
         map_version: 0,
         eq3_version: None,
-        layer,
-        global: None,
-        pairs,
-        monitor,
+        planner: Planning::new(world, solver, layer, pairs, monitor),
         book: TaskBook::new(world),
         steps: sequence.steps.iter().cloned().collect(),
         pending: None,
@@ -182,7 +179,7 @@ impl Sim<'_> {
             unreachable: names(self.world, &self.unreachable_now()),
             end_reason: if self.completed { None } else { self.end_reason.clone() },
             interrupted: self.interrupted.then_some(true),
-            iterations: self.layer.planner.iterations(),
+            iterations: self.planner.layer.planner.iterations(),
             wall_time_s,
             executed_path: self.executed.iter().map(|&(t, p)| [t, p.x, p.y]).collect(),
             events: std::mem::take(&mut self.events),
