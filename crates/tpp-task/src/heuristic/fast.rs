@@ -26,6 +26,13 @@ const K: usize = 10;
 /// up to 50 nodes lets a kick undo a misplaced stretch of the route, and still costs about O(m) per kick.
 const KICK_SPAN: usize = 50;
 
+/// How far above the chain's current route a kicked result may be and still replace it, in mean edges of the
+/// chain's first local optimum. With 0 (accept only results no worse) the chains settled for good after about
+/// 1,000 kicks at 200 landmarks: ten times the kicks ended at the same cost on all of 3 skewed problems. On 16
+/// problems of 200 landmarks each, 0.3 took the mean gap to LKH-3 from +0.20% to +0.05% (skewed) and from +0.12%
+/// to +0.08% (euclid) at the same kicks and time; 0.1 changed little, 1 and 2 were worse.
+const SLACK: f64 = 0.3;
+
 /// A route under neighbour-list local search.
 pub(crate) struct Search<'a> {
     inst: &'a PathInstance,
@@ -307,38 +314,55 @@ impl<'a> Search<'a> {
         self.push_around(&[a, mid - 1, mid, c - 1]);
     }
 
-    /// Chained local search: `kicks` local double-bridge kicks (two adjacent segments of at most
-    /// [`KICK_SPAN`] nodes swapped), each followed by local search around its cut points; a result no worse is
-    /// kept. Returns the best cost.
+    /// A random local double-bridge kick: two adjacent segments of at most [`KICK_SPAN`] nodes swapped, with
+    /// `1 <= a < b < c <= len - 1` so the start and the end stay put. Resets the dirty range first.
+    fn random_kick(&mut self, rng: &mut ChaCha8Rng) {
+        let len = self.route.len();
+        let a = rng.random_range(1..len - 2);
+        let b = a + rng.random_range(1..=KICK_SPAN.min(len - 2 - a));
+        let c = b + rng.random_range(1..=KICK_SPAN.min(len - 1 - b));
+        self.dirty = (usize::MAX, 0);
+        self.kick(a, b, c);
+    }
+
+    /// Chained local search: `kicks` local double-bridge kicks ([`Self::random_kick`]), each followed by local
+    /// search around its cut points. The result replaces the current route when it is at most [`SLACK`] mean
+    /// edges above it (threshold accepting), so the chain can walk out of a basin; the best route seen is kept
+    /// and returned. Returns the best cost.
     pub(crate) fn chain(&mut self, kicks: u32, rng: &mut ChaCha8Rng, budget: &Budget) -> f64 {
         let mut cost = self.optimise_all(budget);
         let len = self.route.len();
         if len < 5 || !cost.is_finite() {
             return cost;
         }
-        let mut best = self.route.clone();
+        let slack = SLACK * cost / (len - 1) as f64;
+        let mut current = self.route.clone();
+        let mut best = (cost, self.route.clone());
         for kick in 0..kicks {
             if kick % 16 == 0 && budget.is_exhausted() {
                 break;
             }
-            // 1 <= a < b < c <= len - 1: the start and the end stay put.
-            let a = rng.random_range(1..len - 2);
-            let b = a + rng.random_range(1..=KICK_SPAN.min(len - 2 - a));
-            let c = b + rng.random_range(1..=KICK_SPAN.min(len - 1 - b));
-            self.dirty = (usize::MAX, 0);
-            self.kick(a, b, c);
+            self.random_kick(rng);
             let new = self.drain(budget);
-            // Only the refreshed positions can differ from `best`.
+            // Only the refreshed positions can differ from `current`.
             let (lo, hi) = self.dirty;
-            if new <= cost {
+            if new <= cost + slack {
                 cost = new;
-                best[lo..=hi].copy_from_slice(&self.route[lo..=hi]);
+                current[lo..=hi].copy_from_slice(&self.route[lo..=hi]);
+                if new < best.0 {
+                    best.0 = new;
+                    best.1.clone_from(&self.route);
+                }
             } else {
-                self.route[lo..=hi].copy_from_slice(&best[lo..=hi]);
+                self.route[lo..=hi].copy_from_slice(&current[lo..=hi]);
                 self.refresh_range(lo, hi);
             }
         }
-        cost
+        if best.0 < cost {
+            self.route = best.1;
+            self.refresh();
+        }
+        self.pre.total()
     }
 }
 
@@ -467,6 +491,23 @@ mod tests {
         for (i, j) in [(0, 151), (3, 90), (40, 41), (100, 151)] {
             assert_eq!(s.pre.forward(i, j), fresh.pre.forward(i, j));
             assert_eq!(s.pre.backward(i, j), fresh.pre.backward(i, j));
+        }
+    }
+
+    /// A chain of `k + 1` kicks repeats the first `k` of a chain of `k` (same seed), so returning the best route
+    /// seen (not the last one accepted, which threshold accepting lets rise) makes the result fall with `k`;
+    /// and the route is restored with consistent positions and prefix sums.
+    #[test]
+    fn chain_returns_the_best_route_seen() {
+        let inst = euclid(60, 3, 0.3);
+        let mut last = f64::INFINITY;
+        for kicks in (0..120).step_by(3) {
+            let mut s = Search::new(&inst, (0..62).collect());
+            let cost = s.chain(kicks, &mut rng_from_seed(7), &Budget::unlimited());
+            assert!(cost <= last, "{kicks} kicks: {cost} after {last}");
+            assert_eq!(cost, inst.route_cost(s.route()));
+            assert_eq!(s.pos, Search::new(&inst, s.route().to_vec()).pos);
+            last = cost;
         }
     }
 

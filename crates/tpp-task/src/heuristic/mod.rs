@@ -10,8 +10,9 @@
 //! 3. **Chained local search** in the manner of chained Lin-Kernighan (Martin, Otto and Felten 1991;
 //!    Applegate, Cook and Rohe 2003): a random double-bridge kick (the segment exchange `A B C D -> A C B D`,
 //!    which needs no reversal and so suits asymmetric costs), local search again, and keep the result when it
-//!    is no worse; from 31 to 300 task landmarks two such chains from the same start share the kicks and the
-//!    time, and the cheaper result is kept. The number of kicks is an iteration budget, so the result depends only on the instance, the
+//!    is no worse; beyond [`FULL_UP_TO`] task landmarks when it is at most a little worse (threshold
+//!    accepting, the best route seen is kept). From 31 to 300 task landmarks four such chains from the same
+//!    start share the kicks and the time, and the cheaper result is kept. The number of kicks is an iteration budget, so the result depends only on the instance, the
 //!    configuration and the seed; the time budget is only a cap.
 //!
 //! Complexity per local search pass: O(m^2) for Or-opt and 2-opt, O(m^3) for Or-3opt.
@@ -51,12 +52,15 @@ impl Default for HeuristicConfig {
 }
 
 /// Kicks used when [`HeuristicConfig::kicks`] is `None`, for `m` task landmarks: many for small problems, where
-/// a kick is cheap and near-optimality is expected, fewer per node for large ones.
+/// a kick is cheap and near-optimality is expected, fewer per node for large ones (60 per node up to 200
+/// task landmarks, about 0.45 s at 200 landmarks on a loaded 2-core machine; 40 beyond, where more would
+/// run into a 1 s deadline at 300 landmarks).
 pub fn default_kicks(m: usize) -> u32 {
+    let per_node = if m <= INSERTION_UP_TO { 60 } else { 40 };
     match m {
         0..=3 => 0,
         4..=FULL_UP_TO => 300,
-        _ => u32::try_from(m.saturating_mul(40)).unwrap_or(u32::MAX),
+        _ => u32::try_from(m.saturating_mul(per_node)).unwrap_or(u32::MAX),
     }
 }
 
@@ -68,7 +72,7 @@ pub const FULL_UP_TO: usize = 30;
 const DIVES: usize = 4;
 
 /// Independent chains of kicks from [`FULL_UP_TO`] to [`CHAINS_UP_TO`] task landmarks (see `solve_large`).
-const CHAINS: u32 = 2;
+const CHAINS: u32 = 4;
 /// Beyond this many task landmarks one chain: there the time limit, not the kicks, ends the search, and two
 /// chains of half the time each ended higher at 1,000 landmarks.
 const CHAINS_UP_TO: usize = 300;
@@ -190,7 +194,9 @@ fn solve_large(
     let kicks = config.kicks.unwrap_or_else(|| default_kicks(m));
     // Independent chains from the same start, each with its share of the kicks and of the time left: one long
     // chain tends to settle in one deep basin, and two halves end lower on average (about 0.03% of the cost at
-    // 200 landmarks, measured on 10 problems of each kind).
+    // 200 landmarks, measured on 10 problems of each kind). With threshold accepting (see `fast::SLACK`) four
+    // chains and 60 kicks per node took the mean gap to LKH-3 on 16 problems of 200 landmarks from +0.048% to
+    // +0.031% (skewed) and +0.076% to +0.023% (euclid) against two chains and 40.
     let chains = if m <= CHAINS_UP_TO { CHAINS } else { 1 };
     let mut top: Option<(f64, Vec<u32>)> = None;
     for run in 0..chains {
