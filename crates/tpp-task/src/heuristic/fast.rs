@@ -22,9 +22,17 @@ use crate::prepared::PathInstance;
 
 /// Neighbours per node.
 const K: usize = 10;
-/// Longest segment a kick moves. Short segments (8) left 200-landmark routes stuck about 1% above LKH-3's;
-/// up to 50 nodes lets a kick undo a misplaced stretch of the route, and still costs about O(m) per kick.
+/// Longest segment a kick moves beyond [`WIDE_KICKS_UP_TO`] task landmarks. Short segments (8) left 200-landmark
+/// routes stuck about 1% above LKH-3's; up to 50 nodes lets a kick undo a misplaced stretch of the route, and still
+/// costs about O(m) per kick.
 const KICK_SPAN: usize = 50;
+/// The longest segment a kick moves up to [`WIDE_KICKS_UP_TO`] task landmarks. With threshold accepting
+/// ([`SLACK`]) wider kicks helped there: on 16 problems of 200 landmarks a span of 100 instead of 50 took the
+/// mean gap to LKH-3 from +0.032% to -0.014% (skewed), +0.023% to +0.020% (euclid) and +0.037% to +0.022%
+/// (uniform); at 300 landmarks it cost time and ended higher on skewed problems.
+const WIDE_KICK_SPAN: usize = 100;
+/// The most task landmarks kicked with [`WIDE_KICK_SPAN`].
+const WIDE_KICKS_UP_TO: usize = 200;
 
 /// How far above the chain's current route a kicked result may be and still replace it, in mean edges of the
 /// chain's first local optimum. With 0 (accept only results no worse) the chains settled for good after about
@@ -54,6 +62,9 @@ pub(crate) struct Search<'a> {
     changed: (usize, usize),
     /// Positions refreshed since the chain's last kick, inclusive (`lo > hi`: none).
     dirty: (usize, usize),
+    /// The longest segment a kick moves: [`WIDE_KICK_SPAN`] up to [`WIDE_KICKS_UP_TO`] task landmarks, else
+    /// [`KICK_SPAN`].
+    span: usize,
 }
 
 impl<'a> Search<'a> {
@@ -83,6 +94,11 @@ impl<'a> Search<'a> {
             edge_rev: Vec::new(),
             changed: (0, 0),
             dirty: (usize::MAX, 0),
+            span: if inst.interior() <= WIDE_KICKS_UP_TO {
+                WIDE_KICK_SPAN
+            } else {
+                KICK_SPAN
+            },
         };
         s.refresh();
         s
@@ -314,13 +330,13 @@ impl<'a> Search<'a> {
         self.push_around(&[a, mid - 1, mid, c - 1]);
     }
 
-    /// A random local double-bridge kick: two adjacent segments of at most [`KICK_SPAN`] nodes swapped, with
+    /// A random local double-bridge kick: two adjacent segments of at most `span` nodes swapped, with
     /// `1 <= a < b < c <= len - 1` so the start and the end stay put. Resets the dirty range first.
     fn random_kick(&mut self, rng: &mut ChaCha8Rng) {
         let len = self.route.len();
         let a = rng.random_range(1..len - 2);
-        let b = a + rng.random_range(1..=KICK_SPAN.min(len - 2 - a));
-        let c = b + rng.random_range(1..=KICK_SPAN.min(len - 1 - b));
+        let b = a + rng.random_range(1..=self.span.min(len - 2 - a));
+        let c = b + rng.random_range(1..=self.span.min(len - 1 - b));
         self.dirty = (usize::MAX, 0);
         self.kick(a, b, c);
     }

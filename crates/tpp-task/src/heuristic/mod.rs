@@ -52,11 +52,12 @@ impl Default for HeuristicConfig {
 }
 
 /// Kicks used when [`HeuristicConfig::kicks`] is `None`, for `m` task landmarks: many for small problems, where
-/// a kick is cheap and near-optimality is expected, fewer per node for large ones (60 per node up to 200
-/// task landmarks, about 0.45 s at 200 landmarks on a loaded 2-core machine; 40 beyond, where more would
-/// run into a 1 s deadline at 300 landmarks).
+/// a kick is cheap and near-optimality is expected, fewer per node for large ones (45 per node up to 200
+/// task landmarks, where the kicks are wider; 40 beyond). At 200 landmarks 60 per node took 0.93 s of a 1 s
+/// deadline on a 2-core machine at load 5, so the deadline rather than the kicks ended the search; 45 took
+/// 0.72 s there.
 pub fn default_kicks(m: usize) -> u32 {
-    let per_node = if m <= INSERTION_UP_TO { 60 } else { 40 };
+    let per_node = if m <= INSERTION_UP_TO { 45 } else { 40 };
     match m {
         0..=3 => 0,
         4..=FULL_UP_TO => 300,
@@ -196,7 +197,8 @@ fn solve_large(
     // chain tends to settle in one deep basin, and two halves end lower on average (about 0.03% of the cost at
     // 200 landmarks, measured on 10 problems of each kind). With threshold accepting (see `fast::SLACK`) four
     // chains and 60 kicks per node took the mean gap to LKH-3 on 16 problems of 200 landmarks from +0.048% to
-    // +0.031% (skewed) and +0.076% to +0.023% (euclid) against two chains and 40.
+    // +0.031% (skewed) and +0.076% to +0.023% (euclid) against two chains and 40; with wider kicks
+    // (`fast::WIDE_KICK_SPAN`) and 45 kicks per node it was +0.013% (skewed), +0.028% (euclid), +0.022% (uniform).
     let chains = if m <= CHAINS_UP_TO { CHAINS } else { 1 };
     let mut top: Option<(f64, Vec<u32>)> = None;
     for run in 0..chains {
