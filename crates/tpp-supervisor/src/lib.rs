@@ -84,3 +84,6 @@ pub mod sim;
 pub mod solver;
 pub mod svg;
 pub mod views;
+
+#[cfg(test)]
+mod test_support;

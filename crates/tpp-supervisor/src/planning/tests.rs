@@ -6,21 +6,14 @@ use tpp_geom::{point, Point, Shape, World};
 use tpp_trrt::PlannedPath;
 
 use super::*;
-use crate::base::{plan, BaseConfig, BasePlan, PlanBudget};
-use crate::solver::TaskPlannerKind;
+use crate::base::{plan, BaseConfig, BasePlan};
+use crate::test_support::{fixture, iterations, native};
 
 fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Shape {
     Shape::Rect {
         min: point(x0, y0),
         max: point(x1, y1),
     }
-}
-
-fn fixture(name: &str) -> World {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../fixtures")
-        .join(name);
-    tpp_geom::load_world(&path).unwrap()
 }
 
 /// The planning state after the initial plan under `base`.
@@ -46,11 +39,7 @@ fn request(world: &World) -> ReplanRequest {
 #[test]
 fn a_replan_on_another_thread_answers_as_in_line() {
     let world = fixture("small-obstacle.toml");
-    let solver = TaskSolver::new(TaskPlannerKind::Native, 1);
-    let base = BaseConfig {
-        budget: PlanBudget::Iterations(2_000),
-        seed: 1,
-    };
+    let (solver, base) = (native(), iterations(2_000));
     let mut here = planning(&world, &solver, base);
     let mut there = here.clone();
     let answer = here.replan(request(&world));
@@ -77,11 +66,7 @@ fn a_replan_on_another_thread_answers_as_in_line() {
 #[test]
 fn a_replan_moves_rectangles_in_and_out_of_the_trees_map() {
     let world = fixture("small-obstacle.toml");
-    let solver = TaskSolver::new(TaskPlannerKind::Native, 1);
-    let base = BaseConfig {
-        budget: PlanBudget::Iterations(2_000),
-        seed: 1,
-    };
+    let (solver, base) = (native(), iterations(2_000));
     let mut planner = planning(&world, &solver, base);
     let before = planner.layer.space.obstacle_count();
     let first = planner.replan(request(&world));
@@ -109,14 +94,8 @@ fn a_replan_moves_rectangles_in_and_out_of_the_trees_map() {
 /// way through the robot's hold joins two paths from it (`dynamic_loop/pairs.rs`).
 #[test]
 fn lost_pairs_keep_valid_old_paths_and_get_the_way_through_the_hold() {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/small-obstacle.toml");
-    let world = tpp_geom::load_world(&path).unwrap();
-    let base = BaseConfig {
-        budget: PlanBudget::Iterations(2_000),
-        seed: 1,
-    };
-    let solver = TaskSolver::new(TaskPlannerKind::Native, 1);
-    let mut planner = planning(&world, &solver, base);
+    let (world, solver) = (fixture("small-obstacle.toml"), native());
+    let mut planner = planning(&world, &solver, iterations(2_000));
     let old = planner.pairs.clone();
     let cost = old.cost(0, 1);
     assert!(cost.is_finite(), "the fixture's one pair is connected");

@@ -77,9 +77,8 @@ impl Sim<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::base::{BaseConfig, PlanBudget};
     use crate::sim::{setup, Sensed, SimConfig, SimHooks};
-    use crate::solver::{TaskPlannerKind, TaskSolver};
+    use crate::test_support::{fixture, iterations, native};
     use tpp_geom::point;
 
     fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Shape {
@@ -93,14 +92,8 @@ mod tests {
     /// rectangle) is replaced in the trees' map by the new one; an unrelated new rectangle stays temporary.
     #[test]
     fn cells_still_seen_where_a_permanent_rectangle_was_stay_in_the_trees() {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/small-obstacle.toml");
-        let world = tpp_geom::load_world(&path).unwrap();
-        let base = BaseConfig {
-            budget: PlanBudget::Iterations(500),
-            seed: 1,
-        };
-        let solver = TaskSolver::new(TaskPlannerKind::Native, 1);
-        let config = SimConfig::new(base);
+        let (world, solver) = (fixture("small-obstacle.toml"), native());
+        let config = SimConfig::new(iterations(500));
         let (mut sim, _) = setup::start(&world, &config, &solver, SimHooks::default()).unwrap();
         let before = sim.planner.layer.space.obstacle_count();
         let old = rect(10.0, 1.0, 10.8, 1.8);

@@ -403,8 +403,7 @@ impl Sim<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::base::{BaseConfig, PlanBudget};
-    use crate::solver::TaskPlannerKind;
+    use crate::test_support::{fixture, iterations, native};
     use tpp_geom::point;
 
     /// The global re-planner's repair states are built beside the robot at the first anytime look after the
@@ -412,14 +411,9 @@ mod tests {
     /// nothing is spared them.
     #[test]
     fn repair_states_are_built_at_the_first_look_after_something_was_sensed() {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/small-obstacle.toml");
-        let world = tpp_geom::load_world(&path).unwrap();
-        let base = BaseConfig {
-            budget: PlanBudget::Iterations(500),
-            seed: 1,
-        };
-        let solver = TaskSolver::new(TaskPlannerKind::Native, 1);
-        let (mut sim, _) = setup::start(&world, &SimConfig::new(base), &solver, SimHooks::default()).unwrap();
+        let (world, solver) = (fixture("small-obstacle.toml"), native());
+        let config = SimConfig::new(iterations(500));
+        let (mut sim, _) = setup::start(&world, &config, &solver, SimHooks::default()).unwrap();
         sim.next_anytime = sim.now();
         sim.anytime_tick();
         assert!(sim.planner.global.is_none(), "nothing sensed: not built");
