@@ -36,6 +36,12 @@ pub const MAX_TIME_S: Real = 86_400.0;
 /// Multi-tree iterations the simulator grants the path layer per simulated second (the anytime loop's
 /// work rate; fixed so that a run replays exactly).
 pub const SIM_ITERATIONS_PER_SECOND: u64 = 400;
+/// Multi-tree iterations per simulated second while the robot stands waiting for the trees to find it a way
+/// (a tenth of the nominal rate).
+pub const SIM_WAIT_ITERATIONS_PER_SECOND: u64 = 11_000;
+/// The most iterations one wait grows on [`SIM_WAIT_ITERATIONS_PER_SECOND`] (about 5.5 s of it), so that a
+/// long wait stays bounded in time and memory; the anytime budget goes on after it.
+pub const SIM_WAIT_BURST_ITERATIONS: u64 = 60_000;
 
 /// Length of one simulator tick, simulated seconds: the robot moves, the laser scans and the planner works
 /// once per tick.

@@ -148,6 +148,14 @@ impl Sim<'_> {
         left
     }
 
+    /// True when the robot's map leaves a way open from where it stands to some landmark with work left
+    /// (none is proven sealed off, [`super::seal::sealed_off`]).
+    pub(crate) fn way_left_open(&self) -> bool {
+        self.work_left()
+            .into_iter()
+            .any(|id| !super::seal::sealed_off(&self.memory, self.position, self.world.landmark(id).at))
+    }
+
     /// Gives up, once each, the landmarks with work left that the robot's map shows sealed from where it
     /// stands ([`super::seal::sealed_off`]); the goal is never excused.
     fn seal_what_is_sealed(&mut self) {

@@ -52,7 +52,7 @@ use tpp_geom::{LandmarkId, ObstacleId, Point, Real, Shape, Space, World};
 use crate::base::{BaseConfig, BaseError, PlanBudget};
 use crate::defaults::{
     ANYTIME_PERIOD_S, NOMINAL_ITERATIONS_PER_SECOND, SIM_ITERATIONS_PER_SECOND, SIM_RETRY_PERIOD_S,
-    SIM_TIME_LIMIT_PER_METRE, SIM_WAIT_LIMIT_S,
+    SIM_TIME_LIMIT_PER_METRE, SIM_WAIT_BURST_ITERATIONS, SIM_WAIT_ITERATIONS_PER_SECOND, SIM_WAIT_LIMIT_S,
 };
 use crate::dynamic_loop::{LocalRepair, PendingFix};
 use crate::mission::TaskBook;
@@ -240,6 +240,9 @@ pub(crate) struct Sim<'w> {
     /// The exact moment of the arrival being handled (within the current tick).
     pub arrival: Option<Real>,
     pub waiting_since: Option<Real>,
+    /// Iterations grown on the waiting budget in the current wait (`u64::MAX`: none are, every landmark with
+    /// work left is sealed off in the robot's map); `None` outside a wait ([`Sim::plan_work`]).
+    pub wait_growth: Option<u64>,
     /// What the last wait retry saw: the map version and the path layer's iterations.
     pub retry_seen: (u64, usize),
     pub next_anytime: Real,
@@ -343,11 +346,37 @@ impl Sim<'_> {
         self.record(self.now(), self.position);
     }
 
-    /// Grows the path layer for one tick on the anytime budget.
+    /// Grows the path layer for one tick: on the anytime budget beside the robot, or, while it stands waiting
+    /// for a way forward (no result pending, no mover to yield to), on the waiting budget
+    /// [`SIM_WAIT_ITERATIONS_PER_SECOND`], at most [`SIM_WAIT_BURST_ITERATIONS`] per wait, when the robot's
+    /// map leaves a way open to some landmark with work left (the trees are what it waits for then). On a
+    /// large world the anytime budget alone did not regrow the trees round a sensed wall within the wait
+    /// limit: the generated structured 300 m dynamic world, seed 1, gave up every landmark at its base, whose
+    /// room had a known door the trees had never grown through.
     fn plan_work(&mut self) {
-        let per_tick = (self.config.iterations_per_second as Real * self.tick).round() as u64;
-        if per_tick > 0 {
-            self.planner.grow(per_tick);
+        if self.waiting_since.is_none() {
+            // The wait is over (a retry's re-plan pending does not end it).
+            self.wait_growth = None;
+        }
+        let per_tick = |rate: u64| (rate as Real * self.tick).round() as u64;
+        let anytime = per_tick(self.config.iterations_per_second);
+        let standing =
+            self.waiting_since.is_some() && self.fix.is_none() && self.speed_now <= 0.0 && self.guard.hold.is_none();
+        let burst = if standing {
+            let grown = match self.wait_growth {
+                Some(grown) => grown,
+                None if self.way_left_open() => 0,
+                None => u64::MAX,
+            };
+            let burst = per_tick(SIM_WAIT_ITERATIONS_PER_SECOND).min(SIM_WAIT_BURST_ITERATIONS.saturating_sub(grown));
+            self.wait_growth = Some(grown.saturating_add(burst));
+            burst
+        } else {
+            0
+        };
+        let units = anytime.max(burst);
+        if units > 0 {
+            self.planner.grow(units);
         }
     }
 
@@ -431,5 +460,45 @@ mod tests {
             sim.planner.global.is_some(),
             "built at the first look after a sensed rectangle"
         );
+    }
+
+    /// A robot standing in a wait grows the trees on the waiting budget, at most its burst per wait, and not
+    /// at all when its map shows every landmark with work left sealed off.
+    #[test]
+    fn a_waiting_robot_grows_the_trees_faster_unless_every_landmark_left_is_sealed() {
+        let (world, solver) = (fixture("small-obstacle.toml"), native());
+        let config = SimConfig::new(iterations(500));
+        let (mut sim, _) = setup::start(&world, &config, &solver, SimHooks::default()).unwrap();
+        let grown = |sim: &mut Sim| {
+            let before = sim.planner.iterations();
+            sim.plan_work();
+            (sim.planner.iterations() - before) as u64
+        };
+        let per_tick = |rate: u64| (rate as Real * sim.tick).round() as u64;
+        let (anytime, waiting) = (
+            per_tick(SIM_ITERATIONS_PER_SECOND),
+            per_tick(SIM_WAIT_ITERATIONS_PER_SECOND),
+        );
+        assert!(waiting > anytime);
+        assert_eq!(grown(&mut sim), anytime, "driving: the anytime budget");
+        sim.waiting_since = Some(sim.now());
+        let mut total = 0;
+        for _ in 0..SIM_WAIT_BURST_ITERATIONS / waiting {
+            assert_eq!(grown(&mut sim), waiting, "standing: the waiting budget");
+            total += waiting;
+        }
+        while total < SIM_WAIT_BURST_ITERATIONS {
+            total += grown(&mut sim).min(SIM_WAIT_BURST_ITERATIONS - total);
+        }
+        assert_eq!(grown(&mut sim), anytime, "the burst is spent");
+        // A new wait, with the one landmark that has work left walled in on the robot's map.
+        sim.waiting_since = None;
+        grown(&mut sim);
+        sim.memory.add_obstacle(&Shape::Rect {
+            min: point(74.0, 3.0),
+            max: point(80.0, 9.0),
+        });
+        sim.waiting_since = Some(sim.now());
+        assert_eq!(grown(&mut sim), anytime, "nothing to grow for");
     }
 }

@@ -123,6 +123,7 @@ fn fresh<'w>(
         expect_global: 0.5,
         arrival: None,
         waiting_since: None,
+        wait_growth: None,
         retry_seen: (0, 0),
         next_anytime: 0.0,
         next_retry: 0.0,
