@@ -18,7 +18,7 @@
 use std::time::Instant;
 
 use rayon::prelude::*;
-use tpp_dynamic::{add_obstacles, remove_obstacle, GlobalReplanner, ObstacleChange};
+use tpp_dynamic::{add_obstacles, remove_obstacle, GlobalReplan, GlobalReplanner, ObstacleChange};
 use tpp_geom::{LandmarkId, ObstacleId, Point, Real, Shape, World};
 use tpp_trrt::path::optimize_path;
 use tpp_trrt::PlannedPath;
@@ -199,19 +199,10 @@ impl<'w> Planning<'w> {
             changes.push(change);
             added.push(id);
         }
-        let layer = &mut self.layer;
-        let fast = layer.space.fast();
-        let replan = match self.global.as_mut() {
-            Some(g) => g.replan(&mut layer.planner, &fast, &layer.space, &changes, q).ok(),
-            None => {
-                // No repair state: the links are at least re-costed, so no pair keeps a blocked path.
-                layer.planner.space_changed(&fast, &layer.space);
-                None
-            }
+        let Some(replan) = self.repair_trees(&changes, q) else {
+            return (added, vec![None; n], self.layer.planner.landmark_count() as u64);
         };
-        let Some(replan) = replan else {
-            return (added, vec![None; n], layer.planner.landmark_count() as u64);
-        };
+        let layer = &self.layer;
         let repair_work: u64 = replan.repairs.iter().map(|r| r.work_units()).sum();
         let config = layer.planner.config().path;
         let resolution = self.world.cost.resolution;
@@ -238,20 +229,27 @@ impl<'w> Planning<'w> {
         (added, paths, work)
     }
 
+    /// Repairs every tree for `changes` (already applied to the trees' map) and re-links the pairs, with the
+    /// temporary landmark at `q`. Without a repair state, or when the repair refuses, the links are at least
+    /// re-costed, so that no pair keeps a blocked path, and the answer is `None`.
+    fn repair_trees(&mut self, changes: &[ObstacleChange], q: Point) -> Option<GlobalReplan> {
+        let layer = &mut self.layer;
+        let fast = layer.space.fast();
+        let replan = self
+            .global
+            .as_mut()
+            .and_then(|g| g.replan(&mut layer.planner, &fast, &layer.space, changes, q).ok());
+        if replan.is_none() {
+            layer.planner.space_changed(&fast, &layer.space);
+        }
+        replan
+    }
+
     /// Repairs every tree for `changes` (already applied to the trees' map; the temporary landmark at `q`) and
     /// refreshes the pair paths, keeping lost pairs' old paths while they are valid: freed space going back
     /// into the trees (`sim/freed.rs`).
     pub fn repair_for(&mut self, changes: &[ObstacleChange], q: Point) {
-        let layer = &mut self.layer;
-        let fast = layer.space.fast();
-        let repaired = self
-            .global
-            .as_mut()
-            .is_some_and(|g| g.replan(&mut layer.planner, &fast, &layer.space, changes, q).is_ok());
-        if !repaired {
-            // No repair state: the links are at least re-costed.
-            layer.planner.space_changed(&fast, &layer.space);
-        }
+        self.repair_trees(changes, q);
         let old = std::mem::replace(&mut self.pairs, self.layer.pair_paths());
         self.keep_valid_pairs(&old);
         self.reset_monitor();

@@ -475,23 +475,32 @@ fn class_6_outputs_never_clobber_inputs() {
     assert!(names.iter().all(|n| !n.starts_with(".da-tpp")), "{names:?}");
 }
 
-#[test]
-fn class_7_an_interrupted_plan_exits_130_and_prints_nothing() {
-    let d = Dir::new();
-    let fixture = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/cluttered-100.toml");
+/// Runs `da-tpp` with `args` (`WORLD` stands for a copy of the fixture `world`, and every other argument is
+/// passed as is), sends it `signal` after `after`, and returns what it gave back. Under prlimit the child is
+/// prlimit itself, which execs da-tpp: the pid is the same.
+fn interrupted(d: &Dir, world: &str, args: &[&str], after: Duration, signal: &str) -> Output {
+    let fixture = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures").join(world);
     let world = d.write("w.toml", std::fs::read(fixture).unwrap());
-    let child = command(&["plan", s(&world), "--time", "60", "--json"])
+    let args: Vec<&str> = args.iter().map(|&a| if a == "WORLD" { s(&world) } else { a }).collect();
+    let child = command(&args)
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    std::thread::sleep(Duration::from_millis(700));
-    // Under prlimit the child is prlimit itself, which execs da-tpp: the pid is the same.
-    let sent = Command::new("kill").args(["-TERM", &child.id().to_string()]).status();
+    std::thread::sleep(after);
+    let sent = Command::new("kill").args([signal, &child.id().to_string()]).status();
     assert!(sent.is_ok_and(|s| s.success()));
     let start = Instant::now();
     let out = child.wait_with_output().unwrap();
     assert!(start.elapsed() < TIME_LIMIT);
+    out
+}
+
+#[test]
+fn class_7_an_interrupted_plan_exits_130_and_prints_nothing() {
+    let d = Dir::new();
+    let args = ["plan", "WORLD", "--time", "60", "--json"];
+    let out = interrupted(&d, "cluttered-100.toml", &args, Duration::from_millis(700), "-TERM");
     assert_eq!(out.status.code(), Some(130), "{}", String::from_utf8_lossy(&out.stderr));
     assert!(out.stdout.is_empty(), "nothing partial on stdout");
 }
@@ -499,18 +508,9 @@ fn class_7_an_interrupted_plan_exits_130_and_prints_nothing() {
 #[test]
 fn class_7_an_interrupted_simulate_writes_the_trace_so_far() {
     let d = Dir::new();
-    let fixture = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/cluttered-300.toml");
-    let world = d.write("w.toml", std::fs::read(fixture).unwrap());
     let trace = d.path("trace.json");
-    let child = command(&["simulate", s(&world), "--trace", s(&trace)])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    std::thread::sleep(Duration::from_millis(2500));
-    let sent = Command::new("kill").args(["-INT", &child.id().to_string()]).status();
-    assert!(sent.is_ok_and(|s| s.success()));
-    let out = child.wait_with_output().unwrap();
+    let args = ["simulate", "WORLD", "--trace", s(&trace)];
+    let out = interrupted(&d, "cluttered-300.toml", &args, Duration::from_millis(2500), "-INT");
     assert_eq!(out.status.code(), Some(130), "{}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&trace).unwrap()).expect("a whole trace");
     assert_eq!(v["interrupted"].as_bool(), Some(true), "{v}");

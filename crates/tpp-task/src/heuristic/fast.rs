@@ -31,8 +31,9 @@ const KICK_SPAN: usize = 50;
 /// mean gap to LKH-3 from +0.032% to -0.014% (skewed), +0.023% to +0.020% (euclid) and +0.037% to +0.022%
 /// (uniform); at 300 landmarks it cost time and ended higher on skewed problems.
 const WIDE_KICK_SPAN: usize = 100;
-/// The most task landmarks kicked with [`WIDE_KICK_SPAN`].
-const WIDE_KICKS_UP_TO: usize = 200;
+/// The most task landmarks kicked with [`WIDE_KICK_SPAN`] (and given 45 kicks per node, not 40:
+/// `heuristic::default_kicks`).
+pub(crate) const WIDE_KICKS_UP_TO: usize = 200;
 
 /// How far above the chain's current route a kicked result may be and still replace it, in mean edges of the
 /// chain's first local optimum. With 0 (accept only results no worse) the chains settled for good after about

@@ -57,7 +57,7 @@ impl Default for HeuristicConfig {
 /// deadline on a 2-core machine at load 5, so the deadline rather than the kicks ended the search; 45 took
 /// 0.72 s there.
 pub fn default_kicks(m: usize) -> u32 {
-    let per_node = if m <= INSERTION_UP_TO { 45 } else { 40 };
+    let per_node = if m <= fast::WIDE_KICKS_UP_TO { 45 } else { 40 };
     match m {
         0..=3 => 0,
         4..=FULL_UP_TO => 300,
