@@ -20,7 +20,9 @@
 //! no plan can be feasible, so a wall-clock run grows only for [`SEALED_GROWTH_S`] more.
 //!
 //! # Post-processing that does not grow with N^2
-//! The task planner first sees the search costs of the raw tree paths; the pairs its order uses are then
+//! The task planner first sees the search costs of the raw tree paths, each pair's the cheaper of its own
+//! trees' connection and its route over the forest as one roadmap ([`MultiTree::refresh_roadmap`]: through
+//! other landmarks' trees, which on maps of rooms is most of what a short budget gains); the pairs its order uses are then
 //! post-processed (side by side, [`MultiTree::best_paths_of`]) and scored exactly, and the task planner runs
 //! again on the improved costs (warm, from the order before), until its order uses only post-processed
 //! pairs or the time is up (at most [`POST_ROUNDS`] rounds; the first solve at most [`FIRST_SOLVE_SHARE`]).

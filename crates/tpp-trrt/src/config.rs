@@ -112,6 +112,11 @@ pub struct Config {
     /// Extensions toward bridge-test samples skip the transition test (see
     /// [`crate::extend::Extender::extend_with`]). Default [`defaults::BRIDGE_SKIPS_TRANSITION`].
     pub bridge_skips_transition: bool,
+    /// Probability in [0, 1] that a tree with a guide (a grid route from its root to another component's
+    /// tree, for trees outside the largest component; see [`crate::MultiTree::guide`]) samples along it,
+    /// as a narrow-passage sample ([`Config::bridge_skips_transition`] applies). Default
+    /// [`defaults::GUIDE_BIAS`].
+    pub guide_bias: Real,
     /// Extra turns per round-robin cycle of each tree outside the largest component of found pairs (see
     /// [`crate::MultiTree`]). Default [`defaults::ISOLATED_TURNS`].
     pub isolated_turns: usize,
@@ -264,6 +269,7 @@ impl Config {
             bridge_sigma: (defaults::BRIDGE_SIGMA_RADII * space.robot_radius()).min(step_size),
             bridge_tries: defaults::BRIDGE_TRIES,
             bridge_skips_transition: defaults::BRIDGE_SKIPS_TRANSITION,
+            guide_bias: defaults::GUIDE_BIAS,
             isolated_turns: defaults::ISOLATED_TURNS,
             link_keep_factor: defaults::LINK_KEEP_FACTOR,
             links_per_pair: defaults::LINKS_PER_PAIR,
@@ -327,6 +333,12 @@ impl Config {
             "local_bias",
             self.local_bias,
             (0.0..=1.0).contains(&self.local_bias),
+            "in [0, 1]",
+        )?;
+        check(
+            "guide_bias",
+            self.guide_bias,
+            (0.0..=1.0).contains(&self.guide_bias),
             "in [0, 1]",
         )?;
         check(

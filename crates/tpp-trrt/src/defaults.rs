@@ -38,6 +38,10 @@ pub const BRIDGE_SKIPS_TRANSITION: bool = true;
 /// gets more growth while the trees already joined wait a little.
 pub const ISOLATED_TURNS: usize = 3;
 
+/// Share of the samples of a tree with a guide (outside the largest component) drawn along it
+/// (`Config::guide_bias`).
+pub const GUIDE_BIAS: Real = 0.5;
+
 /// Share of the uniform samples of a multi-tree's tree drawn near its own root (`Config::local_bias`). On a 300 m
 /// cluttered world with 100 landmarks it lowers the cost of the task plan after 55,000 iterations from 3367
 /// to 3195 (0.3) and 3128 (0.6), below that of 243,000 iterations without it (3207); on 100 m worlds with 8
@@ -91,6 +95,11 @@ pub const SHORTCUT_WINDOW: usize = 24;
 
 /// Rounds of splitting and relaxation over a path after shortcutting.
 pub const RELAX_ROUNDS: usize = 3;
+
+/// Roots each search of the forest as one roadmap settles before it stops
+/// (`MultiTree::refresh_roadmap`): a tour uses near pairs. On a 300 m structured world with 100 landmarks
+/// at `plan --time 2`, 16 took 52 ms and all 232 ms, for the same plan cost.
+pub const ROADMAP_NEAREST: usize = 16;
 
 /// A pair's path is post-processed again once its search cost dropped by this fraction.
 pub const REOPTIMIZE_GAIN: Real = 1e-3;

@@ -42,6 +42,10 @@ pub(super) fn plan_tasks(
 ) -> Result<(PairPaths, TaskProblem, Solved), BaseError> {
     let n = layer.landmark_count();
     let until = deadline.at(POST_SHARE);
+    // Routes through other trees first: on a map of rooms they are most of what a short budget gains.
+    layer
+        .planner
+        .refresh_roadmap(tpp_trrt::defaults::ROADMAP_NEAREST, until);
     let mut pairs = layer.pair_estimates();
     let min_end = || Instant::now() + Duration::from_millis(TASK_MIN_MS);
     let task_until = until.map(|u| u.max(min_end()));

@@ -3,7 +3,9 @@
 //!
 //! Builds the path layer of the world exactly as the base planner does ([`crate::base::PathLayer`]: the known
 //! obstacles, a clearance field for the search, one T-RRT* tree per landmark), grows the multi-tree, and
-//! prints the best path of every unordered landmark pair, post-processed and scored exactly.
+//! prints the best path of every unordered landmark pair, post-processed and scored exactly: each starts
+//! from the cheaper of its own trees' connection and its route through other trees
+//! ([`tpp_trrt::MultiTree::refresh_roadmap`]), so a pair whose trees never met may still have a path.
 //!
 //! `--time SECS` (default 1) is a deadline from the start of the command: the trees grow until
 //! [`GROW_SHARE`] of it, the pairs are post-processed side by side until [`PAIRS_SHARE`], and a pair whose
@@ -213,6 +215,10 @@ fn paths_output(world: &World, space: Space, args: &PathsArgs, start: Instant) -
         .time_s()
         .map(|s| crate::progress::Reporter::deadline("paths", s));
     let seen = grow(&mut layer, budget, deadline.at(GROW_SHARE), start);
+    // Routes through third trees first (`tpp_trrt`'s roadmap): a pair's path starts from the cheaper one.
+    layer
+        .planner
+        .refresh_roadmap(tpp_trrt::defaults::ROADMAP_NEAREST, deadline.at(PAIRS_SHARE));
     let best = pair_paths(&mut layer, deadline.at(PAIRS_SHARE), deadline.at(RAW_SHARE));
     drop(progress);
     let pairs = best

@@ -14,7 +14,7 @@ use tpp_geom::{CostSpace, Point, Real, Space};
 
 use super::pairs::LandmarkId;
 use super::MultiTree;
-use crate::path::{joined_path_points, optimize_path_until, PlannedPath};
+use crate::path::{optimize_path_until, PlannedPath};
 
 impl MultiTree {
     /// Runs iterations until `deadline` (checked every 8 iterations); returns how many ran.
@@ -38,21 +38,16 @@ impl MultiTree {
     /// rule of [`MultiTree::best_paths`]): asking for it again does no work.
     pub fn path_is_current(&mut self, a: LandmarkId, b: LandmarkId) -> bool {
         self.refresh();
-        let p = &self.pairs[self.pair_slot(a, b)];
-        p.best_link.is_none() || p.best >= p.path_search_cost * (1.0 - self.config.path.reoptimize_gain)
+        self.slot_current(self.pair_slot(a, b))
     }
 
     /// [`MultiTree::path_is_current`] of each of `pairs`, after one refresh (asking pair by pair refreshes
     /// every pair each time). Panics when a pair is `(a, a)` or out of range.
     pub fn paths_current(&mut self, pairs: &[(LandmarkId, LandmarkId)]) -> Vec<bool> {
         self.refresh();
-        let gain = self.config.path.reoptimize_gain;
         pairs
             .iter()
-            .map(|&(a, b)| {
-                let p = &self.pairs[self.pair_slot(a, b)];
-                p.best_link.is_none() || p.best >= p.path_search_cost * (1.0 - gain)
-            })
+            .map(|&(a, b)| self.slot_current(self.pair_slot(a, b)))
             .collect()
     }
 
@@ -71,15 +66,11 @@ impl MultiTree {
         let mut jobs: Vec<(usize, Real, Vec<Point>)> = Vec::new();
         for &(a, b) in pairs {
             let s = self.pair_slot(a, b);
-            let p = &self.pairs[s];
-            let Some(k) = p.best_link else {
+            if self.slot_current(s) || jobs.iter().any(|j| j.0 == s) {
                 continue;
-            };
-            let stale = p.best < p.path_search_cost * (1.0 - self.config.path.reoptimize_gain);
-            if stale && !jobs.iter().any(|j| j.0 == s) {
-                let link = p.links[k];
-                let raw = joined_path_points(&self.trees[p.lo].tree, link.u, &self.trees[p.hi].tree, link.v);
-                jobs.push((s, p.best, raw));
+            }
+            if let Some(raw) = self.start_path(s) {
+                jobs.push((s, raw.cost, raw.points));
             }
         }
         let config = &self.config.path;

@@ -8,8 +8,10 @@
 //! joined to its neighbours). In its turn a
 //! tree samples a point (uniform over the map; with probability `landmark_bias` another tree's root; with
 //! probability `bridge_bias` the midpoint of a bridge test, which lands in doorways and narrow aisles; with
-//! probability `local_bias` a point near its own root, see [`MultiTree::local_reach`]) and
-//! makes one T-RRT* extension toward it ([`crate::extend`]: transition test, choose-parent, rewire). When a
+//! probability `local_bias` a point near its own root, see [`MultiTree::local_reach`]; a tree outside the
+//! largest component first draws, with probability [`Config::guide_bias`], a point along its grid route to
+//! another component, see [`MultiTree::guide`]) and makes one T-RRT* extension toward it
+//! ([`crate::extend`]: transition test, choose-parent, rewire). When a
 //! vertex `q_new` is added to tree `T_i`, it looks for a connection to every other tree `T_j`: among the
 //! vertices of `T_j` in the RRT* ball around `q_new`, the one minimising `g_j(v) + c(q_new, v)` over a valid
 //! segment becomes a *link* (no transition test: a link adds no vertex). The cost of pair `(i, j)` is the
@@ -37,11 +39,14 @@
 //! one ball query per other tree. Memory is the trees (see [`crate::Tree`]) plus 16 bytes per kept link.
 
 mod batch;
+mod guide;
 mod pairs;
 mod relink;
 mod report;
+mod roadmap;
 mod sampling;
 
+pub use guide::GUIDE_PERIOD;
 pub use pairs::{Improvement, LandmarkId, Link, PairCost, PairPath};
 pub use report::{ForestDefect, SearchPath};
 
@@ -84,6 +89,8 @@ pub struct MultiTree {
     connected_pairs: usize,
     reach: Vec<Real>,
     extra_turns: Vec<u32>,
+    guides: Vec<Vec<Point>>,
+    guide_grid: Option<guide::GuideGrid>,
 }
 
 impl MultiTree {
@@ -104,6 +111,8 @@ impl MultiTree {
             connected_pairs: 0,
             reach: Vec::new(),
             extra_turns: Vec::new(),
+            guides: Vec::new(),
+            guide_grid: None,
         };
         for &q in landmarks {
             planner.add_landmark(q, space)?;
@@ -125,6 +134,7 @@ impl MultiTree {
         }
         let k = self.trees.len();
         self.trees.push(GrowingTree::new(q, &self.config, space));
+        self.guides.push(Vec::new());
         self.update_reach();
         for i in 0..k {
             self.pairs.push(Pair::new(i, k));
@@ -252,6 +262,9 @@ impl MultiTree {
             Extension::Added(v) => self.connect(i, v, space),
             Extension::Rejected(_) => 0,
         };
+        if self.iterations % guide::GUIDE_PERIOD == 0 {
+            self.refresh_guides(space);
+        }
         if self.iterations % REFRESH_PERIOD == 0 {
             // Bound the links kept between queries: prune those far above their pair's best.
             self.refresh();
@@ -303,18 +316,9 @@ impl MultiTree {
             return;
         }
         let roots: Vec<usize> = (0..m).map(|i| self.components.find(i)).collect();
-        let mut size = vec![0usize; m];
-        for &r in &roots {
-            size[r] += 1;
-        }
-        let (big, &most) = size
-            .iter()
-            .enumerate()
-            .max_by_key(|&(r, &n)| (n, std::cmp::Reverse(r)))
-            .unwrap_or((0, &0));
-        if 2 * most < m {
+        let Some(big) = self.largest_component(&roots) else {
             return;
-        }
+        };
         for _ in 0..turns {
             self.extra_turns
                 .extend((0..m).filter(|&i| roots[i] != big).map(|i| i as u32));

@@ -11,6 +11,7 @@
 pub use tpp_geom::LandmarkId;
 use tpp_geom::Real;
 
+use super::report::SearchPath;
 use crate::path::PlannedPath;
 use crate::tree::VertexId;
 
@@ -85,8 +86,10 @@ pub(crate) struct Pair {
     pub(crate) reported: Real,
     /// The best exact path found so far.
     pub(crate) path: Option<PlannedPath>,
-    /// `best` when `path` was last recomputed.
+    /// The search cost the pair's path started from when `path` was last recomputed.
     pub(crate) path_search_cost: Real,
+    /// A roadmap route through other trees cheaper than `best` (`super::roadmap`), if one was found.
+    pub(crate) via: Option<SearchPath>,
 }
 
 impl Pair {
@@ -101,6 +104,22 @@ impl Pair {
             reported: Real::INFINITY,
             path: None,
             path_search_cost: Real::INFINITY,
+            via: None,
+        }
+    }
+
+    /// True when the pair's roadmap route is cheaper than its direct connection.
+    pub(crate) fn via_cheaper(&self) -> bool {
+        self.via.as_ref().is_some_and(|r| r.cost < self.best)
+    }
+
+    /// The search cost a path of this pair starts from: the cheaper of the direct connection and the
+    /// roadmap route (`+inf` when neither exists).
+    pub(crate) fn start_cost(&self) -> Real {
+        match &self.via {
+            Some(r) if r.cost < self.best => r.cost,
+            _ if self.best_link.is_some() => self.best,
+            _ => Real::INFINITY,
         }
     }
 

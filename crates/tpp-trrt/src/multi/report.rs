@@ -145,13 +145,30 @@ impl MultiTree {
 
     /// [`MultiTree::search_path`] without the refresh (the caller just did it).
     fn search_path_fresh(&self, a: LandmarkId, b: LandmarkId) -> Option<SearchPath> {
-        let p = &self.pairs[self.pair_slot(a, b)];
-        let link = p.links[p.best_link?];
-        let mut points = joined_path_points(&self.trees[p.lo].tree, link.u, &self.trees[p.hi].tree, link.v);
+        let mut path = self.start_path(self.pair_slot(a, b))?;
         if a.index() > b.index() {
-            points.reverse();
+            path.points.reverse();
         }
+        Some(path)
+    }
+
+    /// The raw path that pair slot `s`'s post-processing starts from, lower landmark first: its roadmap
+    /// route where that is cheaper (`super::roadmap`), else its best link's tree path.
+    pub(super) fn start_path(&self, s: usize) -> Option<SearchPath> {
+        let p = &self.pairs[s];
+        if p.via_cheaper() {
+            return p.via.clone();
+        }
+        let link = p.links[p.best_link?];
+        let points = joined_path_points(&self.trees[p.lo].tree, link.u, &self.trees[p.hi].tree, link.v);
         Some(SearchPath { points, cost: p.best })
+    }
+
+    /// True when pair slot `s` has a post-processed path up to date with its start cost (or no path at
+    /// all to start from).
+    pub(super) fn slot_current(&self, s: usize) -> bool {
+        let cost = self.pairs[s].start_cost();
+        !cost.is_finite() || cost >= self.pairs[s].path_search_cost * (1.0 - self.config.path.reoptimize_gain)
     }
 
     /// Every pair's best path (pairs in the order of [`MultiTree::best_costs`]), each from the lower
@@ -187,19 +204,16 @@ impl MultiTree {
     }
 
     fn update_path(&mut self, s: usize, exact: &Space) {
-        let p = &self.pairs[s];
-        let Some(k) = p.best_link else {
-            return;
-        };
         // The first path, or a search cost down by the configured gain since the last post-processing.
-        if p.best >= p.path_search_cost * (1.0 - self.config.path.reoptimize_gain) {
+        if self.slot_current(s) {
             return;
         }
-        let link = p.links[k];
-        let raw = joined_path_points(&self.trees[p.lo].tree, link.u, &self.trees[p.hi].tree, link.v);
-        let candidate = PlannedPath::score(optimize_path(&raw, exact, &self.config.path), exact);
+        let Some(raw) = self.start_path(s) else {
+            return;
+        };
+        let candidate = PlannedPath::score(optimize_path(&raw.points, exact, &self.config.path), exact);
         let p = &mut self.pairs[s];
-        p.path_search_cost = p.best;
+        p.path_search_cost = raw.cost;
         if let Some(c) = candidate {
             if p.path.as_ref().is_none_or(|old| c.cost < old.cost) {
                 p.path = Some(c);
@@ -226,12 +240,16 @@ impl MultiTree {
             pair.recompute(|v| lo.cost(v), |v| hi.cost(v), keep, cap, false);
             pair.epochs = (lo.cost_epoch(), hi.cost_epoch());
             pair.reported = pair.reported.max(pair.best);
+            // A roadmap route may cross what changed; the next refresh of the roadmap finds them anew.
+            pair.via = None;
             pair.path = pair.path.take().and_then(|old| PlannedPath::score(old.points, exact));
             // A kept path still valid stays current (post-processed again only when the search cost drops).
             if pair.path.is_none() {
                 pair.path_search_cost = Real::INFINITY;
             }
         }
+        // Guides may cross what changed; the next recomputation makes them anew.
+        self.guides.iter_mut().for_each(Vec::clear);
         let joined: Vec<(usize, usize)> = self
             .pairs
             .iter()

@@ -50,8 +50,13 @@ impl MultiTree {
     /// first points near the root, when its reach is at most [`LOCAL_BRIDGE_REACH`] of the map), else (probability
     /// `1 - landmark_bias - bridge_bias`) a local sample with probability `local_bias` and a uniform one
     /// otherwise; one draw decides. With `bridge_bias = local_bias = 0` the random stream is the one of
-    /// uniform and landmark sampling alone. The flag is true for a bridge sample.
+    /// uniform and landmark sampling alone. A tree with a guide first draws a point along it with
+    /// probability `guide_bias` (`super::guide`; no draw for a tree without one). The flag is true for a
+    /// bridge or guide sample.
     pub(super) fn sample(&self, i: usize, space: &impl CostSpace, rng: &mut ChaCha8Rng) -> (Point, bool) {
+        if let Some(q) = self.guided_sample(i, space, rng) {
+            return (q, true);
+        }
         let m = self.trees.len();
         let landmark = if m > 1 { self.config.landmark_bias } else { 0.0 };
         let bridge = self.config.bridge_bias;
