@@ -116,9 +116,9 @@ impl Pair {
     /// The search cost a path of this pair starts from: the cheaper of the direct connection and the
     /// roadmap route (`+inf` when neither exists).
     pub(crate) fn start_cost(&self) -> Real {
-        match &self.via {
-            Some(r) if r.cost < self.best => r.cost,
-            _ if self.best_link.is_some() => self.best,
+        match (&self.via, self.best_link) {
+            (Some(r), _) if self.via_cheaper() => r.cost,
+            (_, Some(_)) => self.best,
             _ => Real::INFINITY,
         }
     }
