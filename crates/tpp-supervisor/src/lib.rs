@@ -74,6 +74,7 @@ pub mod base;
 pub mod cli;
 pub mod defaults;
 pub mod dynamic_loop;
+pub mod executive;
 pub mod interrupt;
 pub mod mission;
 pub mod plan;
