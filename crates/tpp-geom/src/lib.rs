@@ -69,5 +69,6 @@ pub use shape::{PlacedShape, Shape};
 pub use space::{CostSpace, FastSpace, ObstacleSet, PathScore, Space};
 pub use timed::TrueWorld;
 pub use world::{
-    Bounds, CostParams, Landmark, Mission, Obstacle, ObstacleSource, PlannerParams, Presence, Robot, Route, World,
+    Bounds, CostParams, Kinematics, Landmark, Mission, Obstacle, ObstacleSource, PlannerParams, Presence, Robot, Route,
+    World,
 };

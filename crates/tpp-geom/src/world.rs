@@ -83,6 +83,58 @@ pub struct Robot {
     pub scan_rate: Real,
     /// Deceleration the robot can always apply to stop, m/s^2 (> 0).
     pub braking: Real,
+    /// How the body moves (`kinematics`): an ideal point on polylines, or a differential-drive base.
+    pub kinematics: Kinematics,
+    /// A unicycle's top turn rate, rad/s (> 0; `max_turn_rate`, default 1.5).
+    pub max_turn_rate: Real,
+    /// A unicycle's top change of forward speed, m/s^2 (> 0; `accel`, default `braking`).
+    pub accel: Real,
+    /// How often the path follower commands a unicycle, Hz (> 0, at most 1000; `control_rate`, default 20).
+    pub control_rate: Real,
+}
+
+impl Robot {
+    /// The deceleration the robot can always apply, m/s^2: `braking`, and for a unicycle no more than its
+    /// `accel` either.
+    pub fn deceleration(&self) -> Real {
+        match self.kinematics {
+            Kinematics::Point => self.braking,
+            Kinematics::Unicycle => self.braking.min(self.accel),
+        }
+    }
+}
+
+/// How the robot's body moves (`[robot] kinematics`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Kinematics {
+    /// An ideal point that follows polylines exactly at `speed`, braking at most `braking` (the default).
+    #[default]
+    Point,
+    /// A differential-drive base: heading, forward speed `0 <= v <= speed`, turn rate at most
+    /// `max_turn_rate`, speed changes at most `accel` per second; driven by velocity commands.
+    Unicycle,
+}
+
+impl Kinematics {
+    /// The names of the world file.
+    pub const NAMES: &'static [&'static str] = &["point", "unicycle"];
+
+    /// The kinematics of a name of [`Kinematics::NAMES`].
+    pub fn from_name(name: &str) -> Option<Self> {
+        match name {
+            "point" => Some(Self::Point),
+            "unicycle" => Some(Self::Unicycle),
+            _ => None,
+        }
+    }
+
+    /// Its name in the world file.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Point => "point",
+            Self::Unicycle => "unicycle",
+        }
+    }
 }
 
 impl Default for Robot {
@@ -96,6 +148,10 @@ impl Default for Robot {
             sensor_noise: 0.0,
             scan_rate: 5.0,
             braking: 1.0,
+            kinematics: Kinematics::Point,
+            max_turn_rate: 1.5,
+            accel: 1.0,
+            control_rate: 20.0,
         }
     }
 }
@@ -294,12 +350,14 @@ pub struct Landmark {
 }
 
 /// Where the mission starts and ends (`[mission]`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Mission {
     /// The landmark the robot starts at.
     pub start: LandmarkId,
     /// The landmark it must end at, if any.
     pub goal: Option<LandmarkId>,
+    /// The robot's heading at the start, radians (`start_heading`; `None`: it faces its first path).
+    pub start_heading: Option<Real>,
 }
 
 /// A checked world: every rule of `CONTRACTS.md` section 1 holds.

@@ -7,8 +7,8 @@ use std::path::Path;
 use proptest::prelude::*;
 use tpp_geom::io::{as_written, load_world, parse_world, summary, world_to_toml};
 use tpp_geom::{
-    point, Bounds, CostParams, Landmark, LandmarkId, Mission, Obstacle, ObstacleSource, PlannerParams, Robot, Shape,
-    World,
+    point, Bounds, CostParams, Kinematics, Landmark, LandmarkId, Mission, Obstacle, ObstacleSource, PlannerParams,
+    Robot, Shape, World,
 };
 
 const WORLD: &str = r#"
@@ -144,6 +144,8 @@ prop_compose! {
         landmark_names in proptest::collection::btree_set(name(), 1..5),
         tasks in proptest::collection::vec(proptest::collection::btree_set("[a-z]{1,5}", 0..3), 5),
         goal in proptest::option::of(0usize..5),
+        unicycle in proptest::option::of((0.1..5.0f64, 0.1..5.0f64, 1.0..200.0f64)),
+        start_heading in proptest::option::of(-4.0..4.0f64),
     ) -> World {
         let landmarks: Vec<Landmark> = landmark_names
             .into_iter()
@@ -158,7 +160,20 @@ prop_compose! {
         World {
             name,
             bounds: Bounds::new(point(-1.0, -2.0), point(100.0, 100.0)),
-            robot: Robot { radius, speed, sensor_range, sensor_rays, ..Robot::default() },
+            robot: match unicycle {
+                None => Robot { radius, speed, sensor_range, sensor_rays, ..Robot::default() },
+                Some((max_turn_rate, accel, control_rate)) => Robot {
+                    radius,
+                    speed,
+                    sensor_range,
+                    sensor_rays,
+                    kinematics: Kinematics::Unicycle,
+                    max_turn_rate,
+                    accel,
+                    control_rate,
+                    ..Robot::default()
+                },
+            },
             cost: CostParams { w_a, w_b, resolution },
             planner: PlannerParams { seed, eta_a, eta_d },
             obstacles: shapes
@@ -167,7 +182,7 @@ prop_compose! {
                 .map(|(i, (shape, known))| Obstacle::fixed(shape, known, ObstacleSource::Listed(i)))
                 .collect(),
             landmarks,
-            mission: Mission { start: LandmarkId::from_index(0), goal },
+            mission: Mission { start: LandmarkId::from_index(0), goal, start_heading },
         }
     }
 }

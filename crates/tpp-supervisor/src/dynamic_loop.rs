@@ -1,7 +1,7 @@
 //! The dynamic loop of section III-B and IV (the paper's Fig. 2): local path correction, the eq. (3) test,
 //! and global re-planning.
 //!
-//! Every step here is charged in simulated time ([`crate::sim::Charge`]): it starts from a *hold*, a point
+//! Every step here is charged in simulated time ([`crate::executive::Charge`]): it starts from a *hold*, a point
 //! a little ahead on the robot's path (the expected latency's travel plus a stopping distance, never past
 //! the first blocked point), and its result is pending (`PendingFix`) until its charge has passed; the robot
 //! drives to the hold meanwhile, braking when the result is late.
@@ -20,7 +20,7 @@
 //! charged to a correction, but one that starts before their charge has passed waits for the rest. The
 //! robot waits only for the path: its exact cost in the temporary map, `c_corr`, and `c_p'` are scored after
 //! the hand-over, and that scoring is charged to the global re-plan eq. (3) may start.
-//! [`crate::sim::SimConfig::local_from_scratch`] replaces the repair by a new T-RRT* from the hold
+//! [`crate::executive::ExecConfig::local_from_scratch`] replaces the repair by a new T-RRT* from the hold
 //! (`scratch.rs`), the baseline of `cargo xtask realtime`.
 //!
 //! # Eq. (3)
@@ -43,11 +43,11 @@ use tpp_dynamic::{add_obstacles, remove_obstacle, LocalCorrector, ObstacleChange
 use tpp_geom::{LandmarkId, ObstacleId, Point, Real, Shape, Space};
 
 use crate::base::PathLayer;
+use crate::executive::motion::{blocked_at, prefix, HOLD_MARGIN};
+use crate::executive::path::{remainder_from, Follower};
+use crate::executive::{Charge, Executive, Sensed};
 use crate::plan::Place;
 use crate::planning::ReplanRequest;
-use crate::sim::motion::{blocked_at, prefix, HOLD_MARGIN};
-use crate::sim::robot::{remainder_from, Follower};
-use crate::sim::{Charge, Sensed, Sim};
 
 mod deliver;
 mod pairs;
@@ -197,7 +197,7 @@ impl LocalRepair {
         (path, work + shortcut)
     }
 
-    /// The from-scratch baseline ([`crate::sim::SimConfig::local_from_scratch`]): brings the temporary map up
+    /// The from-scratch baseline ([`crate::executive::ExecConfig::local_from_scratch`]): brings the temporary map up
     /// to the robot's map and grows a new T-RRT* from `q_rob` to `goal` in it ([`scratch`]); `T_new` is left
     /// alone. Returns the path, valid in the temporary map, and the growth's work in units.
     pub(crate) fn correct_from_scratch(
@@ -261,10 +261,11 @@ pub(crate) fn scoring_work(path: &[Point], resolution: Real) -> u64 {
         .sum()
 }
 
-impl Sim<'_> {
+impl Executive<'_> {
     /// The sensed rectangles on the robot's map that the trees do not hold yet (numbers, in the order sensed).
     pub(crate) fn temporary_obstacles(&self) -> Vec<usize> {
-        self.sensed
+        self.map
+            .sensed
             .iter()
             .enumerate()
             .filter(|(_, s)| s.alive && s.layer.is_none())
@@ -276,7 +277,7 @@ impl Sim<'_> {
     /// the robot's hold moves before the new block (the result is checked on delivery); otherwise a local
     /// correction starts.
     pub(crate) fn obstructed(&mut self, scan_t: Real) {
-        if self.fix.is_some() {
+        if self.fixes.fix.is_some() {
             self.hold_at(0.0);
             return;
         }
@@ -287,9 +288,9 @@ impl Sim<'_> {
     /// blocked, and no nearer than it can stop) and returns the hold point, from which the planner plans.
     pub(crate) fn hold_at(&mut self, lookahead: Real) -> Point {
         let stop = self.stopping_distance();
-        let memory = &self.memory;
-        let Some(active) = self.current.as_mut() else {
-            return self.position;
+        let memory = &self.map.memory;
+        let Some(active) = self.tasks.current.as_mut() else {
+            return self.body.position;
         };
         let ahead = active.follower.remaining();
         let length = tpp_geom::math::polyline_length(&ahead);
@@ -301,19 +302,20 @@ impl Sim<'_> {
             active.follower = Follower::new(prefix(&ahead, cut));
             active.held = true;
         }
-        *active.follower.path().last().unwrap_or(&self.position)
+        *active.follower.path().last().unwrap_or(&self.body.position)
     }
 
     /// Starts a local correction for the scan at `scan_t`: holds the robot a little ahead, repairs `T_new`
-    /// toward the move's goal from the hold (or, with [`crate::sim::SimConfig::local_from_scratch`], grows a
+    /// toward the move's goal from the hold (or, with [`crate::executive::ExecConfig::local_from_scratch`], grows a
     /// new T-RRT* there), and schedules the result after its charge. The robot waits only for the path: the
     /// exact scoring of eq. (3) (`c_p'` and `c_corr`) follows the hand-over and is charged to the global
     /// re-plan it may start ([`PendingFix`]).
     fn start_local(&mut self, scan_t: Real) {
         let (v, b) = (self.world.robot.speed, self.world.robot.braking);
-        let q = self.hold_at(v * self.expect_local + v * v / (2.0 * b));
+        let q = self.hold_at(v * self.fixes.expect_local + v * v / (2.0 * b));
         let now = self.now();
         let waited = self
+            .tasks
             .current
             .as_ref()
             .and_then(|a| a.repair.as_ref())
@@ -322,13 +324,13 @@ impl Sim<'_> {
         let (path, work) = self.local_path(q);
         let wall = started.elapsed().as_secs_f64();
         let charge = self.charge;
-        if let Some(repair) = self.current.as_mut().and_then(|a| a.repair.as_mut()) {
+        if let Some(repair) = self.tasks.current.as_mut().and_then(|a| a.repair.as_mut()) {
             // The repair a detour put off, beside the robot now that it has its path.
             repair.settle(now + waited + charge.seconds(wall, work), charge);
         }
         let scoring = Instant::now();
         let resolution = self.world.cost.resolution;
-        let Some(active) = self.current.as_ref() else {
+        let Some(active) = self.tasks.current.as_ref() else {
             return;
         };
         let remainder = remainder_from(&active.mv.path, q);
@@ -343,7 +345,7 @@ impl Sim<'_> {
         };
         let score_wall = scoring.elapsed().as_secs_f64();
         let eta_d = self.world.planner.eta_d;
-        self.fix = Some(PendingFix {
+        self.fixes.fix = Some(PendingFix {
             ready_at: now + waited + self.charge.seconds(wall, work),
             scan_t,
             wall_s: wall,
@@ -362,9 +364,9 @@ impl Sim<'_> {
     /// piece), and its work in units; what the robot waits for.
     fn local_path(&mut self, q: Point) -> (Option<Vec<Point>>, u64) {
         let scratch = self.config.local_from_scratch;
-        let seed = self.config.base.seed ^ (self.events.len() as u64).wrapping_mul(SCRATCH_SEED_MIX);
+        let seed = self.config.base.seed ^ (self.rec.events.len() as u64).wrapping_mul(SCRATCH_SEED_MIX);
         let config = *self.planner.layer.planner.config();
-        let Some(active) = self.current.as_mut() else {
+        let Some(active) = self.tasks.current.as_mut() else {
             return (None, 0);
         };
         let goal = self.world.landmark(active.mv.to).at;
@@ -382,7 +384,7 @@ impl Sim<'_> {
         // charged.
         repair.take_work();
         if scratch {
-            let (raw, mut work) = repair.correct_from_scratch(&self.sensed, q, goal, config, seed);
+            let (raw, mut work) = repair.correct_from_scratch(&self.map.sensed, q, goal, config, seed);
             let path = raw.map(|raw| {
                 let (path, w) = quick_shortcut(&raw, repair.space());
                 work += w;
@@ -396,7 +398,7 @@ impl Sim<'_> {
             Some(first) => *first = q,
             None => rest = vec![q, goal],
         }
-        let (path, work) = repair.correct(&self.sensed, &rest, (config, seed));
+        let (path, work) = repair.correct(&self.map.sensed, &rest, (config, seed));
         (path, work + repair.take_work())
     }
 
@@ -408,8 +410,8 @@ impl Sim<'_> {
             return;
         }
         let (now, charge) = (self.now(), self.charge);
-        if let Some(repair) = self.current.as_mut().and_then(|a| a.repair.as_mut()) {
-            repair.refresh(&self.sensed, now, charge);
+        if let Some(repair) = self.tasks.current.as_mut().and_then(|a| a.repair.as_mut()) {
+            repair.refresh(&self.map.sensed, now, charge);
         }
     }
 
@@ -426,27 +428,31 @@ impl Sim<'_> {
         prior_wall: Real,
     ) {
         let (v, b) = (self.world.robot.speed, self.world.robot.braking);
-        let hold = self.hold_at(v * self.expect_global + v * v / (2.0 * b));
+        let hold = self.hold_at(v * self.fixes.expect_global + v * v / (2.0 * b));
         let made_permanent = self.temporary_obstacles();
         let remove: Vec<ObstacleId> = self
+            .map
             .sensed
             .iter_mut()
             .filter(|s| !s.alive)
             .filter_map(|s| s.layer.take())
             .collect();
-        let add: Vec<Shape> = made_permanent.iter().map(|&k| self.sensed[k].shape.clone()).collect();
+        let add: Vec<Shape> = made_permanent
+            .iter()
+            .map(|&k| self.map.sensed[k].shape.clone())
+            .collect();
         let request = ReplanRequest {
             hold,
             remove,
             add,
             correction,
-            book: self.book.clone(),
+            book: self.tasks.book.clone(),
         };
         let done = self.planner.replan(request);
         for (&k, &id) in made_permanent.iter().zip(&done.added) {
-            self.sensed[k].layer = Some(id);
+            self.map.sensed[k].layer = Some(id);
         }
-        self.fix = Some(PendingFix {
+        self.fixes.fix = Some(PendingFix {
             ready_at: self.now() + self.charge.seconds(done.wall_s, done.work),
             scan_t,
             wall_s: prior_wall + done.wall_s,

@@ -377,6 +377,7 @@ mod tests {
             mission: Mission {
                 start: LandmarkId(0),
                 goal: Some(LandmarkId(0)),
+                start_heading: None,
             },
         }
     }

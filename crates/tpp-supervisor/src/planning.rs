@@ -2,7 +2,7 @@
 //! global re-planner's repair states, the pair paths the task planner sees, the anytime monitor of eq. (2) and
 //! the task planner.
 //!
-//! The executive ([`crate::sim`]) follows paths, senses and decides; everything it waits for that is not a
+//! The executive ([`crate::executive`]) follows paths, senses and decides; everything it waits for that is not a
 //! local correction goes through a [`Planning`]: a global re-plan is one [`ReplanRequest`] in and one
 //! [`Replanned`] out, and anytime growth, the monitor's looks and task plans are methods on it. A request
 //! carries by value what the executive knows (the hold, the sensed rectangles to add to the trees' map and
@@ -10,7 +10,7 @@
 //! (the plan, the trees' ids of the rectangles added, the work in units and the wall time), so the planning
 //! can run on another thread: [`Planning`] is [`Send`], and a request answered on a thread gives the same
 //! answer as in line (a test below). The simulator answers in line and charges the answer's time in
-//! simulated time ([`crate::sim::Charge`]), which keeps `--iterations` runs reproducible byte for byte.
+//! simulated time ([`crate::executive::Charge`]), which keeps `--iterations` runs reproducible byte for byte.
 //!
 //! The local correction stays with the executive: it takes milliseconds, and `T_new` is assembled at the
 //! start of each move from [`Planning::layer`]'s trees.
@@ -73,7 +73,7 @@ pub struct Replanned {
     pub plan: Option<ActionSequence>,
     /// Its visiting order by landmark names.
     pub order: Option<Vec<String>>,
-    /// Its work in units ([`crate::sim::Charge::Work`]).
+    /// Its work in units ([`crate::executive::Charge::Work`]).
     pub work: u64,
     /// Its wall time, seconds.
     pub wall_s: Real,

@@ -4,8 +4,9 @@
 //! the robot's map), which [`Perception::apply`] makes in a `Space` (and its clearance field). Nothing here
 //! tells the robot which obstacle a return came from, or its shape.
 //!
-//! [`Laser`] below is the old whole-shape oracle (a beam that touches an unknown obstacle puts its true shape
-//! in the map), kept only until the simulator's loop calls [`Perception`] instead.
+//! The executive holds only the [`Mapper`] (the robot's side); the simulator's laser scans the true world and
+//! hands it the ranges. [`Laser`] below is the old whole-shape oracle (a beam that touches an unknown obstacle
+//! puts its true shape in the map), kept for the tests that compare against it.
 
 use rand_chacha::ChaCha8Rng;
 use tpp_geom::{
@@ -51,14 +52,13 @@ impl ScanUpdate {
     }
 }
 
-/// The robot's laser and its map of sensed cells, scanning a true world.
+/// The robot's laser and its map of sensed cells, scanning a true world: the simulator's laser (the true
+/// world, the scanner) and the robot's [`Mapper`] in one, for tests and tools that want both.
 #[derive(Clone, Debug)]
 pub struct Perception {
     truth: TrueWorld,
     scanner: Scanner,
-    statics: Space,
-    map: SensedMap,
-    held: SensedObstacles,
+    mapper: Mapper,
 }
 
 impl Perception {
@@ -74,9 +74,7 @@ impl Perception {
         Self {
             truth: TrueWorld::sharing(world, &statics),
             scanner: Scanner::of_robot(&world.robot),
-            statics,
-            map: SensedMap::new(world.bounds, world.robot.sensor_cell).with_noise(world.robot.sensor_noise),
-            held: SensedObstacles::new(),
+            mapper: Mapper::new(world, statics),
         }
     }
 
@@ -85,9 +83,53 @@ impl Perception {
         &self.truth
     }
 
+    /// The robot's side: the sensed cells and what is held of them in its map.
+    pub fn mapper(&self) -> &Mapper {
+        &self.mapper
+    }
+
+    /// One scan at time `t` from `pose` (the robot centre; the laser turns a full circle, so heading does not
+    /// matter): ranges with noise from `rng`, sensed cells marked and cleared, the changes as one batch.
+    pub fn scan(&mut self, t: Real, pose: Point, rng: &mut ChaCha8Rng) -> ScanUpdate {
+        let ranges = self.scanner.scan(&self.truth, pose, t, rng);
+        self.mapper
+            .integrate(t, pose, self.scanner.directions(), ranges, self.scanner.range())
+    }
+
+    /// Makes `update` in the robot's map `space` ([`Mapper::apply`]).
+    pub fn apply(&mut self, update: &ScanUpdate, space: &mut Space) -> (Vec<ObstacleId>, Vec<ObstacleId>) {
+        self.mapper.apply(update, space)
+    }
+}
+
+/// The robot's side of perception: it folds each scan's returns into the sparse map of sensed cells and
+/// keeps the rectangles that cover them in the robot's map. It never sees the true world.
+#[derive(Clone, Debug)]
+pub struct Mapper {
+    statics: Space,
+    map: SensedMap,
+    held: SensedObstacles,
+}
+
+impl Mapper {
+    /// The mapper of `world`'s robot (cells of `sensor_cell`, `sensor_noise` for the cells' evidence) over
+    /// `statics`, the static map.
+    pub fn new(world: &World, statics: Space) -> Self {
+        Self {
+            statics,
+            map: SensedMap::new(world.bounds, world.robot.sensor_cell).with_noise(world.robot.sensor_noise),
+            held: SensedObstacles::new(),
+        }
+    }
+
     /// The sensed cells.
     pub fn map(&self) -> &SensedMap {
         &self.map
+    }
+
+    /// The static map (the known obstacles) the sensed cells are folded against.
+    pub fn statics(&self) -> &Space {
+        &self.statics
     }
 
     /// Drops the motion tags of `cells` in the sensed map (they are believed standing from now on).
@@ -100,21 +142,22 @@ impl Perception {
         self.map.cover().iter().map(|r| self.map.rect_shape(r)).collect()
     }
 
-    /// One scan at time `t` from `pose` (the robot centre; the laser turns a full circle, so heading does not
-    /// matter): ranges with noise from `rng`, sensed cells marked and cleared, the changes as one batch.
-    pub fn scan(&mut self, t: Real, pose: Point, rng: &mut ChaCha8Rng) -> ScanUpdate {
-        let ranges = self.scanner.scan(&self.truth, pose, t, rng);
-        let change = self.map.integrate(
-            pose,
-            self.scanner.directions(),
-            &ranges,
-            self.scanner.range(),
-            &self.statics,
-        );
+    /// Folds one scan taken at `t` from `origin` into the sensed cells: beam `k` along `directions[k]` with
+    /// range `ranges[k]` (`None`: no return within `range`). Cells are marked and cleared, and the changes
+    /// come out as one batch.
+    pub fn integrate(
+        &mut self,
+        t: Real,
+        origin: Point,
+        directions: &[Vector],
+        ranges: Vec<Option<Real>>,
+        range: Real,
+    ) -> ScanUpdate {
+        let change = self.map.integrate(origin, directions, &ranges, range, &self.statics);
         let shapes = |rects: &[CellRect]| rects.iter().map(|r| self.map.rect_shape(r)).collect();
         ScanUpdate {
             t,
-            origin: pose,
+            origin,
             added_rects: shapes(&change.added_rects),
             removed_rects: shapes(&change.removed_rects),
             added: change.added,

@@ -110,7 +110,7 @@ fn pallet_taken_away_is_seen_through_and_the_straight_aisle_reopens() {
     assert_eq!((gone.added, gone.removed), (0, seen.added));
     perception.apply(&gone, &mut map);
     assert!(map.segment_valid(at, shelf), "the straight aisle is open again");
-    assert_eq!(perception.map().occupied_count(), 0);
+    assert_eq!(perception.mapper().map().occupied_count(), 0);
     // The rectangles left the map entirely: it equals the static map again.
     let fresh = Space::from_world(&w, ObstacleSet::Known);
     let q = point(24.5, 4.0);

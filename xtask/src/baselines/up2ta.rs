@@ -141,6 +141,7 @@ mod tests {
             mission: Mission {
                 start: LandmarkId(0),
                 goal: None,
+                start_heading: None,
             },
         };
         let config = Up2taConfig::default();

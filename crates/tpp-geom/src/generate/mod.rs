@@ -382,6 +382,7 @@ fn attempt_world(config: &GeneratorConfig, rng: &mut ChaCha8Rng) -> Result<World
         mission: Mission {
             start: base,
             goal: Some(base),
+            start_heading: None,
         },
     })
 }

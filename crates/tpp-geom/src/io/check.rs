@@ -16,10 +16,11 @@ use crate::io::ros::{self, Semantics};
 use crate::io::schema::*;
 use crate::math::{point, Point, Real};
 use crate::shape::{check_polygon, PolygonDefect, Shape};
-use crate::world::{Bounds, CostParams, Landmark, Mission, Obstacle, ObstacleSource, PlannerParams, Robot, World};
+use crate::world::{Bounds, CostParams, Landmark, Mission, Obstacle, ObstacleSource, PlannerParams, World};
 
 mod free;
 mod motion;
+mod robot;
 
 type Result<T> = std::result::Result<T, WorldError>;
 
@@ -89,9 +90,6 @@ pub(crate) fn check(raw: &RawWorld, origin: &Path, lines: &LineIndex<'_>) -> Res
     Ok(world)
 }
 
-/// The most laser scans per simulated second a world may ask for (`robot.scan_rate`).
-const MAX_SCAN_RATE: Real = 100.0;
-
 struct Checker<'a> {
     lines: &'a LineIndex<'a>,
 }
@@ -111,44 +109,6 @@ impl Checker<'_> {
         let max = self.coords(&b.get_ref().max, "bounds.max")?;
         self.non_empty_box(b.span(), "bounds", min, max)?;
         Ok(Bounds::new(min, max))
-    }
-
-    fn robot(&self, r: &RawRobot) -> Result<Robot> {
-        let d = Robot::default();
-        Ok(Robot {
-            radius: self.positive(&r.radius, "robot.radius", d.radius)?,
-            speed: self.positive(&r.speed, "robot.speed", d.speed)?,
-            sensor_range: self.positive(&r.sensor_range, "robot.sensor_range", d.sensor_range)?,
-            sensor_rays: match &r.sensor_rays {
-                None => d.sensor_rays,
-                Some(w) => match w.get_ref().value.and_then(|v| u32::try_from(v).ok()) {
-                    Some(v) if (1..=limits::MAX_SENSOR_RAYS).contains(&v) => v,
-                    _ => {
-                        return Err(self.out_of_range(
-                            w.span(),
-                            "robot.sensor_rays",
-                            "a whole number in [1, 100000] (the limit is 100,000 rays)",
-                            &w.get_ref().literal,
-                        ))
-                    }
-                },
-            },
-            sensor_cell: self.positive(&r.sensor_cell, "robot.sensor_cell", d.sensor_cell)?,
-            sensor_noise: self.non_negative(&r.sensor_noise, "robot.sensor_noise", d.sensor_noise)?,
-            scan_rate: self.scan_rate(&r.scan_rate, d.scan_rate)?,
-            braking: self.positive(&r.braking, "robot.braking", d.braking)?,
-        })
-    }
-
-    /// `robot.scan_rate`: > 0 and at most [`MAX_SCAN_RATE`].
-    fn scan_rate(&self, n: &Option<Spanned<Num>>, default: Real) -> Result<Real> {
-        let v = self.positive(n, "robot.scan_rate", default)?;
-        match n {
-            Some(n) if v > MAX_SCAN_RATE => {
-                Err(self.out_of_range(n.span(), "robot.scan_rate", "> 0 and at most 100", &n.get_ref().literal))
-            }
-            _ => Ok(v),
-        }
     }
 
     fn cost(&self, raw: &RawWorld) -> Result<CostParams> {
@@ -416,7 +376,16 @@ impl Checker<'_> {
         let m = m.get_ref();
         let start = find(&m.start, "mission.start")?;
         let goal = m.goal.as_ref().map(|g| find(g, "mission.goal")).transpose()?;
-        Ok(Mission { start, goal })
+        let start_heading = m
+            .start_heading
+            .as_ref()
+            .map(|h| self.finite(h, "mission.start_heading"))
+            .transpose()?;
+        Ok(Mission {
+            start,
+            goal,
+            start_heading,
+        })
     }
 
     /// Every landmark must be free against every obstacle (known and unknown) and the walls

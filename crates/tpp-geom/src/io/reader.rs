@@ -151,6 +151,10 @@ impl Reader<'_> {
             sensor_noise: self.opt(t, "sensor_noise", Self::num)?,
             scan_rate: self.opt(t, "scan_rate", Self::num)?,
             braking: self.opt(t, "braking", Self::num)?,
+            kinematics: self.opt(t, "kinematics", Self::string)?,
+            max_turn_rate: self.opt(t, "max_turn_rate", Self::num)?,
+            accel: self.opt(t, "accel", Self::num)?,
+            control_rate: self.opt(t, "control_rate", Self::num)?,
         })
     }
 
@@ -246,7 +250,15 @@ impl Reader<'_> {
         self.check_keys(t, MISSION_KEYS)?;
         let start = self.string(self.require(t, "start")?, &t.field("start"))?;
         let goal = self.opt(t, "goal", Self::string)?;
-        Ok(Spanned::new(span, RawMission { start, goal }))
+        let start_heading = self.opt(t, "start_heading", Self::num)?;
+        Ok(Spanned::new(
+            span,
+            RawMission {
+                start,
+                goal,
+                start_heading,
+            },
+        ))
     }
 
     // ---- Structure -----------------------------------------------------------------------------------

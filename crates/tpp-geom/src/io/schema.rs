@@ -53,6 +53,10 @@ pub(crate) const ROBOT_KEYS: &[&str] = &[
     "sensor_cell",
     "sensor_noise",
     "braking",
+    "kinematics",
+    "max_turn_rate",
+    "accel",
+    "control_rate",
 ];
 /// The keys of `[cost]`.
 pub(crate) const COST_KEYS: &[&str] = &["w_a", "w_b", "resolution"];
@@ -63,7 +67,7 @@ pub(crate) const OCCUPANCY_KEYS: &[&str] = &["map", "known", "semantics"];
 /// The keys of `[[landmarks]]`.
 pub(crate) const LANDMARK_KEYS: &[&str] = &["name", "at", "tasks"];
 /// The keys of `[mission]`.
-pub(crate) const MISSION_KEYS: &[&str] = &["start", "goal"];
+pub(crate) const MISSION_KEYS: &[&str] = &["start", "goal", "start_heading"];
 /// The keys of a `shape = "rect"` obstacle.
 pub(crate) const RECT_KEYS: &[&str] = &["shape", "known", "min", "max", "present", "route", "speed"];
 /// The keys of a `shape = "circle"` obstacle.
@@ -109,6 +113,10 @@ pub(crate) struct RawRobot {
     pub sensor_noise: Option<Spanned<Num>>,
     pub scan_rate: Option<Spanned<Num>>,
     pub braking: Option<Spanned<Num>>,
+    pub kinematics: Option<Spanned<String>>,
+    pub max_turn_rate: Option<Spanned<Num>>,
+    pub accel: Option<Spanned<Num>>,
+    pub control_rate: Option<Spanned<Num>>,
 }
 
 /// `[cost]`; absent fields take the defaults.
@@ -179,4 +187,5 @@ pub(crate) struct RawLandmark {
 pub(crate) struct RawMission {
     pub start: Spanned<String>,
     pub goal: Option<Spanned<String>>,
+    pub start_heading: Option<Spanned<Num>>,
 }

@@ -44,6 +44,20 @@ pub fn world_to_toml(world: &World) -> String {
         num(r.sensor_cell),
         num(r.sensor_noise)
     );
+    // The body's keys only when they differ from a point body's defaults (older files stay as they were).
+    let d = crate::world::Robot::default();
+    if r.kinematics != d.kinematics || r.max_turn_rate != d.max_turn_rate || r.control_rate != d.control_rate {
+        let _ = writeln!(
+            out,
+            "kinematics = {}\nmax_turn_rate = {}\ncontrol_rate = {}",
+            quote(r.kinematics.name()),
+            num(r.max_turn_rate),
+            num(r.control_rate)
+        );
+    }
+    if r.accel != r.braking {
+        let _ = writeln!(out, "accel = {}", num(r.accel));
+    }
     let c = &world.cost;
     let _ = writeln!(
         out,
@@ -76,6 +90,9 @@ pub fn world_to_toml(world: &World) -> String {
     let _ = writeln!(out, "start = {}", quote(name_of(world.mission.start)));
     if let Some(goal) = world.mission.goal {
         let _ = writeln!(out, "goal = {}", quote(name_of(goal)));
+    }
+    if let Some(h) = world.mission.start_heading {
+        let _ = writeln!(out, "start_heading = {}", num(h));
     }
     out
 }

@@ -4,11 +4,11 @@
 use tpp_geom::{Point, Real};
 
 use super::{needs_global_replan, splice};
+use crate::executive::motion::blocked_at;
+use crate::executive::path::Follower;
+use crate::executive::trace::{Event, EventKind};
+use crate::executive::{names, Executive};
 use crate::plan::{Action, ActionSequence};
-use crate::sim::motion::blocked_at;
-use crate::sim::robot::Follower;
-use crate::sim::trace::{Event, EventKind};
-use crate::sim::{names, Sim};
 
 /// A correction or re-plan being computed: what it found and when it reaches the robot.
 #[derive(Clone, Debug)]
@@ -46,11 +46,11 @@ pub(crate) enum FixKind {
     },
 }
 
-impl Sim<'_> {
+impl Executive<'_> {
     /// Delivers the pending result when its time has come.
     pub(crate) fn deliver_due(&mut self) {
-        while self.fix.as_ref().is_some_and(|f| f.ready_at <= self.now() + 1e-9) {
-            let Some(fix) = self.fix.take() else {
+        while self.fixes.fix.as_ref().is_some_and(|f| f.ready_at <= self.now() + 1e-9) {
+            let Some(fix) = self.fixes.fix.take() else {
                 return;
             };
             match fix.kind {
@@ -94,7 +94,7 @@ impl Sim<'_> {
         scoring: (Real, u64),
     ) {
         let (c_prime, c_corr, threshold) = costs;
-        let Some(active) = self.current.as_ref() else {
+        let Some(active) = self.tasks.current.as_ref() else {
             return;
         };
         let from_name = active.mv.from.name(self.world).to_string();
@@ -103,7 +103,7 @@ impl Sim<'_> {
         let full = path.as_ref().map(|p| splice(&self.bridge_now(), p));
         let valid = full
             .as_ref()
-            .is_some_and(|f| f.len() >= 2 && blocked_at(f, &self.memory).is_none());
+            .is_some_and(|f| f.len() >= 2 && blocked_at(f, &self.map.memory).is_none());
         if path.is_some() && !valid {
             // The map changed while it was computed: correct again from the new hold.
             self.start_local(scan_t);
@@ -112,26 +112,26 @@ impl Sim<'_> {
         let now = self.now();
         let mut e = Event::new(now, EventKind::LocalCorrection)
             .between(&from_name, &to_name)
-            .at_position(self.position)
+            .at_position(self.body.position)
             .costs(Some(c_prime), Some(c_corr))
             .latency(wall);
         e.threshold = Some(threshold);
         e.reaction_s = valid.then_some(now - scan_t);
-        self.events.push(e);
-        self.expect_local = 0.5 * self.expect_local + 0.5 * (now - scan_t);
-        if let (Some(full), Some(active)) = (full.filter(|_| valid), self.current.as_mut()) {
+        self.rec.event(e);
+        self.fixes.expect_local = 0.5 * self.fixes.expect_local + 0.5 * (now - scan_t);
+        if let (Some(full), Some(active)) = (full.filter(|_| valid), self.tasks.current.as_mut()) {
             active.follower = Follower::new(full.clone());
             active.given = full;
             active.held = false;
             self.log_path();
         }
         let eta_d = self.world.planner.eta_d;
-        if needs_global_replan(c_corr, c_prime, eta_d) && self.eq3_version != Some(self.map_version) {
-            self.eq3_version = Some(self.map_version);
+        if needs_global_replan(c_corr, c_prime, eta_d) && self.map.eq3_version != Some(self.map.version) {
+            self.map.eq3_version = Some(self.map.version);
             self.start_global(scan_t, c_corr, path.map(|p| (goal, p)), wall + scoring.0);
             // The eq. (3) test waited for the exact scoring.
             let delay = self.charge.seconds(scoring.0, scoring.1);
-            if let Some(fix) = self.fix.as_mut() {
+            if let Some(fix) = self.fixes.fix.as_mut() {
                 fix.ready_at += delay;
             }
         } else if !valid {
@@ -153,28 +153,28 @@ impl Sim<'_> {
         let now = self.now();
         let after = plan.as_ref().map_or(Real::INFINITY, |p| p.total_cost());
         let mut e = Event::new(now, EventKind::GlobalReplan)
-            .at_position(self.position)
+            .at_position(self.body.position)
             .costs(Some(c_before), Some(after))
             .latency(wall);
         e.obstacles = Some(made_permanent);
         e.reaction_s = plan.is_some().then_some(now - scan_t);
-        self.events.push(e);
-        self.expect_global = 0.5 * self.expect_global + 0.5 * (now - scan_t);
+        self.rec.event(e);
+        self.fixes.expect_global = 0.5 * self.fixes.expect_global + 0.5 * (now - scan_t);
         let Some(plan) = plan else {
             self.start_waiting();
             return;
         };
         let mut e = Event::new(now, EventKind::TaskReplan)
-            .at_position(self.position)
+            .at_position(self.body.position)
             .costs(Some(c_before), Some(after))
             .latency(solve_wall);
         e.reason = Some("global");
         e.order = order;
         e.unreachable = Some(names(self.world, &plan.unreachable));
-        self.events.push(e);
-        self.bridge = self.current.as_ref().map(|_| self.bridge_now());
-        self.pending = None;
-        self.current = None;
+        self.rec.event(e);
+        self.tasks.bridge = self.tasks.current.as_ref().map(|_| self.bridge_now());
+        self.tasks.pending = None;
+        self.tasks.current = None;
         // The wait for a way forward ends when nothing is lost or the plan has tasks to do: a landmark not
         // yet connected does not count the minutes while the robot drives to the others (it did, and the
         // wait limit gave up the whole mission part-way).
@@ -182,16 +182,16 @@ impl Sim<'_> {
         let serves = plan.steps.iter().any(|s| matches!(s, Action::Task(_)));
         self.adopt(plan);
         if !lost || serves {
-            self.waiting_since = None;
+            self.waiting.since = None;
         }
         self.start_next_action();
     }
 
     /// Starts waiting (or goes on waiting) for a way forward.
     pub(crate) fn start_waiting(&mut self) {
-        if self.waiting_since.is_none() {
-            self.waiting_since = Some(self.now());
-            self.next_retry = self.now() + crate::defaults::SIM_RETRY_PERIOD_S;
+        if self.waiting.since.is_none() {
+            self.waiting.since = Some(self.now());
+            self.waiting.next_retry = self.now() + crate::defaults::SIM_RETRY_PERIOD_S;
         }
     }
 
@@ -199,13 +199,13 @@ impl Sim<'_> {
     pub(crate) fn loses_work(&self, unreachable: &[tpp_geom::LandmarkId]) -> bool {
         unreachable
             .iter()
-            .any(|&id| !self.book.pending_at(id).is_empty() || Some(id) == self.world.mission.goal)
+            .any(|&id| !self.tasks.book.pending_at(id).is_empty() || Some(id) == self.world.mission.goal)
     }
 
     /// Records the followed path in the run log.
     pub(crate) fn log_path(&mut self) {
         let t = self.now();
-        if let (Some(log), Some(a)) = (self.log.as_mut(), self.current.as_ref()) {
+        if let (Some(log), Some(a)) = (self.rec.log.as_mut(), self.tasks.current.as_ref()) {
             log.path(t, &a.follower.remaining());
         }
     }

@@ -19,9 +19,9 @@ use tpp_trrt::PlannedPath;
 
 use super::scoring_work;
 use crate::defaults::TEMPORARY_LANDMARK_NAME;
+use crate::executive::path::remainder_from;
 use crate::mission::{temporary_name, PairPaths, RobotAt};
 use crate::planning::Planning;
-use crate::sim::robot::remainder_from;
 
 impl Planning<'_> {
     /// Gives every pair the trees do not connect its path in `old` when that path is still valid in the

@@ -1,4 +1,4 @@
-//! The from-scratch baseline of local correction ([`crate::sim::SimConfig::local_from_scratch`]): instead
+//! The from-scratch baseline of local correction ([`crate::executive::ExecConfig::local_from_scratch`]): instead
 //! of repairing `T_new`, a new single-tree T-RRT* ([`tpp_trrt::TrrtStar`]) grows from the hold to the move's
 //! target in the temporary map, until the target is a vertex (or [`SCRATCH_MAX_ITERATIONS`] pass). The tree
 //! path is handed over like a repaired one (the same quick shortcut and exact scoring follow), so a bench

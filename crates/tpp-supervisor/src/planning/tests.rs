@@ -77,7 +77,7 @@ fn a_replan_moves_rectangles_in_and_out_of_the_trees_map() {
     let plan = first.plan.expect("a plan round the box");
     for step in &plan.steps {
         if let crate::plan::Action::Move(m) = step {
-            assert!(crate::sim::motion::blocked_at(&m.path, &planner.layer.space).is_none());
+            assert!(crate::executive::motion::blocked_at(&m.path, &planner.layer.space).is_none());
         }
     }
     let second = planner.replan(ReplanRequest {

@@ -144,14 +144,14 @@ const PATH_MAX_RUN: usize = 256;
 /// trace's points are such, and the page parses far fewer numbers (first frame, issue 15). The first
 /// and last points are always kept; positions interpolated from the page differ from those interpolated
 /// from the trace by at most the tolerance.
-pub fn flat_path(path: &[[Real; 3]]) -> Vec<Real> {
+pub fn flat_path(path: &[Vec<Real>]) -> Vec<Real> {
     let mut kept: Vec<usize> = Vec::new();
     let mut anchor = 0;
     for k in 1..path.len() {
         let next = k + 1;
         let droppable = next < path.len()
             && k - anchor < PATH_MAX_RUN
-            && (anchor + 1..=k).all(|m| on_motion(path[anchor], path[next], path[m]));
+            && (anchor + 1..=k).all(|m| on_motion(&path[anchor], &path[next], &path[m]));
         if !droppable {
             kept.push(anchor);
             anchor = k;
@@ -160,12 +160,12 @@ pub fn flat_path(path: &[[Real; 3]]) -> Vec<Real> {
     if !path.is_empty() {
         kept.push(anchor);
     }
-    kept.iter().flat_map(|&k| path[k]).collect()
+    kept.iter().flat_map(|&k| path[k][..3].iter().copied()).collect()
 }
 
 /// True when `p` is within [`PATH_TOLERANCE_M`] of where the straight motion from `a` to `b` is at
 /// `p`'s time (times in order, `a` before `b`).
-fn on_motion(a: [Real; 3], b: [Real; 3], p: [Real; 3]) -> bool {
+fn on_motion(a: &[Real], b: &[Real], p: &[Real]) -> bool {
     let span = b[0] - a[0];
     if span.is_nan() || span <= 0.0 || p[0] < a[0] || p[0] > b[0] {
         return false;
@@ -260,28 +260,28 @@ mod tests {
         // Straight at 1 m/s, a hold, a turn, an arc: ticks of 0.1 s.
         let mut path = Vec::new();
         for k in 0..=100 {
-            path.push([k as Real * 0.1, k as Real * 0.1, 0.0]);
+            path.push(vec![k as Real * 0.1, k as Real * 0.1, 0.0]);
         }
         for k in 1..=10 {
-            path.push([10.0 + k as Real * 0.1, 10.0, 0.0]);
+            path.push(vec![10.0 + k as Real * 0.1, 10.0, 0.0]);
         }
         for k in 1..=200 {
             let a = k as Real * 0.01;
-            path.push([11.0 + k as Real * 0.1, 10.0 + a.sin(), 1.0 - a.cos()]);
+            path.push(vec![11.0 + k as Real * 0.1, 10.0 + a.sin(), 1.0 - a.cos()]);
         }
         let flat = flat_path(&path);
         let kept = flat.len() / 3;
         // The straight run and the hold shrink to their ends; every arc point is off the chords by more
         // than the tolerance (sagitta 5e-5 m) and stays.
         assert!((200..=205).contains(&kept), "{kept} of {}", path.len());
-        assert_eq!(&flat[..3], &path[0]);
-        assert_eq!(&flat[flat.len() - 3..], &path[path.len() - 1]);
+        assert_eq!(&flat[..3], &path[0][..]);
+        assert_eq!(&flat[flat.len() - 3..], &path[path.len() - 1][..]);
         for p in &path {
             let (x, y) = at(&flat, p[0]);
             assert!((x - p[1]).hypot(y - p[2]) <= 2.0 * PATH_TOLERANCE_M, "at t = {}", p[0]);
         }
         assert!(flat_path(&[]).is_empty());
-        assert_eq!(flat_path(&[[0.0, 1.0, 2.0]]), vec![0.0, 1.0, 2.0]);
+        assert_eq!(flat_path(&[vec![0.0, 1.0, 2.0]]), vec![0.0, 1.0, 2.0]);
     }
 
     #[test]

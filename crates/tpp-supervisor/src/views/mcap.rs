@@ -256,7 +256,7 @@ mod tests {
             interrupted: None,
             iterations: 0,
             wall_time_s: 0.0,
-            executed_path: vec![[0.0, 1.0, 1.0], [1.0, 2.0, 1.0], [2.0, 2.0, 2.0]],
+            executed_path: vec![vec![0.0, 1.0, 1.0], vec![1.0, 2.0, 1.0], vec![2.0, 2.0, 2.0]],
             events: vec![
                 Event::new(0.0, EventKind::InitialPlan),
                 Event::new(2.0, EventKind::GoalReached),

@@ -153,7 +153,7 @@ impl<'a> Replay<'a> {
 
 /// The robot's position at `t` on a driven path of `[t, x, y]` points, interpolated linearly (clamped to
 /// the first and last points; `None` for an empty path).
-pub fn position_at(path: &[[Real; 3]], t: Real) -> Option<Point> {
+pub fn position_at(path: &[Vec<Real>], t: Real) -> Option<Point> {
     let first = path.first()?;
     let last = path.last()?;
     if t <= first[0] {
@@ -164,14 +164,14 @@ pub fn position_at(path: &[[Real; 3]], t: Real) -> Option<Point> {
     }
     // The first point later than t; the one before it is at or before t.
     let k = path.partition_point(|p| p[0] <= t);
-    let (a, b) = (path[k - 1], path[k]);
+    let (a, b) = (&path[k - 1], &path[k]);
     let span = b[0] - a[0];
     let s = if span > 0.0 { (t - a[0]) / span } else { 1.0 };
     Some(Point::new(a[1] + s * (b[1] - a[1]), a[2] + s * (b[2] - a[2])))
 }
 
 /// Scans every `period` seconds along a driven path, cast against the true world.
-fn recast_scans(world: &World, path: &[[Real; 3]], period: Real) -> Vec<Scan> {
+fn recast_scans(world: &World, path: &[Vec<Real>], period: Real) -> Vec<Scan> {
     let Some(end) = path.last().map(|p| p[0]) else {
         return Vec::new();
     };
@@ -210,7 +210,7 @@ mod tests {
 
     #[test]
     fn position_interpolates_between_points_and_clamps_outside() {
-        let path = [[0.0, 0.0, 0.0], [1.0, 1.0, 0.0], [1.0, 1.0, 0.0], [3.0, 1.0, 4.0]];
+        let path = [[0.0, 0.0, 0.0], [1.0, 1.0, 0.0], [1.0, 1.0, 0.0], [3.0, 1.0, 4.0]].map(|p| p.to_vec());
         assert_eq!(position_at(&path, -1.0), Some(Point::new(0.0, 0.0)));
         assert_eq!(position_at(&path, 0.5), Some(Point::new(0.5, 0.0)));
         assert_eq!(position_at(&path, 1.0), Some(Point::new(1.0, 0.0)));

@@ -6,35 +6,35 @@ use std::time::Instant;
 
 use tpp_geom::{LandmarkId, Point, Real};
 
-use super::robot::Follower;
+use super::path::Follower;
 use super::trace::{Event, EventKind};
-use super::{names, Active, Sim};
+use super::{names, Active, Executive};
 use crate::dynamic_loop::LocalRepair;
 use crate::mission::RobotAt;
 use crate::plan::{Action, ActionSequence, Move, Place};
 
-impl Sim<'_> {
+impl Executive<'_> {
     /// A new action-motion sequence from `at` with the current pair paths and tasks done (the task problem,
     /// the task planner, closure moves expanded); `None` when any step fails.
     pub(crate) fn plan_from(&self, at: &RobotAt) -> Option<ActionSequence> {
-        self.planner.plan_from(&self.book, at)
+        self.planner.plan_from(&self.tasks.book, at)
     }
 
     /// Starts what comes after the current action: tasks are done at once, then the next move begins. When
     /// the plan is used up the run ends.
     pub(crate) fn start_next_action(&mut self) {
         loop {
-            match self.steps.pop_front() {
+            match self.tasks.steps.pop_front() {
                 None => {
                     self.finish_plan();
                     return;
                 }
                 Some(Action::Task(task)) => {
-                    self.book.mark_done(task.at, task.index);
-                    let mut e = Event::new(self.now(), EventKind::ActionDone).at_position(self.position);
+                    self.tasks.book.mark_done(task.at, task.index);
+                    let mut e = Event::new(self.now(), EventKind::ActionDone).at_position(self.body.position);
                     e.action = Some(task.name.clone());
                     e.at = Some(self.world.landmark(task.at).name.clone());
-                    self.events.push(e);
+                    self.rec.event(e);
                 }
                 Some(Action::Move(mv)) => {
                     self.begin_move(mv);
@@ -49,7 +49,7 @@ impl Sim<'_> {
     fn begin_move(&mut self, mut mv: Move) {
         if let Place::Landmark(a) = mv.from {
             // Space the scans freed since the last global re-plan goes back into the trees first.
-            self.release_freed_space(self.position);
+            self.release_freed_space(self.body.position);
             if let Some(best) = self.planner.layer.pair_path(a.index(), mv.to.index()) {
                 let better = Move::scored(mv.from.clone(), mv.to, best.points, &self.planner.layer.space);
                 if better.cost < mv.cost {
@@ -57,7 +57,7 @@ impl Sim<'_> {
                 }
             }
         }
-        let path = match self.bridge.take() {
+        let path = match self.tasks.bridge.take() {
             Some(bridge) => crate::dynamic_loop::splice(&bridge, &mv.path),
             None => mv.path.clone(),
         };
@@ -67,13 +67,13 @@ impl Sim<'_> {
             Place::Temporary { .. } => None,
         };
         let repair = LocalRepair::new(&self.planner.layer, from, mv.to.index());
-        self.current = Some(Active {
+        self.tasks.current = Some(Active {
             mv,
             follower: Follower::new(path.clone()),
             given: path,
             held: false,
             repair,
-            started_at: self.executed.len().saturating_sub(1),
+            started_at: self.rec.executed.len().saturating_sub(1),
         });
         self.log_path();
         self.check_path();
@@ -82,22 +82,22 @@ impl Sim<'_> {
     /// The robot stands on the target of its move: the move is done; a plan made by the anytime loop during
     /// the move replaces the rest of the old one; the next action starts.
     pub(crate) fn arrive(&mut self) {
-        let Some(active) = self.current.take() else {
+        let Some(active) = self.tasks.current.take() else {
             return;
         };
         // Every path of a move ends on its landmark; snap away any rounding of a repaired path's end.
         let target = self.world.landmark(active.mv.to).at;
-        if (self.position - target).norm() <= 1e-9 {
-            self.position = target;
+        if (self.body.position - target).norm() <= 1e-9 {
+            self.body.position = target;
         }
-        let driven: Vec<Point> = self.executed[active.started_at..].iter().map(|&(_, p)| p).collect();
+        let driven: Vec<Point> = self.rec.executed[active.started_at..].iter().map(|&(_, p)| p).collect();
         let mut e = Event::new(self.now(), EventKind::ActionDone)
             .between(active.mv.from.name(self.world), &self.world.landmark(active.mv.to).name)
-            .at_position(self.position)
-            .costs(Some(active.mv.cost), Some(self.memory.score_path(&driven).cost));
+            .at_position(self.body.position)
+            .costs(Some(active.mv.cost), Some(self.map.memory.score_path(&driven).cost));
         e.action = Some("move".to_string());
-        self.events.push(e);
-        if let Some(plan) = self.pending.take() {
+        self.rec.event(e);
+        if let Some(plan) = self.tasks.pending.take() {
             self.adopt(plan);
         }
         self.start_next_action();
@@ -105,8 +105,8 @@ impl Sim<'_> {
 
     /// Makes `plan` the plan to follow from now on.
     pub(crate) fn adopt(&mut self, plan: ActionSequence) {
-        self.unreachable = plan.unreachable;
-        self.steps = plan.steps.into();
+        self.tasks.unreachable = plan.unreachable;
+        self.tasks.steps = plan.steps.into();
     }
 
     /// Every action is done. Landmarks with tasks left (or the goal, when the robot is not there) that the
@@ -114,16 +114,16 @@ impl Sim<'_> {
     /// is left, and otherwise the robot waits for the trees to connect what is left (see
     /// [`Sim::give_up`]).
     fn finish_plan(&mut self) {
-        self.current = None;
+        self.tasks.current = None;
         self.seal_what_is_sealed();
         let left = self.work_left();
         if left.is_empty() {
-            self.finished = true;
-            self.completed = true;
+            self.status.finished = true;
+            self.status.completed = true;
             self.goal_event();
-        } else if self.gave_up {
-            self.finished = true;
-            self.end_reason = Some(format!(
+        } else if self.waiting.gave_up {
+            self.status.finished = true;
+            self.status.end_reason = Some(format!(
                 "no path found to {} within the wait limit",
                 names(self.world, &left).join(", ")
             ));
@@ -138,10 +138,10 @@ impl Sim<'_> {
         let mut left: Vec<LandmarkId> = self
             .world
             .landmark_ids()
-            .filter(|&id| !self.book.pending_at(id).is_empty() && !self.sealed.contains(&id))
+            .filter(|&id| !self.tasks.book.pending_at(id).is_empty() && !self.tasks.sealed.contains(&id))
             .collect();
         if let Some(g) = self.world.mission.goal {
-            if self.position != self.world.landmark(g).at && !left.contains(&g) {
+            if self.body.position != self.world.landmark(g).at && !left.contains(&g) {
                 left.push(g);
             }
         }
@@ -153,7 +153,7 @@ impl Sim<'_> {
     pub(crate) fn way_left_open(&self) -> bool {
         self.work_left()
             .into_iter()
-            .any(|id| !super::seal::sealed_off(&self.memory, self.position, self.world.landmark(id).at))
+            .any(|id| !super::seal::sealed_off(&self.map.memory, self.body.position, self.world.landmark(id).at))
     }
 
     /// Gives up, once each, the landmarks with work left that the robot's map shows sealed from where it
@@ -161,30 +161,30 @@ impl Sim<'_> {
     fn seal_what_is_sealed(&mut self) {
         let goal = self.world.mission.goal;
         for id in self.work_left() {
-            if Some(id) == goal || self.sealed.contains(&id) {
+            if Some(id) == goal || self.tasks.sealed.contains(&id) {
                 continue;
             }
-            if super::seal::sealed_off(&self.memory, self.position, self.world.landmark(id).at) {
-                self.sealed.push(id);
-                let mut e = Event::new(self.now(), EventKind::LandmarkSealed).at_position(self.position);
+            if super::seal::sealed_off(&self.map.memory, self.body.position, self.world.landmark(id).at) {
+                self.tasks.sealed.push(id);
+                let mut e = Event::new(self.now(), EventKind::LandmarkSealed).at_position(self.body.position);
                 e.landmark = Some(self.world.landmark(id).name.clone());
-                self.events.push(e);
+                self.rec.event(e);
             }
         }
     }
 
     /// The wait limit passed: the run ends with what is done.
     pub(crate) fn give_up(&mut self) {
-        self.gave_up = true;
-        self.current = None;
-        self.steps.clear();
+        self.waiting.gave_up = true;
+        self.tasks.current = None;
+        self.tasks.steps.clear();
         self.finish_plan();
     }
 
     /// When the path ahead is no longer valid in the robot's map, runs the dynamic loop.
     pub(crate) fn check_path(&mut self) {
         let ahead = self.path_ahead();
-        if ahead.len() >= 2 && super::motion::blocked_at(&ahead, &self.memory).is_some() {
+        if ahead.len() >= 2 && super::motion::blocked_at(&ahead, &self.map.memory).is_some() {
             self.obstructed(self.now());
         }
     }
@@ -192,7 +192,7 @@ impl Sim<'_> {
     /// The anytime loop (eq. 2): takes the path layer's improvements, and when one beats its bound re-plans
     /// the tasks from the state after the current move; the new plan waits in `pending` until the move ends.
     pub(crate) fn anytime_look(&mut self) {
-        let Some(active) = &self.current else {
+        let Some(active) = &self.tasks.current else {
             return;
         };
         let target = active.mv.to;
@@ -208,7 +208,7 @@ impl Sim<'_> {
                 .costs(Some(t.reference), Some(t.cost))
                 .latency(look);
             e.threshold = Some(t.bound);
-            self.events.push(e);
+            self.rec.event(e);
         }
         let started = Instant::now();
         let at = RobotAt::Landmark(target);
@@ -217,18 +217,19 @@ impl Sim<'_> {
         };
         self.planner.reset_monitor();
         let before: Real = self
+            .tasks
             .steps
             .iter()
             .map(|s| if let Action::Move(m) = s { m.cost } else { 0.0 })
             .sum();
         let mut e = Event::new(self.now(), EventKind::TaskReplan)
-            .at_position(self.position)
+            .at_position(self.body.position)
             .costs(Some(before), Some(plan.total_cost()))
             .latency(started.elapsed().as_secs_f64());
         e.reason = Some("anytime");
         e.order = Some(plan.order_names(self.world, &Place::Landmark(target)));
         e.unreachable = Some(names(self.world, &plan.unreachable));
-        self.events.push(e);
-        self.pending = Some(plan);
+        self.rec.event(e);
+        self.tasks.pending = Some(plan);
     }
 }

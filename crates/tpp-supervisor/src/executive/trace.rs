@@ -1,4 +1,4 @@
-//! The trace of a simulated run: `da-tpp simulate --trace FILE` (`CONTRACTS.md` section 5).
+//! The trace of a run: `da-tpp simulate --trace FILE` (`CONTRACTS.md` section 5).
 //!
 //! Every event has `t` (simulated seconds) and `kind`; the figures that explain it follow, each present only
 //! where it means something: `cost_before` / `cost_after` (a cost that leaves the program is exact; `null`
@@ -206,9 +206,9 @@ pub struct Trace {
     pub iterations: u64,
     /// Wall-clock seconds of the whole run (a time field).
     pub wall_time_s: Real,
-    /// The driven path: `[t, x, y]`, consecutive points at most 0.1 s and 0.1 m apart, stops included (a
-    /// run of equal positions).
-    pub executed_path: Vec<[Real; 3]>,
+    /// The driven path: `[t, x, y]` (`[t, x, y, heading]` for a body that turns), consecutive points at
+    /// most 0.1 s and 0.1 m apart, stops included (a run of equal positions).
+    pub executed_path: Vec<Vec<Real>>,
     /// What happened, in time order.
     pub events: Vec<Event>,
 }

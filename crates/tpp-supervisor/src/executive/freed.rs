@@ -15,7 +15,7 @@
 use tpp_dynamic::{add_obstacles, remove_obstacle, ObstacleChange};
 use tpp_geom::{Point, Shape};
 
-use super::Sim;
+use super::Executive;
 
 /// True when the boxes of `a` and `b` overlap in an area (sharing an edge is not enough).
 fn overlap(a: &Shape, b: &Shape) -> bool {
@@ -23,7 +23,7 @@ fn overlap(a: &Shape, b: &Shape) -> bool {
     a0.x < b1.x && b0.x < a1.x && a0.y < b1.y && b0.y < a1.y
 }
 
-impl Sim<'_> {
+impl Executive<'_> {
     /// Removes from the trees' map every permanent sensed rectangle no longer on the robot's map, adds the
     /// sensed rectangles on it that overlap those (the cells still occupied there), repairs the trees (the
     /// temporary landmark at `q`), and refreshes the pair paths. Returns the number removed.
@@ -46,7 +46,7 @@ impl Sim<'_> {
     fn freed_changes(&mut self) -> Vec<ObstacleChange> {
         let mut changes = Vec::new();
         let mut gone: Vec<Shape> = Vec::new();
-        for s in self.sensed.iter_mut().filter(|s| !s.alive) {
+        for s in self.map.sensed.iter_mut().filter(|s| !s.alive) {
             if let Some(change) = s
                 .layer
                 .take()
@@ -59,15 +59,15 @@ impl Sim<'_> {
         if gone.is_empty() {
             return changes;
         }
-        let kept: Vec<usize> = (0..self.sensed.len())
+        let kept: Vec<usize> = (0..self.map.sensed.len())
             .filter(|&k| {
-                let s = &self.sensed[k];
+                let s = &self.map.sensed[k];
                 s.alive && s.layer.is_none() && gone.iter().any(|g| overlap(g, &s.shape))
             })
             .collect();
-        let shapes: Vec<Shape> = kept.iter().map(|&k| self.sensed[k].shape.clone()).collect();
+        let shapes: Vec<Shape> = kept.iter().map(|&k| self.map.sensed[k].shape.clone()).collect();
         for (&k, (id, change)) in kept.iter().zip(add_obstacles(&mut self.planner.layer.space, &shapes)) {
-            self.sensed[k].layer = Some(id);
+            self.map.sensed[k].layer = Some(id);
             changes.push(change);
         }
         changes
@@ -77,7 +77,7 @@ impl Sim<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::{setup, Sensed, SimConfig, SimHooks};
+    use crate::executive::{start, ExecConfig, Sensed};
     use crate::test_support::{fixture, iterations, native};
     use tpp_geom::point;
 
@@ -93,19 +93,19 @@ mod tests {
     #[test]
     fn cells_still_seen_where_a_permanent_rectangle_was_stay_in_the_trees() {
         let (world, solver) = (fixture("small-obstacle.toml"), native());
-        let config = SimConfig::new(iterations(500));
-        let (mut sim, _) = setup::start(&world, &config, &solver, SimHooks::default()).unwrap();
+        let config = ExecConfig::new(iterations(500));
+        let (mut sim, _) = start(&world, &config, &solver, None, false).unwrap();
         let before = sim.planner.layer.space.obstacle_count();
         let old = rect(10.0, 1.0, 10.8, 1.8);
         let (id, _) = add_obstacles(&mut sim.planner.layer.space, std::slice::from_ref(&old))[0].clone();
         let sensed = |shape: Shape, alive: bool, layer| Sensed { shape, alive, layer };
-        sim.sensed.push(sensed(old, false, Some(id)));
-        sim.sensed.push(sensed(rect(10.0, 1.0, 10.8, 1.5), true, None));
-        sim.sensed.push(sensed(rect(20.0, 1.0, 20.4, 1.4), true, None));
+        sim.map.sensed.push(sensed(old, false, Some(id)));
+        sim.map.sensed.push(sensed(rect(10.0, 1.0, 10.8, 1.5), true, None));
+        sim.map.sensed.push(sensed(rect(20.0, 1.0, 20.4, 1.4), true, None));
         let changes = sim.freed_changes();
         assert_eq!(changes.len(), 2, "one removal, one addition");
-        assert!(sim.sensed[0].layer.is_none() && sim.sensed[1].layer.is_some());
-        assert!(sim.sensed[2].layer.is_none(), "not where a permanent one was");
+        assert!(sim.map.sensed[0].layer.is_none() && sim.map.sensed[1].layer.is_some());
+        assert!(sim.map.sensed[2].layer.is_none(), "not where a permanent one was");
         assert_eq!(sim.planner.layer.space.obstacle_count(), before + 1);
         assert!(
             !sim.planner.layer.space.is_free(point(10.4, 1.2)),

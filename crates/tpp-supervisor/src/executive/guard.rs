@@ -27,7 +27,7 @@
 use tpp_geom::{Point, Real};
 
 use super::motion::blocked_at;
-use super::Sim;
+use super::Executive;
 
 /// The top speed assumed for anything that moves, m/s (the generator's forklifts drive at up to 2 m/s).
 pub(crate) const MOVER_SPEED: Real = 2.0;
@@ -116,13 +116,13 @@ fn samples(path: &[Point], length: Real, step: Real) -> Vec<(Real, Point)> {
     out
 }
 
-impl Sim<'_> {
+impl Executive<'_> {
     /// The robot's limits for the guard.
     fn limits(&self) -> Limits {
         Limits {
             v: self.world.robot.speed,
             b: self.world.robot.braking,
-            period: self.scan_period,
+            period: self.clock.scan_period,
         }
     }
 
@@ -135,15 +135,15 @@ impl Sim<'_> {
     /// those near enough to matter before the next scan.
     pub(crate) fn refresh_movers(&mut self) {
         let limits = self.limits();
-        let back = (MOVER_MEMORY_S / self.scan_period).ceil() as u64;
-        let map = self.perception.map();
+        let back = (MOVER_MEMORY_S / self.clock.scan_period).ceil() as u64;
+        let map = self.map.mapper.map();
         let since = map.motion().scans().saturating_sub(back);
         let reach = 2.0 * limits.horizon()
             + MOVER_SPEED * (limits.period + limits.v / limits.b)
             + self.world.robot.radius
             + 2.0 * self.cell_slack();
-        let here = self.position;
-        self.movers = map
+        let here = self.body.position;
+        self.map.movers = map
             .motion()
             .moving_since(since)
             .into_iter()
@@ -159,7 +159,7 @@ impl Sim<'_> {
 
     /// True when the robot may not go on along `ahead` for one more scan period (see the module docs).
     pub(crate) fn guard_fails(&self, ahead: &[Point]) -> bool {
-        if self.movers.is_empty() {
+        if self.map.movers.is_empty() {
             return false;
         }
         let limits = self.limits();
@@ -167,15 +167,18 @@ impl Sim<'_> {
         let speed = if self.resting() { REST_MOVER_SPEED } else { MOVER_SPEED };
         samples(ahead, limits.horizon(), GUARD_STEP).into_iter().any(|(s, q)| {
             let margin = radius + slack + speed * limits.tau(s);
-            self.movers.iter().any(|(_, c)| (c - q).norm() < margin)
+            self.map.movers.iter().any(|(_, c)| (c - q).norm() < margin)
         })
     }
 
     /// True when the point `s` metres along `ahead` (its first blocked point) is blocked by a mover's cells.
     pub(crate) fn blocked_by_mover(&self, ahead: &[Point], s: Real) -> bool {
-        let q = super::motion::prefix(ahead, s).last().copied().unwrap_or(self.position);
+        let q = super::motion::prefix(ahead, s)
+            .last()
+            .copied()
+            .unwrap_or(self.body.position);
         let reach = self.world.robot.radius + self.cell_slack() + 1e-9;
-        self.movers.iter().any(|(_, c)| (c - q).norm() <= reach)
+        self.map.movers.iter().any(|(_, c)| (c - q).norm() <= reach)
     }
 
     /// The guard's say on this tick's drive: the distance the robot may still go (its stopping distance,
@@ -212,16 +215,16 @@ impl Sim<'_> {
         if eased {
             // A yield begun while the guard eased timed out too: the movers that still hold the robot are
             // believed standing (a scan tags them again only on new evidence), so that none holds it for ever.
-            let cells: Vec<(i64, i64)> = self.movers.iter().map(|&(c, _)| c).collect();
-            self.perception.forget_motion(&cells);
-            self.movers.clear();
+            let cells: Vec<(i64, i64)> = self.map.movers.iter().map(|&(c, _)| c).collect();
+            self.map.mapper.forget_motion(&cells);
+            self.map.movers.clear();
         }
         self.guard = Guard {
             hold: None,
             rest_until: self.now() + GUARD_REST_S,
         };
-        self.mover_block = false;
-        if blocked_at(&self.path_ahead(), &self.memory).is_some() {
+        self.map.mover_block = false;
+        if blocked_at(&self.path_ahead(), &self.map.memory).is_some() {
             self.obstructed(self.now());
         }
     }
