@@ -311,7 +311,7 @@ impl Executive<'_> {
     /// exact scoring of eq. (3) (`c_p'` and `c_corr`) follows the hand-over and is charged to the global
     /// re-plan it may start ([`PendingFix`]).
     fn start_local(&mut self, scan_t: Real) {
-        let (v, b) = (self.world.robot.speed, self.world.robot.braking);
+        let (v, b) = (self.world.robot.speed, self.world.robot.deceleration());
         let q = self.hold_at(v * self.fixes.expect_local + v * v / (2.0 * b));
         let now = self.now();
         let waited = self
@@ -427,7 +427,7 @@ impl Executive<'_> {
         correction: Option<(LandmarkId, Vec<Point>)>,
         prior_wall: Real,
     ) {
-        let (v, b) = (self.world.robot.speed, self.world.robot.braking);
+        let (v, b) = (self.world.robot.speed, self.world.robot.deceleration());
         let hold = self.hold_at(v * self.fixes.expect_global + v * v / (2.0 * b));
         let made_permanent = self.temporary_obstacles();
         let remove: Vec<ObstacleId> = self

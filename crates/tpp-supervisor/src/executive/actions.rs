@@ -87,7 +87,7 @@ impl Executive<'_> {
         };
         // Every path of a move ends on its landmark; snap away any rounding of a repaired path's end.
         let target = self.world.landmark(active.mv.to).at;
-        if (self.body.position - target).norm() <= 1e-9 {
+        if self.steering.is_none() && (self.body.position - target).norm() <= 1e-9 {
             self.body.position = target;
         }
         let driven: Vec<Point> = self.rec.executed[active.started_at..].iter().map(|&(_, p)| p).collect();
@@ -141,7 +141,7 @@ impl Executive<'_> {
             .filter(|&id| !self.tasks.book.pending_at(id).is_empty() && !self.tasks.sealed.contains(&id))
             .collect();
         if let Some(g) = self.world.mission.goal {
-            if self.body.position != self.world.landmark(g).at && !left.contains(&g) {
+            if !self.stands_at(self.world.landmark(g).at) && !left.contains(&g) {
                 left.push(g);
             }
         }

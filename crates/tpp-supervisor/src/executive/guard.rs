@@ -121,7 +121,7 @@ impl Executive<'_> {
     fn limits(&self) -> Limits {
         Limits {
             v: self.world.robot.speed,
-            b: self.world.robot.braking,
+            b: self.world.robot.deceleration(),
             period: self.clock.scan_period,
         }
     }

@@ -44,6 +44,7 @@
 //! ([`state::BodyState`]), the run's status ([`state::Status`]) and the recorder.
 
 mod actions;
+pub mod follower;
 mod freed;
 mod guard;
 pub mod log;
@@ -56,6 +57,7 @@ mod run;
 pub mod seal;
 mod setup;
 pub mod state;
+mod steer;
 pub mod trace;
 
 use std::collections::BTreeMap;
@@ -176,6 +178,8 @@ pub struct Executive<'w> {
     pub(crate) waiting: Waiting,
     pub(crate) clock: Clock,
     pub(crate) body: BodyState,
+    /// The path follower's state when the robot is steered by velocity commands (`None`: it drives paths).
+    pub(crate) steering: Option<follower::Pursuit>,
     pub(crate) status: Status,
     pub(crate) rec: Recorder,
 }

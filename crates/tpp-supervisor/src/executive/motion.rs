@@ -65,7 +65,7 @@ pub fn prefix(path: &[Point], length: Real) -> Vec<Point> {
 impl Executive<'_> {
     /// Stopping distance at the current speed.
     pub(crate) fn stopping_distance(&self) -> Real {
-        self.body.speed * self.body.speed / (2.0 * self.world.robot.braking)
+        self.body.speed * self.body.speed / (2.0 * self.world.robot.deceleration())
     }
 
     /// One tick of driving: the guard's limit and the hold make the stop the robot brakes for; the robot is
@@ -80,6 +80,10 @@ impl Executive<'_> {
         } else {
             Real::INFINITY
         };
+        if self.steering.is_some() {
+            self.steer(robot, guard);
+            return;
+        }
         let Some(active) = self.tasks.current.as_mut() else {
             robot.send(Motion::Stop);
             robot.advance(dt);
@@ -157,7 +161,7 @@ impl Executive<'_> {
             }
             return;
         };
-        if self.body.position == self.world.landmark(goal).at {
+        if self.stands_at(self.world.landmark(goal).at) {
             self.push_goal_event(Some(self.world.landmark(goal).name.clone()));
         }
     }

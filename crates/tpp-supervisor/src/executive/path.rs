@@ -55,6 +55,34 @@ impl Follower {
         out
     }
 
+    /// Moves the follower to the point of the path closest to `q` among the segments from its own on (a
+    /// robot that does not drive the path exactly is tracked by its projection; it never goes back).
+    pub fn track(&mut self, q: Point) {
+        let mut best: Option<(Real, usize, Point)> = None;
+        for i in self.seg..self.path.len().saturating_sub(1) {
+            let (a, b) = (if i == self.seg { self.pos } else { self.path[i] }, self.path[i + 1]);
+            let ab = b - a;
+            let len2 = ab.norm_squared();
+            let t = if len2 > 0.0 {
+                ((q - a).dot(&ab) / len2).clamp(0.0, 1.0)
+            } else {
+                1.0
+            };
+            let p = a + ab * t;
+            let d = (q - p).norm();
+            if best.is_none_or(|(bd, _, _)| d < bd - 1e-12) {
+                best = Some((d, i, p));
+            }
+        }
+        if let Some((_, i, p)) = best {
+            if p == self.path[i + 1] {
+                (self.seg, self.pos) = (i + 1, p);
+            } else {
+                (self.seg, self.pos) = (i, p);
+            }
+        }
+    }
+
     /// Length of what is left to drive.
     pub fn remaining_length(&self) -> Real {
         tpp_geom::math::polyline_length(&self.remaining())
@@ -177,6 +205,20 @@ mod tests {
         );
         assert!(f.is_done());
         assert!(f.advance(1.0).is_empty());
+    }
+
+    #[test]
+    fn tracking_projects_forward_only() {
+        let mut f = Follower::new(vec![point(0.0, 0.0), point(2.0, 0.0), point(2.0, 2.0), point(0.0, 2.0)]);
+        f.track(point(1.0, 0.1));
+        assert_eq!(f.remaining()[0], point(1.0, 0.0));
+        f.track(point(2.1, 1.0));
+        assert_eq!(f.remaining(), vec![point(2.0, 1.0), point(2.0, 2.0), point(0.0, 2.0)]);
+        // Near the start again: the follower keeps its progress on the segments from its own on.
+        f.track(point(0.2, 0.5));
+        assert!(f.remaining()[0].x >= 2.0 - 1e-12 || f.remaining()[0].y >= 1.0);
+        f.track(point(0.0, 2.0));
+        assert!(f.is_done());
     }
 
     #[test]

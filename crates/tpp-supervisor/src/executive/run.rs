@@ -24,6 +24,12 @@ impl Executive<'_> {
     /// Drives `robot` through the mission, tick by tick (see the module docs), until it is over, the time
     /// limit passes or the stop hook asks.
     pub fn run(&mut self, robot: &mut dyn Robot) {
+        if !robot.follows_paths() {
+            // Steered by the path follower: a tick is at most one control period.
+            self.steering = Some(super::follower::Pursuit::default());
+            self.clock.tick = self.clock.tick.min(1.0 / self.world.robot.control_rate);
+        }
+        self.clock.time = self.clock.time.max(robot.now());
         self.start_next_action();
         while !self.status.finished {
             if self.now() >= self.time_limit() {

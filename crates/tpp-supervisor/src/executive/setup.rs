@@ -155,6 +155,7 @@ fn fresh<'w>(
             heading: start_heading(world, sequence),
             speed: 0.0,
         },
+        steering: None,
         status: Status::default(),
         rec: Recorder::new(start, false),
     }
@@ -175,7 +176,7 @@ impl Executive<'_> {
             .world
             .mission
             .goal
-            .is_none_or(|g| self.body.position == self.world.landmark(g).at)
+            .is_none_or(|g| self.stands_at(self.world.landmark(g).at))
             && (self.world.mission.goal.is_some() || self.status.completed);
         if !self.status.completed && self.status.end_reason.is_none() {
             self.status.end_reason = Some("the plan ended with tasks undone or away from the goal".to_string());
