@@ -54,6 +54,7 @@ mod perceive;
 pub mod record;
 pub mod robot;
 mod run;
+pub mod scripted;
 pub mod seal;
 mod setup;
 pub mod state;
