@@ -32,10 +32,14 @@ pub const MIN_LOOKAHEAD: Real = 0.3;
 pub const MAX_LOOKAHEAD: Real = 0.9;
 /// The most the straight line to the carrot may stray from the path, metres.
 pub const MAX_CUT: Real = 0.05;
+/// Turn at a vertex above which the robot stands at the vertex and turns in place, radians: the pursuit at
+/// its shortest look-ahead cuts a corner of turn `theta` by about `MIN_LOOKAHEAD / 2 * sin(theta / 2)`,
+/// [`MAX_CUT`] at this turn.
+pub const SHARP_TURN: Real = 0.68;
 /// Heading error above which the robot stops and turns in place, radians.
-pub const ROTATE_ABOVE: Real = 0.6;
+pub const ROTATE_ABOVE: Real = 0.4;
 /// Heading error below which a turn in place ends, radians.
-pub const ROTATE_BELOW: Real = 0.1;
+pub const ROTATE_BELOW: Real = 0.05;
 /// Radius below which the speed is cut in proportion, metres (Nav2's `regulated_linear_scaling_min_radius`).
 pub const MIN_RADIUS: Real = 0.9;
 /// Clearance below which the speed is cut in proportion, metres.
@@ -47,9 +51,10 @@ pub const ROTATE_GAIN: Real = 3.0;
 /// How close to a stop the robot counts as standing at it, metres.
 pub const STOP_TOLERANCE: Real = 0.02;
 /// The bound the follower keeps: the most the robot's centre leaves the path it follows, metres. Made of
-/// the corner cut [`MAX_CUT`] and the pursuit arc's bulge at a heading error below [`ROTATE_ABOVE`] over the
-/// shortest look-ahead (checked on random paths by a property test).
-pub const MAX_DEVIATION: Real = 0.15;
+/// the corner cut and the pursuit arc's bulge (each at most [`MAX_CUT`]) and the drift while it stops to
+/// turn in place; checked on random paths by a property test (`tests/unicycle.rs`; the worst of 3,000
+/// random paths strayed less than 0.08 m).
+pub const MAX_DEVIATION: Real = 0.1;
 
 /// The limits of the body the follower commands.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -117,8 +122,9 @@ impl Pursuit {
         limits: &BodyLimits,
     ) -> Command {
         let length = tpp_geom::math::polyline_length(ahead);
-        let stop = stop.min(length);
-        let (carrot, corner) = carrot(pose.position, ahead, lookahead(speed), stop, map);
+        let (sharp, cap) = corners(ahead, speed, limits);
+        let stop = stop.min(length).min(sharp);
+        let (carrot, corner) = carrot(pose, ahead, lookahead(speed), stop, map);
         let stop = corner.map_or(stop, |c| c.min(stop));
         let to = carrot - pose.position;
         let distance = to.norm();
@@ -141,25 +147,26 @@ impl Pursuit {
         } else if alpha.abs() < ROTATE_BELOW {
             self.rotating = false;
         }
+        let kappa = if distance > 1e-9 {
+            2.0 * alpha.sin() / distance
+        } else {
+            0.0
+        };
         if self.rotating {
-            // Stand first (a straight stop), then turn toward the carrot.
+            // Stand first (still steering toward the carrot while it slows), then turn in place.
             let omega = if speed > 1e-6 {
-                0.0
+                speed * kappa
             } else {
-                (ROTATE_GAIN * alpha).clamp(-limits.max_turn_rate, limits.max_turn_rate)
+                ROTATE_GAIN * alpha
             };
+            let omega = omega.clamp(-limits.max_turn_rate, limits.max_turn_rate);
             return Command {
                 twist: Twist { v: 0.0, omega },
                 carrot,
                 stop,
             };
         }
-        let kappa = if distance > 1e-9 {
-            2.0 * alpha.sin() / distance
-        } else {
-            0.0
-        };
-        let v = regulated_speed(kappa, map.clearance(pose.position), stop, limits);
+        let v = regulated_speed(kappa, map.clearance(pose.position), stop, limits).min(cap);
         let mut omega = v * kappa;
         let mut v = v;
         if omega.abs() > limits.max_turn_rate {
@@ -172,6 +179,42 @@ impl Pursuit {
             stop,
         }
     }
+}
+
+/// What the corners ahead ask of the robot driving at `v` along `ahead`: the distance to the first corner it
+/// must stand at (turning by more than [`SHARP_TURN`]; infinite: none within its braking horizon), and the
+/// speed it may have now so that it can slow, braking at its deceleration, to the speed at which the
+/// pursuit passes each gentler corner within [`MAX_CUT`] (its look-ahead then spans at most
+/// `2 MAX_CUT / sin(turn / 2)`).
+fn corners(ahead: &[Point], v: Real, limits: &BodyLimits) -> (Real, Real) {
+    let b = limits.deceleration;
+    let horizon = v * v / (2.0 * b) + v * limits.period + 2.0 * MAX_LOOKAHEAD;
+    let mut along = 0.0;
+    let mut cap = limits.speed;
+    for w in ahead.windows(3) {
+        along += (w[1] - w[0]).norm();
+        if along > horizon {
+            break;
+        }
+        let (d_in, d_out) = (w[1] - w[0], w[2] - w[1]);
+        if d_in.norm() < 1e-9 || d_out.norm() < 1e-9 {
+            continue;
+        }
+        let turn = wrap(d_out.y.atan2(d_out.x) - d_in.y.atan2(d_in.x)).abs();
+        // A corner the robot stands at is behind it: it turns in place onto the next leg.
+        if turn > SHARP_TURN && along > STOP_TOLERANCE {
+            return (along, cap);
+        }
+        let reach = if turn > 1e-9 {
+            2.0 * MAX_CUT / (turn / 2.0).sin()
+        } else {
+            Real::INFINITY
+        };
+        let v_corner = (reach / LOOKAHEAD_TIME).max(MIN_SPEED);
+        let before = (along - reach / 2.0).max(0.0);
+        cap = cap.min((v_corner * v_corner + 2.0 * b * before).sqrt());
+    }
+    (Real::INFINITY, cap)
 }
 
 /// The look-ahead at speed `v`.
@@ -198,13 +241,23 @@ fn regulated_speed(kappa: Real, clearance: Real, stop: Real, limits: &BodyLimits
     v.min(limits.stop_speed(stop))
 }
 
-/// The carrot for look-ahead `look` from `q` along `ahead` (clamped to `stop`), and a corner stop when one
-/// is needed: the distance along `ahead` of the corner the robot must stand at (see the module docs).
-fn carrot(q: Point, ahead: &[Point], look: Real, stop: Real, map: &Space) -> (Point, Option<Real>) {
+/// The carrot for look-ahead `look` from the robot at `pose` along `ahead` (clamped to `stop`), and a
+/// corner stop when one is needed: the distance along `ahead` of the corner the robot must stand at (see the
+/// module docs). A look-ahead longer than the shortest is also halved while the pursuit's arc to the carrot
+/// would bulge more than [`MAX_CUT`] from the straight line to it (`l / 2 * tan(alpha / 2)` at heading error
+/// `alpha`).
+fn carrot(pose: Pose, ahead: &[Point], look: Real, stop: Real, map: &Space) -> (Point, Option<Real>) {
+    let q = pose.position;
     let mut l = look;
     while l >= MIN_LOOKAHEAD * (1.0 - 1e-9) {
         let (c, between) = walk(ahead, l.min(stop));
-        if straight_enough(q, c, &between) && map.segment_valid(q, c) {
+        let to = c - q;
+        let alpha = wrap(to.y.atan2(to.x) - pose.heading)
+            .abs()
+            .min(std::f64::consts::FRAC_PI_2);
+        let shortest = l < 2.0 * MIN_LOOKAHEAD;
+        let bulge = to.norm() / 2.0 * (alpha / 2.0).tan();
+        if straight_enough(q, c, &between) && map.segment_valid(q, c) && (shortest || bulge <= MAX_CUT) {
             return (c, None);
         }
         l *= 0.5;

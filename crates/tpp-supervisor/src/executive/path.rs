@@ -4,6 +4,10 @@
 
 use tpp_geom::{Point, Real};
 
+/// How far ahead along the path [`Follower::track`] looks for the robot's projection, metres (a robot moves
+/// a few centimetres between two looks).
+pub const TRACK_WINDOW: Real = 1.0;
+
 /// Drives along a polyline, one distance at a time.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Follower {
@@ -55,12 +59,19 @@ impl Follower {
         out
     }
 
-    /// Moves the follower to the point of the path closest to `q` among the segments from its own on (a
-    /// robot that does not drive the path exactly is tracked by its projection; it never goes back).
+    /// Moves the follower to the point of the path closest to `q` among the segments from its own on that
+    /// begin within [`TRACK_WINDOW`] of it along the path (a robot that does not drive the path exactly is
+    /// tracked by its projection; it never goes back, and never jumps to a later stretch of a path that
+    /// comes back near itself).
     pub fn track(&mut self, q: Point) {
         let mut best: Option<(Real, usize, Point)> = None;
+        let mut along = 0.0;
         for i in self.seg..self.path.len().saturating_sub(1) {
+            if along > TRACK_WINDOW {
+                break;
+            }
             let (a, b) = (if i == self.seg { self.pos } else { self.path[i] }, self.path[i + 1]);
+            along += (b - a).norm();
             let ab = b - a;
             let len2 = ab.norm_squared();
             let t = if len2 > 0.0 {
