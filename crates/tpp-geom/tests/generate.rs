@@ -21,12 +21,16 @@ fn config(kind: WorldKind, size: Real, seed: u64) -> GeneratorConfig {
     c
 }
 
-/// Independent reachability oracle: breadth-first search over the centres of a 0.25 m grid, joining two
+/// Independent reachability oracle at 0.25 m: see [`reached_on_grid`].
+fn reached_from_base(world: &World) -> Vec<bool> {
+    reached_on_grid(world, 0.25)
+}
+
+/// Independent reachability oracle: breadth-first search over the centres of an `h` grid, joining two
 /// 4-neighbours when the exact continuous `Space::segment_valid` accepts the segment between them, against
 /// every obstacle (known and unknown). Returns, for each landmark, whether it is reached from the first one.
-fn reached_from_base(world: &World) -> Vec<bool> {
+fn reached_on_grid(world: &World, h: Real) -> Vec<bool> {
     let space = Space::from_world(world, ObstacleSet::All);
-    let h = 0.25;
     let b = world.bounds;
     let nx = (b.width() / h).ceil() as usize;
     let ny = (b.height() / h).ceil() as usize;
@@ -382,4 +386,81 @@ fn movers_and_transients_in_both_kinds() {
             }
         }
     }
+}
+
+/// Posts worlds: thin posts only, all unknown, the issue-22 robot, passages within 1.5 to 2.5 diameters,
+/// landmarks reachable by the robot's disc (checked on a finer oracle grid than the other kinds need).
+#[test]
+fn posts_worlds_are_thin_unknown_passable_and_reachable() {
+    for seed in 1..=3 {
+        let c = config(WorldKind::Posts, 20.0, seed);
+        let world = generate(&c).expect("a 20 m posts world");
+        check_landmarks(&world, &c);
+        let r = world.robot;
+        assert_eq!(
+            (r.speed, r.sensor_rays, r.scan_rate, r.sensor_cell),
+            (2.0, 720, 10.0, 0.05)
+        );
+        assert!(world.obstacles.len() > 40, "{} posts", world.obstacles.len());
+        let centres: Vec<Point> = world
+            .obstacles
+            .iter()
+            .map(|o| {
+                assert!(!o.known, "every post is unknown by default");
+                match o.shape {
+                    Shape::Circle { center, radius } => {
+                        assert_eq!(radius, 0.075);
+                        center
+                    }
+                    ref other => panic!("a posts world holds only discs, not {other:?}"),
+                }
+            })
+            .collect();
+        let d = 2.0 * r.radius;
+        for (i, p) in centres.iter().enumerate() {
+            let nearest = (centres.iter().enumerate())
+                .filter(|&(j, _)| j != i)
+                .map(|(_, q)| (p - q).norm() - 0.15)
+                .fold(Real::INFINITY, Real::min);
+            assert!(
+                nearest >= 1.5 * d - 1e-9 && nearest <= 2.5 * d + 1e-9,
+                "seed {seed}: gap {nearest}"
+            );
+        }
+        assert!(reached_on_grid(&world, 0.1).iter().all(|r| *r), "seed {seed}");
+        assert_eq!(generate(&c).unwrap(), world, "same seed, same world");
+        assert_ne!(generate(&config(WorldKind::Posts, 20.0, seed + 10)).unwrap(), world);
+    }
+}
+
+#[test]
+fn posts_settings_are_checked() {
+    let mut c = GeneratorConfig::for_size(WorldKind::Posts, 30.0);
+    c.posts.passage = [1.1, 2.0];
+    let err = generate(&c).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            GenerateError::InvalidConfig {
+                field: "posts.passage",
+                ..
+            }
+        ),
+        "{err}"
+    );
+    c.posts.passage = [1.5, 2.5];
+    c.posts.radius = 0.0;
+    assert!(matches!(
+        generate(&c),
+        Err(GenerateError::InvalidConfig {
+            field: "posts.radius",
+            ..
+        })
+    ));
+    let big = GeneratorConfig::for_size(WorldKind::Posts, 1000.0);
+    let err = generate(&big).unwrap_err();
+    assert!(
+        matches!(err, GenerateError::InvalidConfig { field: "size", .. }),
+        "{err}"
+    );
 }

@@ -144,6 +144,9 @@ fn generate_rejects_bad_values_with_exit_2_and_one_sentence() {
         &["generate", "cluttered", "--unknown", "1.5"],
         &["generate", "cluttered", "--density", "0.95"],
         &["generate", "cluttered", "--layout", "rooms"],
+        &["generate", "posts", "--layout", "blocks"],
+        &["generate", "posts", "--density", "0.1"],
+        &["generate", "posts", "--size", "1000"],
     ] {
         let out = da_tpp(args);
         assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));
@@ -159,6 +162,42 @@ fn generate_rejects_bad_values_with_exit_2_and_one_sentence() {
     ] {
         assert_eq!(da_tpp(args).status.code(), Some(2), "{args:?}");
     }
+}
+
+#[test]
+fn generate_posts_prints_a_world_of_unknown_posts_that_reproduces() {
+    let args = ["generate", "posts", "--size", "15", "--landmarks", "3", "--seed", "4"];
+    let out = da_tpp(&args);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        text.starts_with("# da-tpp generate posts --size 15 --landmarks 3 --seed 4\n"),
+        "{text}"
+    );
+    let world = parse_world(&text, Path::new("posts.toml")).expect("the output parses");
+    assert_eq!(world.landmarks.len(), 3);
+    assert!(world.obstacles.len() > 10 && world.obstacles.iter().all(|o| !o.known));
+    assert_eq!(world.robot.sensor_rays, 720);
+    let again = da_tpp(&args);
+    assert_eq!(String::from_utf8(again.stdout).unwrap(), text, "same seed, same world");
+    let half = da_tpp(&[
+        "generate",
+        "posts",
+        "--size",
+        "15",
+        "--landmarks",
+        "3",
+        "--seed",
+        "4",
+        "--unknown",
+        "0.5",
+    ]);
+    let half = String::from_utf8(half.stdout).unwrap();
+    assert!(half.starts_with("# da-tpp generate posts --size 15 --landmarks 3 --seed 4 --unknown 0.5\n"));
+    let half = parse_world(&half, Path::new("half.toml")).unwrap();
+    let known = half.obstacles.iter().filter(|o| o.known).count();
+    let n = half.obstacles.len();
+    assert_eq!(known, n - (0.5 * n as f64).round() as usize, "half the posts are known");
 }
 
 #[test]

@@ -4,6 +4,7 @@
 //! [`structure_scale`], so a 300 m world has larger rooms and blocks rather than thousands of tiny ones.
 
 use crate::math::Real;
+use crate::world::Robot;
 
 /// Number of landmarks, the base included.
 pub const LANDMARKS: usize = 8;
@@ -45,6 +46,29 @@ pub const CLUTTERED_SIZE: [Real; 2] = [1.5, 6.0];
 pub const STRUCTURED_DENSITY: Real = 0.01;
 /// Extent range of the small clutter of a structured world.
 pub const STRUCTURED_CLUTTER_SIZE: [Real; 2] = [0.6, 2.0];
+
+/// Radius of the posts of a posts world (a fence post, a pole).
+pub const POST_RADIUS: Real = 0.075;
+/// Range of the gaps between neighbouring posts of a posts world, in robot diameters.
+pub const POST_PASSAGE: [Real; 2] = [1.5, 2.5];
+/// Largest passage of a posts world accepted, in robot diameters.
+pub const POST_PASSAGE_MAX: Real = 20.0;
+/// Cell size of the reachability grid of a posts world: fine enough to prove passages of 1.5 diameters.
+pub const POSTS_REACH_CELL: Real = 0.1;
+/// Landmark clearance of a posts world: its corridors leave about this much on their mid-lines.
+pub const POSTS_LANDMARK_CLEARANCE: Real = 0.25;
+
+/// The robot of a posts world: the default disc at 2 m/s with a 720-beam laser at 10 Hz and 0.05 m cells,
+/// so that posts 0.15 m wide show up in its map (issue 22's worlds with no prior map).
+pub fn posts_robot() -> Robot {
+    Robot {
+        speed: 2.0,
+        sensor_rays: 720,
+        scan_rate: 10.0,
+        sensor_cell: 0.05,
+        ..Robot::default()
+    }
+}
 
 /// Wall thickness of the rooms layout.
 pub const WALL_THICKNESS: Real = 0.3;

@@ -5,13 +5,15 @@
 //!   (see `cluttered.rs`).
 //! - [`WorldKind::Structured`] with [`Layout::Rooms`]: buildings of rooms with doorways between corridors;
 //!   with [`Layout::Blocks`]: a grid of blocks (warehouse shelves, town blocks) between aisles or streets.
+//! - [`WorldKind::Posts`]: corridors of thin posts (discs of 0.075 m) with passages of 1.5 to 2.5 robot
+//!   diameters, every post unknown and a robot with a fine laser by default (see `posts.rs`).
 //!
 //! Every generated world holds `landmarks` landmarks: the first, `"base"`, is the mission's start and goal;
 //! the others, `"l1"`, `"l2"`, ..., carry one task each. Every landmark has clearance at least
 //! `landmark_clearance` against every obstacle (known or unknown) and the walls, keeps the landmark spacing
 //! from the others, and is reachable from the base through the free space of *all* obstacles: the generator
-//! proves it on a conservative grid ([`FreeGrid`], 0.25 m cells, obstacles inflated by the robot radius plus
-//! half a cell), so the world stays solvable once the robot has found the unknown obstacles. When an attempt
+//! proves it on a conservative grid ([`FreeGrid`], 0.25 m cells, 0.1 m in posts worlds, obstacles inflated
+//! by the robot radius plus half a cell), so the world stays solvable once the robot has found the unknown obstacles. When an attempt
 //! cannot place every landmark, the next attempt draws a new world from the next stream of the seeded
 //! generator; after `max_attempts` the error says why.
 //!
@@ -42,13 +44,16 @@ pub mod defaults;
 mod dynamic;
 mod grid;
 mod landmarks;
+mod posts;
 mod rooms;
+mod validate;
 
 use rand::seq::index;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 pub use grid::{Cell, FreeGrid};
+pub use posts::PostParams;
 
 use crate::ids::LandmarkId;
 use crate::math::{point, Point, Real};
@@ -85,14 +90,17 @@ pub enum WorldKind {
     Cluttered,
     /// Walls and blocks in the given layout.
     Structured(Layout),
+    /// Rows of thin posts with corridors between them (issue 22's worlds with no prior map).
+    Posts,
 }
 
 impl WorldKind {
-    /// Lower-case name: `cluttered`, `structured-rooms` or `structured-blocks`.
+    /// Lower-case name: `cluttered`, `structured-rooms`, `structured-blocks` or `posts`.
     pub fn name(self) -> String {
         match self {
             WorldKind::Cluttered => "cluttered".to_string(),
             WorldKind::Structured(layout) => format!("structured-{}", layout.name()),
+            WorldKind::Posts => "posts".to_string(),
         }
     }
 }
@@ -146,16 +154,22 @@ pub struct GeneratorConfig {
     /// Seed of every random choice. Default 1.
     pub seed: u64,
     /// Fraction of the area covered by obstacles, in [0, 0.9): all obstacles of a cluttered world
-    /// (default 0.12), the small clutter of a structured one (default 0.01). Overlaps count twice.
+    /// (default 0.12), the small clutter of a structured one (default 0.01). Overlaps count twice. Unused by
+    /// posts worlds (default 0), whose passages set the count.
     pub obstacle_density: Real,
     /// Smallest and largest side or diameter of the random obstacles (cluttered: default [1.5, 6]) or of the
-    /// clutter (structured: default [0.6, 2]), in metres; at least 0.1 and at most `size / 2`.
+    /// clutter (structured: default [0.6, 2]), in metres; at least 0.1 and at most `size / 2`. Unused by
+    /// posts worlds (see `posts`).
     pub obstacle_size: [Real; 2],
-    /// Fraction of the obstacles marked `known = false` (found only by the sensor), in [0, 1]. Default 0.
+    /// Fraction of the obstacles marked `known = false` (found only by the sensor), in [0, 1]. Default 0;
+    /// 1 for posts worlds (no prior map).
     pub unknown_fraction: Real,
-    /// The robot written into the world (its radius also sets the reachability check).
+    /// The robot written into the world (its radius also sets the reachability check). Default
+    /// [`Robot::default`]; for posts worlds [`defaults::posts_robot`] (2 m/s, a 720-beam laser at 10 Hz,
+    /// 0.05 m cells).
     pub robot: Robot,
-    /// Smallest clearance `delta` at a landmark, in metres (>= 0). Default 1.
+    /// Smallest clearance `delta` at a landmark, in metres (>= 0). Default 1; 0.25 for posts worlds (the
+    /// corridors leave no more).
     pub landmark_clearance: Real,
     /// Smallest distance between two landmarks, in metres; `None` for the default
     /// `max(2, 0.4 * size / sqrt(landmarks))`.
@@ -166,6 +180,8 @@ pub struct GeneratorConfig {
     pub max_attempts: u32,
     /// Dimensions of the structured layouts.
     pub structure: StructureParams,
+    /// Dimensions of posts worlds.
+    pub posts: PostParams,
     /// The world's name; `None` for `KIND-SIZE-seedSEED`, for example `cluttered-100-seed1`.
     pub name: Option<String>,
     /// Moving obstacles (people and forklifts on routes; see `dynamic.rs`), at most 10,000. Default 0.
@@ -180,7 +196,9 @@ impl GeneratorConfig {
         let (obstacle_density, obstacle_size) = match kind {
             WorldKind::Cluttered => (defaults::CLUTTERED_DENSITY, defaults::CLUTTERED_SIZE),
             WorldKind::Structured(_) => (defaults::STRUCTURED_DENSITY, defaults::STRUCTURED_CLUTTER_SIZE),
+            WorldKind::Posts => (0.0, [2.0 * defaults::POST_RADIUS; 2]),
         };
+        let posts = kind == WorldKind::Posts;
         Self {
             kind,
             size,
@@ -188,13 +206,22 @@ impl GeneratorConfig {
             seed: 1,
             obstacle_density,
             obstacle_size,
-            unknown_fraction: 0.0,
-            robot: Robot::default(),
-            landmark_clearance: defaults::LANDMARK_CLEARANCE,
+            unknown_fraction: if posts { 1.0 } else { 0.0 },
+            robot: if posts {
+                defaults::posts_robot()
+            } else {
+                Robot::default()
+            },
+            landmark_clearance: if posts {
+                defaults::POSTS_LANDMARK_CLEARANCE
+            } else {
+                defaults::LANDMARK_CLEARANCE
+            },
             landmark_spacing: None,
             task: defaults::TASK.to_string(),
             max_attempts: defaults::MAX_ATTEMPTS,
             structure: StructureParams::for_size(size),
+            posts: PostParams::default(),
             name: None,
             movers: 0,
             transients: 0,
@@ -308,7 +335,7 @@ pub enum GenerateError {
 /// [`GenerateError::TooManyObstacles`] before any work; [`GenerateError::NoValidWorld`] when
 /// `max_attempts` attempts all failed.
 pub fn generate(config: &GeneratorConfig) -> Result<World, GenerateError> {
-    validate(config)?;
+    validate::validate(config)?;
     let mut best = Shortfall::NoFreeSpace;
     for attempt in 0..config.max_attempts {
         let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
@@ -335,13 +362,18 @@ fn attempt_world(config: &GeneratorConfig, rng: &mut ChaCha8Rng) -> Result<World
         WorldKind::Cluttered => cluttered::obstacles(config, bounds, rng),
         WorldKind::Structured(Layout::Rooms) => rooms::obstacles(config, bounds, rng),
         WorldKind::Structured(Layout::Blocks) => blocks::obstacles(config, bounds, rng),
+        WorldKind::Posts => posts::obstacles(config, bounds, rng),
     };
     let unknown_count = ((config.unknown_fraction * shapes.len() as Real).round() as usize).min(shapes.len());
     let mut known = vec![true; shapes.len()];
     for i in index::sample(rng, shapes.len(), unknown_count) {
         known[i] = false;
     }
-    let grid = FreeGrid::new(bounds, &shapes, config.robot.radius, defaults::REACH_CELL);
+    let cell = match config.kind {
+        WorldKind::Posts => defaults::POSTS_REACH_CELL,
+        _ => defaults::REACH_CELL,
+    };
+    let grid = FreeGrid::new(bounds, &shapes, config.robot.radius, cell);
     let mut space = Space::new(bounds, config.robot.radius, CostParams::default());
     for shape in &shapes {
         space.add_obstacle(shape);
@@ -387,7 +419,7 @@ fn attempt_world(config: &GeneratorConfig, rng: &mut ChaCha8Rng) -> Result<World
 }
 
 /// A length for messages: rounded to centimetres, shortest form.
-fn short(v: Real) -> Real {
+pub(crate) fn short(v: Real) -> Real {
     snap(v)
 }
 
@@ -421,157 +453,4 @@ pub(crate) fn snap_shape(shape: &Shape) -> Shape {
             points: points.iter().map(|p| snap_point(*p)).collect(),
         },
     }
-}
-
-/// The error for `field` holding `value`, allowed `allowed`.
-fn invalid(field: &'static str, value: impl std::fmt::Display, allowed: impl Into<String>) -> GenerateError {
-    GenerateError::InvalidConfig {
-        field,
-        value: value.to_string(),
-        allowed: allowed.into(),
-    }
-}
-
-/// Checks `value` is finite and in `[lo, hi]`.
-fn check_range(field: &'static str, value: Real, lo: Real, hi: Real) -> Result<(), GenerateError> {
-    if value.is_finite() && value >= lo && value <= hi {
-        Ok(())
-    } else {
-        Err(invalid(field, value, format!("a number in [{lo}, {hi}]")))
-    }
-}
-
-/// Checks `value` is finite and more than `lo`.
-fn check_above(field: &'static str, value: Real, lo: Real) -> Result<(), GenerateError> {
-    if value.is_finite() && value > lo {
-        Ok(())
-    } else {
-        Err(invalid(field, value, format!("a number more than {lo}")))
-    }
-}
-
-/// Checks a `[min, max]` range field.
-fn check_pair(field: &'static str, pair: [Real; 2], lo: Real, hi: Real) -> Result<(), GenerateError> {
-    let ok = pair.iter().all(|v| v.is_finite()) && pair[0] > lo && pair[0] <= pair[1] && pair[1] <= hi;
-    if ok {
-        Ok(())
-    } else {
-        Err(invalid(
-            field,
-            format!("[{}, {}]", pair[0], pair[1]),
-            format!("[min, max] with {lo} < min <= max <= {hi}"),
-        ))
-    }
-}
-
-/// Rejects configurations that cannot work before any work is done.
-fn validate(c: &GeneratorConfig) -> Result<(), GenerateError> {
-    check_range("size", c.size, defaults::SIZE_MIN, defaults::SIZE_MAX)?;
-    if c.landmarks < 1 || c.landmarks > defaults::LANDMARKS_MAX {
-        return Err(invalid(
-            "landmarks",
-            c.landmarks,
-            format!("a whole number in [1, {}]", defaults::LANDMARKS_MAX),
-        ));
-    }
-    if !(c.obstacle_density.is_finite() && c.obstacle_density >= 0.0 && c.obstacle_density < defaults::DENSITY_LIMIT) {
-        return Err(invalid(
-            "obstacle_density",
-            c.obstacle_density,
-            format!("a number in [0, {})", defaults::DENSITY_LIMIT),
-        ));
-    }
-    let [small, large] = c.obstacle_size;
-    if !(small.is_finite() && large.is_finite() && small >= 0.1 && small <= large && large <= 0.5 * c.size) {
-        let allowed = format!("[min, max] with 0.1 <= min <= max <= size / 2 = {}", 0.5 * c.size);
-        return Err(invalid("obstacle_size", format!("[{small}, {large}]"), allowed));
-    }
-    check_range("unknown_fraction", c.unknown_fraction, 0.0, 1.0)?;
-    check_range("movers", c.movers as Real, 0.0, 10_000.0)?;
-    check_range("transients", c.transients as Real, 0.0, 10_000.0)?;
-    check_above("robot.radius", c.robot.radius, 0.0)?;
-    if c.robot.radius > 0.125 * c.size {
-        return Err(invalid(
-            "robot.radius",
-            c.robot.radius,
-            format!("at most size / 8 = {}", 0.125 * c.size),
-        ));
-    }
-    check_above("robot.speed", c.robot.speed, 0.0)?;
-    check_above("robot.sensor_range", c.robot.sensor_range, 0.0)?;
-    if c.robot.sensor_rays < 1 {
-        return Err(invalid(
-            "robot.sensor_rays",
-            c.robot.sensor_rays,
-            "a whole number of at least 1",
-        ));
-    }
-    check_range("landmark_clearance", c.landmark_clearance, 0.0, 0.25 * c.size)?;
-    if let Some(s) = c.landmark_spacing {
-        check_range("landmark_spacing", s, 0.0, c.size * std::f64::consts::SQRT_2)?;
-    }
-    if c.max_attempts < 1 {
-        return Err(invalid("max_attempts", c.max_attempts, "a whole number of at least 1"));
-    }
-    if c.task.trim().is_empty() {
-        return Err(invalid("task", format!("{:?}", c.task), "a non-empty name"));
-    }
-    if c.name.as_deref().is_some_and(|n| n.trim().is_empty()) {
-        return Err(invalid("name", "empty", "a non-empty name or none"));
-    }
-    validate_structure(c)?;
-    check_landmark_room(c)?;
-    check_obstacle_count(c)
-}
-
-/// The structured dimensions must let the robot through doorways, corridors and streets.
-fn validate_structure(c: &GeneratorConfig) -> Result<(), GenerateError> {
-    if !matches!(c.kind, WorldKind::Structured(_)) {
-        return Ok(());
-    }
-    let s = &c.structure;
-    let passage = 2.0 * c.robot.radius + defaults::REACH_CELL;
-    check_above("structure.wall_thickness", s.wall_thickness, 0.0)?;
-    check_above("structure.door_width", s.door_width, passage)?;
-    check_above("structure.corridor_width", s.corridor_width, passage)?;
-    check_above("structure.building_size", s.building_size, 0.0)?;
-    check_pair("structure.room_size", s.room_size, s.door_width + 0.6, c.size)?;
-    check_pair("structure.block_size", s.block_size, 0.0, c.size)?;
-    check_pair("structure.street_width", s.street_width, passage, c.size)
-}
-
-/// A necessary condition for the landmarks to keep their spacing: points `d` apart in a square of side `L`
-/// number at most about `1.155 (L / d + 1)^2` (hexagonal packing); beyond 1.2 times that, no layout works.
-fn check_landmark_room(c: &GeneratorConfig) -> Result<(), GenerateError> {
-    let spacing = c.effective_landmark_spacing();
-    let side = c.size - 2.0 * (c.robot.radius + c.landmark_clearance);
-    let too_many = if side <= 0.0 {
-        true
-    } else {
-        spacing > 0.0 && c.landmarks as Real > 1.2 * 1.155 * (side / spacing + 1.0).powi(2)
-    };
-    if too_many {
-        return Err(GenerateError::TooManyLandmarks {
-            landmarks: c.landmarks,
-            spacing,
-            size: c.size,
-        });
-    }
-    Ok(())
-}
-
-/// Rejects densities that would need more than [`defaults::OBSTACLES_MAX`] obstacles.
-fn check_obstacle_count(c: &GeneratorConfig) -> Result<(), GenerateError> {
-    let mean = 0.5 * (c.obstacle_size[0] + c.obstacle_size[1]);
-    // Half the square of the mean extent is below the mean area of every kind drawn.
-    let estimate = c.obstacle_density * c.size * c.size / (0.5 * mean * mean);
-    if estimate > defaults::OBSTACLES_MAX as Real {
-        return Err(GenerateError::TooManyObstacles {
-            density: c.obstacle_density,
-            min_size: c.obstacle_size[0],
-            estimate: estimate.round() as usize,
-            limit: defaults::OBSTACLES_MAX,
-        });
-    }
-    Ok(())
 }

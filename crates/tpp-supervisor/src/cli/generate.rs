@@ -1,10 +1,11 @@
 //! `da-tpp generate KIND --size S --landmarks N --seed K`: print a random world of the paper's kinds
 //! (`CONTRACTS.md` section 2) as world TOML on stdout.
 //!
-//! `KIND` is `cluttered` or `structured`; `--layout rooms|blocks` picks the structured layout (default
+//! `KIND` is `cluttered`, `structured` or `posts` (corridors of thin posts, every post unknown and a robot
+//! with a 720-beam laser by default); `--layout rooms|blocks` picks the structured layout (default
 //! rooms), `--unknown FRACTION` marks that share of the obstacles unknown, `--movers N` adds people and forklifts on
 //! routes, `--transient N` pallets and doors with `present` intervals, `--density D` overrides the
-//! covered fraction of the area. The first line is a comment with the command that makes the same world.
+//! covered fraction of the area (not of posts worlds: their passages set it). The first line is a comment with the command that makes the same world.
 //! Out-of-range values exit 2; a world that cannot be made (too many landmarks, too dense) exits 1.
 
 use std::fmt::Write as _;
@@ -23,6 +24,8 @@ pub enum KindArg {
     Cluttered,
     /// Rooms with doorways between corridors, or a grid of blocks (see `--layout`).
     Structured,
+    /// Corridors of thin posts (0.075 m) with passages of 1.5 to 2.5 robot diameters, all unknown.
+    Posts,
 }
 
 /// The structured layouts.
@@ -52,7 +55,7 @@ pub struct GenerateArgs {
     /// Layout of a structured world (default rooms).
     #[arg(long, value_enum)]
     pub layout: Option<LayoutArg>,
-    /// Fraction of the obstacles that are unknown (found only by the sensor), in [0, 1].
+    /// Fraction of the obstacles that are unknown (found only by the sensor), in [0, 1] (default 0; 1 for posts).
     #[arg(long, value_name = "FRACTION")]
     pub unknown: Option<f64>,
     /// Fraction of the area covered by obstacles (structured: by small clutter), in [0, 0.9).
@@ -73,9 +76,15 @@ impl GenerateArgs {
     /// The generator configuration these arguments ask for.
     pub fn config(&self) -> Result<GeneratorConfig, CliError> {
         let kind = match (self.kind, self.layout) {
-            (KindArg::Cluttered, Some(_)) => {
+            (KindArg::Cluttered | KindArg::Posts, Some(_)) => {
                 return Err(CliError::bad_input("--layout applies only to structured worlds"));
             }
+            (KindArg::Posts, None) if self.density.is_some() => {
+                return Err(CliError::bad_input(
+                    "--density does not apply to posts worlds: their passage widths set how many posts there are",
+                ));
+            }
+            (KindArg::Posts, None) => WorldKind::Posts,
             (KindArg::Cluttered, None) => WorldKind::Cluttered,
             (KindArg::Structured, None | Some(LayoutArg::Rooms)) => WorldKind::Structured(Layout::Rooms),
             (KindArg::Structured, Some(LayoutArg::Blocks)) => WorldKind::Structured(Layout::Blocks),
@@ -100,6 +109,7 @@ impl GenerateArgs {
         let kind = match self.kind {
             KindArg::Cluttered => "cluttered",
             KindArg::Structured => "structured",
+            KindArg::Posts => "posts",
         };
         let mut s = format!(
             "da-tpp generate {kind} --size {} --landmarks {} --seed {}",
