@@ -39,6 +39,8 @@ use rayon::prelude::*;
 
 use tpp_geom::{PlacedShape, Point, Real};
 
+use crate::boxes::BoxGrid;
+
 /// Cached state of an edge whose segment is valid but whose cost is out of date, and at least `bound`
 /// (finite, `>= 0`). The bound is shaded by a relative and an absolute `1e-12` so that decoding it
 /// ([`stale_bound`]) never gives more than `bound`.
@@ -89,6 +91,15 @@ pub(crate) struct Edge {
 /// Axis-aligned box `(min, max)`.
 pub(crate) type Aabb = (Point, Point);
 
+/// The bounding box of segment `a`-`b`.
+#[inline]
+pub(crate) fn segment_box(a: Point, b: Point) -> Aabb {
+    (
+        tpp_geom::point(a.x.min(b.x), a.y.min(b.y)),
+        tpp_geom::point(a.x.max(b.x), a.y.max(b.y)),
+    )
+}
+
 /// True when the bounding box of segment `a`-`b` meets the box `(lo, hi)`.
 #[inline]
 pub(crate) fn segment_meets_box(a: Point, b: Point, (lo, hi): Aabb) -> bool {
@@ -127,12 +138,11 @@ pub(crate) fn radius_pairs(points: &[(u32, Point)], first: u32, r: Real, mut fou
     }
 }
 
-/// One logged addition: the epoch it created, the box outside which no segment's cost changed, the box
+/// One logged addition (its batch, [`LoggedBatch`], holds the epoch it created): the box outside which no segment's cost changed, the box
 /// outside which no segment's validity changed, and the shape with the robot's radius (a segment within the
 /// radius of it is blocked).
 #[derive(Clone, Debug)]
 pub(crate) struct Logged {
-    pub(crate) epoch: u32,
     pub(crate) region: Aabb,
     pub(crate) reach: Aabb,
     pub(crate) shape: PlacedShape,
@@ -158,6 +168,19 @@ pub(crate) struct NeighbourGraph {
     epoch: u32,
     /// The additions, oldest first.
     log: Vec<Logged>,
+    /// The logged batches, oldest first: which entries of `log` each holds, with their boxes bucketed.
+    batches: Vec<LoggedBatch>,
+}
+
+/// One batch of logged additions: its epoch, its entries `log[start..end]`, and grids of their reaches and
+/// (distinct) regions, so that resolving an entry asks a few cells per batch, not every logged shape.
+#[derive(Clone, Debug)]
+struct LoggedBatch {
+    epoch: u32,
+    start: usize,
+    end: usize,
+    reach: BoxGrid,
+    region: BoxGrid,
 }
 
 impl Default for NeighbourGraph {
@@ -173,6 +196,7 @@ impl Default for NeighbourGraph {
             max_length: 0.0,
             epoch: 0,
             log: Vec::new(),
+            batches: Vec::new(),
         }
     }
 }
@@ -363,27 +387,50 @@ impl NeighbourGraph {
             // Current, or blocked or unknown: additions change neither.
             return c;
         }
-        // Known valid (a cost or stale): only the logged shapes can block it.
+        // Known valid (a cost or stale): only the logged shapes can block it, and only shapes whose reach
+        // the segment meets (the reach holds every point within the radius of the shape; the region holds
+        // the reach).
         let mut out = c;
-        for l in self.log.iter().rev().take_while(|l| l.epoch > stamp) {
-            if segment_meets_box(a, b, l.region) {
-                if segment_meets_box(a, b, l.reach) && l.shape.distance_to_segment(a, b) <= l.radius {
-                    return Real::INFINITY;
-                }
-                // The cost before the additions bounds the cost after them from below.
-                if !is_stale(out) {
-                    out = stale(out);
-                }
+        let seg = segment_box(a, b);
+        for batch in self.batches.iter().rev().take_while(|l| l.epoch > stamp) {
+            let logged = &self.log[batch.start..batch.end];
+            if !batch
+                .region
+                .any(seg, |i| segment_meets_box(a, b, logged[i as usize].region))
+            {
+                continue;
+            }
+            let blocked = batch.reach.any(seg, |i| {
+                let l = &logged[i as usize];
+                segment_meets_box(a, b, l.reach) && l.shape.distance_to_segment(a, b) <= l.radius
+            });
+            if blocked {
+                return Real::INFINITY;
+            }
+            // The cost before the additions bounds the cost after them from below.
+            if !is_stale(out) {
+                out = stale(out);
             }
         }
         out
     }
 
-    /// Logs one batch of additions (their `epoch` fields are set here). Entries are resolved when read.
+    /// Logs one batch of additions under a new epoch. Entries are resolved when read.
     pub(crate) fn log_additions(&mut self, additions: impl IntoIterator<Item = Logged>) {
         self.epoch += 1;
         let epoch = self.epoch;
-        self.log.extend(additions.into_iter().map(|l| Logged { epoch, ..l }));
+        let start = self.log.len();
+        self.log.extend(additions);
+        let logged = &self.log[start..];
+        let reaches: Vec<Aabb> = logged.iter().map(|l| l.reach).collect();
+        let regions: Vec<Aabb> = logged.iter().map(|l| l.region).collect();
+        self.batches.push(LoggedBatch {
+            epoch,
+            start,
+            end: self.log.len(),
+            reach: BoxGrid::new(&reaches, false),
+            region: BoxGrid::new(&regions, true),
+        });
     }
 
     /// The cached cost of edge `e` as stored, with the epoch it was current at.
@@ -460,6 +507,9 @@ impl NeighbourGraph {
             + self.stamps.capacity() * 4
             + self.entry_edges.capacity() * 4
             + self.log.capacity() * std::mem::size_of::<Logged>()
+            + (self.batches.iter())
+                .map(|b| b.reach.memory_bytes() + b.region.memory_bytes())
+                .sum::<usize>()
             + self.edges.capacity() * std::mem::size_of::<Edge>()
     }
 }

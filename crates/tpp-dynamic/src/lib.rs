@@ -77,6 +77,7 @@
 //! Runnable example: `examples/repair_after_obstacle.rs`, repairing a tree when a wall appears, and again when it goes
 //! (`cargo run -p tpp-dynamic --example repair_after_obstacle`).
 
+mod boxes;
 mod cells;
 pub mod config;
 pub mod defaults;

@@ -115,7 +115,6 @@ fn logged_additions_are_resolved_when_read() {
     ];
     let ends = |a: usize, b: usize| move || (p[a], p[b]);
     let added = |region: Aabb, reach: Aabb, centre: Point| Logged {
-        epoch: 0,
         region,
         reach,
         shape: PlacedShape::new(&Shape::Circle {

@@ -31,9 +31,10 @@
 //! Additions only lower clearance (the exact clearance is a minimum over obstacles, and the field is patched
 //! with the same minimum), removals only raise it; a batch mixing both is handled without relying on that.
 
-use tpp_geom::{CostSpace, ObstacleId, PlacedShape, Point, Real, Shape, Space};
+use tpp_geom::{CostSpace, ObstacleId, Point, Real, Shape, Space};
 use tpp_trrt::{Tree, VertexId};
 
+use super::changes::Changes;
 use super::steps::RaiseMode;
 use super::{Focus, RepairStats, RobotTarget, Rrtx, UPDATE};
 use crate::error::DynamicError;
@@ -95,16 +96,6 @@ pub fn remove_obstacle(space: &mut Space, id: ObstacleId) -> Option<ObstacleChan
     Some(ObstacleChange::removed(space, &shape))
 }
 
-/// A change prepared for the edge scan.
-pub(super) struct Changed {
-    pub(super) kind: ChangeKind,
-    pub(super) placed: PlacedShape,
-    /// The shape's bounding box grown by the robot radius: segments outside it keep their validity.
-    pub(super) reach: (Point, Point),
-    /// The influence region joined with `reach`: segments outside it keep their cost.
-    pub(super) region: (Point, Point),
-}
-
 /// The tree's cost of every vertex below the tree edges `updates` will raise (NaN elsewhere), by id.
 pub(super) fn subtree_costs(tree: &Tree, updates: &[(VertexId, Real)]) -> Vec<Real> {
     let mut out = vec![Real::NAN; tree.len()];
@@ -122,41 +113,15 @@ pub(super) fn subtree_costs(tree: &Tree, updates: &[(VertexId, Real)]) -> Vec<Re
     out
 }
 
-/// The changes prepared for the edge scan: shapes placed, their reach (box grown by the robot radius `rr`)
-/// and region.
-fn prepare(changes: &[ObstacleChange], rr: Real) -> Vec<Changed> {
-    changes
-        .iter()
-        .map(|c| {
-            let (lo, hi) = c.shape.bounding_box();
-            let reach = (
-                tpp_geom::point(lo.x - rr, lo.y - rr),
-                tpp_geom::point(hi.x + rr, hi.y + rr),
-            );
-            Changed {
-                kind: c.kind,
-                placed: PlacedShape::new(&c.shape),
-                reach,
-                region: join(c.region, reach),
-            }
-        })
-        .collect()
-}
-
-fn join((a_lo, a_hi): (Point, Point), (b_lo, b_hi): (Point, Point)) -> (Point, Point) {
-    (
-        tpp_geom::point(a_lo.x.min(b_lo.x), a_lo.y.min(b_lo.y)),
-        tpp_geom::point(a_hi.x.max(b_hi.x), a_hi.y.max(b_hi.y)),
-    )
-}
-
 impl Rrtx {
     /// Applies obstacle events to the tree: RRT^X `updateObstacles` (see the module docs), after which the
     /// tree is consistent over the neighbour graph in `space` (the space *with* the changes made). Fails only
     /// when the tree grew since the last [`Rrtx::sync`]. The root is never invalidated: a change that covers
     /// it leaves every other vertex unreachable (infinite costs), which is what the space says.
     ///
-    /// Complexity: one radius query per change, a scan of the edges of the vertices near each change, and
+    /// Complexity: one box query of the tree's index per distinct region of the changes, a scan of the edges
+    /// of the vertices near the changes (each edge asking the batch's cell grids, `changes.rs`, not every
+    /// change), and
     /// `reduce_inconsistency` over the vertices whose cost moved (each scans its neighbour list once or
     /// twice), `O(k log k)` for `k` such vertices.
     pub fn apply(
@@ -204,8 +169,8 @@ impl Rrtx {
             self.low_keys = false;
             return Ok(self.stats);
         }
-        let changed = prepare(changes, space.robot_radius());
-        let tighten = changed.iter().all(|c| c.kind == ChangeKind::Added);
+        let changed = Changes::new(changes, space.robot_radius());
+        let tighten = changed.all_added();
         let mut region = self.region_vertices(tree, &changed);
         // In id order, the order of the rows and side tables in memory: the scans below stream.
         region.sort_unstable();

@@ -32,6 +32,7 @@
 //! [`Rrtx::validate`] and the property tests).
 
 mod batch;
+mod changes;
 mod events;
 mod named;
 mod scan;

@@ -4,14 +4,15 @@
 use tpp_geom::{CostSpace, Point, Real};
 use tpp_trrt::{Tree, VertexId};
 
-use super::events::{ChangeKind, Changed};
+use super::changes::Changes;
+use super::events::ChangeKind;
 use super::steps::Scan;
 use super::Rrtx;
-use crate::graph::{is_stale, segment_meets_box, stale, UNKNOWN};
+use crate::graph::{is_stale, stale, UNKNOWN};
 
 /// How an edge `(a, b)` meets a batch of changes.
 struct Near<'c> {
-    changed: &'c [Changed],
+    changed: &'c Changes,
     a: Point,
     b: Point,
     /// Within the reach of an addition: its validity may change.
@@ -21,41 +22,32 @@ struct Near<'c> {
 }
 
 impl<'c> Near<'c> {
-    fn of(changed: &'c [Changed], a: Point, b: Point) -> Self {
-        let near = |kind| {
-            changed
-                .iter()
-                .any(|c| c.kind == kind && segment_meets_box(a, b, c.reach))
-        };
+    fn of(changed: &'c Changes, a: Point, b: Point) -> Self {
         Self {
             changed,
             a,
             b,
-            added: near(ChangeKind::Added),
-            removed: near(ChangeKind::Removed),
+            added: changed.meets_reach(a, b, ChangeKind::Added),
+            removed: changed.meets_reach(a, b, ChangeKind::Removed),
         }
     }
 
     /// True when a new obstacle blocks the edge (exact continuous test against the new shapes alone).
-    fn blocked(&self, rr: Real) -> bool {
-        self.added
-            && self
-                .changed
-                .iter()
-                .any(|c| c.kind == ChangeKind::Added && c.placed.distance_to_segment(self.a, self.b) <= rr)
+    fn blocked(&self) -> bool {
+        self.added && self.changed.blocks(self.a, self.b)
     }
 }
 
 /// The new cached cost of a non-tree edge whose cost was `old` (`None`: it keeps `old`); `tighten` says the
 /// batch holds additions only.
-fn non_tree_cost(old: Real, near: &Near<'_>, tighten: bool, rr: Real) -> Option<Real> {
+fn non_tree_cost(old: Real, near: &Near<'_>, tighten: bool) -> Option<Real> {
     Some(if old == Real::INFINITY {
         if !near.removed {
             return None;
         }
         UNKNOWN
     } else if old == UNKNOWN {
-        if tighten && near.blocked(rr) {
+        if tighten && near.blocked() {
             Real::INFINITY
         } else {
             UNKNOWN
@@ -63,7 +55,7 @@ fn non_tree_cost(old: Real, near: &Near<'_>, tighten: bool, rr: Real) -> Option<
     } else if tighten {
         // Valid before (a cost, or stale with a bound): additions only raise its cost, so the cost before
         // bounds the cost after.
-        if near.blocked(rr) {
+        if near.blocked() {
             Real::INFINITY
         } else if is_stale(old) {
             old
@@ -81,13 +73,12 @@ fn non_tree_cost(old: Real, near: &Near<'_>, tighten: bool, rr: Real) -> Option<
 impl Rrtx {
     /// The valid vertices whose edges may have a sample in some change's region (the region padded by the
     /// longest edge), each once, marked in `self.marks`.
-    pub(super) fn region_vertices(&mut self, tree: &Tree, changed: &[Changed]) -> Vec<u32> {
+    pub(super) fn region_vertices(&mut self, tree: &Tree, changed: &Changes) -> Vec<u32> {
         self.marks.clear();
         let pad = self.graph.max_length();
         let mut out = Vec::new();
         let mut inside = Vec::new();
-        for c in changed {
-            let (lo, hi) = c.region;
+        for (lo, hi) in changed.regions() {
             let (lo, hi) = (
                 tpp_geom::point(lo.x - pad, lo.y - pad),
                 tpp_geom::point(hi.x + pad, hi.y + pad),
@@ -119,22 +110,18 @@ impl Rrtx {
         &mut self,
         tree: &Tree,
         space: &impl CostSpace,
-        changed: &[Changed],
+        changed: &Changes,
         region: &[u32],
         scan: &mut Scan,
     ) {
-        let rr = space.robot_radius();
         for &v in region {
             let vid = VertexId(v);
             let Some(p) = tree.parent(vid) else { continue };
             let (pv, pp) = (tree.point(vid), tree.point(p));
-            if !changed.iter().any(|c| segment_meets_box(pv, pp, c.region)) {
+            if !changed.meets_region(pv, pp) {
                 continue;
             }
-            let blocked = changed
-                .iter()
-                .any(|c| segment_meets_box(pv, pp, c.reach) && c.placed.distance_to_segment(pv, pp) <= rr);
-            let new = if blocked {
+            let new = if changed.blocks(pv, pp) {
                 Real::INFINITY
             } else {
                 space.segment_cost(pv, pp)
@@ -155,12 +142,11 @@ impl Rrtx {
         &mut self,
         tree: &Tree,
         space: &impl CostSpace,
-        changed: &[Changed],
+        changed: &Changes,
         region: &[u32],
         scan: &mut Scan,
     ) {
-        let rr = space.robot_radius();
-        let tighten = changed.iter().all(|c| c.kind == ChangeKind::Added);
+        let tighten = changed.all_added();
         for &v in region {
             let vid = VertexId(v);
             let pv = tree.point(vid);
@@ -171,7 +157,7 @@ impl Rrtx {
                     continue;
                 }
                 let pu = tree.point(u);
-                if !changed.iter().any(|c| segment_meets_box(pv, pu, c.region)) {
+                if !changed.meets_region(pv, pu) {
                     continue;
                 }
                 let near = Near::of(changed, pv, pu);
@@ -184,7 +170,7 @@ impl Rrtx {
                 };
                 let old = self.graph.entry_cost_at(k, || (pv, pu));
                 let new = if let Some(c) = child {
-                    let new = if tighten && near.blocked(rr) {
+                    let new = if tighten && near.blocked() {
                         Real::INFINITY
                     } else if !tighten && near.added {
                         space.motion_cost(pv, pu)
@@ -195,7 +181,7 @@ impl Rrtx {
                     Self::tree_edge_changed(tree, c, new, scan);
                     new
                 } else {
-                    match non_tree_cost(old, &near, tighten, rr) {
+                    match non_tree_cost(old, &near, tighten) {
                         Some(new) => new,
                         None => continue,
                     }

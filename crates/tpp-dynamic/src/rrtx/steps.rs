@@ -7,9 +7,10 @@
 use tpp_geom::{CostSpace, Point, Real};
 use tpp_trrt::{Tree, VertexId};
 
-use super::events::{subtree_costs, ChangeKind, Changed};
+use super::changes::Changes;
+use super::events::{subtree_costs, ChangeKind};
 use super::{Rrtx, UPDATE};
-use crate::graph::{segment_meets_box, Logged, UNKNOWN};
+use crate::graph::{Logged, UNKNOWN};
 
 /// What the per-edge scan found.
 pub(super) struct Scan {
@@ -40,21 +41,13 @@ impl Rrtx {
         &self,
         tree: &Tree,
         space: &impl CostSpace,
-        changed: &[Changed],
+        changed: &Changes,
         region: &[u32],
         tighten: bool,
     ) -> (Vec<VertexId>, Vec<VertexId>) {
-        let rr = space.robot_radius();
-        let blocks = |p: Point| {
-            changed
-                .iter()
-                .any(|c| c.kind == ChangeKind::Added && c.placed.distance_to_point(p) <= rr)
-        };
-        let in_reach = |p: Point, kind: ChangeKind| {
-            changed
-                .iter()
-                .any(|c| c.kind == kind && segment_meets_box(p, p, c.reach))
-        };
+        // A point is the segment from it to itself.
+        let blocks = |p: Point| changed.blocks(p, p);
+        let in_reach = |p: Point, kind: ChangeKind| changed.meets_reach(p, p, kind);
         let newly_invalid: Vec<VertexId> = region
             .iter()
             .map(|&v| VertexId(v))
@@ -82,7 +75,7 @@ impl Rrtx {
         &mut self,
         tree: &Tree,
         space: &impl CostSpace,
-        changed: &[Changed],
+        changed: &Changes,
         region: &[u32],
         newly_invalid: &[VertexId],
         lazy: bool,
@@ -94,8 +87,7 @@ impl Rrtx {
         };
         if lazy {
             let rr = space.robot_radius();
-            self.graph.log_additions(changed.iter().map(|c| Logged {
-                epoch: 0,
+            self.graph.log_additions(changed.list.iter().map(|c| Logged {
                 region: c.region,
                 reach: c.reach,
                 shape: c.placed.clone(),
