@@ -8,6 +8,10 @@
 //!
 //! Before timing, each case prints its work units (`RepairStats::work_units`): the time per unit should not
 //! grow with `n`. `TPP_BENCH_CELLS` (comma-separated) selects the batch sizes.
+//!
+//! `repair_batch/bounded/{n}` repairs the same batch through the bounded API (`Rrtx::begin_repair`, then
+//! `Rrtx::repair_step` with a budget of 2,000 units until done), after checking once that it ends in the
+//! costs of the one-call repair; it prints the longest step.
 
 // `criterion_group!` defines a public function that cannot carry a doc comment.
 #![allow(missing_docs)]
@@ -30,6 +34,8 @@ const CELLS: [usize; 3] = [100, 400, 1600];
 const CLUSTER: usize = 8;
 /// Side of one cell, metres.
 const CELL: Real = 0.2;
+/// Work units per bounded step.
+const STEP: u64 = 2_000;
 
 /// The space with `n` cells added in clusters, and the changes to hand to one repair.
 fn batch(s: &Scenario, n: usize) -> (Space, Vec<ObstacleChange>) {
@@ -93,6 +99,35 @@ fn repair_batch(c: &mut Criterion) {
             stats.edges_evaluated,
             took.as_nanos() as Real / units.max(1) as Real
         );
+        let (mut bt, mut br) = (s.tree.clone(), s.rrtx.clone());
+        let t0 = Instant::now();
+        br.begin_repair(&mut bt, &fast, &changes).expect("in sync");
+        let mut longest = t0.elapsed();
+        loop {
+            let t = Instant::now();
+            let done = br.repair_step(&mut bt, &fast, STEP).done;
+            longest = longest.max(t.elapsed());
+            if done {
+                break;
+            }
+        }
+        let same = tree.ids().all(|v| {
+            let (a, b) = (tree.cost(v), bt.cost(v));
+            a == b || (a - b).abs() <= 1e-9 * a.abs().max(1.0)
+        });
+        assert!(same, "the bounded repair ends where the one-call repair does");
+        eprintln!("repair_batch/bounded/{n}: longest piece (begin or step of {STEP} units) {longest:.2?}");
+        group.bench_with_input(BenchmarkId::new("bounded", n), &n, |b, _| {
+            b.iter_batched(
+                || (s.tree.clone(), s.rrtx.clone()),
+                |(mut tree, mut rrtx)| {
+                    rrtx.begin_repair(&mut tree, &fast, &changes).expect("in sync");
+                    while !rrtx.repair_step(&mut tree, &fast, STEP).done {}
+                    (tree, rrtx)
+                },
+                BatchSize::PerIteration,
+            )
+        });
         group.bench_with_input(BenchmarkId::new("apply", n), &n, |b, _| {
             b.iter_batched(
                 || (s.tree.clone(), s.rrtx.clone()),

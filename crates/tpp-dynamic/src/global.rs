@@ -17,6 +17,12 @@
 //!    accepts (the anytime loop may find it later).
 //!
 //! Building the task problem from the new costs is the supervisor's job.
+//!
+//! Step 1 may also run in the background, a bounded piece at a time, as obstacles are sensed
+//! ([`GlobalReplanner::begin_repair`], [`GlobalReplanner::repair_step`]: `rrtx/bounded.rs` per tree, the
+//! trees in landmark order); a [`GlobalReplanner::replan`] then finishes what is left and compares the pair
+//! costs against those before the first background piece, so its relinking is the one the whole batch at
+//! once would have made.
 
 use rayon::prelude::*;
 use tpp_geom::{CostSpace, Point, Real, Space};
@@ -25,7 +31,7 @@ use tpp_trrt::{LandmarkId, MultiTree, PairCost};
 use crate::config::RrtxConfig;
 use crate::error::DynamicError;
 use crate::reconnect::connect_point;
-use crate::rrtx::{ChangeKind, ObstacleChange, RepairStats, Rrtx, RrtxDefect};
+use crate::rrtx::{ChangeKind, ObstacleChange, RepairProgress, RepairStats, Rrtx, RrtxDefect};
 
 /// A path from one landmark to the robot's position (the temporary landmark).
 #[derive(Clone, Debug, PartialEq)]
@@ -75,6 +81,9 @@ pub struct GlobalReplan {
 pub struct GlobalReplanner {
     epsilon: Real,
     states: Vec<Rrtx>,
+    /// The pair costs before the first background repair since the last re-plan, and whether a removal was
+    /// among its changes.
+    pending: Option<(Vec<PairCost>, bool)>,
 }
 
 impl GlobalReplanner {
@@ -94,6 +103,7 @@ impl GlobalReplanner {
         let mut planner = Self {
             epsilon,
             states: Vec::new(),
+            pending: None,
         };
         planner.sync(multi, space)?;
         Ok(planner)
@@ -146,7 +156,7 @@ impl GlobalReplanner {
         q_rob: Point,
     ) -> Result<GlobalReplan, DynamicError> {
         self.sync(multi, space)?;
-        let before = multi.best_costs();
+        let (before, removal_before) = self.pending.take().unwrap_or_else(|| (multi.best_costs(), false));
         // Every tree on its own, side by side (each repair is deterministic, so the result is too).
         let repairs: Vec<RepairStats> = multi
             .trees_mut()
@@ -156,7 +166,7 @@ impl GlobalReplanner {
             .collect::<Result<_, _>>()?;
         multi.space_changed(space, exact);
         let links_dropped = multi.drop_broken_links();
-        let removal = changes.iter().any(|c| c.kind == ChangeKind::Removed);
+        let removal = removal_before || changes.iter().any(|c| c.kind == ChangeKind::Removed);
         let after = multi.best_costs();
         let mut relink = Vec::new();
         for (old, new) in before.iter().zip(&after) {
@@ -181,6 +191,46 @@ impl GlobalReplanner {
             pair_costs: multi.best_costs(),
             temporary,
         })
+    }
+
+    /// Begins repairing every tree for `changes` (already made in `space`) in the background, without
+    /// reducing ([`Rrtx::begin_repair`]); [`GlobalReplanner::repair_step`] goes on with it. Returns the work
+    /// done, in units.
+    pub fn begin_repair(
+        &mut self,
+        multi: &mut MultiTree,
+        space: &impl CostSpace,
+        changes: &[ObstacleChange],
+    ) -> Result<u64, DynamicError> {
+        self.sync(multi, space)?;
+        let removal = changes.iter().any(|c| c.kind == ChangeKind::Removed);
+        match &mut self.pending {
+            Some((_, r)) => *r |= removal,
+            None => self.pending = Some((multi.best_costs(), removal)),
+        }
+        let done: Vec<RepairProgress> = multi
+            .trees_mut()
+            .into_par_iter()
+            .zip(self.states.par_iter_mut())
+            .map(|(tree, state)| state.begin_repair(tree, space, changes))
+            .collect::<Result<_, _>>()?;
+        Ok(done.iter().map(|p| p.stats.work_units()).sum())
+    }
+
+    /// Goes on with a begun background repair for at most about `budget` units of work, the trees in
+    /// landmark order (the first unfinished one first); returns the units spent and whether every tree is
+    /// done. Deterministic: the same calls give the same trees.
+    pub fn repair_step(&mut self, multi: &mut MultiTree, space: &impl CostSpace, budget: u64) -> (u64, bool) {
+        let mut spent = 0;
+        for (tree, state) in multi.trees_mut().into_iter().zip(self.states.iter_mut()) {
+            if spent >= budget {
+                break;
+            }
+            if state.repair_unfinished() {
+                spent += state.repair_step(tree, space, budget - spent).stats.work_units();
+            }
+        }
+        (spent, self.states.iter().all(|s| !s.repair_unfinished()))
     }
 
     /// The temporary landmark at `q_rob`: for every landmark tree the cheapest connection of `q_rob` (R

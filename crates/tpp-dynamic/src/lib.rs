@@ -98,6 +98,6 @@ pub use reconnect::{
     connect_point, connection_path, polyline_cost, project_onto, remaining_cost, remaining_path, Connection,
 };
 pub use rrtx::{
-    add_obstacle, add_obstacles, remove_obstacle, ChangeKind, ObstacleChange, RepairStats, RobotTarget, Rrtx,
-    RrtxDefect,
+    add_obstacle, add_obstacles, remove_obstacle, ChangeKind, ObstacleChange, RepairProgress, RepairStats, RobotTarget,
+    Rrtx, RrtxDefect,
 };

@@ -230,3 +230,60 @@ fn the_replanner_numbers_the_trees_along_the_curve() {
     renumbered.spatially_order();
     assert_eq!(format!("{:?}", renumbered.best_costs()), before);
 }
+
+/// A repair begun in the background and stepped a little at a time, then a re-plan with no new change,
+/// gives the forest, pair costs and links of the re-plan that gets the changes at once.
+#[test]
+fn a_background_repair_then_a_replan_equals_the_replan_of_the_batch() {
+    let landmarks: Vec<_> = LANDMARKS.iter().map(|&(x, y)| point(x, y)).collect();
+    let run = |background: bool| {
+        let mut space = world(5, 1, &landmarks);
+        let mut multi = grown_forest(&space, &landmarks, 1200, 5);
+        let mut replanner = GlobalReplanner::new(&mut multi, 0.0, &space).unwrap();
+        let walls = [(6.0, 9.0, 14.0, 11.0), (9.0, 3.0, 10.0, 8.0)];
+        let changes: Vec<_> = walls
+            .iter()
+            .map(|&(x0, y0, x1, y1)| {
+                let wall = tpp_geom::Shape::Rect {
+                    min: point(x0, y0),
+                    max: point(x1, y1),
+                };
+                add_obstacle(&mut space, &wall).1
+            })
+            .collect();
+        let robot = point(5.0, 3.0);
+        let result = if background {
+            let mut units = 0;
+            for change in &changes {
+                units += replanner
+                    .begin_repair(&mut multi, &space, std::slice::from_ref(change))
+                    .unwrap();
+                units += replanner.repair_step(&mut multi, &space, 5).0;
+            }
+            let (spent, done) = replanner.repair_step(&mut multi, &space, 5);
+            assert!(spent <= 5 + 200, "a step keeps near its budget: {spent}");
+            assert!(units > 0 && !done, "work is left for the re-plan");
+            replanner.replan(&mut multi, &space, &space, &[], robot).unwrap()
+        } else {
+            replanner.replan(&mut multi, &space, &space, &changes, robot).unwrap()
+        };
+        replanner.validate(&multi, &space).unwrap();
+        multi.validate(&space).unwrap();
+        let mut costs = Vec::new();
+        for i in 0..multi.landmark_count() {
+            let tree = multi.tree(LandmarkId::from_index(i));
+            costs.extend(tree.ids().map(|v| tree.cost(v)));
+        }
+        let pairs: Vec<Option<f64>> = result.pair_costs.iter().map(|p| p.cost).collect();
+        (costs, pairs, result.links_dropped + result.links_added)
+    };
+    let (batch, background) = (run(false), run(true));
+    assert_eq!(batch.0.len(), background.0.len());
+    for (a, b) in batch.0.iter().zip(&background.0) {
+        assert!(a == b || close(*a, *b), "{a} vs {b}");
+    }
+    for (a, b) in batch.1.iter().zip(&background.1) {
+        assert!(a == b || close(a.unwrap(), b.unwrap()), "{a:?} vs {b:?}");
+    }
+    assert_eq!(batch.2, background.2);
+}

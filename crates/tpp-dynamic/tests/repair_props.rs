@@ -110,6 +110,13 @@ fn scenario(seed: u64, radius: Real, ops: &[Op], fast: bool, eager: bool) {
 proptest! {
     #![proptest_config(ProptestConfig { cases: 16, ..ProptestConfig::default() })]
 
+    /// The bounded repair: each change begun, stepped with a small budget (so changes pile up in the queue),
+    /// and the queue drained every other change; then every invariant holds and costs are Dijkstra's.
+    #[test]
+    fn bounded_repairs_equal_dijkstra(seed in 0u64..10_000, ops in prop::collection::vec(op(), 1..6), budget in 1u64..200) {
+        bounded_scenario(seed, &ops, budget);
+    }
+
     #[test]
     fn repairs_equal_dijkstra_exact_space(seed in 0u64..10_000, radius in 1.0..2.5f64, ops in prop::collection::vec(op(), 1..6), eager in any::<bool>()) {
         scenario(seed, radius, &ops, false, eager);
@@ -162,6 +169,45 @@ proptest! {
                 let (c, d) = (tree.cost(v), dist[v.index()]);
                 prop_assert!(c >= d || close(c, d), "vertex {} costs {} below its distance {}", v, c, d);
             }
+        }
+    }
+}
+
+/// [`scenario`] in the exact space through the bounded repair (`Rrtx::begin_repair`, `Rrtx::repair_step`).
+fn bounded_scenario(seed: u64, ops: &[Op], budget: u64) {
+    let (start, goal) = (point(START.0, START.1), point(GOAL.0, GOAL.1));
+    let mut space = world(seed, 3, &[start, goal]);
+    let mut tree = grown_tree(&space, start, goal, 350, seed);
+    let n0 = parent_edges(&tree);
+    let mut rrtx = Rrtx::new(&mut tree, RrtxConfig::new(1.5), &space).unwrap();
+    let mut added: Vec<ObstacleId> = Vec::new();
+    for (k, op) in ops.iter().enumerate() {
+        let change = match op {
+            Op::Add(spec) => {
+                let goal_v = tree.nearest(goal).expect("a vertex").id;
+                let shape = spec.shape(&path_points(&tree, goal_v));
+                if !keeps_free(&space, &shape, &[start]) {
+                    continue;
+                }
+                let (id, change) = add_obstacle(&mut space, &shape);
+                added.push(id);
+                change
+            }
+            Op::Remove(i) => {
+                if added.is_empty() {
+                    continue;
+                }
+                let id = added.remove(i % added.len());
+                remove_obstacle(&mut space, id).expect("present")
+            }
+        };
+        rrtx.begin_repair(&mut tree, &space, &[change]).unwrap();
+        let step = rrtx.repair_step(&mut tree, &space, budget);
+        assert_eq!(step.done, step.queued == 0);
+        if k % 2 == 1 || k + 1 == ops.len() {
+            while !rrtx.repair_step(&mut tree, &space, budget).done {}
+            assert!(!rrtx.repair_unfinished());
+            check_all(&rrtx, &tree, &n0, &space, &space);
         }
     }
 }

@@ -156,6 +156,11 @@ impl Rrtx {
     ) -> Result<RepairStats, DynamicError> {
         self.check_sync(tree)?;
         self.stats = RepairStats::default();
+        if self.unfinished {
+            // A bounded repair left its queue part-way (`bounded.rs`): its keys are not the early stop's
+            // bounds, so it is finished first, as RRT^X's own order would.
+            self.finish(tree, space);
+        }
         // The smallest key before the changes (over the whole queue: a focus may order it otherwise): every
         // vertex whose cost is wrong now has a correct cost at least this (`target.rs`). Then the queue is
         // ordered for this operation: toward the robot, or by key alone.
@@ -169,6 +174,27 @@ impl Rrtx {
             self.low_keys = false;
             return Ok(self.stats);
         }
+        self.stage(tree, space, changes, target, k_old);
+        // Reduce inconsistency.
+        match target {
+            Some(t) => self.reduce_toward(tree, space, t),
+            None => self.reduce_inconsistency(tree, space),
+        }
+        self.low_keys = false;
+        Ok(self.stats)
+    }
+
+    /// Every step of an obstacle event but the final reduction: the scan, the cull, the propagation of the
+    /// changed tree-edge costs and the rewiring around freed space, leaving the queue to reduce. `k_old` is
+    /// the queue's smallest key before the changes.
+    pub(super) fn stage(
+        &mut self,
+        tree: &mut Tree,
+        space: &impl CostSpace,
+        changes: &[ObstacleChange],
+        target: Option<&RobotTarget>,
+        k_old: Real,
+    ) {
         let changed = Changes::new(changes, space.robot_radius());
         let tighten = changed.all_added();
         let mut region = self.region_vertices(tree, &changed);
@@ -200,13 +226,6 @@ impl Rrtx {
         let mut touched = scan.touched;
         self.revalidate(tree, &freed, &mut touched);
         self.requeue(tree, space, touched);
-        // Reduce inconsistency.
-        match target {
-            Some(t) => self.reduce_toward(tree, space, t),
-            None => self.reduce_inconsistency(tree, space),
-        }
-        self.low_keys = false;
-        Ok(self.stats)
     }
 
     /// Commits the cost rises below the raised tree edges `roots`: every vertex of their subtrees whose cost

@@ -32,6 +32,7 @@
 //! [`Rrtx::validate`] and the property tests).
 
 mod batch;
+mod bounded;
 mod changes;
 mod events;
 mod named;
@@ -41,6 +42,7 @@ mod target;
 mod validate;
 
 pub use batch::add_obstacles;
+pub use bounded::RepairProgress;
 pub use events::{add_obstacle, remove_obstacle, ChangeKind, ObstacleChange};
 pub use target::RobotTarget;
 pub use validate::RrtxDefect;
@@ -154,6 +156,8 @@ pub struct Rrtx {
     /// The vertices by cell, for finding the orphans' attached neighbours (`cells.rs`); rebuilt with the
     /// rows, `None` when the coordinates are out of its keys' range.
     cells: Option<CellIndex>,
+    /// A bounded repair (`bounded.rs`) left work in the queue.
+    unfinished: bool,
 }
 
 /// A lower bound of the cost from any point on to the robot, `per_metre * |p - point|`, that orders the
@@ -204,6 +208,7 @@ impl Rrtx {
             low_keys: false,
             focus: None,
             cells: None,
+            unfinished: false,
         };
         // One rebuild of the rows for all of it: before it, every edge is pending and `set_known_edge`
         // queues the extra and parent edges after the radius pairs, which they replace.

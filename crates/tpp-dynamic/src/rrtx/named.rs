@@ -204,6 +204,7 @@ impl Rrtx {
         while let Some(v) = self.queue.pop() {
             self.process(tree, VertexId(v), space);
         }
+        self.unfinished = false;
     }
 
     /// One popped vertex: `update_lmc` if its cost rose above `g + epsilon` (or it was flagged),
