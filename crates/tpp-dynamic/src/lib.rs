@@ -77,6 +77,7 @@
 //! Runnable example: `examples/repair_after_obstacle.rs`, repairing a tree when a wall appears, and again when it goes
 //! (`cargo run -p tpp-dynamic --example repair_after_obstacle`).
 
+mod boxes;
 mod cells;
 pub mod config;
 pub mod defaults;
@@ -97,6 +98,6 @@ pub use reconnect::{
     connect_point, connection_path, polyline_cost, project_onto, remaining_cost, remaining_path, Connection,
 };
 pub use rrtx::{
-    add_obstacle, add_obstacles, remove_obstacle, ChangeKind, ObstacleChange, RepairStats, RobotTarget, Rrtx,
-    RrtxDefect,
+    add_obstacle, add_obstacles, remove_obstacle, ChangeKind, ObstacleChange, RepairProgress, RepairStats, RobotTarget,
+    Rrtx, RrtxDefect,
 };
