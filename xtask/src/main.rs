@@ -10,6 +10,7 @@ mod bench;
 mod dynamic_bench;
 mod grid_optimum;
 mod host;
+mod kinematics_bench;
 mod paths_bench;
 mod realtime;
 mod scale_bench;
@@ -38,6 +39,9 @@ enum Command {
     /// Dynamic worlds: collisions and completion on every fixture and on generated worlds with moving and
     /// transient obstacles (issue 12).
     Dynamic(dynamic_bench::DynamicArgs),
+    /// The differential-drive body against the point body: completion, collisions, local-correction latency
+    /// and mission duration on the fixtures and generated dynamic worlds (issue 22).
+    Kinematics(kinematics_bench::KinematicsArgs),
 }
 
 fn main() -> ExitCode {
@@ -49,6 +53,7 @@ fn main() -> ExitCode {
         Command::Scale(args) => scale_bench::run(&args),
         Command::Realtime(args) => realtime::run(&args),
         Command::Dynamic(args) => dynamic_bench::run(&args),
+        Command::Kinematics(args) => kinematics_bench::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
