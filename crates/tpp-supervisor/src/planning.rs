@@ -247,7 +247,7 @@ impl<'w> Planning<'w> {
 
     /// Repairs every tree for `changes` (already applied to the trees' map; the temporary landmark at `q`) and
     /// refreshes the pair paths, keeping lost pairs' old paths while they are valid: freed space going back
-    /// into the trees (`sim/freed.rs`).
+    /// into the trees (`executive/freed.rs`).
     pub fn repair_for(&mut self, changes: &[ObstacleChange], q: Point) {
         self.repair_trees(changes, q);
         let old = std::mem::replace(&mut self.pairs, self.layer.pair_paths());

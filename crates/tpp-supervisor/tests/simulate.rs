@@ -81,6 +81,22 @@ fn warehouse_runs_without_collision_over_20_seeds() {
     assert!(traces.iter().any(|t| count(t, EventKind::GlobalReplan) > 0));
 }
 
+/// The warehouse with a differential-drive body: the follower steers it round the same obstacles, every
+/// trace obeys section 5 with the heading column, no collision, every task done.
+#[test]
+fn warehouse_as_a_unicycle_runs_without_collision() {
+    let mut world = load(&fixture("warehouse.toml"));
+    world.robot.kinematics = tpp_geom::Kinematics::Unicycle;
+    for seed in 1..=3 {
+        let (trace, log) = run_logged(&world, seed, NOMINAL_ITERATIONS_PER_SECOND / 20, 100, 30.0);
+        let json: serde_json::Value = serde_json::from_str(&trace.to_json_string()).unwrap();
+        validate_trace(&world, &json, Some(&log)).unwrap_or_else(|e| panic!("seed {seed}: {e}"));
+        assert_eq!(trace.collisions, 0, "seed {seed}");
+        assert!(trace.completed, "seed {seed}: {:?}", trace.end_reason);
+        assert!(trace.executed_path.iter().all(|row| row.len() == 4));
+    }
+}
+
 #[test]
 fn blocked_corridor_runs_without_collision_over_20_seeds() {
     // The robot waits at the base while the trees grow around the wall: at the default anytime rate.

@@ -57,16 +57,19 @@ impl Executive<'_> {
         }
     }
 
-    /// Takes in what the robot did in a tick of velocity commands: its poses (recorded with their headings)
-    /// and its speed; counts standing still. Returns the distance it drove.
+    /// Takes in what the robot did in a tick of velocity commands: its poses (the last one recorded, with its
+    /// heading: a tick is at most one control period, so the driven path keeps a point at least every 0.1 s
+    /// and 0.1 m) and its speed; counts standing still. Returns the distance it drove.
     fn finish_tick(&mut self, progress: super::robot::Progress, dt: Real, speed: Real) -> Real {
         let t0 = self.now();
         self.clock.time += dt;
         let mut driven = 0.0;
         let mut last = self.body.position;
-        for &(t, pose) in &progress.poses {
+        for &(_, pose) in &progress.poses {
             driven += (pose.position - last).norm();
             last = pose.position;
+        }
+        if let Some(&(t, pose)) = progress.poses.last() {
             self.rec.pose(t, pose.position, Some(pose.heading), &self.map.memory);
             self.body.position = pose.position;
             self.body.heading = pose.heading;

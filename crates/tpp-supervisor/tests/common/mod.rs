@@ -265,17 +265,22 @@ pub fn validate_trace(world: &World, trace: &Value, log: Option<&RunLog>) -> Res
     trace_cost_against_log(world, trace, log, &path)
 }
 
-/// The trace's `executed_path` as points: rows `[t, x, y]`, never back in time, from the mission start, every
-/// segment valid against the true obstacles.
+/// The trace's `executed_path` as points: rows `[t, x, y]` (`[t, x, y, theta]` for a unicycle), never back in
+/// time, from the mission start, every segment valid against the true obstacles.
 fn trace_path(world: &World, trace: &Value) -> Result<Vec<Point>, String> {
     let rows = trace["executed_path"].as_array().ok_or("executed_path is not a list")?;
+    let columns = if world.robot.kinematics == tpp_geom::Kinematics::Unicycle {
+        4
+    } else {
+        3
+    };
     let mut path = Vec::new();
     let mut last_t = Real::NEG_INFINITY;
     for (i, row) in rows.iter().enumerate() {
         let r = row
             .as_array()
-            .filter(|r| r.len() == 3)
-            .ok_or_else(|| format!("executed_path[{i}] is not [t, x, y]"))?;
+            .filter(|r| r.len() == columns)
+            .ok_or_else(|| format!("executed_path[{i}] has not {columns} columns"))?;
         let t = num(&r[0], "t")?;
         if t < last_t {
             return Err(format!("executed_path[{i}] goes back in time"));
@@ -345,7 +350,15 @@ fn trace_completion(world: &World, trace: &Value, events: &[Value], path: &[Poin
         return Err("a completed trace must end with goal_reached".into());
     }
     if let Some(goal) = world.mission.goal {
-        if path.last() != Some(&world.landmark(goal).at) {
+        // A point body ends on the goal exactly; a unicycle stands within the follower's stop tolerance.
+        let tolerance = match world.robot.kinematics {
+            tpp_geom::Kinematics::Point => 0.0,
+            tpp_geom::Kinematics::Unicycle => tpp_supervisor::executive::follower::STOP_TOLERANCE,
+        };
+        if path
+            .last()
+            .is_none_or(|p| (p - world.landmark(goal).at).norm() > tolerance)
+        {
             return Err("a completed trace must end at the goal".into());
         }
     }
