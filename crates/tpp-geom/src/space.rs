@@ -406,13 +406,25 @@ impl Space {
 
     /// Exact eq. (1) cost of the segment (no validity check; see [`crate::cost::segment_cost_with`]).
     pub fn segment_cost(&self, a: Point, b: Point) -> Real {
-        segment_cost_with(a, b, &self.params, |q| self.clearance(q))
+        let mut near = nearest::NearestCache::new(self);
+        segment_cost_with(a, b, &self.params, |q| near.clearance(q))
+    }
+
+    /// Exact eq. (1) cost of a polyline (no validity check: pair it with one, or use it on paths known
+    /// valid, like a tree's): the cost part of [`Space::score_path`], one R-tree query per stretch of
+    /// samples with the same nearest obstacle.
+    pub fn path_cost(&self, path: &[Point]) -> Real {
+        let mut near = nearest::NearestCache::new(self);
+        path_cost_with(path, &self.params, |q| near.clearance(q))
     }
 
     /// Scores a polyline by the rules of `CONTRACTS.md` section 1, with exact clearance.
     pub fn score_path(&self, path: &[Point]) -> PathScore {
         let length = polyline_length(path);
-        let cost = path_cost_with(path, &self.params, |q| self.clearance(q));
+        // One R-tree query per stretch of samples with the same nearest obstacle, not one per sample
+        // (`space/nearest.rs`): the same values, so a path of 2,000 km past one obstacle scores in
+        // milliseconds.
+        let cost = self.path_cost(path);
         let min_clearance = match path {
             [] => Real::NAN,
             [p] => self.clearance(*p),
@@ -541,6 +553,8 @@ impl CostSpace for FastSpace<'_> {
         self.space.segment_valid(a, b)
     }
 }
+
+mod nearest;
 
 #[cfg(test)]
 mod tests;

@@ -8,9 +8,11 @@
 //! ([`tpp_trrt::MultiTree::refresh_roadmap`]), so a pair whose trees never met may still have a path.
 //!
 //! `--time SECS` (default 1) is a deadline from the start of the command: the trees grow until
-//! [`GROW_SHARE`] of it, the pairs are post-processed side by side until [`PAIRS_SHARE`], and a pair whose
-//! post-processing did not start by then is printed with its raw tree path where that is valid and time
-//! allows ([`RAW_SHARE`]), else `null`. `--iterations N` grows exactly `N` iterations and post-processes
+//! [`GROW_SHARE`] of it (earlier with many pairs, [`grow_share`]); then every connected pair's raw path (its roadmap route or tree path, the one its
+//! post-processing starts from) is scored exactly, side by side (cut at [`RAW_SHARE`] as a last resort), so
+//! no connected pair is printed `null`; then the pairs are post-processed side by side in [`priority`]
+//! order (each landmark's cheapest pairs first: what a tour of the landmarks uses) until [`PAIRS_SHARE`],
+//! each keeping the cheaper of its raw and its post-processed path. `--iterations N` grows exactly `N` iterations and post-processes
 //! every pair: the same world, flags and seed print the same output byte for byte except the `time_to_`
 //! fields. `time_to_connected_s` is the wall-clock time from the start of the command to the iteration that
 //! connected the landmark graph, `time_to_all_pairs_s` to the one that connected the last of all pairs
@@ -20,6 +22,7 @@ use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use clap::Args;
+use rayon::prelude::*;
 use serde::Serialize;
 use tpp_geom::{Space, World};
 use tpp_trrt::{LandmarkId, PlannedPath};
@@ -33,8 +36,28 @@ use crate::base::{Deadline, PathLayer, PlanBudget, GROW_SHARE};
 /// Share of the deadline after which no pair's post-processing starts or goes on.
 pub const PAIRS_SHARE: f64 = 0.8;
 
-/// Share of the deadline after which pairs not post-processed get no raw path either.
-pub const RAW_SHARE: f64 = 0.9;
+/// Share of the deadline after which pairs not post-processed get no raw path either (a last resort: the
+/// growth leaves [`RAW_RESERVE_PER_PAIR_S`] for them).
+pub const RAW_SHARE: f64 = 0.95;
+
+/// Time kept per landmark pair for scoring its raw path exactly: growth ends early enough that every
+/// connected pair gets a cost. On a 300 m cluttered world with 100 landmarks (4,950 pairs, 2 cores,
+/// loaded) scoring every raw path took 0.81 s.
+pub const RAW_RESERVE_PER_PAIR_S: f64 = 0.0002;
+
+/// Most landmarks for which pairs without a raw path get one through other landmarks.
+pub const COMPOSE_MAX_LANDMARKS: usize = 400;
+
+/// Most share of the deadline kept for scoring raw paths.
+pub const RAW_RESERVE_MAX: f64 = 0.5;
+
+/// The share of the deadline after which growth stops for `pairs` pairs and a budget of `budget_s`
+/// seconds: [`GROW_SHARE`], or earlier so that [`RAW_RESERVE_PER_PAIR_S`] per pair is left before
+/// [`PAIRS_SHARE`].
+pub fn grow_share(pairs: usize, budget_s: f64) -> f64 {
+    let reserve = (pairs as f64 * RAW_RESERVE_PER_PAIR_S / budget_s.max(f64::MIN_POSITIVE)).min(RAW_RESERVE_MAX);
+    GROW_SHARE.min(PAIRS_SHARE - reserve)
+}
 
 /// Arguments of `da-tpp paths`.
 #[derive(Debug, Args)]
@@ -121,8 +144,118 @@ fn grow(layer: &mut PathLayer, budget: PlanBudget, until: Option<Instant>, start
     seen
 }
 
-/// Every pair's best path (pairs in the order of section 6), post-processed until `until`; pairs left
-/// over get their raw tree path where valid, until `raw_until`.
+/// Pairs handed to one post-processing call: small enough that the priority order holds across the two
+/// threads, large enough that rayon keeps both busy.
+const POST_CHUNK: usize = 32;
+
+/// The order in which pairs are post-processed: each landmark's cheapest pairs first (a pair's rank is the
+/// lower of its places in its two landmarks' lists by raw search cost: the near-neighbour pairs a tour of
+/// the landmarks uses), then by raw cost, then by pair order. `raw[k]` is pair `k`'s raw search cost,
+/// `None` when unconnected (left out).
+fn priority(pairs: &[(LandmarkId, LandmarkId)], raw: &[Option<f64>], landmarks: usize) -> Vec<usize> {
+    let mut by_landmark: Vec<Vec<usize>> = vec![Vec::new(); landmarks];
+    for (k, &(a, b)) in pairs.iter().enumerate() {
+        if raw[k].is_some() {
+            by_landmark[a.index()].push(k);
+            by_landmark[b.index()].push(k);
+        }
+    }
+    let mut rank = vec![usize::MAX; pairs.len()];
+    for list in &mut by_landmark {
+        list.sort_by(|&x, &y| {
+            raw[x]
+                .unwrap_or(f64::INFINITY)
+                .total_cmp(&raw[y].unwrap_or(f64::INFINITY))
+                .then(x.cmp(&y))
+        });
+        for (place, &k) in list.iter().enumerate() {
+            rank[k] = rank[k].min(place);
+        }
+    }
+    let mut order: Vec<usize> = (0..pairs.len()).filter(|&k| raw[k].is_some()).collect();
+    order.sort_by(|&x, &y| {
+        (rank[x].cmp(&rank[y]))
+            .then(
+                raw[x]
+                    .unwrap_or(f64::INFINITY)
+                    .total_cmp(&raw[y].unwrap_or(f64::INFINITY)),
+            )
+            .then(x.cmp(&y))
+    });
+    order
+}
+
+/// Gives every pair without a raw path whose landmarks the connected pairs join a raw path through other
+/// landmarks: the cheapest chain of raw pair paths (Dijkstra over the landmarks, by raw search cost, ties
+/// to the lower landmark), joined end to end. Each piece is valid, so the chain is. `slot(a, b)` (`a < b`)
+/// indexes `raws`, whose paths run from the lower landmark to the higher.
+fn compose_through_landmarks(
+    raws: &mut [Option<tpp_trrt::SearchPath>],
+    m: usize,
+    slot: impl Fn(LandmarkId, LandmarkId) -> usize,
+) {
+    // Dijkstra from every landmark costs `m^3`: fine for the hundreds of landmarks a user asks all pairs of.
+    if m > COMPOSE_MAX_LANDMARKS || raws.iter().all(Option::is_some) {
+        return;
+    }
+    let l = LandmarkId::from_index;
+    let key = |a: usize, b: usize| slot(l(a.min(b)), l(a.max(b)));
+    let mut composed: Vec<(usize, tpp_trrt::SearchPath)> = Vec::new();
+    for from in 0..m {
+        // A dense scan for the next landmark: simple, and fast enough at this size.
+        let mut dist = vec![f64::INFINITY; m];
+        let mut prev = vec![usize::MAX; m];
+        let mut done = vec![false; m];
+        dist[from] = 0.0;
+        while let Some(u) = (0..m)
+            .filter(|&u| !done[u] && dist[u].is_finite())
+            .min_by(|&x, &y| dist[x].total_cmp(&dist[y]).then(x.cmp(&y)))
+        {
+            done[u] = true;
+            for v in 0..m {
+                if v == u || done[v] {
+                    continue;
+                }
+                if let Some(r) = &raws[key(u, v)] {
+                    if dist[u] + r.cost < dist[v] {
+                        dist[v] = dist[u] + r.cost;
+                        prev[v] = u;
+                    }
+                }
+            }
+        }
+        for to in from + 1..m {
+            if raws[key(from, to)].is_some() || !dist[to].is_finite() {
+                continue;
+            }
+            let mut chain = vec![to];
+            while *chain.last().unwrap_or(&from) != from {
+                chain.push(prev[*chain.last().unwrap_or(&from)]);
+            }
+            chain.reverse();
+            let mut points: Vec<tpp_geom::Point> = Vec::new();
+            for w in chain.windows(2) {
+                let Some(piece) = &raws[key(w[0], w[1])] else { break };
+                let mut pts = piece.points.clone();
+                if w[0] > w[1] {
+                    pts.reverse();
+                }
+                if !points.is_empty() {
+                    pts.remove(0);
+                }
+                points.extend(pts);
+            }
+            composed.push((key(from, to), tpp_trrt::SearchPath { points, cost: dist[to] }));
+        }
+    }
+    for (k, path) in composed {
+        raws[k] = Some(path);
+    }
+}
+
+/// Every pair's best path (pairs in the order of section 6). Every connected pair first gets its raw path
+/// (the one its post-processing starts from) scored exactly, side by side, until `raw_until`; then pairs
+/// are post-processed in [`priority`] order until `until`, each replacing its raw score when cheaper.
 fn pair_paths(
     layer: &mut PathLayer,
     until: Option<Instant>,
@@ -132,28 +265,62 @@ fn pair_paths(
     let pairs: Vec<(LandmarkId, LandmarkId)> = (0..m)
         .flat_map(|a| (a + 1..m).map(move |b| (LandmarkId::from_index(a), LandmarkId::from_index(b))))
         .collect();
-    let paths = layer.planner.best_paths_of(&pairs, &layer.space, until);
-    // The raw tree paths, all after one refresh (pair by pair would be quadratic in the pair count), only
-    // when some pair has no post-processed path; in the order of `pairs`.
-    let mut raws = if paths.iter().any(Option::is_none) {
-        layer.planner.search_paths()
+    // The raw paths, all after one refresh (pair by pair would be quadratic in the pair count), by pair.
+    let mut raws: Vec<Option<tpp_trrt::SearchPath>> = vec![None; pairs.len()];
+    let slot =
+        |a: LandmarkId, b: LandmarkId| a.index() * m - a.index() * (a.index() + 1) / 2 + (b.index() - a.index() - 1);
+    for (a, b, raw) in layer.planner.search_paths() {
+        let (lo, hi) = if a < b { (a, b) } else { (b, a) };
+        raws[slot(lo, hi)] = raw.map(|mut r| {
+            if a > b {
+                r.points.reverse();
+            }
+            r
+        });
+    }
+    compose_through_landmarks(&mut raws, m, slot);
+    let space = &layer.space;
+    let mut best: Vec<Option<PlannedPath>> = raws
+        .par_iter()
+        .map(|raw| {
+            if raw_until.is_some_and(|r| Instant::now() >= r) {
+                return None;
+            }
+            // Raw paths are made of tree edges and links, valid when made: only the cost is scored.
+            let points = raw.as_ref()?.points.clone();
+            let cost = space.path_cost(&points);
+            cost.is_finite().then(|| PlannedPath {
+                length: tpp_geom::math::polyline_length(&points),
+                points,
+                cost,
+            })
+        })
+        .collect();
+    let raw_costs: Vec<Option<f64>> = raws.iter().map(|r| r.as_ref().map(|r| r.cost)).collect();
+    let order = priority(&pairs, &raw_costs, m);
+    let chunk = if until.is_some() {
+        POST_CHUNK
     } else {
-        Vec::new()
+        order.len().max(1)
     };
+    for ks in order.chunks(chunk) {
+        if until.is_some_and(|u| Instant::now() >= u) {
+            break;
+        }
+        let selected: Vec<(LandmarkId, LandmarkId)> = ks.iter().map(|&k| pairs[k]).collect();
+        let done = layer.planner.best_paths_of(&selected, &layer.space, until);
+        for (&k, path) in ks.iter().zip(done) {
+            if let Some(p) = path {
+                if best[k].as_ref().is_none_or(|old| p.cost < old.cost) {
+                    best[k] = Some(p);
+                }
+            }
+        }
+    }
     pairs
         .iter()
-        .zip(paths)
-        .enumerate()
-        .map(|(k, (&(a, b), path))| {
-            let path = path.or_else(|| {
-                if raw_until.is_some_and(|r| Instant::now() >= r) {
-                    return None;
-                }
-                let (_, _, raw) = raws.get_mut(k).filter(|r| (r.0, r.1) == (a, b))?;
-                PlannedPath::score(raw.take()?.points, &layer.space)
-            });
-            (a.index(), b.index(), path)
-        })
+        .zip(best)
+        .map(|(&(a, b), path)| (a.index(), b.index(), path))
         .collect()
 }
 
@@ -214,7 +381,12 @@ fn paths_output(world: &World, space: Space, args: &PathsArgs, start: Instant) -
         .budget
         .time_s()
         .map(|s| crate::progress::Reporter::deadline("paths", s));
-    let seen = grow(&mut layer, budget, deadline.at(GROW_SHARE), start);
+    let m = layer.landmark_count();
+    let share = args
+        .budget
+        .time_s()
+        .map_or(GROW_SHARE, |t| grow_share(m * m.saturating_sub(1) / 2, t));
+    let seen = grow(&mut layer, budget, deadline.at(share), start);
     // Routes through third trees first (`tpp_trrt`'s roadmap): a pair's path starts from the cheaper one.
     layer
         .planner
@@ -308,4 +480,50 @@ pub fn run(args: &PathsArgs) -> CliResult {
     print_stdout(&text?)?;
     std::mem::forget(world);
     Ok(EXIT_OK)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use tpp_geom::point;
+    use tpp_trrt::SearchPath;
+
+    fn l(i: usize) -> LandmarkId {
+        LandmarkId::from_index(i)
+    }
+
+    #[test]
+    fn pairs_without_a_path_go_through_the_cheapest_chain_of_landmarks() {
+        // Pairs of 4 landmarks in slot order: 01 02 03 12 13 23; only 01, 12 and 13 have paths.
+        let slot =
+            |a: LandmarkId, b: LandmarkId| a.index() * 4 - a.index() * (a.index() + 1) / 2 + b.index() - a.index() - 1;
+        let path = |pts: &[(f64, f64)], cost: f64| SearchPath {
+            points: pts.iter().map(|&(x, y)| point(x, y)).collect(),
+            cost,
+        };
+        let mut raws = vec![
+            Some(path(&[(0.0, 0.0), (1.0, 0.0)], 1.0)),
+            None,
+            None,
+            Some(path(&[(1.0, 0.0), (1.0, 1.0)], 2.0)),
+            Some(path(&[(1.0, 0.0), (2.0, 0.0)], 5.0)),
+            None,
+        ];
+        compose_through_landmarks(&mut raws, 4, slot);
+        let p02 = raws[1].as_ref().expect("0 and 2 meet through 1");
+        assert_eq!(p02.points, vec![point(0.0, 0.0), point(1.0, 0.0), point(1.0, 1.0)]);
+        assert_eq!(p02.cost, 3.0);
+        let p23 = raws[5].as_ref().expect("2 and 3 meet through 1");
+        assert_eq!(p23.points, vec![point(1.0, 1.0), point(1.0, 0.0), point(2.0, 0.0)]);
+        assert_eq!(p23.cost, 7.0);
+    }
+
+    #[test]
+    fn each_landmarks_cheapest_pairs_come_first() {
+        let pairs = [(l(0), l(1)), (l(0), l(2)), (l(1), l(2))];
+        // Pair 12 is landmark 2's cheapest and 1's second: rank 0 like pair 01 (0's and 1's cheapest).
+        let order = priority(&pairs, &[Some(1.0), Some(9.0), Some(4.0)], 3);
+        assert_eq!(order, vec![0, 2, 1]);
+        assert_eq!(priority(&pairs, &[None, Some(9.0), None], 3), vec![1]);
+    }
 }
