@@ -1,4 +1,6 @@
-//! Every default of the supervisor in one place, with its unit and where it comes from.
+//! The supervisor's run-wide defaults, with their units and where they come from. Two groups live beside
+//! the code they tune instead: the base planner's budget shares and reserves in `base/budget.rs`, and
+//! the mover guard's speeds and times in the simulator's `sim/guard.rs`.
 //!
 //! # Work, not wall time
 //! `CONTRACTS.md` section 2 demands the same output, byte for byte, for the same world, flags and seed. A

@@ -14,8 +14,16 @@
 //! - [`sim`]: the simulator: a disc robot in simulated time with the laser of [`sensor`], collision
 //!   accounting against the true world, and the trace JSON of `da-tpp simulate`; [`svg`] draws worlds, plans
 //!   and runs; [`views`] writes a run as a self-contained HTML replay and as an MCAP file for Foxglove.
+//! - [`planning`]: the planning half of Fig. 2 behind one interface (path layer, repair states, pair paths,
+//!   anytime monitor, task planner): a global re-plan is one request in and one answer out.
+//! - [`executive`]: the executive apart from any one robot, and the [`executive::robot::Robot`] interface
+//!   it drives a robot through.
+//! - [`cli`]: the `da-tpp` subcommands, one module each, and the output files they write; [`interrupt`]:
+//!   SIGINT and SIGTERM (exit 130, never a half-written file).
 //! - [`progress`]: progress bars on stderr for long commands, only when it is a terminal.
-//! - [`defaults`]: every constant, among them the work-based budget that makes runs reproducible.
+//! - [`defaults`]: the run-wide defaults, among them the work-based budget that makes runs reproducible (the
+//!   base planner's budget shares are in `base/budget.rs`, the mover guard's constants beside it in the
+//!   simulator).
 //!
 //! # Example
 //! ```
