@@ -5,35 +5,16 @@
 //! (line, doc and inner doc comments, joined so a citation may break across lines); documents are the `.md`
 //! files under `docs/`, `fixtures/` and the root.
 
+mod common;
+
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
+
+use common::{files, root};
 
 /// Files that cargo xtask writes at run time: cited by name, never in the repository (so is anything cited
 /// under `target/`, where every bench writes its results).
 const GENERATED: [&str; 3] = ["REPORT.md", "realtime.md", "views.md"];
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .expect("xtask sits in the workspace")
-        .to_path_buf()
-}
-
-/// Every file under `dir` ending in `ext`, skipping `target` folders, in a sorted order.
-fn files(dir: &Path, ext: &str, out: &mut Vec<PathBuf>) {
-    let Ok(entries) = std::fs::read_dir(dir) else { return };
-    let mut entries: Vec<PathBuf> = entries.filter_map(|e| e.ok().map(|e| e.path())).collect();
-    entries.sort();
-    for path in entries {
-        if path.is_dir() {
-            if path.file_name().is_some_and(|n| n != "target" && n != ".git") {
-                files(&path, ext, out);
-            }
-        } else if path.extension().is_some_and(|e| e == ext) {
-            out.push(path);
-        }
-    }
-}
 
 /// The comment text of a Rust source, one comment line after another, joined by spaces.
 fn comments(source: &str) -> String {

@@ -2,20 +2,19 @@
 //! the code they tune instead: the base planner's budget shares and reserves in `base/budget.rs`, and
 //! the mover guard's speeds and times in the simulator's `sim/guard.rs`.
 //!
-//! # Work, not wall time
-//! `CONTRACTS.md` section 2 demands the same output, byte for byte, for the same world, flags and seed. A
-//! planning budget in wall-clock seconds cannot give that (a busy machine runs fewer iterations), so budgets
-//! are counted in multi-tree iterations: `--time SECS` buys `SECS * NOMINAL_ITERATIONS_PER_SECOND` iterations,
-//! the path layer's measured throughput on the 100 m cluttered fixture (release build, one core of the
-//! development machine, see `docs/PERFORMANCE.md`). `--wall-clock` turns that back into a real time budget,
-//! which is not reproducible. The simulator grants the planner a fixed number of iterations per simulated
-//! second for the same reason.
+//! # Work, not wall time, when a run must replay
+//! `CONTRACTS.md` section 2 demands the same output, byte for byte, for the same world, flags and seed under
+//! `--iterations N`: a planning budget in wall-clock seconds cannot give that (a busy machine runs fewer
+//! iterations), so that mode counts multi-tree iterations. `--time SECS` is a wall-clock deadline and is not
+//! reproducible. Where work must be turned into time (the simulator charging a planning step under an
+//! iteration budget, the bench's iteration budgets), `NOMINAL_ITERATIONS_PER_SECOND` is the rate. The
+//! simulator grants the planner a fixed number of iterations per simulated second for the same reason.
 
 use tpp_geom::Real;
 
-/// Multi-tree iterations one second of `--time` buys: the throughput of the multi-tree T-RRT* measured on
-/// `fixtures/cluttered-100.toml` (`da-tpp plan fixtures/cluttered-100.toml --wall-clock --time 1`, median
-/// over seeds 1 to 5, release build; see `docs/PERFORMANCE.md`).
+/// Multi-tree iterations per second of work: the throughput of the multi-tree T-RRT* measured on
+/// `fixtures/cluttered-100.toml` (median over seeds 1 to 5, release build, with a `plan` flag since removed
+/// that spent the whole second on growth; see `docs/PERFORMANCE.md`).
 pub const NOMINAL_ITERATIONS_PER_SECOND: u64 = 110_000;
 
 /// Default path-planning budget of `da-tpp plan` and `da-tpp simulate`, in seconds of `--time`.
