@@ -13,11 +13,10 @@
 //! Edge costs are computed once (8 stored per node, in parallel with rayon); memory is about 80 bytes per
 //! node (a 100 m map at 0.1 m has 10^6 nodes).
 
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
-
 use rayon::prelude::*;
 use tpp_geom::{point, Point, Real, Space};
+
+use crate::best_first::BestFirst;
 
 /// The 8 forward moves; each undirected edge is stored once, at its lower node.
 const MOVES: [(i64, i64); 8] = [(1, 0), (0, 1), (1, 1), (1, -1), (2, 1), (1, 2), (2, -1), (1, -2)];
@@ -132,20 +131,19 @@ impl CostGrid {
     /// Dijkstra from `sources` (node, initial cost) over the grid: the cost of every node.
     fn dijkstra(&self, sources: &[(usize, Real)]) -> Vec<Real> {
         let n = self.node_count();
-        let mut dist = vec![Real::INFINITY; n];
-        let mut heap = BinaryHeap::new();
+        assert!(
+            u32::try_from(n).is_ok(),
+            "a grid of {n} nodes is beyond the search's u32 ids"
+        );
+        let mut search = BestFirst::new(n);
+        search.start();
         for &(k, c) in sources {
-            if c < dist[k] {
-                dist[k] = c;
-                heap.push(Reverse((Ordered(c), k)));
-            }
+            search.offer(k as u32, c, c);
         }
         let nx = self.nx as i64;
         let offsets: Vec<i64> = MOVES.iter().map(|&(dx, dy)| dy * nx + dx).collect();
-        while let Some(Reverse((Ordered(d), k))) = heap.pop() {
-            if d > dist[k] {
-                continue;
-            }
+        while let Some((node, d)) = search.pop() {
+            let k = node as usize;
             let (i, j) = ((k % self.nx) as i64, (k / self.nx) as i64);
             for (m, (dx, dy)) in MOVES.iter().enumerate() {
                 // Forward move from k, stored at k.
@@ -153,42 +151,18 @@ impl CostGrid {
                 if fi >= 0 && fj >= 0 && fi < nx && fj < self.ny as i64 {
                     let t = (k as i64 + offsets[m]) as usize;
                     let nd = d + self.edges[8 * k + m];
-                    if nd < dist[t] {
-                        dist[t] = nd;
-                        heap.push(Reverse((Ordered(nd), t)));
-                    }
+                    search.offer(t as u32, nd, nd);
                 }
                 // Backward move into k, stored at the other end.
                 let (bi, bj) = (i - dx, j - dy);
                 if bi >= 0 && bj >= 0 && bi < nx && bj < self.ny as i64 {
                     let t = (k as i64 - offsets[m]) as usize;
                     let nd = d + self.edges[8 * t + m];
-                    if nd < dist[t] {
-                        dist[t] = nd;
-                        heap.push(Reverse((Ordered(nd), t)));
-                    }
+                    search.offer(t as u32, nd, nd);
                 }
             }
         }
-        dist
-    }
-}
-
-/// `f64` ordered by `total_cmp`, for the heap.
-#[derive(Clone, Copy, PartialEq)]
-struct Ordered(Real);
-
-impl Eq for Ordered {}
-
-impl PartialOrd for Ordered {
-    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(other))
-    }
-}
-
-impl Ord for Ordered {
-    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
-        self.0.total_cmp(&other.0)
+        (0..n).map(|k| search.g(k as u32)).collect()
     }
 }
 

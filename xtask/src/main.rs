@@ -7,6 +7,7 @@ use clap::{Parser, Subcommand};
 
 mod baselines;
 mod bench;
+mod best_first;
 mod dynamic_bench;
 mod grid_optimum;
 mod host;

@@ -64,3 +64,35 @@ mod tests {
         assert_eq!(canonical_order(a, b), canonical_order(b, a));
     }
 }
+
+/// A [`Real`] ordered by `total_cmp`, so costs can key a `BinaryHeap` or a sorted map (every search of the
+/// workspace that needs one uses this).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ordered(pub Real);
+
+impl Eq for Ordered {}
+
+impl PartialOrd for Ordered {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for Ordered {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        self.0.total_cmp(&other.0)
+    }
+}
+
+#[cfg(test)]
+mod ordered_tests {
+    use super::Ordered;
+
+    #[test]
+    fn orders_by_total_cmp() {
+        let mut v = [Ordered(2.0), Ordered(f64::INFINITY), Ordered(-1.0), Ordered(0.5)];
+        v.sort();
+        assert_eq!(v.map(|o| o.0), [-1.0, 0.5, 2.0, f64::INFINITY]);
+        assert!(Ordered(-0.0) < Ordered(0.0));
+    }
+}

@@ -2,38 +2,10 @@
 //! nodes may take their parent's parent when it has line of sight, so paths are any-angle. `g` is the Euclidean
 //! length, as in UP2TA's greedy COST search (its traversal costs are off), so the result ignores the cost map.
 
-use std::cmp::Ordering;
-use std::collections::BinaryHeap;
-
 use tpp_geom::{Point, Real};
 
 use super::grid::BlockedGrid;
-
-#[derive(Copy, Clone, PartialEq)]
-struct Open {
-    f: Real,
-    g: Real,
-    node: u32,
-}
-
-impl Eq for Open {}
-
-impl Ord for Open {
-    fn cmp(&self, other: &Self) -> Ordering {
-        // Smallest f first; ties toward larger g (deeper nodes), then by id for determinism.
-        other
-            .f
-            .total_cmp(&self.f)
-            .then(self.g.total_cmp(&other.g))
-            .then(other.node.cmp(&self.node))
-    }
-}
-
-impl PartialOrd for Open {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
+use crate::best_first::BestFirst;
 
 /// A Theta* path between two corner nodes.
 #[derive(Clone, Debug, PartialEq)]
@@ -49,11 +21,8 @@ pub struct GridPath {
 /// Reusable scratch buffers for repeated searches on one grid.
 pub struct ThetaStar<'g> {
     grid: &'g BlockedGrid,
-    g: Vec<Real>,
+    search: BestFirst,
     parent: Vec<u32>,
-    closed: Vec<u32>,
-    stamp: Vec<u32>,
-    epoch: u32,
 }
 
 impl<'g> ThetaStar<'g> {
@@ -63,11 +32,8 @@ impl<'g> ThetaStar<'g> {
         let n = w * h;
         Self {
             grid,
-            g: vec![0.0; n],
+            search: BestFirst::new(n),
             parent: vec![0; n],
-            closed: vec![0; n],
-            stamp: vec![0; n],
-            epoch: 0,
         }
     }
 
@@ -88,35 +54,15 @@ impl<'g> ThetaStar<'g> {
         (dx * dx + dy * dy).sqrt() * self.grid.cell()
     }
 
-    fn g_of(&self, n: u32) -> Real {
-        if self.stamp[n as usize] == self.epoch {
-            self.g[n as usize]
-        } else {
-            Real::INFINITY
-        }
-    }
-
     /// Searches from corner node `start` to `goal`; `None` when no path exists on the grid.
     pub fn search(&mut self, start: (usize, usize), goal: (usize, usize)) -> Option<GridPath> {
-        self.epoch += 1;
         let (s, t) = (self.id(start.0, start.1), self.id(goal.0, goal.1));
         let (w, h) = self.grid.node_dims();
-        let epoch = self.epoch;
-        self.stamp[s as usize] = epoch;
-        self.g[s as usize] = 0.0;
+        self.search.start();
+        self.search.offer(s, 0.0, self.dist(s, t));
         self.parent[s as usize] = s;
-        let mut open = BinaryHeap::new();
-        open.push(Open {
-            f: self.dist(s, t),
-            g: 0.0,
-            node: s,
-        });
         let mut expanded = 0;
-        while let Some(Open { g, node, .. }) = open.pop() {
-            if self.closed[node as usize] == epoch || g > self.g_of(node) {
-                continue;
-            }
-            self.closed[node as usize] = epoch;
+        while let Some((node, g)) = self.search.pop() {
             expanded += 1;
             if node == t {
                 return Some(self.extract(s, t, expanded));
@@ -129,25 +75,18 @@ impl<'g> ThetaStar<'g> {
                 }
                 let (ni, nj) = (ni as usize, nj as usize);
                 let next = self.id(ni, nj);
-                if self.closed[next as usize] == epoch || !self.grid.line_of_sight((i, j), (ni, nj)) {
+                if self.search.is_closed(next) || !self.grid.line_of_sight((i, j), (ni, nj)) {
                     continue;
                 }
                 // UpdateVertex: path 2 through the parent when it sees `next`, else path 1 through `node`.
                 let p = self.parent[node as usize];
                 let (base, g_new) = if self.grid.line_of_sight(self.coords(p), (ni, nj)) {
-                    (p, self.g[p as usize] + self.dist(p, next))
+                    (p, self.search.g(p) + self.dist(p, next))
                 } else {
                     (node, g + self.dist(node, next))
                 };
-                if g_new < self.g_of(next) {
-                    self.stamp[next as usize] = epoch;
-                    self.g[next as usize] = g_new;
+                if self.search.offer(next, g_new, g_new + self.dist(next, t)) {
                     self.parent[next as usize] = base;
-                    open.push(Open {
-                        f: g_new + self.dist(next, t),
-                        g: g_new,
-                        node: next,
-                    });
                 }
             }
         }
@@ -171,7 +110,7 @@ impl<'g> ThetaStar<'g> {
             .collect();
         GridPath {
             points,
-            length: self.g[t as usize],
+            length: self.search.g(t),
             expanded,
         }
     }

@@ -8,6 +8,7 @@ use std::collections::{BTreeMap, BTreeSet, BinaryHeap};
 
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
+use tpp_geom::math::Ordered;
 use tpp_geom::{point, Bounds, CostParams, CostSpace, Point, Real, Shape, Space};
 use tpp_trrt::{ChaCha8Rng, Config, Tree, VertexId};
 
@@ -108,24 +109,6 @@ pub fn dijkstra(tree: &Tree, edges: &BTreeSet<(u32, u32)>, space: &impl CostSpac
         }
     }
     dist
-}
-
-/// A total order on costs for the oracle's heap.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Ordered(pub Real);
-
-impl Eq for Ordered {}
-
-impl PartialOrd for Ordered {
-    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(other))
-    }
-}
-
-impl Ord for Ordered {
-    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
-        self.0.total_cmp(&other.0)
-    }
 }
 
 /// True when `a` and `b` agree within `1e-9 * max(1, |a|)` (both infinite counts as equal).

@@ -392,8 +392,9 @@ impl WorldError {
     }
 }
 
-/// Lowercases the first character of an operating-system message ("No such file" -> "no such file").
-pub(crate) fn lowercase_first(s: &str) -> String {
+/// Lowercases the first character of an operating-system message ("No such file" -> "no such file"), so it
+/// reads on inside one sentence; every message of the workspace that quotes one goes through here.
+pub fn lowercase_first(s: &str) -> String {
     let mut chars = s.chars();
     match chars.next() {
         Some(c) => c.to_lowercase().chain(chars).collect(),

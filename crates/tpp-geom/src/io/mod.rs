@@ -77,7 +77,7 @@ mod write;
 use std::path::Path;
 
 pub use check::MAX_MAGNITUDE;
-pub use errors::{Place, WorldError};
+pub use errors::{lowercase_first, Place, WorldError};
 pub use write::{as_written, world_to_toml};
 
 use crate::world::World;

@@ -56,14 +56,9 @@ pub fn read_input_text(path: &Path, what: &str) -> Result<String, CliError> {
     String::from_utf8(bytes).map_err(|_| CliError::bad_input(format!("{shown}: the {what} is not UTF-8 text")))
 }
 
-/// Lowercases the first character of an operating-system message ("No such file" -> "no such file").
-pub fn lowercase_first(s: &str) -> String {
-    let mut chars = s.chars();
-    match chars.next() {
-        Some(c) => c.to_lowercase().chain(chars).collect(),
-        None => String::new(),
-    }
-}
+/// Lowercases the first character of an operating-system message (one function for the workspace, in
+/// `tpp-geom`'s errors).
+pub use tpp_geom::io::lowercase_first;
 
 /// `s` with every control character escaped (`\n`, `\r`, `\t`, `\u{1b}` for ESC and other controls,
 /// C1 controls included), so that a name from a file can neither break a one-line message nor send

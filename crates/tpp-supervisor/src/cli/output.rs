@@ -6,10 +6,12 @@
 //! - [`check_outputs`] makes the same check, and refuses a directory or a folder that cannot be written
 //!   to, before the work starts, so that a command fails at once rather than after planning.
 //! - [`write_atomic`] writes to a temporary file in the same folder and renames it into place when it is
-//!   complete, inside [`crate::interrupt::critical`]: a crash or a Ctrl-C never leaves half a file.
+//!   complete, inside [`crate::interrupt::critical`]: a crash or a Ctrl-C never leaves half a file. The
+//!   file gets the mode a plain create gives (0666 less the umask for a new file, 0644 under the usual
+//!   umask; an existing file keeps its mode), not the temporary file's private 0600.
 
 use std::io::Write;
-use std::os::unix::fs::MetadataExt;
+use std::os::unix::fs::{MetadataExt, PermissionsExt};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
@@ -153,15 +155,28 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
         ))
     };
     let _whole = crate::interrupt::critical();
+    // The mode a plain create gives: an existing file keeps its own; a new one gets 0666 less the umask
+    // (the temporary file is opened with 0666, which open(2) masks), not tempfile's private 0600.
+    let kept = std::fs::metadata(path)
+        .ok()
+        .filter(std::fs::Metadata::is_file)
+        .map(|m| m.permissions());
     let mut tmp = tempfile::Builder::new()
         .prefix(".da-tpp-")
         .suffix(".tmp")
+        .permissions(std::fs::Permissions::from_mode(NEW_FILE_MODE))
         .tempfile_in(folder_of(path))
         .map_err(fail)?;
+    if let Some(mode) = kept {
+        tmp.as_file().set_permissions(mode).map_err(fail)?;
+    }
     tmp.write_all(bytes).and_then(|()| tmp.flush()).map_err(fail)?;
     tmp.persist(path).map_err(|e| fail(e.error))?;
     Ok(())
 }
+
+/// The mode a new output file is opened with, before the umask: what `File::create` uses.
+const NEW_FILE_MODE: u32 = 0o666;
 
 #[cfg(test)]
 mod tests {
@@ -180,6 +195,30 @@ mod tests {
         std::fs::hard_link(&world, dir.path().join("link.toml")).unwrap();
         assert!(write_atomic(&dir.path().join("link.toml"), b"svg").is_err());
         assert_eq!(std::fs::read_to_string(&world).unwrap(), "original");
+    }
+
+    /// The process umask, read without changing it (Linux's `/proc/self/status`).
+    fn umask() -> u32 {
+        let status = std::fs::read_to_string("/proc/self/status").unwrap();
+        let line = status.lines().find(|l| l.starts_with("Umask:")).unwrap();
+        u32::from_str_radix(line["Umask:".len()..].trim(), 8).unwrap()
+    }
+
+    #[test]
+    fn outputs_get_the_mode_of_a_plain_create() {
+        let dir = tempfile::tempdir().unwrap();
+        let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
+        let plain = dir.path().join("plain.html");
+        std::fs::File::create(&plain).unwrap();
+        let out = dir.path().join("run.html");
+        write_atomic(&out, b"<html/>").unwrap();
+        assert_eq!(mode(&out), 0o666 & !umask());
+        assert_eq!(mode(&out), mode(&plain), "the mode File::create gives");
+        // An existing output keeps its mode, as a plain create (which truncates) keeps it.
+        std::fs::set_permissions(&out, std::fs::Permissions::from_mode(0o640)).unwrap();
+        write_atomic(&out, b"<html></html>").unwrap();
+        assert_eq!(mode(&out), 0o640);
+        assert_eq!(std::fs::read(&out).unwrap(), b"<html></html>");
     }
 
     #[test]

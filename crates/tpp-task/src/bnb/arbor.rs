@@ -9,6 +9,7 @@
 //! than the assignment bound on the near-symmetric costs of robot maps, where assignments close many 2-cycles.
 //! When an arborescence is a path it is an optimal completion.
 
+use super::lagrange::{subgradient_ascent, Relaxation};
 use crate::prepared::PathInstance;
 
 /// A minimum spanning arborescence rooted at node 0 of the complete digraph on `s` nodes whose edge `u -> v`
@@ -96,17 +97,17 @@ fn contract_ids(pre: &[usize]) -> (Vec<usize>, Vec<bool>, usize) {
     (comp, in_cycle, next)
 }
 
-/// Scratch of one evaluation.
+/// The 1-arborescence relaxation: scratch of one evaluation.
 struct Eval {
     w: Vec<f64>,
     out: Vec<i32>,
     parent: Vec<usize>,
 }
 
-impl Eval {
+impl Relaxation for Eval {
     /// The bound for penalties `pi` (indexed by instance node) over `nodes` (`nodes[0]` = k, the last the end),
     /// with each position's number of children left in `out`.
-    fn run(&mut self, inst: &PathInstance, nodes: &[usize], pi: &[f64]) -> f64 {
+    fn evaluate(&mut self, inst: &PathInstance, nodes: &[usize], pi: &[f64]) -> f64 {
         let s = nodes.len();
         self.w.clear();
         self.w.resize(s * s, f64::INFINITY);
@@ -129,6 +130,15 @@ impl Eval {
         total - (0..s - 1).map(|a| pi[nodes[a]]).sum::<f64>()
     }
 
+    /// Out-degree minus 1 at every position but the end's, which has no penalty.
+    fn subgradient(&self, v: usize, s: usize) -> f64 {
+        if v + 1 < s {
+            f64::from(self.out[v] - 1)
+        } else {
+            0.0
+        }
+    }
+
     /// The completion when the arborescence is a path: the interior nodes after `nodes[0]`, in order.
     fn path(&self, nodes: &[usize]) -> Vec<u32> {
         let s = nodes.len();
@@ -146,7 +156,7 @@ impl Eval {
     }
 }
 
-/// Subgradient ascent on the out-degree penalties for up to `iters` steps, as `lagrange::ascent_with_path`:
+/// Subgradient ascent on the out-degree penalties for up to `iters` steps (`lagrange::subgradient_ascent`):
 /// leaves the best penalties in `pi` (indexed by instance node) and returns the best bound, with the
 /// completion when an arborescence is a path (then the bound is its cost and it is optimal). `upper` scales
 /// the steps and stops the ascent once the bound reaches it.
@@ -167,42 +177,7 @@ pub(super) fn ascent_with_path(
         out: Vec::new(),
         parent: Vec::new(),
     };
-    let mut best = f64::NEG_INFINITY;
-    let mut best_pi = pi.to_vec();
-    let (mut lambda, period, mut since) = (2.0, (s / 2).max(4), 0);
-    for _ in 0..iters.max(1) {
-        let value = eval.run(inst, nodes, pi);
-        if !value.is_finite() {
-            return (f64::INFINITY, None);
-        }
-        let norm: i32 = (0..s - 1).map(|a| (eval.out[a] - 1).pow(2)).sum();
-        if norm == 0 {
-            return (value, Some(eval.path(nodes)));
-        }
-        if value > best {
-            (best, since) = (value, 0);
-            best_pi.copy_from_slice(pi);
-        } else {
-            since += 1;
-            if since >= period {
-                (lambda, since) = (lambda / 2.0, 0);
-            }
-        }
-        if best >= upper || lambda < 1e-6 {
-            break;
-        }
-        let gap = if upper.is_finite() {
-            upper - value
-        } else {
-            0.05 * value.abs() + 1.0
-        };
-        let step = lambda * gap / f64::from(norm);
-        for a in 0..s - 1 {
-            pi[nodes[a]] += step * f64::from(eval.out[a] - 1);
-        }
-    }
-    pi.copy_from_slice(&best_pi);
-    (best, None)
+    subgradient_ascent(&mut eval, inst, nodes, pi, upper, iters)
 }
 
 #[cfg(test)]
