@@ -6,7 +6,8 @@
 use std::process::Command;
 
 /// Rungs of the ladder, bottom first. `tpp-task` sits above the path crates but must not use them.
-const LADDER: [&str; 6] = [
+const LADDER: [&str; 7] = [
+    "tpp-termination",
     "tpp-geom",
     "tpp-trrt",
     "tpp-dynamic",

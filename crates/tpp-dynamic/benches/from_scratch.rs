@@ -19,6 +19,7 @@ use rand::SeedableRng;
 use setup::{list, median, obstacle_across, robot_on_path, scenario, trrt_config, with_obstacle, OBSTACLES, SIZES};
 use tpp_dynamic::RobotTarget;
 use tpp_geom::Real;
+use tpp_trrt::Planner;
 use tpp_trrt::{ChaCha8Rng, TrrtStar};
 
 fn main() {

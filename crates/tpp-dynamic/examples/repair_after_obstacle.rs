@@ -8,6 +8,7 @@
 use rand::SeedableRng;
 use tpp_dynamic::{add_obstacle, remove_obstacle, Rrtx, RrtxConfig};
 use tpp_geom::{point, Bounds, CostParams, Shape, Space};
+use tpp_trrt::Planner;
 use tpp_trrt::{ChaCha8Rng, Config, TrrtStar};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

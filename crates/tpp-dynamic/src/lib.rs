@@ -42,7 +42,7 @@
 //! use rand::SeedableRng;
 //! use tpp_dynamic::{add_obstacle, Rrtx, RrtxConfig};
 //! use tpp_geom::{point, Bounds, CostParams, Shape, Space};
-//! use tpp_trrt::{ChaCha8Rng, Config, TrrtStar};
+//! use tpp_trrt::{ChaCha8Rng, Config, Planner, TrrtStar};
 //!
 //! let mut space = Space::new(Bounds::new(point(0.0, 0.0), point(20.0, 10.0)), 0.3, CostParams::default());
 //! let config = Config::for_space(&space);

@@ -13,6 +13,7 @@ use proptest::prelude::*;
 use rand::SeedableRng;
 use tpp_dynamic::{add_obstacle, polyline_cost, remove_obstacle, GlobalReplanner};
 use tpp_geom::{point, ObstacleId, Real, Space};
+use tpp_trrt::Planner;
 use tpp_trrt::{ChaCha8Rng, LandmarkId, MultiTree};
 
 const LANDMARKS: [(Real, Real); 3] = [(2.0, 2.0), (18.0, 18.0), (2.0, 18.0)];

@@ -68,6 +68,8 @@ pub use sensed::{CellRect, MapChange, SensedMap, SensedObstacles};
 pub use shape::{PlacedShape, Shape};
 pub use space::{CostSpace, FastSpace, ObstacleSet, PathScore, Space};
 pub use timed::TrueWorld;
+/// The one termination condition of every layer (an iteration budget, a wall-clock deadline, or both).
+pub use tpp_termination::Termination;
 pub use world::{
     Bounds, CostParams, Landmark, Mission, Obstacle, ObstacleSource, PlannerParams, Presence, Robot, Route, World,
 };

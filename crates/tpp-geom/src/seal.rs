@@ -19,7 +19,7 @@
 use std::collections::VecDeque;
 use std::time::Instant;
 
-use crate::{Point, Real, Space};
+use crate::{Point, Real, Space, Termination};
 
 /// Most cells of the grid; coarser cells (a weaker but still sound proof) beyond.
 const MAX_GRID_CELLS: usize = 16_000_000;
@@ -107,7 +107,7 @@ impl<'a> Grid<'a> {
         let mut seen = 1usize;
         let diag = self.h * std::f64::consts::SQRT_2;
         while let Some((k, lb)) = queue.pop_front() {
-            if seen > cap || (seen % 4096 == 0 && deadline.is_some_and(|d| Instant::now() >= d)) {
+            if seen > cap || (seen % 4096 == 0 && Termination::is_past(deadline)) {
                 return Flood::Open;
             }
             let (i, j) = ((k % self.nx) as isize, (k / self.nx) as isize);
@@ -164,7 +164,7 @@ pub fn sealed_targets(
     // Labels of floods that proved nothing: meeting them proves nothing either.
     let mut open = vec![START];
     for (t, &p) in targets.iter().enumerate() {
-        if deadline.is_some_and(|d| Instant::now() >= d) {
+        if Termination::is_past(deadline) {
             break;
         }
         let Some(c) = grid.cell_of(p) else {

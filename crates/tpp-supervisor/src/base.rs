@@ -41,7 +41,7 @@ use std::time::{Duration, Instant};
 use rand::SeedableRng;
 use tpp_geom::{LandmarkId, ObstacleSet, Point, Real, Space, World};
 use tpp_task::{ProblemError, TaskError, TaskPlan, TaskProblem};
-use tpp_trrt::{field_spacing, ChaCha8Rng, Config, ConfigError, MultiTree, PlannedPath};
+use tpp_trrt::{field_spacing, ChaCha8Rng, Config, ConfigError, MultiTree, PlannedPath, Planner};
 
 mod budget;
 mod tasks;
@@ -186,19 +186,10 @@ impl PathLayer {
     /// Grows the trees: exactly `n` iterations for [`PlanBudget::Iterations`], else until `until` (see the
     /// module docs). Never past the budget.
     pub fn grow_for_plan(&mut self, budget: PlanBudget, until: Option<Instant>) -> Growth {
-        let before = self.planner.iterations();
         let fast = self.space.fast();
-        match (budget, until) {
-            (PlanBudget::Iterations(n), _) => self.planner.run_iterations(n, &fast, &mut self.rng),
-            (PlanBudget::WallClock(_), Some(end)) => {
-                self.planner.run_until(end, &fast, &mut self.rng);
-            }
-            (PlanBudget::WallClock(d), None) => {
-                self.planner.run_for(d, &fast, &mut self.rng);
-            }
-        }
+        let progress = self.planner.solve(&budget.termination(until), &fast, &mut self.rng);
         Growth {
-            iterations: self.planner.iterations() - before,
+            iterations: progress.iterations,
             connected: self.required_connected(),
         }
     }

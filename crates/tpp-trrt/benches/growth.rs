@@ -19,6 +19,7 @@ use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughpu
 use rand::SeedableRng;
 use stats_alloc::{StatsAlloc, INSTRUMENTED_SYSTEM};
 use tpp_geom::{ObstacleSet, Point, Space, World};
+use tpp_trrt::Planner;
 use tpp_trrt::{field_spacing, ChaCha8Rng, Config, MultiTree};
 
 /// The system allocator with byte counters (`stats_alloc`: no `unsafe` here, which the workspace forbids).

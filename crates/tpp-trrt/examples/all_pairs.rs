@@ -7,6 +7,7 @@
 
 use rand::SeedableRng;
 use tpp_geom::{point, Bounds, CostParams, Shape, Space};
+use tpp_trrt::Planner;
 use tpp_trrt::{ChaCha8Rng, Config, MultiTree};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

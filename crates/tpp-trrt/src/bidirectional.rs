@@ -18,7 +18,7 @@
 //! use rand::SeedableRng;
 //! use rand_chacha::ChaCha8Rng;
 //! use tpp_geom::{point, Bounds, CostParams, Shape, Space};
-//! use tpp_trrt::{BiTrrtStar, Config};
+//! use tpp_trrt::{BiTrrtStar, Config, Planner};
 //!
 //! let mut space = Space::new(Bounds::new(point(0.0, 0.0), point(20.0, 10.0)), 0.3, CostParams::default());
 //! space.add_obstacle(&Shape::Rect { min: point(9.0, 0.0), max: point(11.0, 7.0) });
@@ -31,14 +31,13 @@
 //! assert!(space.score_path(&path.points).valid);
 //! ```
 
-use std::time::Duration;
-
 use rand_chacha::ChaCha8Rng;
 use tpp_geom::{CostSpace, Point, Real, Space};
 
 use crate::config::{Config, ConfigError};
 use crate::multi::{ForestDefect, LandmarkId, MultiTree, Step};
 use crate::path::PlannedPath;
+use crate::planner::Planner;
 use crate::tree::Tree;
 
 const START: LandmarkId = LandmarkId(0);
@@ -61,16 +60,6 @@ impl BiTrrtStar {
     /// One iteration (the trees alternate).
     pub fn step(&mut self, space: &impl CostSpace, rng: &mut ChaCha8Rng) -> Step {
         self.forest.step(space, rng)
-    }
-
-    /// Runs `n` iterations.
-    pub fn run_iterations(&mut self, n: u64, space: &impl CostSpace, rng: &mut ChaCha8Rng) {
-        self.forest.run_iterations(n, space, rng);
-    }
-
-    /// Runs iterations until `budget` of wall-clock time has passed; returns how many ran.
-    pub fn run_for(&mut self, budget: Duration, space: &impl CostSpace, rng: &mut ChaCha8Rng) -> u64 {
-        self.forest.run_for(budget, space, rng)
     }
 
     /// True once the trees are connected.
@@ -126,5 +115,19 @@ impl BiTrrtStar {
     /// Checks both trees and the connection bookkeeping against `space` ([`MultiTree::validate`]).
     pub fn validate(&self, space: &impl CostSpace) -> Result<(), ForestDefect> {
         self.forest.validate(space)
+    }
+}
+
+impl Planner for BiTrrtStar {
+    fn iterate(&mut self, space: &impl CostSpace, rng: &mut ChaCha8Rng) {
+        self.step(space, rng);
+    }
+
+    fn iterations_run(&self) -> u64 {
+        self.iterations()
+    }
+
+    fn solved_at(&self) -> Option<u64> {
+        self.iterations_to_solution()
     }
 }

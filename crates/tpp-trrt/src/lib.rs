@@ -13,7 +13,8 @@
 //! - [`tree`]: the arena, its queries, mutators for repair and the `validate` invariant checker;
 //! - [`transition`]: the transition test and temperature of T-RRT (Devaurs' form);
 //! - [`extend`]: one T-RRT* extension (steer, transition test, choose-parent, rewire);
-//! - [`trrt_star`], [`bidirectional`], [`multi`]: the planners;
+//! - [`trrt_star`], [`bidirectional`], [`multi`]: the planners, all grown through one face, [`Planner`]
+//!   (iterate until a [`tpp_geom::Termination`] is met);
 //! - eq. (1) segment costs with early exit above a bound come from [`tpp_geom::cost::segment_cost_below`];
 //! - [`path`]: path extraction and cost-based post-processing in exact costs;
 //! - [`config`] and [`defaults`]: every tunable, with units and defaults.
@@ -26,7 +27,7 @@
 //! ```
 //! use rand::SeedableRng;
 //! use tpp_geom::{point, Bounds, CostParams, Shape, Space};
-//! use tpp_trrt::{ChaCha8Rng, Config, LandmarkId, MultiTree};
+//! use tpp_trrt::{ChaCha8Rng, Config, LandmarkId, MultiTree, Planner};
 //!
 //! let mut space = Space::new(Bounds::new(point(0.0, 0.0), point(30.0, 20.0)), 0.4, CostParams::default());
 //! space.add_obstacle(&Shape::Rect { min: point(14.0, 4.0), max: point(16.0, 20.0) });
@@ -56,12 +57,12 @@
 //! (`cargo run -p tpp-trrt --example all_pairs`).
 
 pub mod bidirectional;
-mod clock;
 pub mod config;
 pub mod defaults;
 pub mod extend;
 pub mod multi;
 pub mod path;
+pub mod planner;
 pub mod transition;
 pub mod tree;
 pub mod trrt_star;
@@ -71,6 +72,7 @@ pub use config::{field_spacing, Config, ConfigError, NeighbourRule, PathConfig, 
 pub use extend::{Extension, GrowingTree, Rejection};
 pub use multi::{ForestDefect, Improvement, LandmarkId, Link, MultiTree, PairCost, PairPath, SearchPath, Step};
 pub use path::PlannedPath;
+pub use planner::{Planner, Progress};
 pub use rand_chacha::ChaCha8Rng;
 pub use transition::TransitionTest;
 pub use tree::{Neighbour, Tree, TreeDefect, TreeError, VertexId};

@@ -17,7 +17,7 @@
 
 use std::time::Instant;
 
-use tpp_geom::{CostSpace, FastSpace, Point, Real, Space};
+use tpp_geom::{CostSpace, FastSpace, Point, Real, Space, Termination};
 
 use crate::config::PathConfig;
 use crate::tree::{Tree, VertexId};
@@ -338,11 +338,11 @@ pub fn optimize_path_until(
 ) -> Vec<Point> {
     let original = path_cost(points, exact);
     let mut line = Polyline::new(points, exact);
-    while !crate::clock::passed(deadline) && line.shortcut_pass(config.shortcut_window) {}
+    while !Termination::is_past(deadline) && line.shortcut_pass(config.shortcut_window) {}
     let min_split = 2.0 * config.relax_initial_step;
     let mut cost = line.exact_costs.iter().sum::<Real>();
     for _ in 0..config.relax_rounds {
-        if crate::clock::passed(deadline) {
+        if Termination::is_past(deadline) {
             break;
         }
         // Vertex counts change with splits and shortcuts: every vertex is searched again each round, but

@@ -12,7 +12,7 @@
 //! use rand::SeedableRng;
 //! use rand_chacha::ChaCha8Rng;
 //! use tpp_geom::{point, Bounds, CostParams, Space};
-//! use tpp_trrt::{Config, TrrtStar};
+//! use tpp_trrt::{Config, Planner, TrrtStar};
 //!
 //! let space = Space::new(Bounds::new(point(0.0, 0.0), point(10.0, 10.0)), 0.3, CostParams::default());
 //! let mut planner = TrrtStar::new(Config::for_space(&space), point(1.0, 1.0), point(9.0, 9.0), &space).unwrap();
@@ -21,8 +21,6 @@
 //! assert!(cost > 8.0 * 2f64.sqrt());
 //! ```
 
-use std::time::Duration;
-
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use tpp_geom::{CostSpace, Point, Real, Space};
@@ -30,6 +28,7 @@ use tpp_geom::{CostSpace, Point, Real, Space};
 use crate::config::{Config, ConfigError};
 use crate::extend::{sample_uniform, Extender, Extension, GrowingTree};
 use crate::path::{optimize_path, PlannedPath};
+use crate::planner::Planner;
 use crate::tree::{Tree, TreeDefect, VertexId};
 
 /// Single-tree T-RRT*; see the module docs.
@@ -101,20 +100,6 @@ impl TrrtStar {
         }
     }
 
-    /// Runs `n` iterations.
-    pub fn run_iterations(&mut self, n: u64, space: &impl CostSpace, rng: &mut ChaCha8Rng) {
-        for _ in 0..n {
-            self.step(space, rng);
-        }
-    }
-
-    /// Runs iterations until `budget` of wall-clock time has passed (checked every 8); returns how many ran.
-    pub fn run_for(&mut self, budget: Duration, space: &impl CostSpace, rng: &mut ChaCha8Rng) -> u64 {
-        crate::clock::run_for(budget, || {
-            self.step(space, rng);
-        })
-    }
-
     /// Iterations run so far.
     pub fn iterations(&self) -> u64 {
         self.iterations
@@ -167,5 +152,19 @@ impl TrrtStar {
     /// Checks the tree against `space` ([`Tree::validate`]).
     pub fn validate(&self, space: &impl CostSpace) -> Result<(), TreeDefect> {
         self.tree.tree.validate(space)
+    }
+}
+
+impl Planner for TrrtStar {
+    fn iterate(&mut self, space: &impl CostSpace, rng: &mut ChaCha8Rng) {
+        self.step(space, rng);
+    }
+
+    fn iterations_run(&self) -> u64 {
+        self.iterations()
+    }
+
+    fn solved_at(&self) -> Option<u64> {
+        self.iterations_to_solution()
     }
 }

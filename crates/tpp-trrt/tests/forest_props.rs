@@ -11,6 +11,7 @@ use rand::SeedableRng;
 use tpp_geom::cost::path_cost_with;
 use tpp_geom::{point, Bounds, CostParams, CostSpace, Point, Real, Shape, Space};
 use tpp_trrt::path::{optimize_path, shortcut};
+use tpp_trrt::Planner;
 use tpp_trrt::{ChaCha8Rng, Config, LandmarkId, MultiTree, NeighbourRule, Tree};
 
 #[derive(Clone, Debug)]

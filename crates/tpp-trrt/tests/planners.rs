@@ -2,8 +2,9 @@
 //! the anytime stream, landmarks added later, and the reaction to a changed space.
 
 use rand::SeedableRng;
+use tpp_geom::Termination;
 use tpp_geom::{point, Bounds, CostParams, CostSpace, Point, Real, Shape, Space};
-use tpp_trrt::{BiTrrtStar, ChaCha8Rng, Config, ConfigError, LandmarkId, MultiTree, TrrtStar};
+use tpp_trrt::{BiTrrtStar, ChaCha8Rng, Config, ConfigError, LandmarkId, MultiTree, Planner, TrrtStar};
 
 /// A 30 x 20 map with a wall that leaves a 2.4 m gap at the top and a few discs.
 fn map() -> Space {
@@ -256,4 +257,59 @@ fn spatially_ordered_forest_keeps_its_costs_and_links_and_grows_on() {
     b.run_iterations(1500, &space.fast(), &mut ChaCha8Rng::seed_from_u64(3));
     b.validate(&space.fast()).unwrap();
     assert!(b.vertex_count() > a.vertex_count());
+}
+
+/// Grows `planner` through the one face, in two calls (an iteration budget, then a deadline already past),
+/// and returns its progress.
+fn solve_twice(planner: &mut impl Planner, space: &impl CostSpace, n: u64) -> tpp_trrt::Progress {
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let first = planner.solve(&Termination::iterations(n), space, &mut rng);
+    assert_eq!((first.iterations, first.total_iterations), (n, n));
+    let past = std::time::Instant::now();
+    let second = planner.solve(&Termination::at(past), space, &mut rng);
+    assert_eq!(
+        (second.iterations, second.total_iterations),
+        (0, n),
+        "a past deadline runs nothing"
+    );
+    second
+}
+
+#[test]
+fn the_three_planners_grow_through_one_face_as_by_their_own_steps() {
+    let space = map();
+    let fast = space.fast();
+    let (s, g) = (point(2.0, 2.0), point(28.0, 2.0));
+    let config = Config::for_space(&fast);
+    // Through the trait.
+    let mut one = TrrtStar::new(config, s, g, &fast).unwrap();
+    let mut bi = BiTrrtStar::new(config, s, g, &fast).unwrap();
+    let mut multi = MultiTree::new(config, &landmarks(), &fast).unwrap();
+    let p1 = solve_twice(&mut one, &fast, 3000);
+    let p2 = solve_twice(&mut bi, &fast, 3000);
+    let p3 = solve_twice(&mut multi, &fast, 3000);
+    // By their own steps, same seed.
+    let mut one_b = TrrtStar::new(config, s, g, &fast).unwrap();
+    let mut bi_b = BiTrrtStar::new(config, s, g, &fast).unwrap();
+    let mut multi_b = MultiTree::new(config, &landmarks(), &fast).unwrap();
+    let (mut r1, mut r2, mut r3) = (
+        ChaCha8Rng::seed_from_u64(3),
+        ChaCha8Rng::seed_from_u64(3),
+        ChaCha8Rng::seed_from_u64(3),
+    );
+    for _ in 0..3000 {
+        one_b.step(&fast, &mut r1);
+        bi_b.step(&fast, &mut r2);
+        multi_b.step(&fast, &mut r3);
+    }
+    assert_eq!(one.tree().len(), one_b.tree().len());
+    assert_eq!(one.best_cost(), one_b.best_cost());
+    assert_eq!(p1.solved_at, one_b.iterations_to_solution());
+    assert_eq!(bi.vertex_count(), bi_b.vertex_count());
+    assert_eq!(bi.best_cost(), bi_b.best_cost());
+    assert_eq!(p2.solved_at, bi_b.iterations_to_solution());
+    assert_eq!(multi.vertex_count(), multi_b.vertex_count());
+    assert_eq!(multi.best_costs(), multi_b.best_costs());
+    assert_eq!(p3.solved_at, multi_b.iterations_to_connected());
+    assert!(p3.solved_at.is_some(), "the map's landmarks connect in 3000 iterations");
 }

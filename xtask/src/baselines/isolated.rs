@@ -13,6 +13,7 @@ use tpp_supervisor::solver::TaskSolver;
 
 use crate::bench::mission::solve_order;
 use crate::bench::score::PlannedMove;
+use tpp_trrt::Planner;
 
 /// The iteration budget of the isolated planner's bidirectional T-RRT*s.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

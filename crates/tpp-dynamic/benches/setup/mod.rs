@@ -10,6 +10,7 @@ use rand::SeedableRng;
 use tpp_dynamic::{ObstacleChange, Rrtx, RrtxConfig};
 use tpp_geom::generate::{generate, GeneratorConfig, WorldKind};
 use tpp_geom::{point, ObstacleSet, Point, Real, Shape, Space};
+use tpp_trrt::Planner;
 use tpp_trrt::{field_spacing, ChaCha8Rng, Config, Tree, TrrtStar, VertexId};
 
 /// Side of the benchmark world, metres.

@@ -10,6 +10,7 @@ use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
 use tpp_geom::math::Ordered;
 use tpp_geom::{point, Bounds, CostParams, CostSpace, Point, Real, Shape, Space};
+use tpp_trrt::Planner;
 use tpp_trrt::{ChaCha8Rng, Config, Tree, VertexId};
 
 /// Side of the square test worlds, metres.

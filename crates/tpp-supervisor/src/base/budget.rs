@@ -3,7 +3,7 @@
 
 use std::time::{Duration, Instant};
 
-use tpp_geom::Real;
+use tpp_geom::{Real, Termination};
 
 /// Share of a wall-clock budget the seal proof may use at most.
 pub const SEAL_SHARE: Real = 0.1;
@@ -88,6 +88,16 @@ impl PlanBudget {
     pub fn from_secs(secs: Real) -> Self {
         let secs = if secs.is_finite() && secs > 0.0 { secs } else { 0.0 };
         PlanBudget::WallClock(Duration::try_from_secs_f64(secs).unwrap_or(Duration::ZERO))
+    }
+
+    /// The workspace's [`Termination`] for growth under this budget: exactly `n` iterations, or the wall-clock
+    /// budget, ending at `until` when that is given (a share of the run's [`Deadline`]).
+    pub fn termination(&self, until: Option<Instant>) -> Termination {
+        match (*self, until) {
+            (PlanBudget::Iterations(n), _) => Termination::iterations(n),
+            (PlanBudget::WallClock(_), Some(end)) => Termination::at(end),
+            (PlanBudget::WallClock(d), None) => Termination::with_time_limit(d),
+        }
     }
 }
 

@@ -1,5 +1,5 @@
-//! Work on a [`MultiTree`] against a wall-clock deadline: growth until a given instant, and the
-//! post-processing of chosen pairs side by side on rayon's pool, each bounded by the deadline.
+//! Work on a [`MultiTree`] against a wall-clock deadline: the post-processing of chosen pairs side by side on
+//! rayon's pool, each bounded by the deadline (growth until an instant is [`crate::Planner::run_until`]).
 //!
 //! Post-processing a pair is a pure function of its raw tree path and the exact space, so running pairs in
 //! parallel gives the same paths as one loop; without a deadline the result is deterministic. A pair whose
@@ -8,22 +8,14 @@
 
 use std::time::Instant;
 
-use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
-use tpp_geom::{CostSpace, Point, Real, Space};
+use tpp_geom::{Point, Real, Space, Termination};
 
 use super::pairs::LandmarkId;
 use super::MultiTree;
 use crate::path::{optimize_path_until, PlannedPath};
 
 impl MultiTree {
-    /// Runs iterations until `deadline` (checked every 8 iterations); returns how many ran.
-    pub fn run_until(&mut self, deadline: Instant, space: &impl CostSpace, rng: &mut ChaCha8Rng) -> u64 {
-        crate::clock::run_until(deadline, || {
-            self.step(space, rng);
-        })
-    }
-
     /// The post-processed path of pair `(a, b)` as it stands, oriented from `a` to `b`, without doing any
     /// work: `None` when the pair was never post-processed. It may be older than the pair's search cost.
     pub fn processed_path(&self, a: LandmarkId, b: LandmarkId) -> Option<PlannedPath> {
@@ -77,11 +69,11 @@ impl MultiTree {
         let done: Vec<(Option<PlannedPath>, bool)> = jobs
             .par_iter()
             .map(|(_, _, raw)| {
-                if crate::clock::passed(deadline) {
+                if Termination::is_past(deadline) {
                     return (None, false);
                 }
                 let points = optimize_path_until(raw, exact, config, deadline);
-                let finished = !crate::clock::passed(deadline);
+                let finished = !Termination::is_past(deadline);
                 (PlannedPath::score(points, exact), finished)
             })
             .collect();
@@ -103,7 +95,7 @@ impl MultiTree {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::Config;
+    use crate::{ChaCha8Rng, Config, Planner};
     use rand::SeedableRng;
     use tpp_geom::{point, Bounds, CostParams, Shape};
 

@@ -50,13 +50,12 @@ pub use guide::GUIDE_PERIOD;
 pub use pairs::{Improvement, LandmarkId, Link, PairCost, PairPath};
 pub use report::{ForestDefect, SearchPath};
 
-use std::time::Duration;
-
 use rand_chacha::ChaCha8Rng;
 use tpp_geom::{CostSpace, Point, Real};
 
 use crate::config::{Config, ConfigError};
 use crate::extend::{Extender, Extension, GrowingTree};
+use crate::planner::Planner;
 use crate::tree::{Tree, VertexId};
 use pairs::{link_value, slot, Components, Pair};
 
@@ -276,21 +275,6 @@ impl MultiTree {
         }
     }
 
-    /// Runs `n` iterations.
-    pub fn run_iterations(&mut self, n: u64, space: &impl CostSpace, rng: &mut ChaCha8Rng) {
-        for _ in 0..n {
-            self.step(space, rng);
-        }
-    }
-
-    /// Runs iterations until `budget` of wall-clock time has passed (checked every 8 iterations); returns
-    /// how many ran (the clock is read in `crate::clock` only).
-    pub fn run_for(&mut self, budget: Duration, space: &impl CostSpace, rng: &mut ChaCha8Rng) -> u64 {
-        crate::clock::run_for(budget, || {
-            self.step(space, rng);
-        })
-    }
-
     /// The tree whose turn it is (see [`Config::isolated_turns`]): every tree once, then each tree outside
     /// the largest component that many times more, when that component holds at least half the trees (the
     /// list is made anew at the start of each cycle, from the pairs found so far).
@@ -436,6 +420,21 @@ impl MultiTree {
         }
         self.connected_pairs = self.pairs.iter().filter(|p| p.best.is_finite()).count();
         dropped
+    }
+}
+
+impl Planner for MultiTree {
+    fn iterate(&mut self, space: &impl CostSpace, rng: &mut ChaCha8Rng) {
+        self.step(space, rng);
+    }
+
+    fn iterations_run(&self) -> u64 {
+        self.iterations()
+    }
+
+    /// The iteration at which the landmark graph became connected.
+    fn solved_at(&self) -> Option<u64> {
+        self.iterations_to_connected()
     }
 }
 

@@ -20,7 +20,7 @@ use std::collections::BinaryHeap;
 use std::time::Instant;
 
 use rayon::prelude::*;
-use tpp_geom::{Point, Real};
+use tpp_geom::{Point, Real, Termination};
 
 use super::report::SearchPath;
 use super::MultiTree;
@@ -124,7 +124,7 @@ impl Graph {
             if d > dist[a as usize] {
                 continue;
             }
-            if pops % CLOCK_EVERY == 0 && crate::clock::passed(deadline) {
+            if pops % CLOCK_EVERY == 0 && Termination::is_past(deadline) {
                 return None;
             }
             pops += 1;

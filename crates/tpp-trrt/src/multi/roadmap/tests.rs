@@ -3,6 +3,7 @@ use rand_chacha::ChaCha8Rng;
 use tpp_geom::{point, Bounds, CostParams, CostSpace, Shape, Space};
 
 use super::*;
+use crate::Planner;
 use crate::{Config, LandmarkId};
 
 /// A row of rooms along a 60 m hall, a landmark in each: after a short growth neighbours are linked long
