@@ -13,9 +13,9 @@ use crate::exact::{held_karp, held_karp_memory_bytes, ExactConfig, ExactError, R
 use crate::external::ExternalError;
 use crate::heuristic::{rng_from_seed, solve_path, HeuristicConfig};
 use crate::ids::Node;
-use crate::plan::TaskPlan;
 use crate::prepared::PreparedProblem;
 use crate::problem::TaskProblem;
+use crate::task_plan::TaskPlan;
 
 /// Why a planner gave no plan.
 #[derive(Debug, Error)]

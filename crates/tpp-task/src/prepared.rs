@@ -6,9 +6,9 @@
 use crate::budget::Budget;
 use crate::closure::Closure;
 use crate::ids::Node;
-use crate::plan::{TaskPlan, Visit};
 use crate::problem::TaskProblem;
 use crate::reach;
+use crate::task_plan::{TaskPlan, Visit};
 
 /// A shortest Hamiltonian path problem on a dense, possibly asymmetric matrix: index 0 is the start, the last
 /// index the end, and every index in between must be visited once. Infinite entries are missing moves. When the

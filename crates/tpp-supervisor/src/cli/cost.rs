@@ -12,7 +12,7 @@ use clap::Args;
 use serde::Serialize;
 use tpp_geom::{point, ObstacleSet, Point, Space};
 
-use super::common::load_world_arg;
+use super::load::load_world_arg;
 use super::{CliError, CliResult, EXIT_OK};
 
 /// Arguments of `da-tpp cost`.
@@ -93,7 +93,7 @@ fn finite(x: f64) -> Option<f64> {
 /// Runs `da-tpp cost`.
 pub fn run(args: CostArgs) -> CliResult {
     let world = load_world_arg(&args.world)?;
-    let text = super::common::read_input_text(&args.paths, "paths file")?;
+    let text = super::load::read_input_text(&args.paths, "paths file")?;
     let paths = parse_paths(&text, &args.paths)?;
     let space = Space::from_world(&world, ObstacleSet::Known);
     let scored: Vec<Scored> = paths

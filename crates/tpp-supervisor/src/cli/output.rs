@@ -1,7 +1,7 @@
 //! Output files: never one of the inputs, never half-written.
 //!
 //! - [`register_input`] records (device, inode) of every file a command reads (the world file is
-//!   registered by [`super::common::load_world_arg`]); [`write_atomic`] refuses to write over any of
+//!   registered by [`super::load::load_world_arg`]); [`write_atomic`] refuses to write over any of
 //!   them, whatever the spelling of the path (`./w.toml`, a symlink, a hard link).
 //! - [`check_outputs`] makes the same check, and refuses a directory or a folder that cannot be written
 //!   to, before the work starts, so that a command fails at once rather than after planning.

@@ -24,8 +24,8 @@ use serde::Serialize;
 use tpp_geom::{Space, World};
 use tpp_trrt::{LandmarkId, PlannedPath};
 
-use super::common::load_plannable_world_and_space;
-use super::planning::{print_stdout, BudgetArgs};
+use super::load::load_plannable_world_and_space;
+use super::planner_flags::{print_stdout, BudgetArgs};
 use super::watchdog::{self, Watchdog};
 use super::{CliError, CliResult, EXIT_OK};
 use crate::base::{Deadline, PathLayer, PlanBudget, GROW_SHARE};

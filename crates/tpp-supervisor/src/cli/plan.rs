@@ -14,8 +14,8 @@ use std::path::PathBuf;
 use clap::Args;
 use tpp_geom::{LandmarkId, World};
 
-use super::common::load_plannable_world_and_space;
-use super::planning::{print_stdout, write_output, PlanningArgs, EXIT_UNCONNECTED};
+use super::load::load_plannable_world_and_space;
+use super::planner_flags::{print_stdout, write_output, PlanningArgs, EXIT_UNCONNECTED};
 use super::watchdog::{self, Watchdog};
 use super::{CliError, CliResult, EXIT_NO_PLAN, EXIT_OK};
 use crate::base::{plan_in, BasePlan};

@@ -11,7 +11,7 @@ use clap::Args;
 use serde::Deserialize;
 use tpp_geom::{point, Point};
 
-use super::common::load_world_arg;
+use super::load::load_world_arg;
 use super::{CliError, CliResult, EXIT_OK};
 use crate::svg::plan::{draw_moves, MovePath};
 use crate::svg::{render_world, RenderOptions};
@@ -99,7 +99,7 @@ pub fn run(args: &RenderArgs) -> CliResult {
     let world = load_world_arg(&args.world)?;
     let moves = match &args.plan {
         Some(file) => {
-            let text = super::common::read_input_text(file, "plan")?;
+            let text = super::load::read_input_text(file, "plan")?;
             parse_plan_moves(&text, file)?
         }
         None => Vec::new(),

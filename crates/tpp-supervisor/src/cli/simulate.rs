@@ -17,8 +17,8 @@ use std::path::PathBuf;
 use clap::Args;
 use tpp_geom::World;
 
-use super::common::load_plannable_world;
-use super::planning::{print_stdout, write_output, PlanningArgs};
+use super::load::load_plannable_world;
+use super::planner_flags::{print_stdout, write_output, PlanningArgs};
 use super::{CliError, CliResult, EXIT_NO_PLAN, EXIT_OK};
 use crate::defaults::{ANYTIME_PERIOD_S, SIM_ITERATIONS_PER_SECOND};
 use crate::sim::trace::EventKind;

@@ -18,9 +18,9 @@ use crate::external::{own_time_flag, solve_external, ExternalError, Invocation, 
 use crate::ids::Node;
 use crate::pddl::parse::{parse_bare_plan, parse_enhsp_stdout, ParseError, PlannerOutput};
 use crate::pddl::PddlOptions;
-use crate::plan::TaskPlan;
 use crate::planner::{TaskError, TaskPlanner};
 use crate::problem::TaskProblem;
+use crate::task_plan::TaskPlan;
 
 /// Settings of [`Enhsp`].
 #[derive(Debug, Clone, PartialEq, Eq)]

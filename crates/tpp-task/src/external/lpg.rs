@@ -19,9 +19,9 @@ use crate::external::{own_time_flag, solve_external, ExternalError, Invocation, 
 use crate::ids::Node;
 use crate::pddl::parse::{lpg_says_unsolvable, parse_lpg_plan, ParseError, PlannerOutput};
 use crate::pddl::PddlOptions;
-use crate::plan::TaskPlan;
 use crate::planner::{TaskError, TaskPlanner};
 use crate::problem::TaskProblem;
+use crate::task_plan::TaskPlan;
 
 /// LPG-td's search mode.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

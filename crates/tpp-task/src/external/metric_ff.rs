@@ -17,9 +17,9 @@ use crate::external::{solve_external, ExternalError, Invocation, Job, DEFAULT_TI
 use crate::ids::Node;
 use crate::pddl::parse::{parse_metric_ff_stdout, ParseError, PlannerOutput};
 use crate::pddl::PddlOptions;
-use crate::plan::TaskPlan;
 use crate::planner::{TaskError, TaskPlanner};
 use crate::problem::TaskProblem;
+use crate::task_plan::TaskPlan;
 
 /// Settings of [`MetricFf`].
 #[derive(Debug, Clone, Copy, PartialEq)]

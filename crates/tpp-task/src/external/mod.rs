@@ -31,10 +31,10 @@ pub use run::Invocation;
 use crate::budget::Budget;
 use crate::pddl::parse::{ParseError, PlannerOutput};
 use crate::pddl::{decode, PddlOptions, PddlWriter};
-use crate::plan::TaskPlan;
 use crate::planner::TaskError;
 use crate::prepared::PreparedProblem;
 use crate::problem::TaskProblem;
+use crate::task_plan::TaskPlan;
 use run::{run, tail, RunOutput};
 
 /// Default [`LpgConfig::time_limit`] (and the others'): the longest a planner may run when the budget sets no

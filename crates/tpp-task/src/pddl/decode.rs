@@ -7,8 +7,8 @@ use thiserror::Error;
 use crate::ids::{Node, TaskId};
 use crate::pddl::parse::RawAction;
 use crate::pddl::write::{MoveGraph, PddlTask, TaskGrouping};
-use crate::plan::{TaskPlan, Visit};
 use crate::prepared::PreparedProblem;
+use crate::task_plan::{TaskPlan, Visit};
 
 /// Why a parsed plan is not a plan for the problem.
 #[derive(Debug, Clone, PartialEq, Eq, Error)]
