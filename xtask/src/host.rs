@@ -56,3 +56,11 @@ pub fn revision_for_results(allow_dirty: bool) -> anyhow::Result<String> {
     }
     Ok(rev)
 }
+
+/// The first three fields of `/proc/loadavg` (the machine's load over 1, 5 and 15 minutes), or `unknown`.
+pub fn load_average() -> String {
+    std::fs::read_to_string("/proc/loadavg")
+        .ok()
+        .map(|s| s.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
+        .unwrap_or_else(|| "unknown".to_string())
+}

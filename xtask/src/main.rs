@@ -12,6 +12,7 @@ mod dynamic_bench;
 mod grid_optimum;
 mod host;
 mod paths_bench;
+mod perf_report;
 mod realtime;
 mod scale_bench;
 mod task_bench;
@@ -39,6 +40,8 @@ enum Command {
     /// Dynamic worlds: collisions and completion on every fixture and on generated worlds with moving and
     /// transient obstacles (issue 12).
     Dynamic(dynamic_bench::DynamicArgs),
+    /// The generated tables of docs/PERFORMANCE.md, remade from the bench outputs under target/bench/.
+    Report(perf_report::ReportArgs),
 }
 
 fn main() -> ExitCode {
@@ -50,6 +53,7 @@ fn main() -> ExitCode {
         Command::Scale(args) => scale_bench::run(&args),
         Command::Realtime(args) => realtime::run(&args),
         Command::Dynamic(args) => dynamic_bench::run(&args),
+        Command::Report(args) => perf_report::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

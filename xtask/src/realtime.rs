@@ -177,16 +177,8 @@ fn header(plan: &Plan, total_s: f64, revision: &str) -> String {
         total_s,
         crate::host::cpu_model(),
         crate::host::cores(),
-        load_average()
+        crate::host::load_average()
     )
-}
-
-/// The first three fields of `/proc/loadavg`, or `unknown`.
-fn load_average() -> String {
-    std::fs::read_to_string("/proc/loadavg")
-        .ok()
-        .map(|s| s.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
-        .unwrap_or_else(|| "unknown".to_string())
 }
 
 /// Writes `realtime.md`, `realtime.json` and `realtime-latency.svg` into `dir`; returns the markdown.

@@ -1,6 +1,10 @@
 //! `cargo xtask bench`: the paper's evaluation (section V-A) with the isolated-TP and UP2TA baselines, plus the
-//! anytime (Fig. 4) and dynamic (Fig. 5) figures, and the real-time section of `cargo xtask realtime`
-//! (`realtime.md`, `realtime-latency.svg`; under `--quick` the fixtures with one seed).
+//! anytime (Fig. 4) and dynamic (Fig. 5) figures and the views of a run. It reports each stage on stderr with
+//! the time spent, and the suite, its longest stage, with a progress bar and an estimate of the time left
+//! (worlds weighted by their size). The real-time section of `cargo xtask realtime` (every simulation twice,
+//! with the repair and from scratch: the longest section, `realtime.md`, `realtime-latency.svg`) runs only
+//! with `--realtime`, and in `--quick`'s smoke run on the fixtures with one seed; `scale` and `dynamic` are
+//! subcommands of their own.
 //!
 //! Worlds come from the `tpp-geom` generators (sizes x kinds x seeds). Every planner's plan is scored by the same
 //! exact eq. (1) code ([`score::score_mission`]); an invalid plan is a failure in the tables, never a score.
@@ -76,6 +80,11 @@ pub struct BenchArgs {
     /// and without it, alternated, printing final cost and time per seed as Markdown.
     #[arg(long)]
     pub gate_ablation: bool,
+    /// Also run the real-time section (`cargo xtask realtime`'s bench plan: every fixture and generated
+    /// 100 and 300 m worlds, 3 seeds, each simulated with the repair and from scratch, one at a time; long).
+    /// `--quick` runs its fixtures with one seed either way.
+    #[arg(long)]
+    pub realtime: bool,
     /// Redraw Fig. 3 and Fig. 4 of an earlier run's folder from its `trials.json` and `fig4-anytime.csv`,
     /// running nothing.
     #[arg(long, value_name = "DIR")]
@@ -236,7 +245,17 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         suite.worlds.len(),
         PLANNERS.len()
     );
+    let with_realtime = args.quick || args.realtime;
+    let stages = if with_realtime { 5 } else { 4 };
+    let started = std::time::Instant::now();
+    let stage = |k: usize, what: &str| {
+        eprintln!(
+            "[{k}/{stages}] {what} ({:.0} s so far)",
+            started.elapsed().as_secs_f64()
+        );
+    };
     // Step 2: the suite and Fig. 3.
+    stage(1, "the suite: every planner on every world");
     let t0 = std::time::Instant::now();
     let trials = run_suite(&suite, jobs)?;
     let suite_time = t0.elapsed().as_secs_f64();
@@ -249,10 +268,12 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     let (fig3a, fig3b) = figures::fig3(&trials);
     write("fig3a-time.svg", &fig3a)?;
     write("fig3b-cost.svg", &fig3b)?;
+    stage(2, "Fig. 4: the anytime run");
     let (fig4, fig4_csv) = fig4_files(args)?;
     write("fig4-anytime.svg", &fig4)?;
     write("fig4-anytime.csv", &fig4_csv)?;
     // Step 4: Fig. 5, a dynamic run of the warehouse demo (unknown obstacles, eta_d 0.05, a 30 m laser).
+    stage(3, "Fig. 5: the warehouse simulation");
     let nominal = tpp_supervisor::defaults::NOMINAL_ITERATIONS_PER_SECOND;
     let warehouse = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../fixtures/warehouse.toml");
     let world = tpp_geom::load_world(&warehouse).with_context(|| format!("loading {}", warehouse.display()))?;
@@ -260,7 +281,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     write("fig5-dynamic.svg", &fig5)?;
     let header = format!(
         "Run of `cargo xtask bench{}`: sizes {:?}, kinds {:?}, {} seeds, {} landmarks, task planner {:?}, DA-TPP budget \
-         {:.2} nominal s x sqrt(size / 50) ({} iterations per nominal s), {jobs} jobs, suite wall time {:.1} s; git {revision}; host: {}, {} cores.\n\n\
+         {:.2} nominal s x sqrt(size / 50) ({} iterations per nominal s), {jobs} jobs, suite wall time {:.1} s; git {revision}; host: {}, {} cores, load average {}.\n\n\
          Fig. 5 run (warehouse.toml, seed 1): {fig5_summary}.",
         if args.quick { " --quick" } else { "" },
         sizes,
@@ -272,13 +293,21 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         nominal,
         suite_time,
         crate::host::cpu_model(),
-        crate::host::cores()
+        crate::host::cores(),
+        crate::host::load_average()
     );
     // Step 5: the views of a run (issue 15), see `views.rs`.
+    stage(4, "the views of a run: page, MCAP, first frame");
     let views = views::views_markdown(&views::run_views(args.quick, &dir)?);
     write("views.md", &views)?;
     // Step 6: the real-time section (issue 11), one simulation at a time after the parallel suite.
-    let realtime = crate::realtime::section(args.quick, &dir, &revision)?;
+    let realtime = if with_realtime {
+        stage(5, "the real-time section: simulations one at a time");
+        crate::realtime::section(args.quick, &dir, &revision)?
+    } else {
+        "## Real-time execution\n\nNot run: `cargo xtask bench --realtime` or `cargo xtask realtime`.\n".to_owned()
+    };
+    eprintln!("cargo xtask bench: done in {:.0} s", started.elapsed().as_secs_f64());
     let report = report::to_markdown(&trials, &planners, &header);
     write("REPORT.md", &format!("{report}\n{views}\n{realtime}"))?;
     println!("{}", dir.display());

@@ -233,9 +233,12 @@ fn run_world(spec: &WorldSpec, suite: &Suite) -> Vec<Trial> {
 /// Runs the suite on `jobs` threads with a progress bar; trials come back sorted by world and planner.
 pub fn run_suite(suite: &Suite, jobs: usize) -> Result<Vec<Trial>> {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs.max(1)).build()?;
-    let bar = ProgressBar::new(suite.worlds.len() as u64);
+    // The bar counts work, not worlds: a world weighs what its size costs (growth budgets grow with the side,
+    // UP2TA's grid with the area), so the estimate of the time left holds when the large worlds come last.
+    let weight = |spec: &WorldSpec| u64::from(spec.size) + u64::from(spec.size).pow(2) / 600;
+    let bar = ProgressBar::new(suite.worlds.iter().map(weight).sum());
     bar.set_style(
-        ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} worlds {msg}")
+        ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {percent}% of the suite, about {eta} left {msg}")
             .expect("the template is valid")
             .progress_chars("=> "),
     );
@@ -245,7 +248,7 @@ pub fn run_suite(suite: &Suite, jobs: usize) -> Result<Vec<Trial>> {
             .par_iter()
             .flat_map_iter(|spec| {
                 let t = run_world(spec, suite);
-                bar.inc(1);
+                bar.inc(weight(spec));
                 t
             })
             .collect()
