@@ -10,7 +10,7 @@ mod common;
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
-use common::{files, root};
+use common::{documents, root, sources};
 
 /// Files that cargo xtask writes at run time: cited by name, never in the repository (so is anything cited
 /// under `target/`, where every bench writes its results).
@@ -199,18 +199,9 @@ fn problems(root: &Path, origin: &str, text: &str) -> Vec<String> {
 #[test]
 fn every_cited_file_and_section_exists() {
     let root = root();
-    let mut sources = Vec::new();
-    files(&root.join("crates"), "rs", &mut sources);
-    files(&root.join("xtask"), "rs", &mut sources);
-    let mut docs = Vec::new();
-    files(&root.join("docs"), "md", &mut docs);
-    files(&root.join("fixtures"), "md", &mut docs);
-    docs.extend(
-        ["README.md", "LICENSE"]
-            .map(|f| root.join(f))
-            .into_iter()
-            .filter(|p| p.is_file()),
-    );
+    let sources = sources(&root);
+    let mut docs = documents(&root);
+    docs.push(root.join("LICENSE"));
     assert!(
         sources.len() > 50,
         "found only {} sources under {}",

@@ -20,7 +20,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use clap::CommandFactory;
-use common::{files, root};
+use common::{documents, files, root, sources};
 
 /// Names outside the workspace that documents cite as items or parts of items (OMPL's namespace, the ROS
 /// message, the seeded generator of `rand_chacha`, Rust's own).
@@ -369,17 +369,11 @@ fn check_document(
 #[test]
 fn every_name_a_document_gives_exists() {
     let root = root();
-    let mut sources = Vec::new();
-    files(&root.join("crates"), "rs", &mut sources);
-    files(&root.join("xtask"), "rs", &mut sources);
-    let mut defs = definitions(&sources);
+    let mut defs = definitions(&sources(&root));
     defs.extend(crate_names(&root));
     let mut all = BTreeSet::new();
     tree(&root, &root, &mut all);
-    let mut docs = Vec::new();
-    files(&root.join("docs"), "md", &mut docs);
-    files(&root.join("fixtures"), "md", &mut docs);
-    docs.push(root.join("README.md"));
+    let docs = documents(&root);
     let mut helps = Helps { xtask: BTreeMap::new() };
     let mut problems = Vec::new();
     for path in &docs {

@@ -226,6 +226,24 @@ fn gate_ablation(args: &BenchArgs, revision: &str) -> Result<()> {
     Ok(())
 }
 
+/// Step 6: the real-time section (issue 11) when it is wanted, one simulation at a time after the suite; else a
+/// line saying how to run it.
+fn realtime_section(wanted: bool, quick: bool, dir: &std::path::Path, revision: &str) -> Result<String> {
+    if wanted {
+        crate::realtime::section(quick, dir, revision)
+    } else {
+        Ok("## Real-time execution\n\nNot run: `cargo xtask bench --realtime` or `cargo xtask realtime`.\n".to_owned())
+    }
+}
+
+/// Step 4: Fig. 5, the warehouse demo (unknown obstacles, eta_d 0.05, a 30 m laser) simulated at seed 1 under
+/// `budget` iterations: the SVG and its summary.
+fn fig5_file(budget: u64) -> Result<(String, String)> {
+    let warehouse = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../fixtures/warehouse.toml");
+    let world = tpp_geom::load_world(&warehouse).with_context(|| format!("loading {}", warehouse.display()))?;
+    figures::fig5(&world, 1, budget)
+}
+
 /// Runs `cargo xtask bench`.
 pub fn run(args: &BenchArgs) -> Result<()> {
     if let Some(dir) = &args.replot {
@@ -272,12 +290,9 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     let (fig4, fig4_csv) = fig4_files(args)?;
     write("fig4-anytime.svg", &fig4)?;
     write("fig4-anytime.csv", &fig4_csv)?;
-    // Step 4: Fig. 5, a dynamic run of the warehouse demo (unknown obstacles, eta_d 0.05, a 30 m laser).
     stage(3, "Fig. 5: the warehouse simulation");
     let nominal = tpp_supervisor::defaults::NOMINAL_ITERATIONS_PER_SECOND;
-    let warehouse = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../fixtures/warehouse.toml");
-    let world = tpp_geom::load_world(&warehouse).with_context(|| format!("loading {}", warehouse.display()))?;
-    let (fig5, fig5_summary) = figures::fig5(&world, 1, nominal)?;
+    let (fig5, fig5_summary) = fig5_file(nominal)?;
     write("fig5-dynamic.svg", &fig5)?;
     let header = format!(
         "Run of `cargo xtask bench{}`: sizes {:?}, kinds {:?}, {} seeds, {} landmarks, task planner {:?}, DA-TPP budget \
@@ -300,13 +315,10 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     stage(4, "the views of a run: page, MCAP, first frame");
     let views = views::views_markdown(&views::run_views(args.quick, &dir)?);
     write("views.md", &views)?;
-    // Step 6: the real-time section (issue 11), one simulation at a time after the parallel suite.
-    let realtime = if with_realtime {
+    if with_realtime {
         stage(5, "the real-time section: simulations one at a time");
-        crate::realtime::section(args.quick, &dir, &revision)?
-    } else {
-        "## Real-time execution\n\nNot run: `cargo xtask bench --realtime` or `cargo xtask realtime`.\n".to_owned()
-    };
+    }
+    let realtime = realtime_section(with_realtime, args.quick, &dir, &revision)?;
     eprintln!("cargo xtask bench: done in {:.0} s", started.elapsed().as_secs_f64());
     let report = report::to_markdown(&trials, &planners, &header);
     write("REPORT.md", &format!("{report}\n{views}\n{realtime}"))?;

@@ -25,3 +25,20 @@ pub fn files(dir: &Path, ext: &str, out: &mut Vec<PathBuf>) {
         }
     }
 }
+
+/// The workspace's Rust sources: every `.rs` file under `crates/` and `xtask/`.
+pub fn sources(root: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    files(&root.join("crates"), "rs", &mut out);
+    files(&root.join("xtask"), "rs", &mut out);
+    out
+}
+
+/// The workspace's documents: the `.md` files under `docs/` and `fixtures/`, and the root's `README.md`.
+pub fn documents(root: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    files(&root.join("docs"), "md", &mut out);
+    files(&root.join("fixtures"), "md", &mut out);
+    out.push(root.join("README.md"));
+    out
+}

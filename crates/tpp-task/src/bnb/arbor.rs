@@ -154,6 +154,10 @@ impl Relaxation for Eval {
         }
         out
     }
+
+    fn direct(&self, inst: &PathInstance, a: usize, b: usize) -> f64 {
+        inst.cost(a, b)
+    }
 }
 
 /// Subgradient ascent on the out-degree penalties for up to `iters` steps (`lagrange::subgradient_ascent`):
@@ -167,11 +171,6 @@ pub(super) fn ascent_with_path(
     upper: f64,
     iters: usize,
 ) -> (f64, Option<Vec<u32>>) {
-    let s = nodes.len();
-    if s <= 2 {
-        let c = inst.cost(nodes[0], nodes[s - 1]);
-        return (c, c.is_finite().then(Vec::new));
-    }
     let mut eval = Eval {
         w: Vec::new(),
         out: Vec::new(),

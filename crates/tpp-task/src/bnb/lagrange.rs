@@ -65,13 +65,15 @@ pub(super) trait Relaxation {
     /// The completion when every subgradient is 0 (the relaxed solution is a path from `nodes[0]` to the
     /// end): the nodes after `nodes[0]` up to, without, the last.
     fn path(&self, nodes: &[usize]) -> Vec<u32>;
+    /// The cost of the direct move from `a` to the end `b`, the whole completion when nothing is in between.
+    fn direct(&self, inst: &PathInstance, a: usize, b: usize) -> f64;
 }
 
 /// Subgradient ascent on the penalties of `relaxation` for up to `iters` steps (Held, Wolfe and Crowder's
 /// step rule: `lambda` halves after `max(s / 2, 4)` steps without a better bound): leaves the best penalties in
 /// `pi` and returns the best bound, with the completion when a relaxed solution is a path (then the bound is
 /// its cost and it is optimal). `upper` (the cost a completion must beat) scales the steps and stops the
-/// ascent once the bound reaches it. `nodes` has at least 3 entries.
+/// ascent once the bound reaches it. With nothing between the two ends, the completion is the direct move.
 pub(super) fn subgradient_ascent(
     relaxation: &mut impl Relaxation,
     inst: &PathInstance,
@@ -81,6 +83,10 @@ pub(super) fn subgradient_ascent(
     iters: usize,
 ) -> (f64, Option<Vec<u32>>) {
     let s = nodes.len();
+    if s <= 2 {
+        let c = relaxation.direct(inst, nodes[0], nodes[s - 1]);
+        return (c, c.is_finite().then(Vec::new));
+    }
     let mut best = f64::NEG_INFINITY;
     let mut best_pi = pi.to_vec();
     let (mut lambda, period, mut since) = (2.0, (s / 2).max(4), 0);
@@ -151,6 +157,10 @@ impl Relaxation for SpanningTree {
     fn path(&self, nodes: &[usize]) -> Vec<u32> {
         walk(nodes, &self.parent)
     }
+
+    fn direct(&self, inst: &PathInstance, a: usize, b: usize) -> f64 {
+        edge(inst, a, b)
+    }
 }
 
 /// Wanted degree at position `v` of `s`: 1 at the two ends, 2 elsewhere.
@@ -177,11 +187,6 @@ pub(super) fn ascent_with_path(
     upper: f64,
     iters: usize,
 ) -> (f64, Option<Vec<u32>>) {
-    let s = nodes.len();
-    if s <= 2 {
-        let c = edge(inst, nodes[0], nodes[s - 1]);
-        return (c, c.is_finite().then(Vec::new));
-    }
     let mut tree = SpanningTree {
         parent: Vec::new(),
         deg: Vec::new(),
