@@ -33,7 +33,7 @@ pub trait Planner {
     fn solved_at(&self) -> Option<u64>;
 
     /// Iterates until `until` is met (an iteration budget exactly; a deadline checked every
-    /// [`tpp_termination::CLOCK_EVERY`] iterations) and reports what was done.
+    /// 8 iterations, `CLOCK_EVERY` of `tpp-termination`) and reports what was done.
     fn solve(&mut self, until: &Termination, space: &impl CostSpace, rng: &mut ChaCha8Rng) -> Progress {
         let iterations = until.run(|| self.iterate(space, rng));
         Progress {
