@@ -7,11 +7,13 @@ use clap::{Parser, Subcommand};
 
 mod baselines;
 mod bench;
+mod best_first;
 mod dynamic_bench;
 mod grid_optimum;
 mod host;
 mod kinematics_bench;
 mod paths_bench;
+mod perf_report;
 mod realtime;
 mod scale_bench;
 mod task_bench;
@@ -42,6 +44,8 @@ enum Command {
     /// The differential-drive body against the point body: completion, collisions, local-correction latency
     /// and mission duration on the fixtures and generated dynamic worlds (issue 22).
     Kinematics(kinematics_bench::KinematicsArgs),
+    /// The generated tables of docs/PERFORMANCE.md, remade from the bench outputs under target/bench/.
+    Report(perf_report::ReportArgs),
 }
 
 fn main() -> ExitCode {
@@ -54,6 +58,7 @@ fn main() -> ExitCode {
         Command::Realtime(args) => realtime::run(&args),
         Command::Dynamic(args) => dynamic_bench::run(&args),
         Command::Kinematics(args) => kinematics_bench::run(&args),
+        Command::Report(args) => perf_report::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -5,35 +5,16 @@
 //! (line, doc and inner doc comments, joined so a citation may break across lines); documents are the `.md`
 //! files under `docs/`, `fixtures/` and the root.
 
+mod common;
+
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
+
+use common::{documents, root, sources};
 
 /// Files that cargo xtask writes at run time: cited by name, never in the repository (so is anything cited
 /// under `target/`, where every bench writes its results).
 const GENERATED: [&str; 3] = ["REPORT.md", "realtime.md", "views.md"];
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .expect("xtask sits in the workspace")
-        .to_path_buf()
-}
-
-/// Every file under `dir` ending in `ext`, skipping `target` folders, in a sorted order.
-fn files(dir: &Path, ext: &str, out: &mut Vec<PathBuf>) {
-    let Ok(entries) = std::fs::read_dir(dir) else { return };
-    let mut entries: Vec<PathBuf> = entries.filter_map(|e| e.ok().map(|e| e.path())).collect();
-    entries.sort();
-    for path in entries {
-        if path.is_dir() {
-            if path.file_name().is_some_and(|n| n != "target" && n != ".git") {
-                files(&path, ext, out);
-            }
-        } else if path.extension().is_some_and(|e| e == ext) {
-            out.push(path);
-        }
-    }
-}
 
 /// The comment text of a Rust source, one comment line after another, joined by spaces.
 fn comments(source: &str) -> String {
@@ -218,18 +199,9 @@ fn problems(root: &Path, origin: &str, text: &str) -> Vec<String> {
 #[test]
 fn every_cited_file_and_section_exists() {
     let root = root();
-    let mut sources = Vec::new();
-    files(&root.join("crates"), "rs", &mut sources);
-    files(&root.join("xtask"), "rs", &mut sources);
-    let mut docs = Vec::new();
-    files(&root.join("docs"), "md", &mut docs);
-    files(&root.join("fixtures"), "md", &mut docs);
-    docs.extend(
-        ["README.md", "LICENSE"]
-            .map(|f| root.join(f))
-            .into_iter()
-            .filter(|p| p.is_file()),
-    );
+    let sources = sources(&root);
+    let mut docs = documents(&root);
+    docs.push(root.join("LICENSE"));
     assert!(
         sources.len() > 50,
         "found only {} sources under {}",
