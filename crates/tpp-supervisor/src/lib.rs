@@ -11,13 +11,15 @@
 //! - [`dynamic_loop`]: eq. (3): local correction of the current path (`tpp-dynamic`'s `T_new`), and global
 //!   re-planning from a temporary landmark at the robot when the correction costs more than
 //!   `(1 + eta_d)` of the rest of the original path.
-//! - [`sim`]: the simulator: a disc robot in simulated time with the laser of [`sensor`], collision
-//!   accounting against the true world, and the trace JSON of `da-tpp simulate`; [`svg`] draws worlds, plans
+//! - [`sim`]: the simulator, one robot behind the executive's interface: a disc in the true world with a
+//!   laser, a point or unicycle body ([`sim::body`]) and collision accounting; [`svg`] draws worlds, plans
 //!   and runs; [`views`] writes a run as a self-contained HTML replay and as an MCAP file for Foxglove.
 //! - [`planning`]: the planning half of Fig. 2 behind one interface (path layer, repair states, pair paths,
 //!   anytime monitor, task planner): a global re-plan is one request in and one answer out.
-//! - [`executive`]: the executive apart from any one robot, and the [`executive::robot::Robot`] interface
-//!   it drives a robot through.
+//! - [`executive`]: the executive of Fig. 2 apart from any one robot: it drives a robot through the
+//!   [`executive::robot::Robot`] interface (a path to a body that follows paths, the velocity commands of its
+//!   regulated pure pursuit [`executive::follower`] to one that does not), folds scans into the robot's map
+//!   ([`sensor::Mapper`]) and reports to a recorder (the trace JSON of `da-tpp simulate`).
 //! - [`cli`]: the `da-tpp` subcommands, one module each, and the output files they write; [`interrupt`]:
 //!   SIGINT and SIGTERM (exit 130, never a half-written file).
 //! - [`progress`]: progress bars on stderr for long commands, only when it is a terminal.
