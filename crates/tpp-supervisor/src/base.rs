@@ -203,11 +203,11 @@ impl PathLayer {
         }
     }
 
-    /// Grows until the required landmarks are connected or `until`, looking every [`LATE_CHECK_MS`];
-    /// returns the iterations run.
+    /// Grows until the required landmarks are connected or `until`, looking every [`LATE_CHECK_MS`] (or
+    /// until the thread's [`tpp_trrt::watch::Watch`] is stopped); returns the iterations run.
     pub fn grow_until_connected(&mut self, until: Instant) -> u64 {
         let before = self.planner.iterations();
-        while !self.required_connected() && Instant::now() < until {
+        while !self.required_connected() && Instant::now() < until && !tpp_trrt::watch::stop_requested() {
             let fast = self.space.fast();
             let end = until.min(Instant::now() + Duration::from_millis(LATE_CHECK_MS));
             self.planner.run_until(end, &fast, &mut self.rng);

@@ -1,5 +1,6 @@
 //! The one place in this crate that reads the clock: the wall-clock termination condition of the planners'
 //! `run_for`, `run_until` and the deadlines of post-processing. Everything else stops on iteration counts.
+//! The loops also end when the thread's [`crate::watch::Watch`] was stopped.
 
 use std::time::{Duration, Instant};
 
@@ -7,7 +8,7 @@ use std::time::{Duration, Instant};
 pub(crate) fn run_for(budget: Duration, mut step: impl FnMut()) -> u64 {
     let start = Instant::now();
     let mut done = 0;
-    while start.elapsed() < budget {
+    while start.elapsed() < budget && !crate::watch::stop_requested() {
         for _ in 0..8 {
             step();
         }
@@ -24,7 +25,7 @@ pub(crate) fn passed(deadline: Option<Instant>) -> bool {
 /// Calls `step` in batches of 8 until `deadline` has passed; returns how many steps ran.
 pub(crate) fn run_until(deadline: Instant, mut step: impl FnMut()) -> u64 {
     let mut done = 0;
-    while Instant::now() < deadline {
+    while Instant::now() < deadline && !crate::watch::stop_requested() {
         for _ in 0..8 {
             step();
         }

@@ -65,6 +65,7 @@ pub mod path;
 pub mod transition;
 pub mod tree;
 pub mod trrt_star;
+pub mod watch;
 
 pub use bidirectional::BiTrrtStar;
 pub use config::{field_spacing, Config, ConfigError, NeighbourRule, PathConfig, TransitionConfig};

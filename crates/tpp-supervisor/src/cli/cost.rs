@@ -25,12 +25,30 @@ pub struct CostArgs {
 }
 
 /// One scored path, as printed.
-#[derive(Debug, Serialize)]
-struct Scored {
-    valid: bool,
-    cost: Option<f64>,
-    length: f64,
-    min_clearance: Option<f64>,
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Scored {
+    /// Every point of every segment is free.
+    pub valid: bool,
+    /// The section-1 cost; `None` when a cost sample is not free (infinite) or a point leaves the bounds.
+    pub cost: Option<f64>,
+    /// The polyline length, metres.
+    pub length: f64,
+    /// The smallest exact clearance along the path; `None` when a point leaves the bounds.
+    pub min_clearance: Option<f64>,
+}
+
+/// Scores `path` in `space` (the known obstacles of `world`) as `da-tpp cost` prints it.
+pub fn score(world: &tpp_geom::World, space: &Space, path: &[Point]) -> Scored {
+    if let Some(outside) = leaves_bounds(world, path) {
+        return outside;
+    }
+    let s = space.score_path(path);
+    Scored {
+        valid: s.valid,
+        cost: finite(s.cost),
+        length: s.length,
+        min_clearance: finite(s.min_clearance),
+    }
 }
 
 /// Parses the paths file: a list of lists of `[x, y]` with finite coordinates.
@@ -96,21 +114,7 @@ pub fn run(args: CostArgs) -> CliResult {
     let text = super::common::read_input_text(&args.paths, "paths file")?;
     let paths = parse_paths(&text, &args.paths)?;
     let space = Space::from_world(&world, ObstacleSet::Known);
-    let scored: Vec<Scored> = paths
-        .iter()
-        .map(|p| {
-            if let Some(outside) = leaves_bounds(&world, p) {
-                return outside;
-            }
-            let s = space.score_path(p);
-            Scored {
-                valid: s.valid,
-                cost: finite(s.cost),
-                length: s.length,
-                min_clearance: finite(s.min_clearance),
-            }
-        })
-        .collect();
+    let scored: Vec<Scored> = paths.iter().map(|p| score(&world, &space, p)).collect();
     let json =
         serde_json::to_string_pretty(&scored).map_err(|e| CliError::failure(format!("cannot print JSON: {e}")))?;
     super::output::write_atomic(std::path::Path::new("-"), format!("{json}\n").as_bytes())?;

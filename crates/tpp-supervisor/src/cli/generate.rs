@@ -136,14 +136,22 @@ impl GenerateArgs {
     }
 }
 
-/// Runs `da-tpp generate`: the world goes to stdout only once it has been made in full.
-pub fn run(args: &GenerateArgs) -> CliResult {
+/// The world TOML `da-tpp generate` prints for `args`, its comment line first.
+///
+/// # Errors
+/// Bad input (exit 2) for a value out of range; a failure (exit 1) for a world that cannot be made.
+pub fn world_text(args: &GenerateArgs) -> Result<String, CliError> {
     let config = args.config()?;
     let world = generate(&config).map_err(|e| match e {
         GenerateError::InvalidConfig { .. } => CliError::bad_input(e.to_string()),
         other => CliError::failure(format!("cannot generate the world: {other}")),
     })?;
-    let text = format!("# {}\n{}", args.command_line(), world_to_toml(&world));
+    Ok(format!("# {}\n{}", args.command_line(), world_to_toml(&world)))
+}
+
+/// Runs `da-tpp generate`: the world goes to stdout only once it has been made in full.
+pub fn run(args: &GenerateArgs) -> CliResult {
+    let text = world_text(args)?;
     std::io::stdout()
         .lock()
         .write_all(text.as_bytes())

@@ -110,7 +110,7 @@ fn grow(layer: &mut PathLayer, budget: PlanBudget, until: Option<Instant>, start
         }
         (PlanBudget::WallClock(_), end) => {
             let end = end.unwrap_or(start);
-            while Instant::now() < end {
+            while Instant::now() < end && !tpp_trrt::watch::stop_requested() {
                 for _ in 0..8 {
                     layer.planner.step(&fast, &mut layer.rng);
                     note(&layer.planner);
@@ -203,8 +203,13 @@ fn table(out: &PathsOut<'_>) -> String {
     s
 }
 
-/// Plans (in `space`, the world's known obstacles as the check built them) and formats; the output text.
-fn paths_output(world: &World, space: Space, args: &PathsArgs, start: Instant) -> Result<String, CliError> {
+/// Plans (in `space`, the world's known obstacles as the check built them) and formats; the output text
+/// (the JSON of section 6 with `args.json`; `args.world` is not read). `start` is when the command began:
+/// the deadline and the `time_to_` fields count from it. The Python bindings print through this too.
+///
+/// # Errors
+/// Bad input (exit 2) for a budget the flags do not allow; a failure (exit 1) when the planner cannot start.
+pub fn paths_output(world: &World, space: Space, args: &PathsArgs, start: Instant) -> Result<String, CliError> {
     let budget = args.budget.budget()?;
     let seed = args.seed.unwrap_or(world.planner.seed);
     let mut layer = PathLayer::in_space(world, space, seed).map_err(|e| CliError::failure(e.to_string()))?;

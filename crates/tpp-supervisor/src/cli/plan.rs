@@ -101,7 +101,7 @@ pub fn run(args: &PlanArgs) -> CliResult {
 }
 
 /// The exit code of a plan: 0 feasible, 3 when a landmark is proven unreachable, else 4.
-fn exit_code(json: &PlanJson) -> u8 {
+pub fn exit_code(json: &PlanJson) -> u8 {
     if json.feasible {
         EXIT_OK
     } else if json.unreachable.is_empty() {

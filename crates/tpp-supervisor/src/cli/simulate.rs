@@ -66,10 +66,12 @@ pub struct SimulateArgs {
     pub anytime_period: f64,
 }
 
-/// Runs `da-tpp simulate`.
-pub fn run(args: &SimulateArgs) -> CliResult {
-    let world = load_plannable_world(&args.world)?;
-    let base = args.planning.config(&world)?;
+/// The simulation settings and task solver `args` ask for on `world` (the world file itself is not read).
+///
+/// # Errors
+/// Bad input (exit 2) for a flag out of range.
+pub fn sim_config(args: &SimulateArgs, world: &World) -> Result<(SimConfig, TaskSolver), CliError> {
+    let base = args.planning.config(world)?;
     let rate = args.anytime_rate;
     if !(rate.is_finite() && (0.0..=MAX_ANYTIME_RATE).contains(&rate) && rate.fract() == 0.0) {
         return Err(CliError::bad_input(format!(
@@ -89,6 +91,13 @@ pub fn run(args: &SimulateArgs) -> CliResult {
         realtime: args.realtime,
         ..SimConfig::new(base)
     };
+    Ok((config, solver))
+}
+
+/// Runs `da-tpp simulate`.
+pub fn run(args: &SimulateArgs) -> CliResult {
+    let world = load_plannable_world(&args.world)?;
+    let (config, solver) = sim_config(args, &world)?;
     let views = super::views::ViewArgs::checked(args.html.as_deref(), args.mcap.as_deref(), &args.world)?;
     let progress = crate::progress::Reporter::mission("simulate", world.task_count());
     let stop = crate::interrupt::requested;

@@ -64,22 +64,43 @@ pub const DEFAULT_TIME_S: f64 = 1.0;
 /// Runs `da-tpp task`.
 pub fn run(args: TaskArgs) -> CliResult {
     let file = args.problem.display().to_string();
-    let t = args.time;
-    let budget = Budget::from_secs_f64(t)
-        .ok_or_else(|| CliError::bad_input(format!("--time must be a positive finite number of seconds, got {t}")))?;
+    let budget = budget(args.time)?;
     let text = std::fs::read_to_string(&args.problem)
         .map_err(|e| CliError::bad_input(format!("{file}: cannot read the problem file: {e}")))?;
-    let problem = parse_problem(&text).map_err(|e| CliError::bad_input(format!("{file}: {e}")))?;
+    let (json, code) = solve_text(&text, &file, &args, &budget)?;
+    println!("{json}");
+    Ok(code)
+}
+
+/// The deadline of `--time SECS`, from now.
+///
+/// # Errors
+/// Bad input (exit 2) unless `time_s` is a positive finite number.
+pub fn budget(time_s: f64) -> Result<Budget, CliError> {
+    Budget::from_secs_f64(time_s).ok_or_else(|| {
+        CliError::bad_input(format!(
+            "--time must be a positive finite number of seconds, got {time_s}"
+        ))
+    })
+}
+
+/// Solves the problem `text` (read from `file`, which messages name) with the solver and seed of `args`
+/// (`args.problem` and `args.time` are not read) within `budget`: the JSON line `da-tpp task` prints
+/// (without its newline) and the exit code, 0 or 3. The Python bindings solve through this too.
+///
+/// # Errors
+/// Bad input (exit 2) for a malformed problem; a failure (exit 1) when the solver fails.
+pub fn solve_text(text: &str, file: &str, args: &TaskArgs, budget: &Budget) -> Result<(String, u8), CliError> {
+    let problem = parse_problem(text).map_err(|e| CliError::bad_input(format!("{file}: {e}")))?;
     let planner = planner(args.solver, args.seed);
     let started = Instant::now();
     let plan = planner
-        .solve(&problem, &budget)
+        .solve(&problem, budget)
         .map_err(|e| CliError::failure(e.to_string()))?;
     let solve_time_s = started.elapsed().as_secs_f64();
     let json = serde_json::to_string(&TaskOutput::new(&problem, &plan, solve_time_s))
         .map_err(|e| CliError::failure(format!("cannot write the plan as JSON: {e}")))?;
-    println!("{json}");
-    Ok(if plan.is_feasible() { EXIT_OK } else { EXIT_NO_PLAN })
+    Ok((json, if plan.is_feasible() { EXIT_OK } else { EXIT_NO_PLAN }))
 }
 
 fn planner(choice: SolverChoice, seed: u64) -> Box<dyn TaskPlanner> {

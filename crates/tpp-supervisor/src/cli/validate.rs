@@ -29,7 +29,10 @@ pub struct ValidateArgs {
 /// The field differs from the exact clearance by at most `spacing / sqrt(2)`, so the field's value is
 /// computed (from the exact clearance at the four grid nodes around the landmark, bit for bit what the
 /// built field gives) only for a landmark that close to an obstacle or wall.
-pub(crate) fn planner_can_start(world: &World, file: &Path) -> Result<Space, CliError> {
+///
+/// # Errors
+/// Bad input (exit 2) naming `file`, the landmark and its clearance.
+pub fn planner_can_start(world: &World, file: &Path) -> Result<Space, CliError> {
     let space = Space::from_world(world, ObstacleSet::Known);
     let spacing = tpp_trrt::field_spacing(&world.bounds);
     let error_bound = spacing / std::f64::consts::SQRT_2;

@@ -242,10 +242,14 @@ impl MultiTree {
     }
 
     /// One iteration: the next tree in turn samples and extends, then links its new vertex to the others.
+    /// Does nothing (no iteration counted) once the thread's [`crate::watch::Watch`] was stopped.
     pub fn step(&mut self, space: &impl CostSpace, rng: &mut ChaCha8Rng) -> Step {
-        self.iterations += 1;
         let m = self.trees.len();
-        if m == 0 {
+        let go_on = crate::watch::go_on(self.iterations, self.connected_pairs);
+        if go_on {
+            self.iterations += 1;
+        }
+        if m == 0 || !go_on {
             return Step {
                 tree: LandmarkId(0),
                 extension: Extension::Rejected(crate::Rejection::NoVertex),
