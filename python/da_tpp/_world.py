@@ -33,7 +33,7 @@ class PathCost(NamedTuple):
     valid: bool
     #: The section-1 cost; None where it is infinite (a sample not free) or a point leaves the bounds.
     cost: Optional[float]
-    #: The polyline's length, metres.
+    #: The polyline's length, metres (inf where the command's JSON prints null: a point at 1e300, say).
     length: float
     #: The smallest exact clearance along the path (negative where it overlaps); None outside the bounds.
     min_clearance: Optional[float]

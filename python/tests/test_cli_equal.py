@@ -73,17 +73,51 @@ def test_task_json_is_the_cli_s(tmp_path) -> None:
     assert set(result.tasks) == {("pick", "a"), ("drop", "c"), ("scan", "c"), ("pick", "f")}
 
 
+# A 2 m box the map does not show on the straight way out (the crate's doc example): the run detects it,
+# corrects locally and re-plans, in a second or two.
+BOX = """
+[bounds]
+min = [0.0, 0.0]
+max = [40.0, 12.0]
+[[obstacles]]
+shape = "rect"
+min = [19.0, 5.0]
+max = [21.0, 7.0]
+known = false
+[[landmarks]]
+name = "base"
+at = [3.0, 6.0]
+[[landmarks]]
+name = "a"
+at = [37.0, 6.0]
+tasks = ["inspect"]
+[mission]
+start = "base"
+goal = "base"
+"""
+
+
 def test_simulate_trace_is_the_cli_s(tmp_path) -> None:
-    world_file = FIXTURES / "small-obstacle.toml"
-    trace = da_tpp.simulate(da_tpp.World.load(world_file), iterations=1500, seed=1)
+    world_file = tmp_path / "box.toml"
+    world_file.write_text(BOX)
+    trace = da_tpp.simulate(da_tpp.World.load(world_file), iterations=2000, seed=1, anytime_rate=100)
     out_file = tmp_path / "trace.json"
-    code, _, err = run_cli("simulate", str(world_file), "--iterations", "1500", "--seed", "1", "--trace", str(out_file))
-    assert code == (0 if trace.completed else 3), err
+    code, _, err = run_cli("simulate", str(world_file), "--iterations", "2000", "--seed", "1", "--anytime-rate", "100",
+                           "--trace", str(out_file))
+    assert code == 0 and trace.completed, err
     assert without_times(trace.to_json()) == without_times(out_file.read_text())
+    assert trace.collisions == 0 and trace.events_of("local_correction")
     path = trace.executed_path
     assert path.shape == (len(trace.to_dict()["executed_path"]), 3)
     assert np.array_equal(path, np.array(trace.to_dict()["executed_path"]))
     assert all({"t", "kind"} <= set(e) for e in trace.events)
+    # The views, written by the command line's writers.
+    trace.to_html(tmp_path / "run.html")
+    trace.to_mcap(tmp_path / "run.mcap")
+    assert (tmp_path / "run.html").read_text().count("<output") >= 2
+    assert (tmp_path / "run.mcap").read_bytes()[:8] == b"\x89MCAP0\r\n"
+    with pytest.raises(da_tpp.BadInput):
+        trace.to_html(world_file)  # never over the world file
 
 
 def test_cost_and_validate_are_the_cli_s(tmp_path) -> None:
@@ -94,7 +128,9 @@ def test_cost_and_validate_are_the_cli_s(tmp_path) -> None:
     f.write_text(json.dumps(polylines))
     code, out, err = run_cli("cost", str(world_file), str(f))
     assert code == 0, err
-    assert [world.cost(np.array(p))._asdict() for p in polylines] == json.loads(out)
+    # The JSON writes an infinite length (a point at 1e300) as null.
+    expected = [dict(c, length=float("inf") if c["length"] is None else c["length"]) for c in json.loads(out)]
+    assert [world.cost(np.array(p))._asdict() for p in polylines] == expected
     code, out, err = run_cli("validate", str(world_file))
     assert code == 0, err
     assert world.validate() == out.rstrip("\n")

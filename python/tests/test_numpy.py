@@ -69,7 +69,10 @@ def test_clearance_of_many_points_agrees_with_cost_samples() -> None:
     c = world.clearance(pts)
     centre = np.hypot(pts[:, 0] - 50, pts[:, 1] - 25) - 5
     walls = np.minimum.reduce([pts[:, 0], 100 - pts[:, 0], pts[:, 1], 50 - pts[:, 1]])
-    assert np.allclose(c, np.minimum(centre, walls) - 0.5, atol=1e-9)
+    outside = centre > 0  # inside an obstacle the exact rule measures depth its own way
+    assert outside.sum() > 90_000
+    assert np.allclose(c[outside], np.minimum(centre, walls)[outside] - 0.5, atol=1e-9)
+    assert np.all(c[~outside] < 0)
 
 
 def test_cost_follows_section_1() -> None:
