@@ -77,7 +77,7 @@ fn planning_args(
     Ok(PlanningArgs {
         budget: budget_args(py, time, iterations)?,
         seed: seed_arg(py, seed)?,
-        task_planner: choice::<TaskPlannerArg>(py, "task_planner", &task_planner)?,
+        task_planner: choice::<TaskPlannerArg>(py, "task_planner", task_planner)?,
     })
 }
 
