@@ -35,7 +35,32 @@ def _path(points: Optional[List[List[float]]]) -> Optional["np.ndarray"]:
     return None if points is None else np.asarray(points, dtype=np.float64).reshape(-1, 2)
 
 
-class Paths:
+class _Answer:
+    """An answer on the command's JSON text: its fields are attributes; ``to_json`` gives the text back."""
+
+    _text: str
+    _data: Dict[str, Any]
+
+    def _read(self, text: str) -> None:
+        self._text = text
+        self._data = json.loads(text)
+
+    def __getattr__(self, key: str) -> Any:
+        data = self.__dict__.get("_data")
+        if data is not None and key in data:
+            return data[key]
+        raise AttributeError(key)
+
+    def to_json(self) -> str:
+        """The JSON text the command prints (or writes), as it printed it."""
+        return self._text
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The JSON as Python objects (paths as lists)."""
+        return json.loads(self._text)
+
+
+class Paths(_Answer):
     """The path layer's answer (``da-tpp paths --json``, section 6): the best path of every landmark pair.
 
     ``costs`` and ``lengths`` are ``(L, L)`` float64 arrays in landmark order, symmetric, 0 on the
@@ -43,9 +68,8 @@ class Paths:
     """
 
     def __init__(self, text: str, landmarks: List[str], stopped: bool = False) -> None:
-        self._text = text
-        data = json.loads(text)
-        self._data = data
+        self._read(text)
+        data = self._data
         #: Landmark names in file order (the rows and columns of ``costs``).
         self.landmarks: List[str] = landmarks
         #: True when ``on_progress`` returned False and the growth was cut short.
@@ -100,20 +124,12 @@ class Paths:
         """Wall-clock seconds from the call to the landmark graph connected (None if never)."""
         return self._data["time_to_connected_s"]
 
-    def to_json(self) -> str:
-        """The JSON text ``da-tpp paths --json`` prints, final newline included."""
-        return self._text
-
-    def to_dict(self) -> Dict[str, Any]:
-        """The JSON as Python objects (paths as lists)."""
-        return json.loads(self._text)
-
     def __repr__(self) -> str:
         found = len(self._paths)
         return f"Paths(landmarks={len(self.landmarks)}, pairs_found={found}, iterations={self.iterations})"
 
 
-class Plan:
+class Plan(_Answer):
     """The base planner's answer (``da-tpp plan --json``, section 3): the action-motion sequence.
 
     ``steps`` are the JSON's steps in order (a move's ``path`` as a ``(K, 2)`` array), ``order`` the
@@ -123,9 +139,8 @@ class Plan:
     """
 
     def __init__(self, text: str, exit_code: int = 0, stopped: bool = False) -> None:
-        self._text = text
-        data = json.loads(text)
-        self._data = data
+        self._read(text)
+        data = self._data
         #: 0 feasible, 3 a landmark proven unreachable, 4 not connected within the budget.
         self.exit_code = exit_code
         #: True when ``on_progress`` returned False and the growth was cut short.
@@ -158,34 +173,17 @@ class Plan:
         """Each move's cost, in order."""
         return np.array([m["cost"] for m in self.moves], dtype=np.float64)
 
-    def __getattr__(self, key: str) -> Any:
-        # The JSON's other fields: world, seed, task_planner, planning_time_s, feasible, unreachable,
-        # unconnected, total_cost, total_length, task_solver, task_optimal, iterations, vertices.
-        data = self.__dict__.get("_data")
-        if data is not None and key in data:
-            return data[key]
-        raise AttributeError(key)
-
-    def to_json(self) -> str:
-        """The JSON text ``da-tpp plan --json`` prints, final newline included."""
-        return self._text
-
-    def to_dict(self) -> Dict[str, Any]:
-        """The JSON as Python objects (paths as lists)."""
-        return json.loads(self._text)
-
     def __repr__(self) -> str:
         d = self._data
         return f"Plan(world={d['world']!r}, feasible={d['feasible']}, total_cost={d['total_cost']}, steps={len(self.steps)})"
 
 
-class TaskResult:
+class TaskResult(_Answer):
     """The task layer's answer (``da-tpp task``, section 4): ``order``, ``cost``, ``optimal``, ``solver``,
     ``tasks`` (as ``(action, landmark)``), ``feasible``, ``unreachable``, ``solve_time_s``, ``task_cost``."""
 
     def __init__(self, text: str, exit_code: int = 0) -> None:
-        self._text = text
-        self._data = json.loads(text)
+        self._read(text)
         #: 0 feasible, 3 a task landmark (or the goal) unreachable.
         self.exit_code = exit_code
 
@@ -194,25 +192,11 @@ class TaskResult:
         """The tasks in the order they are done, as ``(action, landmark)``."""
         return [(t["action"], t["at"]) for t in self._data["tasks"]]
 
-    def __getattr__(self, key: str) -> Any:
-        data = self.__dict__.get("_data")
-        if data is not None and key in data:
-            return data[key]
-        raise AttributeError(key)
-
-    def to_json(self) -> str:
-        """The JSON line ``da-tpp task`` prints (without its newline)."""
-        return self._text
-
-    def to_dict(self) -> Dict[str, Any]:
-        """The JSON as Python objects."""
-        return json.loads(self._text)
-
     def __repr__(self) -> str:
         return f"TaskResult(order={self._data['order']}, cost={self._data['cost']}, optimal={self._data['optimal']})"
 
 
-class Trace:
+class Trace(_Answer):
     """A simulated DA-TPP run (``da-tpp simulate --trace``, section 5).
 
     ``events`` are the trace's events as dicts; ``executed_path`` the driven path as an ``(N, 3)`` array
@@ -223,8 +207,7 @@ class Trace:
 
     def __init__(self, native: "_da_tpp.NativeTrace", stopped: bool = False) -> None:
         self._native = native
-        self._text = native.to_json()
-        self._data = json.loads(self._text)
+        self._read(native.to_json())
         #: True when ``on_progress`` returned False and the run was cut short (``interrupted``).
         self.stopped = stopped
         self._path: Optional["np.ndarray"] = None
@@ -244,20 +227,6 @@ class Trace:
     def events_of(self, kind: str) -> List[Dict[str, Any]]:
         """The events of one ``kind`` (``"local_correction"``, ``"global_replan"``, ...)."""
         return [e for e in self.events if e["kind"] == kind]
-
-    def __getattr__(self, key: str) -> Any:
-        data = self.__dict__.get("_data")
-        if data is not None and key in data:
-            return data[key]
-        raise AttributeError(key)
-
-    def to_json(self) -> str:
-        """The trace JSON as ``simulate --trace FILE`` writes it."""
-        return self._text
-
-    def to_dict(self) -> Dict[str, Any]:
-        """The trace JSON as Python objects."""
-        return json.loads(self._text)
 
     def to_html(self, path: PathLike) -> None:
         """Writes the self-contained HTML replay page (section 7), whole or not at all."""

@@ -7,6 +7,7 @@ use std::time::Instant;
 
 use clap::{Parser, ValueEnum};
 use pyo3::prelude::*;
+use tpp_geom::{Space, World};
 use tpp_supervisor::base::plan_in;
 use tpp_supervisor::cli::planning::{BudgetArgs, PlanningArgs, TaskPlannerArg};
 use tpp_supervisor::cli::{
@@ -15,6 +16,7 @@ use tpp_supervisor::cli::{
 use tpp_supervisor::plan::PlanJson;
 use tpp_supervisor::sim::{simulate_with, SimHooks};
 use tpp_supervisor::solver::TaskSolver;
+use tpp_trrt::watch::Watch;
 
 use crate::errors;
 use crate::trace::NativeTrace;
@@ -81,6 +83,26 @@ fn planning_args(
     })
 }
 
+/// Runs `job` on a watched thread ([`watched::run`]) after the check `validate` adds, which builds the space of
+/// the known obstacles the planners start from; the answer and whether `on_progress` stopped the growth.
+fn on_world<T, F>(
+    py: Python<'_>,
+    world: &NativeWorld,
+    on_progress: Option<Bound<'_, PyAny>>,
+    job: F,
+) -> PyResult<(T, bool)>
+where
+    T: Send + 'static,
+    F: FnOnce(&Arc<World>, Space, &Watch) -> Result<T, CliError> + Send + 'static,
+{
+    let (w, file) = (Arc::clone(&world.world), world.file.clone());
+    let out = watched::run(py, on_progress.as_ref(), move |watch| {
+        let space = tpp_supervisor::cli::validate::planner_can_start(&w, &file)?;
+        job(&w, space, watch)
+    })?;
+    Ok((out.value.map_err(|e| errors::cli(py, e))?, out.stopped))
+}
+
 /// `da-tpp paths WORLD --json`: the JSON text of section 6, and whether `on_progress` stopped the growth.
 #[pyfunction]
 #[pyo3(signature = (world, time=None, iterations=None, seed=None, on_progress=None))]
@@ -99,12 +121,9 @@ pub fn paths(
         seed: seed_arg(py, seed)?,
         json: true,
     };
-    let (w, file) = (Arc::clone(&world.world), world.file.clone());
-    let out = watched::run(py, on_progress.as_ref(), move |_| {
-        let space = tpp_supervisor::cli::validate::planner_can_start(&w, &file)?;
-        cli_paths::paths_output(&w, space, &args, start)
-    })?;
-    Ok((out.value.map_err(|e| errors::cli(py, e))?, out.stopped))
+    on_world(py, world, on_progress, move |w, space, _| {
+        cli_paths::paths_output(w, space, &args, start)
+    })
 }
 
 /// `da-tpp plan WORLD --json`: the JSON text of section 3 (with its newline), the exit code (0, 3 or 4)
@@ -122,17 +141,14 @@ pub fn plan(
 ) -> PyResult<(String, u8, bool)> {
     let started = Instant::now();
     let args = planning_args(py, time, iterations, seed, &task_planner)?;
-    let (w, file) = (Arc::clone(&world.world), world.file.clone());
-    let out = watched::run(py, on_progress.as_ref(), move |_| -> Result<(String, u8), CliError> {
-        let space = tpp_supervisor::cli::validate::planner_can_start(&w, &file)?;
-        let config = args.config(&w)?;
+    let ((json, code), stopped) = on_world(py, world, on_progress, move |w, space, _| {
+        let config = args.config(w)?;
         let solver = TaskSolver::new(args.task_planner.into(), config.seed);
-        let out = plan_in(&w, space, &config, &solver, started).map_err(|e| CliError::failure(e.to_string()))?;
-        let json = PlanJson::new(&w, &out.sequence, &out.meta);
+        let out = plan_in(w, space, &config, &solver, started).map_err(|e| CliError::failure(e.to_string()))?;
+        let json = PlanJson::new(w, &out.sequence, &out.meta);
         Ok((json.to_json_string(), cli_plan::exit_code(&json)))
     })?;
-    let (json, code) = out.value.map_err(|e| errors::cli(py, e))?;
-    Ok((json, code, out.stopped))
+    Ok((json, code, stopped))
 }
 
 /// `da-tpp task PROBLEM.json`: the JSON line (without its newline) and the exit code (0 or 3). `problem` is
@@ -187,19 +203,17 @@ pub fn simulate(
         anytime_rate,
         anytime_period: anytime_period.unwrap_or(tpp_supervisor::defaults::ANYTIME_PERIOD_S),
     };
-    let (w, file) = (Arc::clone(&world.world), world.file.clone());
-    let out = watched::run(py, on_progress.as_ref(), move |watch| {
-        tpp_supervisor::cli::validate::planner_can_start(&w, &file)?;
-        let (config, solver) = cli_sim::sim_config(&args, &w)?;
+    let file = world.file.clone();
+    on_world(py, world, on_progress, move |w, _, watch| {
+        let (config, solver) = cli_sim::sim_config(&args, w)?;
         let stop = || watch.stopped();
         let hooks = SimHooks {
             should_stop: Some(&stop),
             record,
         };
-        let run = simulate_with(&w, &config, &solver, hooks).map_err(|e| CliError::failure(e.to_string()))?;
-        Ok::<_, CliError>(NativeTrace::new(w, file, run))
-    })?;
-    Ok((out.value.map_err(|e| errors::cli(py, e))?, out.stopped))
+        let run = simulate_with(w, &config, &solver, hooks).map_err(|e| CliError::failure(e.to_string()))?;
+        Ok(NativeTrace::new(Arc::clone(w), file, run))
+    })
 }
 
 /// `da-tpp generate KIND ...`: the world TOML it prints.
