@@ -108,6 +108,7 @@ def test_simulate_trace_is_the_cli_s(tmp_path) -> None:
     assert without_times(trace.to_json()) == without_times(out_file.read_text())
     assert trace.collisions == 0 and trace.events_of("local_correction")
     path = trace.executed_path
+    assert type(path.base).__name__ == "PySliceContainer"  # the Rust array itself, not a copy
     assert path.shape == (len(trace.to_dict()["executed_path"]), 3)
     assert np.array_equal(path, np.array(trace.to_dict()["executed_path"]))
     assert all({"t", "kind"} <= set(e) for e in trace.events)

@@ -57,8 +57,9 @@ def test_clearance_is_exact_and_reads_arrays_in_place() -> None:
     assert np.array_equal(world.clearance(view), got)
     # Lists and integer arrays are converted.
     assert np.array_equal(world.clearance([[10, 25]]), got[:1])
-    # The answer owns no copy of ours: it is a fresh array handed over without copying (its memory
-    # belongs to the Rust vector it was built in).
+    # The answer is the Rust vector it was computed in, handed to numpy without a copy: the array does not
+    # own its data, a container of the vector does.
+    assert not got.flags.owndata and type(got.base).__name__ == "PySliceContainer"
     assert not np.shares_memory(got, pts) and got.flags.writeable
 
 
