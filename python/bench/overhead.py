@@ -32,20 +32,27 @@ REPO = Path(__file__).resolve().parents[2]
 
 
 def paths_overhead(binary: str, fixture: str, iterations: int, runs: int) -> None:
-    cli, py = [], []
+    import resource
+
+    cli, py, cli_cpu, py_cpu = [], [], [], []
     for _ in range(runs):
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
         t = time.perf_counter()
         subprocess.run([binary, "paths", fixture, "--json", "--iterations", str(iterations)], check=True,
                        stdout=subprocess.DEVNULL)
         cli.append(time.perf_counter() - t)
-        t = time.perf_counter()
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cli_cpu.append(after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime)
+        c, t = time.process_time(), time.perf_counter()
         da_tpp.paths(da_tpp.World.load(fixture), iterations=iterations)
         py.append(time.perf_counter() - t)
-    c, p = statistics.median(cli), statistics.median(py)
+        py_cpu.append(time.process_time() - c)
     print(f"paths {Path(fixture).name} --iterations {iterations}, {runs} runs each (alternating):")
-    print(f"  CLI   median {c:.3f} s  (min {min(cli):.3f}, max {max(cli):.3f})")
-    print(f"  Python median {p:.3f} s  (min {min(py):.3f}, max {max(py):.3f})")
-    print(f"  Python / CLI = {p / c:.4f}  ({(p / c - 1) * 100:+.2f}%; target within 2%)")
+    for what, a, b in (("wall", cli, py), ("CPU", cli_cpu, py_cpu)):
+        c, p = statistics.median(a), statistics.median(b)
+        print(f"  {what:4s} CLI median {c:.3f} s (min {min(a):.3f}, max {max(a):.3f}); Python median {p:.3f} s "
+              f"(min {min(b):.3f}, max {max(b):.3f}); Python / CLI = {p / c:.4f} ({(p / c - 1) * 100:+.2f}%)")
+    print("  target: within 2% (wall)")
 
 
 def world_of_shapes(seed: int, count: int):
@@ -54,9 +61,9 @@ def world_of_shapes(seed: int, count: int):
     rects, circles, lines = [], [], ["[bounds]", "min = [0.0, 0.0]", "max = [100.0, 100.0]", "[robot]",
                                      "radius = 0.5"]
     for k in range(count):
-        x, y = rng.uniform(10, 90, size=2)
+        x, y = (float(v) for v in rng.uniform(10, 90, size=2))
         if k % 2 == 0:
-            w, h = rng.uniform(1, 6, size=2)
+            w, h = (float(v) for v in rng.uniform(1, 6, size=2))
             rects.append((x, y, x + w, y + h))
             lines += ["[[obstacles]]", 'shape = "rect"', f"min = [{x!r}, {y!r}]", f"max = [{x + w!r}, {y + h!r}]"]
         else:
@@ -121,17 +128,21 @@ def ctrl_c_latency(fixture: str, runs: int) -> None:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--bin", default=str(REPO / "target" / "release" / "da-tpp"))
-    parser.add_argument("--fixture", default=str(REPO / "fixtures" / "cluttered-50.toml"))
-    parser.add_argument("--iterations", type=int, default=30000)
-    parser.add_argument("--runs", type=int, default=7)
+    parser.add_argument("--fixture", default=str(REPO / "fixtures" / "cluttered-100.toml"))
+    parser.add_argument("--iterations", type=int, default=60000)
+    parser.add_argument("--runs", type=int, default=9)
     parser.add_argument("--points", type=int, default=1_000_000)
     parser.add_argument("--loop-points", type=int, default=1_000_000,
                         help="points of the shapely loop (fewer: its time is scaled to --points)")
+    parser.add_argument("--only", choices=["paths", "clearance", "ctrl-c"], help="run one of the three")
     args = parser.parse_args()
     print(f"load: {os.getloadavg()}")
-    paths_overhead(args.bin, args.fixture, args.iterations, args.runs)
-    clearance_speed(args.points, args.loop_points)
-    ctrl_c_latency(args.fixture, 10)
+    if args.only in (None, "paths"):
+        paths_overhead(args.bin, args.fixture, args.iterations, args.runs)
+    if args.only in (None, "clearance"):
+        clearance_speed(args.points, args.loop_points)
+    if args.only in (None, "ctrl-c"):
+        ctrl_c_latency(args.fixture, 10)
     print(f"load: {os.getloadavg()}")
 
 

@@ -44,7 +44,7 @@ def sweep(budgets: List[float], seeds: List[int]) -> Dict[str, List[Tuple[float,
     return results
 
 
-def plot(results: Dict[str, List[Tuple[float, List[float]]]], out: str) -> None:
+def plot(results: Dict[str, List[Tuple[float, List[float]]]], out: str, seeds: int) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -61,9 +61,10 @@ def plot(results: Dict[str, List[Tuple[float, List[float]]]], out: str) -> None:
         (line,) = ax.plot(xs, med, marker="o", label=name)
         ax.fill_between(xs, lo, hi, alpha=0.2, color=line.get_color())
     ax.set_xscale("log")
+    ax.set_yscale("log")
     ax.set_xlabel("planning time budget (s, wall clock)")
     ax.set_ylabel("plan cost / cheapest found")
-    ax.set_title("DA-TPP base plan: cost against time (median and range over seeds)")
+    ax.set_title(f"Plan cost against time (median, range over {seeds} seeds)")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend()
     fig.tight_layout()
@@ -79,7 +80,7 @@ def main() -> None:
     args = parser.parse_args()
     results = sweep(args.budgets, list(range(1, args.seeds + 1)))
     try:
-        plot(results, args.out)
+        plot(results, args.out, args.seeds)
     except ImportError:
         print("matplotlib is not installed: no figure (pip install matplotlib)")
 
