@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import time as clock
 from typing import Any, Callable, List, Mapping, Optional, Sequence, Union
 
 import numpy as np
@@ -19,25 +20,32 @@ from .errors import BadInput, NoPlan, Unconnected
 ProgressCallback = Callable[[Progress], Optional[bool]]
 
 
-def _reporter(on_progress: Optional[ProgressCallback], pairs: int) -> Optional[Callable[[int, int, float], Any]]:
-    if on_progress is None:
-        return None
+class _Reporter:
+    """Turns the native module's ``(iterations, connected_pairs, elapsed_s)`` reports into :class:`Progress`
+    for the user's callback, and sends the last report once the answer is ready."""
 
-    def report(iterations: int, connected: int, elapsed_s: float) -> Any:
-        return on_progress(Progress(iterations, connected, pairs, elapsed_s, None, False))
+    def __init__(self, on_progress: Optional[ProgressCallback], world: World) -> None:
+        n = len(world.landmarks)
+        self.on_progress = on_progress
+        self.pairs = n * (n - 1) // 2
+        self.connected = 0
+        self.began = clock.monotonic()
 
-    return report
+    def native(self) -> Optional[Callable[[int, int, float], Any]]:
+        if self.on_progress is None:
+            return None
+        callback = self.on_progress
 
+        def report(iterations: int, connected: int, elapsed_s: float) -> Any:
+            self.connected = connected
+            return callback(Progress(iterations, connected, self.pairs, elapsed_s, None, False))
 
-def _pairs(world: World) -> int:
-    n = len(world.landmarks)
-    return n * (n - 1) // 2
+        return report
 
-
-def _last(on_progress: Optional[ProgressCallback], world: World, iterations: int, cost: Optional[float], elapsed: float,
-          connected: int) -> None:
-    if on_progress is not None:
-        on_progress(Progress(iterations, connected, _pairs(world), elapsed, cost, True))
+    def last(self, iterations: int, cost: Optional[float]) -> None:
+        if self.on_progress is not None:
+            elapsed = clock.monotonic() - self.began
+            self.on_progress(Progress(iterations, self.connected, self.pairs, elapsed, cost, True))
 
 
 def paths(
@@ -54,13 +62,11 @@ def paths(
     iterations and is reproducible byte for byte; never both. ``seed`` defaults to the world's
     ``planner.seed``. The GIL is released while the trees grow; Ctrl-C raises ``KeyboardInterrupt``.
     """
-    import time as clock
-
-    began = clock.monotonic()
-    text, stopped = _da_tpp.paths(world._native, time, iterations, seed, _reporter(on_progress, _pairs(world)))
+    reporter = _Reporter(on_progress, world)
+    text, stopped = _da_tpp.paths(world._native, time, iterations, seed, reporter.native())
     out = Paths(text, [lm.name for lm in world.landmarks], stopped)
-    connected = sum(1 for p in out.to_dict()["pairs"] if p["path"] is not None) if on_progress else 0
-    _last(on_progress, world, out.iterations, None, clock.monotonic() - began, connected)
+    reporter.connected = int(np.count_nonzero(~np.isnan(out.costs[np.triu_indices(len(out.landmarks), 1)])))
+    reporter.last(out.iterations, None)
     return out
 
 
@@ -81,13 +87,10 @@ def plan(
     landmark proven unreachable, exit 3) or :class:`Unconnected` (not connected within the budget, exit 4),
     the plan in ``e.result``; without it the plan is returned either way (see ``Plan.feasible``).
     """
-    import time as clock
-
-    began = clock.monotonic()
-    native = _da_tpp.plan(world._native, time, iterations, seed, task_planner, _reporter(on_progress, _pairs(world)))
-    text, code, stopped = native
+    reporter = _Reporter(on_progress, world)
+    text, code, stopped = _da_tpp.plan(world._native, time, iterations, seed, task_planner, reporter.native())
     out = Plan(text, code, stopped)
-    _last(on_progress, world, out.iterations, out.total_cost, clock.monotonic() - began, 0)
+    reporter.last(out.iterations, out.total_cost)
     if check and code == 3:
         raise NoPlan(f"no plan exists: unreachable: {', '.join(out.unreachable)}", out)
     if check and code == 4:
@@ -154,15 +157,13 @@ def simulate(
     the run early (the trace says ``interrupted``). With ``check``, a run that did not complete raises
     :class:`NoPlan` (the command's exit 3), the trace in ``e.result``.
     """
-    import time as clock
-
-    began = clock.monotonic()
+    reporter = _Reporter(on_progress, world)
     native, stopped = _da_tpp.simulate(
         world._native, time, iterations, seed, task_planner, float(anytime_rate), anytime_period, realtime, record,
-        _reporter(on_progress, _pairs(world)),
+        reporter.native(),
     )
     out = Trace(native, stopped)
-    _last(on_progress, world, out.iterations, out.executed_cost, clock.monotonic() - began, 0)
+    reporter.last(out.iterations, out.executed_cost)
     if check and not out.completed and not stopped:
         raise NoPlan(f"the mission did not complete: {out.end_reason}", out)
     return out

@@ -100,6 +100,7 @@ def test_on_progress_sees_the_growth_and_false_stops_it() -> None:
     assert [p.iterations for p in growing] == sorted(p.iterations for p in growing)
     assert seen[-1].done and seen[-1].cost == plan.total_cost
     assert seen[-1].pairs == len(w.landmarks) * (len(w.landmarks) - 1) // 2
+    assert 0 < seen[-1].connected_pairs == growing[-1].connected_pairs <= seen[-1].pairs
 
 
 def test_on_progress_may_raise_keyboard_interrupt() -> None:
