@@ -69,7 +69,7 @@ pub use shape::{PlacedShape, Shape};
 pub use space::{CostSpace, FastSpace, ObstacleSet, PathScore, Space};
 pub use timed::TrueWorld;
 /// The one termination condition of every layer (an iteration budget, a wall-clock deadline, or both).
-pub use tpp_termination::Termination;
+pub use tpp_termination::{Termination, CLOCK_EVERY};
 pub use world::{
     Bounds, CostParams, Kinematics, Landmark, Mission, Obstacle, ObstacleSource, PlannerParams, Presence, Robot, Route,
     World,

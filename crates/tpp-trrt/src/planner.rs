@@ -7,7 +7,7 @@
 use std::time::{Duration, Instant};
 
 use rand_chacha::ChaCha8Rng;
-use tpp_geom::{CostSpace, Termination};
+use tpp_geom::{CostSpace, Termination, CLOCK_EVERY};
 
 /// What a [`Planner::solve`] call did.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -35,7 +35,23 @@ pub trait Planner {
     /// Iterates until `until` is met (an iteration budget exactly; a deadline checked every
     /// 8 iterations, `CLOCK_EVERY` of `tpp-termination`) and reports what was done.
     fn solve(&mut self, until: &Termination, space: &impl CostSpace, rng: &mut ChaCha8Rng) -> Progress {
-        let iterations = until.run(|| self.iterate(space, rng));
+        let iterations = if until.deadline().is_some() {
+            // A deadline also ends when the thread's watch was stopped ([`crate::watch`]: the Python
+            // bindings' Ctrl-C), checked with the clock.
+            let mut done = 0;
+            while !until.reached(done) && !crate::watch::stop_requested() {
+                let batch = until
+                    .iteration_limit()
+                    .map_or(CLOCK_EVERY, |n| CLOCK_EVERY.min(n - done));
+                for _ in 0..batch {
+                    self.iterate(space, rng);
+                }
+                done += batch;
+            }
+            done
+        } else {
+            until.run(|| self.iterate(space, rng))
+        };
         Progress {
             iterations,
             total_iterations: self.iterations_run(),

@@ -129,7 +129,8 @@ impl<'w> SimRobot<'w> {
             let braking_hard = dv < 0.0 && -dv >= r.deceleration() * h * (1.0 - 1e-9);
             let t0 = self.t + h * k as Real;
             let (p, heading) = arc(self.pose.position, self.pose.heading, v, w_cmd, h);
-            if !braking_hard && self.hits_arc(self.pose, v, w_cmd, (t0, h)) {
+            // Only motion counts: a disc turning in place or standing covers what it covered.
+            if v > 0.0 && !braking_hard && self.hits_arc(self.pose, v, w_cmd, (t0, h)) {
                 self.collisions += 1;
             }
             self.pose = Pose::new(p, heading);
