@@ -9,7 +9,7 @@ use clap::{Parser, ValueEnum};
 use pyo3::prelude::*;
 use tpp_geom::{Space, World};
 use tpp_supervisor::base::plan_in;
-use tpp_supervisor::cli::planning::{BudgetArgs, PlanningArgs, TaskPlannerArg};
+use tpp_supervisor::cli::planner_flags::{BudgetArgs, PlanningArgs, TaskPlannerArg};
 use tpp_supervisor::cli::{
     generate as cli_gen, paths as cli_paths, plan as cli_plan, simulate as cli_sim, task as cli_task, CliError,
 };
@@ -97,7 +97,7 @@ where
 {
     let (w, file) = (Arc::clone(&world.world), world.file.clone());
     let out = watched::run(py, on_progress.as_ref(), move |watch| {
-        let space = tpp_supervisor::cli::validate::planner_can_start(&w, &file)?;
+        let space = tpp_supervisor::cli::load::planner_can_start(&w, &file)?;
         job(&w, space, watch)
     })?;
     Ok((out.value.map_err(|e| errors::cli(py, e))?, out.stopped))

@@ -8,7 +8,7 @@ use numpy::ndarray::Array2;
 use numpy::PyArray2;
 use pyo3::prelude::*;
 use tpp_geom::World;
-use tpp_supervisor::cli::planning::write_output;
+use tpp_supervisor::cli::planner_flags::write_output;
 use tpp_supervisor::cli::simulate::run_svg;
 use tpp_supervisor::cli::views::ViewArgs;
 use tpp_supervisor::sim::SimOutcome;

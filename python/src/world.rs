@@ -9,7 +9,7 @@ use pyo3::prelude::*;
 use rayon::prelude::*;
 use tpp_geom::{point, ObstacleSet, Point, Space, World};
 use tpp_supervisor::cli::common::{escape_control, load_world_arg};
-use tpp_supervisor::cli::validate::planner_can_start;
+use tpp_supervisor::cli::load::planner_can_start;
 
 use crate::errors;
 
