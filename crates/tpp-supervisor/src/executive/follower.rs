@@ -26,8 +26,8 @@ use super::robot::{Pose, Twist};
 
 /// Seconds of travel the look-ahead spans (Nav2's `lookahead_time`).
 pub const LOOKAHEAD_TIME: Real = 1.5;
-/// Shortest look-ahead, metres (Nav2's `min_lookahead_dist` is 0.3: shorter here, so that fewer corners need a stop).
-pub const MIN_LOOKAHEAD: Real = 0.2;
+/// Shortest look-ahead, metres (Nav2's `min_lookahead_dist`).
+pub const MIN_LOOKAHEAD: Real = 0.3;
 /// Longest look-ahead, metres (Nav2's `max_lookahead_dist`).
 pub const MAX_LOOKAHEAD: Real = 0.9;
 /// The most the straight line to the carrot may stray from the path, metres.
@@ -35,15 +35,15 @@ pub const MAX_CUT: Real = 0.05;
 /// Turn at a vertex above which the robot stands at the vertex and turns in place, radians: the pursuit at
 /// its shortest look-ahead cuts a corner of turn `theta` by about `MIN_LOOKAHEAD / 2 * sin(theta / 2)`,
 /// [`MAX_CUT`] at this turn.
-pub const SHARP_TURN: Real = 1.04;
+pub const SHARP_TURN: Real = 0.68;
 /// Heading error above which the robot stops and turns in place, radians.
 pub const ROTATE_ABOVE: Real = 0.4;
 /// Heading error below which a turn in place ends, radians.
 pub const ROTATE_BELOW: Real = 0.05;
 /// Radius below which the speed is cut in proportion, metres (Nav2's `regulated_linear_scaling_min_radius`).
 pub const MIN_RADIUS: Real = 0.9;
-/// Clearance below which the speed is cut, down to half at contact, metres.
-pub const PROXIMITY: Real = 0.3;
+/// Clearance below which the speed is cut in proportion, metres.
+pub const PROXIMITY: Real = 0.5;
 /// The least speed the regulation leaves while moving, m/s (Nav2's `regulated_linear_scaling_min_speed`).
 pub const MIN_SPEED: Real = 0.1;
 /// Gain of the turn in place: turn rate per radian of heading error, 1/s.
@@ -235,7 +235,7 @@ fn regulated_speed(kappa: Real, clearance: Real, stop: Real, limits: &BodyLimits
         v *= radius / MIN_RADIUS;
     }
     if clearance < PROXIMITY {
-        v *= 0.5 + 0.5 * clearance.max(0.0) / PROXIMITY;
+        v *= clearance.max(0.0) / PROXIMITY;
     }
     v = v.max(MIN_SPEED.min(limits.speed));
     v.min(limits.stop_speed(stop))
