@@ -10,7 +10,7 @@
 //! `--time SECS` (default 1) is a deadline from the start of the command: the trees grow until
 //! [`GROW_SHARE`] of it (earlier with many pairs, [`grow_share`]); then every connected pair's raw path (its roadmap route or tree path, the one its
 //! post-processing starts from) is scored exactly, side by side (cut at [`RAW_SHARE`] as a last resort), so
-//! no connected pair is printed `null`; then the pairs are post-processed side by side in [`priority`]
+//! no connected pair is printed `null`; then the pairs are post-processed side by side in `priority`
 //! order (each landmark's cheapest pairs first: what a tour of the landmarks uses) until [`PAIRS_SHARE`],
 //! each keeping the cheaper of its raw and its post-processed path. `--iterations N` grows exactly `N` iterations and post-processes
 //! every pair: the same world, flags and seed print the same output byte for byte except the `time_to_`

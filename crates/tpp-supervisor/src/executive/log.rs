@@ -1,6 +1,6 @@
 //! What a run can record for replays (HTML, MCAP): per scan the robot's pose and ranges, per map change the
 //! rectangles added and removed, and every change of the followed path. Off by default
-//! ([`super::SimHooks::record`]).
+//! ([`crate::sim::SimHooks::record`], the `record` flag of [`super::start`]).
 
 use tpp_geom::{Point, Real};
 

@@ -24,7 +24,7 @@
 //! The states of Fig. 2, each tick: *follow* (no pending result), *correct* (a local correction pending),
 //! *re-plan* (a global re-plan pending), *brake* (nearing a hold with the result still pending), *wait* (no
 //! way forward: re-planned when the map changes or the trees connect more pairs). In order each tick:
-//! 1. the scans the robot took: the perception step ([`Executive::perceive`]) returns what changed in the
+//! 1. the scans the robot took: the perception step (`Executive::perceive`) returns what changed in the
 //!    map; a change that blocks the path ahead starts a local correction;
 //! 2. pending results whose time has come are delivered ([`crate::dynamic_loop`]): a local correction is
 //!    followed at once, then eq. (3) may start a global re-plan; a global re-plan switches the robot to the
@@ -38,10 +38,10 @@
 //! landmarks given up (`landmark_sealed`).
 //!
 //! # Where the state lives
-//! [`Executive`] holds one part per concern: the robot's map ([`state::RobotMap`]), the task book and the
-//! steps ([`state::Tasks`]), the pending fix ([`state::Fixes`]), the mover guard ([`guard::Guard`]), the
-//! wait ([`state::Waiting`]), the clock ([`state::Clock`]), what it believes of the robot's body
-//! ([`state::BodyState`]), the run's status ([`state::Status`]) and the recorder.
+//! [`Executive`] holds one part per concern: the robot's map (`state::RobotMap`), the task book and the
+//! steps (`state::Tasks`), the pending fix (`state::Fixes`), the mover guard (`guard::Guard`), the
+//! wait (`state::Waiting`), the clock (`state::Clock`), what it believes of the robot's body
+//! (`state::BodyState`), the run's status (`state::Status`) and the recorder.
 
 mod actions;
 pub mod follower;
@@ -162,7 +162,7 @@ pub(crate) struct Sensed {
 }
 
 /// The executive of a run (see the module docs). Made by [`start`], driven by [`Executive::run`], read out
-/// by [`Executive::finish`].
+/// by [`Executive::trace`].
 pub struct Executive<'w> {
     pub(crate) world: &'w World,
     pub(crate) config: ExecConfig,
