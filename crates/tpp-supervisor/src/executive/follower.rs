@@ -330,94 +330,90 @@ mod tests {
     use super::*;
     use tpp_geom::{point, Bounds, CostParams};
 
-    fn open() -> Space {
-        Space::new(
+    /// The command to a robot at `q` facing `heading` at `speed` along `ahead`, with no stop, in open space.
+    fn command(f: &mut Pursuit, q: Point, heading: Real, speed: Real, ahead: &[Point]) -> Command {
+        let open = Space::new(
             Bounds::new(point(-50.0, -50.0), point(50.0, 50.0)),
             0.3,
             CostParams::default(),
-        )
-    }
-
-    fn limits() -> BodyLimits {
-        BodyLimits {
+        );
+        let limits = BodyLimits {
             speed: 1.0,
             max_turn_rate: 1.5,
             deceleration: 1.0,
             period: 0.05,
-        }
+        };
+        f.command(Pose::new(q, heading), speed, ahead, Real::INFINITY, &open, &limits)
     }
 
     #[test]
     fn drives_straight_at_speed_and_slows_for_the_stop() {
         let mut f = Pursuit::default();
         let ahead = [point(0.0, 0.0), point(10.0, 0.0)];
-        let c = f.command(
-            Pose::new(point(0.0, 0.0), 0.0),
-            1.0,
-            &ahead,
-            Real::INFINITY,
-            &open(),
-            &limits(),
-        );
+        let c = command(&mut f, point(0.0, 0.0), 0.0, 1.0, &ahead);
         assert!((c.twist.v - 1.0).abs() < 1e-12 && c.twist.omega.abs() < 1e-12, "{c:?}");
-        assert!((c.carrot - point(1.5f64.min(MAX_LOOKAHEAD), 0.0)).norm() < 1e-12);
-        let c = f.command(Pose::new(point(0.0, 0.0), 0.0), 1.0, &ahead, 0.2, &open(), &limits());
+        assert!((c.carrot - point(MAX_LOOKAHEAD, 0.0)).norm() < 1e-12);
+        let limits = BodyLimits {
+            speed: 1.0,
+            max_turn_rate: 1.5,
+            deceleration: 1.0,
+            period: 0.05,
+        };
         // Within the stop after one period at v and braking: v T + v^2 / 2b <= 0.2.
-        let v = c.twist.v;
+        let v = limits.stop_speed(0.2);
         assert!(v * 0.05 + v * v / 2.0 <= 0.2 + 1e-12 && v > 0.5, "{v}");
+        assert_eq!(limits.stop_speed(Real::INFINITY), 1.0);
     }
 
     #[test]
     fn stops_at_a_sharp_corner_and_turns_in_place() {
         let mut f = Pursuit::default();
         let ahead = [point(0.0, 0.0), point(0.4, 0.0), point(0.4, 5.0)];
-        let c = f.command(
-            Pose::new(point(0.0, 0.0), 0.0),
-            1.0,
-            &ahead,
-            Real::INFINITY,
-            &open(),
-            &limits(),
-        );
+        let c = command(&mut f, point(0.0, 0.0), 0.0, 1.0, &ahead);
         assert_eq!(c.carrot, point(0.4, 0.0), "the corner itself");
         assert!((c.stop - 0.4).abs() < 1e-12);
         // At the corner, facing +x: stand, then turn left.
         let at = [point(0.4, 0.0), point(0.4, 5.0)];
-        let c = f.command(
-            Pose::new(point(0.4, 0.0), 0.0),
-            0.0,
-            &at,
-            Real::INFINITY,
-            &open(),
-            &limits(),
-        );
+        let c = command(&mut f, point(0.4, 0.0), 0.0, 0.0, &at);
         assert_eq!(c.twist.v, 0.0);
         assert!(c.twist.omega > 1.0, "{c:?}");
-        let c = f.command(
-            Pose::new(point(0.4, 0.0), 0.0),
-            0.3,
-            &at,
-            Real::INFINITY,
-            &open(),
-            &limits(),
-        );
-        assert_eq!(c.twist, Twist::default(), "still moving: stand first");
+        // Still moving: it brakes (no speed asked) while it steers toward the carrot.
+        let c = command(&mut f, point(0.4, 0.0), 0.0, 0.3, &at);
+        assert_eq!(c.twist.v, 0.0);
+        assert!(c.twist.omega > 0.0 && c.twist.omega <= 1.5, "{c:?}");
     }
 
     #[test]
     fn the_turn_rate_limit_keeps_the_curvature() {
         let mut f = Pursuit::default();
-        let ahead = [point(0.0, 0.0), point(0.3, 0.15), point(0.6, 0.3)];
+        let ahead = [point(0.0, 0.0), point(10.0, 0.0)];
+        let open = Space::new(
+            Bounds::new(point(-50.0, -50.0), point(50.0, 50.0)),
+            0.3,
+            CostParams::default(),
+        );
+        let slow_turns = BodyLimits {
+            speed: 1.0,
+            max_turn_rate: 0.3,
+            deceleration: 1.0,
+            period: 0.05,
+        };
+        // Facing 0.35 rad off the path: below the turn in place, a curvature 2 sin(alpha) / l to the carrot.
         let c = f.command(
-            Pose::new(point(0.0, 0.0), 0.0),
+            Pose::new(point(0.0, 0.0), -0.35),
             1.0,
             &ahead,
             Real::INFINITY,
-            &open(),
-            &limits(),
+            &open,
+            &slow_turns,
         );
-        assert!(c.twist.omega.abs() <= 1.5 + 1e-12);
-        assert!(c.twist.v <= 1.0 && c.twist.v > 0.0);
+        let to = c.carrot - point(0.0, 0.0);
+        let kappa = 2.0 * (to.y.atan2(to.x) + 0.35).sin() / to.norm();
+        assert!((c.twist.omega - 0.3).abs() < 1e-12, "{c:?}");
+        assert!(
+            (c.twist.omega / c.twist.v - kappa).abs() < 1e-9 && c.twist.v < 1.0,
+            "{c:?}"
+        );
         assert!((wrap(3.5 * std::f64::consts::PI) + 0.5 * std::f64::consts::PI).abs() < 1e-12);
     }
 }
