@@ -80,6 +80,8 @@ pub mod mission;
 pub mod plan;
 pub mod planning;
 pub mod progress;
+#[cfg(feature = "ros2")]
+pub mod ros2;
 pub mod sensor;
 pub mod sim;
 pub mod solver;

@@ -11,6 +11,8 @@ pub mod paths;
 pub mod plan;
 pub mod planning;
 pub mod render;
+#[cfg(feature = "ros2")]
+pub mod ros2;
 pub mod simulate;
 pub mod task;
 pub mod validate;
@@ -94,6 +96,12 @@ pub enum Command {
     Task(task::TaskArgs),
     /// The path layer alone: the multi-tree T-RRT* between every landmark pair (CONTRACTS.md section 6 with --json).
     Paths(paths::PathsArgs),
+    /// The simulator's world, laser and body behind ROS 2 topics (/scan, /odom, /map, /clock; takes /cmd_vel).
+    #[cfg(feature = "ros2")]
+    SimRobot(ros2::SimRobotArgs),
+    // WIRE (issue 23): `Ros2(ros2::Ros2Args)`, "DA-TPP as a ROS 2 node", goes here once the executive's
+    // entry point exists: `ros2::node_options`, then `Ros2Robot::start`, `wait_for_inputs`, and the
+    // executive driving the robot (see docs/INTEROP.md, "Wiring the node").
 }
 
 /// Runs a parsed command line.
@@ -107,5 +115,7 @@ pub fn run(cli: Cli) -> CliResult {
         Command::Simulate(args) => simulate::run(&args),
         Command::Task(args) => task::run(args),
         Command::Paths(args) => paths::run(&args),
+        #[cfg(feature = "ros2")]
+        Command::SimRobot(args) => ros2::run_sim_robot(&args),
     }
 }

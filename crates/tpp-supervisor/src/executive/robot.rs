@@ -61,7 +61,11 @@ impl Scan {
     /// count) is a full turn to within 1e-9 rad is spread as `2 pi k / n`, so that the beams do not drift by the
     /// rounding of the increment.
     pub fn directions(&self) -> Vec<Vector> {
-        beam_directions(self.pose.heading + self.angle_min, self.angle_increment, self.ranges.len())
+        beam_directions(
+            self.pose.heading + self.angle_min,
+            self.angle_increment,
+            self.ranges.len(),
+        )
     }
 }
 
@@ -169,9 +173,6 @@ mod tests {
             range_max: 10.0,
             ranges: vec![1.0, Real::INFINITY, 0.05, 11.0, Real::NAN, 10.0],
         };
-        assert_eq!(
-            scan.returns(),
-            vec![Some(1.0), None, None, None, None, Some(10.0)]
-        );
+        assert_eq!(scan.returns(), vec![Some(1.0), None, None, None, None, Some(10.0)]);
     }
 }

@@ -1,0 +1,262 @@
+//! [`Ros2Robot`]: a ROS 2 robot behind the executive's [`Robot`] interface. It subscribes to `/scan`
+//! (sensor-data QoS), the pose (`/odom`, or `/amcl_pose`), `/clock` with sim time and `/map` when asked;
+//! it publishes `/cmd_vel` (Twist, or TwistStamped) at the control rate from its own thread, `/plan` on
+//! every [`Robot::show_path`], and `/da_tpp/sensed` and `/da_tpp/events` for the recorder. Topics, QoS and
+//! frames: `docs/CONTRACTS.md`, section "ROS 2 node".
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+use tpp_geom::{Point, Real};
+
+use super::io::{lock, robot_time, CmdOutput, Io, PoseInput, Shared};
+use super::msgs::{Header, OccupancyGrid, PathMsg, Pose3, StringMsg};
+use super::transport::{Participant, Pub, QosProfile, TransportError};
+use super::watchdog::Watchdog;
+use crate::executive::robot::{Motion, Pose, Progress, Robot, Scan, Twist};
+
+/// Wall time after which [`Robot::advance`] gives up on a clock that does not move.
+pub const CLOCK_STALL: Duration = Duration::from_millis(500);
+
+/// The node's settings (the flags of `da-tpp ros2`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct NodeOptions {
+    /// `ROS_DOMAIN_ID`.
+    pub domain_id: u16,
+    /// Take the time from `/clock` (`--use-sim-time`).
+    pub use_sim_time: bool,
+    /// Publish `geometry_msgs/TwistStamped` on `/cmd_vel` (`--stamped`).
+    pub stamped: bool,
+    /// Take the pose from `/amcl_pose` instead of `/odom`.
+    pub amcl_pose: bool,
+    /// Subscribe to `/map` (`--map-topic`).
+    pub map_topic: bool,
+    /// `/cmd_vel` messages per second.
+    pub control_rate: Real,
+    /// The laser's scan period, seconds (the watchdog allows 3 of them).
+    pub scan_period: Real,
+    /// Where the robot stands before the first pose arrives (the mission's start).
+    pub start: Pose,
+}
+
+/// A ROS 2 robot.
+pub struct Ros2Robot {
+    participant: Participant,
+    shared: Arc<Mutex<Shared>>,
+    quit: Arc<AtomicBool>,
+    io: Option<JoinHandle<()>>,
+    plan: Pub<PathMsg>,
+    sensed: Pub<OccupancyGrid>,
+    events: Arc<Pub<StringMsg>>,
+    options: NodeOptions,
+}
+
+impl std::fmt::Debug for Ros2Robot {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Ros2Robot({:?}, {:?})", self.participant, self.options)
+    }
+}
+
+impl Ros2Robot {
+    /// Joins the domain, makes every endpoint and starts the input/output thread.
+    ///
+    /// # Errors
+    /// When the transport cannot be set up.
+    pub fn start(options: NodeOptions) -> Result<Self, TransportError> {
+        let participant = Participant::new(options.domain_id)?;
+        let pose = if options.amcl_pose {
+            PoseInput::Amcl(participant.subscription("/amcl_pose", QosProfile::Default)?)
+        } else {
+            PoseInput::Odom(participant.subscription("/odom", QosProfile::Default)?)
+        };
+        let cmd = if options.stamped {
+            CmdOutput::Stamped(participant.publisher("/cmd_vel", QosProfile::Default)?)
+        } else {
+            CmdOutput::Plain(participant.publisher("/cmd_vel", QosProfile::Default)?)
+        };
+        let events = Arc::new(participant.publisher("/da_tpp/events", QosProfile::Default)?);
+        let io = Io {
+            scan: participant.subscription("/scan", QosProfile::SensorData)?,
+            pose,
+            clock: if options.use_sim_time {
+                Some(participant.subscription("/clock", QosProfile::Clock)?)
+            } else {
+                None
+            },
+            map: if options.map_topic {
+                Some(participant.subscription("/map", QosProfile::Latched)?)
+            } else {
+                None
+            },
+            cmd,
+            events: Arc::clone(&events),
+            watchdog: Watchdog::new(options.scan_period),
+            control_period: 1.0 / options.control_rate,
+            epoch: Instant::now(),
+        };
+        let shared = Arc::new(Mutex::new(Shared::default()));
+        let quit = Arc::new(AtomicBool::new(false));
+        let (s, q, sim) = (Arc::clone(&shared), Arc::clone(&quit), options.use_sim_time);
+        let handle = std::thread::Builder::new()
+            .name("ros2-io".into())
+            .spawn(move || io.run(&s, &q, sim))
+            .map_err(|e| TransportError(format!("cannot start the I/O thread: {e}")))?;
+        Ok(Self {
+            plan: participant.publisher("/plan", QosProfile::Default)?,
+            sensed: participant.publisher("/da_tpp/sensed", QosProfile::Latched)?,
+            participant,
+            shared,
+            quit,
+            io: Some(handle),
+            events,
+            options,
+        })
+    }
+
+    /// Waits up to `timeout` for a pose and a scan (and a map, with `--map-topic`); true when they came.
+    pub fn wait_for_inputs(&self, timeout: Duration) -> bool {
+        let until = Instant::now() + timeout;
+        while Instant::now() < until {
+            {
+                let s = lock(&self.shared);
+                if s.pose.is_some() && s.scan_at.is_some() && (!self.options.map_topic || s.map.is_some()) {
+                    return true;
+                }
+            }
+            std::thread::sleep(Duration::from_millis(5));
+        }
+        false
+    }
+
+    /// The `/map` received, when one was.
+    pub fn map(&self) -> Option<OccupancyGrid> {
+        lock(&self.shared).map.clone()
+    }
+
+    /// True while the watchdog holds the robot at zero velocity.
+    pub fn safety_stopped(&self) -> bool {
+        lock(&self.shared).stopped
+    }
+
+    /// `/cmd_vel` messages published so far.
+    pub fn commands_sent(&self) -> u64 {
+        lock(&self.shared).commands_sent
+    }
+
+    /// Publishes one trace event (a JSON line, CONTRACTS.md section 5) on `/da_tpp/events`.
+    ///
+    /// # Errors
+    /// When DDS cannot queue it.
+    pub fn publish_event(&self, json_line: &str) -> Result<(), TransportError> {
+        self.events.publish(&StringMsg {
+            data: json_line.to_owned(),
+        })
+    }
+
+    /// Publishes the robot's sensed cells on `/da_tpp/sensed`.
+    ///
+    /// # Errors
+    /// When DDS cannot queue it.
+    pub fn publish_sensed(&self, grid: &OccupancyGrid) -> Result<(), TransportError> {
+        self.sensed.publish(grid)
+    }
+
+    fn now_of(&self, s: &Shared) -> Real {
+        robot_time(s, self.options.use_sim_time)
+    }
+}
+
+impl Drop for Ros2Robot {
+    fn drop(&mut self) {
+        self.quit.store(true, Ordering::Relaxed);
+        if let Some(handle) = self.io.take() {
+            let _ = handle.join();
+        }
+    }
+}
+
+/// `nav_msgs/Path` of a polyline in the map frame at time `t`, each pose facing along its segment.
+pub fn path_message(path: &[Point], t: Real) -> PathMsg {
+    let header = Header::new(t, "map");
+    let poses = path
+        .iter()
+        .enumerate()
+        .map(|(k, p)| {
+            let d = match (path.get(k + 1), k.checked_sub(1).map(|j| path[j])) {
+                (Some(next), _) => *next - *p,
+                (None, Some(prev)) => *p - prev,
+                (None, None) => tpp_geom::Vector::zeros(),
+            };
+            let yaw = if d.norm() > 0.0 { d.y.atan2(d.x) } else { 0.0 };
+            (header.clone(), Pose3::planar(p.x, p.y, yaw))
+        })
+        .collect();
+    PathMsg { header, poses }
+}
+
+impl Robot for Ros2Robot {
+    fn now(&self) -> Real {
+        self.now_of(&lock(&self.shared))
+    }
+
+    fn pose(&self) -> Pose {
+        lock(&self.shared).pose.map_or(self.options.start, |p| p.1)
+    }
+
+    fn speed(&self) -> Real {
+        lock(&self.shared).speed
+    }
+
+    fn follows_paths(&self) -> bool {
+        false
+    }
+
+    fn scans(&mut self) -> Vec<Scan> {
+        std::mem::take(&mut lock(&self.shared).scans)
+    }
+
+    fn send(&mut self, motion: Motion) {
+        let command = match motion {
+            Motion::Velocity(t) if t.v.is_finite() && t.omega.is_finite() => t,
+            Motion::Velocity(_) | Motion::Stop => Twist::default(),
+            Motion::Follow { .. } => {
+                // This robot takes velocity commands only (follows_paths is false): stand rather than guess.
+                let _ = self.publish_event(
+                    r#"{"kind":"refused_motion","reason":"a ROS 2 robot takes velocity commands, not paths"}"#,
+                );
+                Twist::default()
+            }
+        };
+        let mut s = lock(&self.shared);
+        s.command = command;
+        s.dirty = true;
+    }
+
+    /// Waits on the robot's clock until `until`. When that clock stands still for [`CLOCK_STALL`] of wall
+    /// time (no `/clock` any more), it returns early so that the executive is not stuck.
+    fn advance(&mut self, until: Real) -> Progress {
+        let mut progress = Progress::default();
+        let (mut last, mut moved) = (self.now(), Instant::now());
+        loop {
+            {
+                let mut s = lock(&self.shared);
+                progress.poses.append(&mut s.poses);
+                let now = self.now_of(&s);
+                if now >= until || moved.elapsed() > CLOCK_STALL {
+                    return progress;
+                }
+                if now > last {
+                    (last, moved) = (now, Instant::now());
+                }
+            }
+            std::thread::sleep(Duration::from_millis(1));
+        }
+    }
+
+    fn show_path(&mut self, path: &[Point]) {
+        let t = self.now();
+        let _ = self.plan.publish(&path_message(path, t));
+    }
+}

@@ -1,0 +1,299 @@
+#!/usr/bin/env python3
+"""An independent ROS 2 peer for the interop tests of the `ros2` feature (tests/ros2_interop.rs).
+
+It is Eclipse Cyclone DDS (the `cyclonedds` Python binding, the DDS of ROS 2's rmw_cyclonedds_cpp) with the
+ROS 2 message types declared from their .msg definitions under their DDS names
+(`sensor_msgs::msg::dds_::LaserScan_` on `rt/scan`, ...) and ROS 2's QoS profiles. It plays a robot in a
+10 m x 6 m room with one 1 m x 2 m box, [4.5, 2] - [5.5, 4], standing at (2, 3) facing 0.5 rad:
+  - /map (nav_msgs/OccupancyGrid, reliable, transient local) once, 0.1 m cells;
+  - /odom (nav_msgs/Odometry, frame map) at 50 Hz;
+  - /scan (sensor_msgs/LaserScan, best effort, volatile, depth 5) at 10 Hz, 360 beams, stamped with the
+    wall clock, angle_min = -pi in the laser frame; silent from --silence-from to --silence-until seconds;
+  - one malformed LaserScan (a header alone) at 1 s.
+It listens to /cmd_vel (geometry_msgs/Twist, or TwistStamped with --stamped), /plan (nav_msgs/Path),
+/da_tpp/events (std_msgs/String) and /da_tpp/sensed (OccupancyGrid, transient local), and prints one JSON
+object on stdout at the end: what it received, decoded, with receipt times on the wall clock.
+"""
+import argparse
+import json
+import math
+import time
+from dataclasses import dataclass
+
+from cyclonedds.core import Policy, Qos
+from cyclonedds.domain import DomainParticipant
+from cyclonedds.idl import IdlStruct
+from cyclonedds.idl.types import array, float32, float64, int8, int32, sequence, uint32
+from cyclonedds.pub import DataWriter
+from cyclonedds.sub import DataReader
+from cyclonedds.topic import Topic
+from cyclonedds.util import duration
+
+
+@dataclass
+class Time(IdlStruct, typename="builtin_interfaces::msg::dds_::Time_"):
+    sec: int32
+    nanosec: uint32
+
+
+@dataclass
+class Header(IdlStruct, typename="std_msgs::msg::dds_::Header_"):
+    stamp: Time
+    frame_id: str
+
+
+@dataclass
+class Point(IdlStruct, typename="geometry_msgs::msg::dds_::Point_"):
+    x: float64
+    y: float64
+    z: float64
+
+
+@dataclass
+class Quaternion(IdlStruct, typename="geometry_msgs::msg::dds_::Quaternion_"):
+    x: float64
+    y: float64
+    z: float64
+    w: float64
+
+
+@dataclass
+class Pose(IdlStruct, typename="geometry_msgs::msg::dds_::Pose_"):
+    position: Point
+    orientation: Quaternion
+
+
+@dataclass
+class PoseWithCovariance(IdlStruct, typename="geometry_msgs::msg::dds_::PoseWithCovariance_"):
+    pose: Pose
+    covariance: array[float64, 36]
+
+
+@dataclass
+class Vector3(IdlStruct, typename="geometry_msgs::msg::dds_::Vector3_"):
+    x: float64
+    y: float64
+    z: float64
+
+
+@dataclass
+class Twist(IdlStruct, typename="geometry_msgs::msg::dds_::Twist_"):
+    linear: Vector3
+    angular: Vector3
+
+
+@dataclass
+class TwistStamped(IdlStruct, typename="geometry_msgs::msg::dds_::TwistStamped_"):
+    header: Header
+    twist: Twist
+
+
+@dataclass
+class TwistWithCovariance(IdlStruct, typename="geometry_msgs::msg::dds_::TwistWithCovariance_"):
+    twist: Twist
+    covariance: array[float64, 36]
+
+
+@dataclass
+class Odometry(IdlStruct, typename="nav_msgs::msg::dds_::Odometry_"):
+    header: Header
+    child_frame_id: str
+    pose: PoseWithCovariance
+    twist: TwistWithCovariance
+
+
+@dataclass
+class LaserScan(IdlStruct, typename="sensor_msgs::msg::dds_::LaserScan_"):
+    header: Header
+    angle_min: float32
+    angle_max: float32
+    angle_increment: float32
+    time_increment: float32
+    scan_time: float32
+    range_min: float32
+    range_max: float32
+    ranges: sequence[float32]
+    intensities: sequence[float32]
+
+
+@dataclass
+class BrokenScan(IdlStruct, typename="sensor_msgs::msg::dds_::LaserScan_"):
+    header: Header
+
+
+@dataclass
+class MapMetaData(IdlStruct, typename="nav_msgs::msg::dds_::MapMetaData_"):
+    map_load_time: Time
+    resolution: float32
+    width: uint32
+    height: uint32
+    origin: Pose
+
+
+@dataclass
+class OccupancyGrid(IdlStruct, typename="nav_msgs::msg::dds_::OccupancyGrid_"):
+    header: Header
+    info: MapMetaData
+    data: sequence[int8]
+
+
+@dataclass
+class PoseStamped(IdlStruct, typename="geometry_msgs::msg::dds_::PoseStamped_"):
+    header: Header
+    pose: Pose
+
+
+@dataclass
+class Path(IdlStruct, typename="nav_msgs::msg::dds_::Path_"):
+    header: Header
+    poses: sequence[PoseStamped]
+
+
+@dataclass
+class String(IdlStruct, typename="std_msgs::msg::dds_::String_"):
+    data: str
+
+
+ROOM = (10.0, 6.0)
+BOX = ((4.5, 2.0), (5.5, 4.0))
+START = (2.0, 3.0, 0.5)
+BEAMS = 360
+RANGE = 10.0
+
+
+def stamp(t):
+    return Time(sec=int(t), nanosec=int((t - int(t)) * 1e9))
+
+
+def ray_box(ox, oy, dx, dy, lo, hi):
+    """Distance along the ray to the box [lo, hi] from outside (slabs), or None."""
+    tmin, tmax = -math.inf, math.inf
+    for o, d, a, b in ((ox, dx, lo[0], hi[0]), (oy, dy, lo[1], hi[1])):
+        if abs(d) < 1e-12:
+            if o < a or o > b:
+                return None
+            continue
+        t1, t2 = (a - o) / d, (b - o) / d
+        tmin, tmax = max(tmin, min(t1, t2)), min(tmax, max(t1, t2))
+    return tmin if tmax >= tmin and tmin >= 0 else None
+
+
+def ray_walls(ox, oy, dx, dy):
+    ts = []
+    for o, d, size in ((ox, dx, ROOM[0]), (oy, dy, ROOM[1])):
+        if d > 1e-12:
+            ts.append((size - o) / d)
+        elif d < -1e-12:
+            ts.append(-o / d)
+    return min(ts)
+
+
+def scan(t):
+    x, y, h = START
+    inc = 2 * math.pi / BEAMS
+    ranges = []
+    for k in range(BEAMS):
+        a = h - math.pi + k * inc
+        dx, dy = math.cos(a), math.sin(a)
+        r = min(r for r in (ray_box(x, y, dx, dy, *BOX), ray_walls(x, y, dx, dy)) if r is not None)
+        ranges.append(r if r <= RANGE else math.inf)
+    return LaserScan(header=Header(stamp=stamp(t), frame_id="base_scan"), angle_min=-math.pi,
+                     angle_max=-math.pi + (BEAMS - 1) * inc, angle_increment=inc, time_increment=0.0,
+                     scan_time=0.1, range_min=0.05, range_max=RANGE, ranges=ranges, intensities=[])
+
+
+def grid(t):
+    res = 0.1
+    w, h = int(ROOM[0] / res), int(ROOM[1] / res)
+    data = []
+    for j in range(h):
+        for i in range(w):
+            cx, cy = (i + 0.5) * res, (j + 0.5) * res
+            inside = BOX[0][0] <= cx <= BOX[1][0] and BOX[0][1] <= cy <= BOX[1][1]
+            data.append(100 if inside else 0)
+    q = Quaternion(x=0.0, y=0.0, z=0.0, w=1.0)
+    info = MapMetaData(map_load_time=stamp(t), resolution=res, width=w, height=h,
+                       origin=Pose(position=Point(x=0.0, y=0.0, z=0.0), orientation=q))
+    return OccupancyGrid(header=Header(stamp=stamp(t), frame_id="map"), info=info, data=data)
+
+
+def odom(t):
+    x, y, h = START
+    q = Quaternion(x=0.0, y=0.0, z=math.sin(h / 2), w=math.cos(h / 2))
+    zero = [0.0] * 36
+    return Odometry(header=Header(stamp=stamp(t), frame_id="map"), child_frame_id="base_link",
+                    pose=PoseWithCovariance(pose=Pose(position=Point(x=x, y=y, z=0.0), orientation=q), covariance=zero),
+                    twist=TwistWithCovariance(twist=Twist(linear=Vector3(x=0.0, y=0.0, z=0.0),
+                                                          angular=Vector3(x=0.0, y=0.0, z=0.0)), covariance=zero))
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--seconds", type=float, default=6.0)
+    ap.add_argument("--silence-from", type=float, default=2.5)
+    ap.add_argument("--silence-until", type=float, default=4.0)
+    ap.add_argument("--stamped", action="store_true")
+    ap.add_argument("--domain", type=int, default=0)
+    args = ap.parse_args()
+
+    dp = DomainParticipant(args.domain)
+    reliable = Policy.Reliability.Reliable(duration(milliseconds=100))
+    default = Qos(reliable, Policy.Durability.Volatile, Policy.History.KeepLast(10))
+    sensor = Qos(Policy.Reliability.BestEffort, Policy.Durability.Volatile, Policy.History.KeepLast(5))
+    latched = Qos(reliable, Policy.Durability.TransientLocal, Policy.History.KeepLast(1))
+
+    w_scan = DataWriter(dp, Topic(dp, "rt/scan", LaserScan, qos=sensor), qos=sensor)
+    # The broken writer is a participant of its own: one participant holds one type per topic name.
+    dp_bad = DomainParticipant(args.domain)
+    w_bad = DataWriter(dp_bad, Topic(dp_bad, "rt/scan", BrokenScan, qos=sensor), qos=sensor)
+    w_odom = DataWriter(dp, Topic(dp, "rt/odom", Odometry, qos=default), qos=default)
+    w_map = DataWriter(dp, Topic(dp, "rt/map", OccupancyGrid, qos=latched), qos=latched)
+    cmd_type = TwistStamped if args.stamped else Twist
+    r_cmd = DataReader(dp, Topic(dp, "rt/cmd_vel", cmd_type, qos=default), qos=default)
+    r_plan = DataReader(dp, Topic(dp, "rt/plan", Path, qos=default), qos=default)
+    r_events = DataReader(dp, Topic(dp, "rt/da_tpp/events", String, qos=default), qos=default)
+    r_sensed = DataReader(dp, Topic(dp, "rt/da_tpp/sensed", OccupancyGrid, qos=latched), qos=latched)
+
+    out = {"cmd": [], "plans": [], "events": [], "sensed": [], "scans_sent": 0,
+           "silence": [args.silence_from, args.silence_until]}
+    t0 = time.time()
+    w_map.write(grid(t0))
+    next_scan, next_odom, sent_bad = 0.0, 0.0, False
+    while True:
+        now = time.time()
+        el = now - t0
+        if el >= args.seconds:
+            break
+        if el >= next_odom:
+            w_odom.write(odom(now))
+            next_odom += 0.02
+        if el >= next_scan:
+            if not (args.silence_from <= el < args.silence_until):
+                w_scan.write(scan(now))
+                out["scans_sent"] += 1
+            next_scan += 0.1
+        if el >= 1.0 and not sent_bad:
+            w_bad.write(BrokenScan(header=Header(stamp=stamp(now), frame_id="base_scan")))
+            sent_bad = True
+        for m in r_cmd.take(64):
+            tw = m.twist if args.stamped else m
+            rec = {"t": el, "v": tw.linear.x, "omega": tw.angular.z}
+            if args.stamped:
+                rec["stamp"] = m.header.stamp.sec + m.header.stamp.nanosec * 1e-9
+                rec["frame"] = m.header.frame_id
+                rec["wall"] = now
+            out["cmd"].append(rec)
+        for m in r_plan.take(16):
+            out["plans"].append({"t": el, "frame": m.header.frame_id,
+                                 "points": [[p.pose.position.x, p.pose.position.y] for p in m.poses]})
+        for m in r_events.take(64):
+            out["events"].append({"t": el, "line": m.data})
+        for m in r_sensed.take(4):
+            out["sensed"].append({"width": m.info.width, "height": m.info.height,
+                                  "occupied": sum(1 for c in m.data if c == 100)})
+        time.sleep(0.002)
+    print(json.dumps(out))
+
+
+if __name__ == "__main__":
+    main()
