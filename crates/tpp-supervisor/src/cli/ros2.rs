@@ -2,6 +2,7 @@
 //! behind ROS 2 topics, and the flags of `da-tpp ros2 WORLD` (the node), which [`node_options`] checks and
 //! turns into the [`NodeOptions`] of a [`crate::ros2::node::Ros2Robot`].
 
+use std::io::Write as _;
 use std::path::PathBuf;
 
 use clap::Args;
@@ -125,9 +126,14 @@ pub fn run_sim_robot(args: &SimRobotArgs) -> CliResult {
             p.position.x, p.position.y, p.heading
         )
     });
-    println!(
+    // A closed stdout (the reader went away) is no reason to fail a finished run.
+    let _ = writeln!(
+        std::io::stdout(),
         "sim-robot: {:.2} s simulated, {} scans out, {} commands in, {} collisions{pose}",
-        s.t, s.scans, s.commands, s.collisions
+        s.t,
+        s.scans,
+        s.commands,
+        s.collisions
     );
     Ok(EXIT_OK)
 }

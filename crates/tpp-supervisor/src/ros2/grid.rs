@@ -22,9 +22,10 @@ fn dims(world: &World, cell: Real) -> (Real, u32, u32) {
     }
 }
 
-fn empty_grid(world: &World, cell: Real, t: Real, fill: i8) -> OccupancyGrid {
+/// An empty grid and its cell size (the exact one: the message's `f32` resolution is rounded).
+fn empty_grid(world: &World, cell: Real, t: Real, fill: i8) -> (OccupancyGrid, Real) {
     let (cell, width, height) = dims(world, cell);
-    OccupancyGrid {
+    let grid = OccupancyGrid {
         header: Header::new(t, "map"),
         map_load_time: Time::from_secs(t),
         resolution: cell as f32,
@@ -32,15 +33,15 @@ fn empty_grid(world: &World, cell: Real, t: Real, fill: i8) -> OccupancyGrid {
         height,
         origin: Pose3::planar(world.bounds.min.x, world.bounds.min.y, 0.0),
         data: vec![fill; width as usize * height as usize],
-    }
+    };
+    (grid, cell)
 }
 
 /// The known static obstacles of `world` at `cell` metres: 100 where a known obstacle reaches into a cell's
 /// inscribed disc (its centre closer than half a cell; a cell that only touches an obstacle's edge stays
 /// free), 0 elsewhere inside the bounds.
 pub fn known_map(world: &World, cell: Real, t: Real) -> OccupancyGrid {
-    let mut grid = empty_grid(world, cell, t, 0);
-    let res = Real::from(grid.resolution);
+    let (mut grid, res) = empty_grid(world, cell, t, 0);
     let (w, h) = (grid.width as i64, grid.height as i64);
     let o = world.bounds.min;
     for obstacle in world.obstacles.iter().filter(|o| o.known && o.is_static()) {
@@ -64,8 +65,7 @@ pub fn known_map(world: &World, cell: Real, t: Real) -> OccupancyGrid {
 
 /// The robot's sensed cells over the world's bounds: 100 where sensed, -1 (unknown) elsewhere.
 pub fn sensed_map(world: &World, sensed: &SensedMap, t: Real) -> OccupancyGrid {
-    let mut grid = empty_grid(world, sensed.cell(), t, -1);
-    let res = Real::from(grid.resolution);
+    let (mut grid, res) = empty_grid(world, sensed.cell(), t, -1);
     let (w, h) = (i64::from(grid.width), i64::from(grid.height));
     for (i, j) in sensed.occupied_cells() {
         let c = sensed.cell_center(i, j);
