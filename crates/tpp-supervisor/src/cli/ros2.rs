@@ -30,7 +30,7 @@ pub struct Ros2Common {
     #[arg(long)]
     pub stamped: bool,
     /// `/cmd_vel` messages per second.
-    #[arg(long, value_name = "HZ", default_value_t = DEFAULT_CONTROL_RATE)]
+    #[arg(long, value_name = "HZ", default_value_t = DEFAULT_CONTROL_RATE, allow_negative_numbers = true)]
     pub control_rate: f64,
 }
 
@@ -86,7 +86,7 @@ pub struct SimRobotArgs {
     #[arg(long)]
     pub real_time: bool,
     /// Stop after this many simulated seconds (default: run until interrupted).
-    #[arg(long, value_name = "SECS")]
+    #[arg(long, value_name = "SECS", allow_negative_numbers = true)]
     pub duration: Option<f64>,
     /// Seed of the laser's noise.
     #[arg(long, default_value_t = 1)]

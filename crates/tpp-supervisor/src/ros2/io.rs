@@ -52,6 +52,9 @@ pub fn lock(shared: &Mutex<Shared>) -> MutexGuard<'_, Shared> {
     shared.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
 }
 
+/// A pose as received: its header, the pose, and the forward speed (NaN when the message has none).
+type PoseReading = (Header, super::msgs::Pose3, Real);
+
 /// Where the pose comes from.
 pub enum PoseInput {
     /// `nav_msgs/Odometry` (in the map frame).
@@ -229,7 +232,7 @@ impl Io {
     }
 
     fn drain_pose(&mut self, shared: &Arc<Mutex<Shared>>, mono: Real) {
-        let (topic, got): (String, Vec<Result<(Header, super::msgs::Pose3, Real), String>>) = match &mut self.pose {
+        let (topic, got): (String, Vec<Result<PoseReading, String>>) = match &mut self.pose {
             PoseInput::Odom(sub) => (
                 sub.topic().to_owned(),
                 sub.take()
