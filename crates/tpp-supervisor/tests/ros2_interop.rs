@@ -277,3 +277,56 @@ fn sim_robot_and_the_node_drive_over_ros2_between_two_processes() {
     let summary = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success() && summary.contains(" 0 collisions"), "{summary}");
 }
+
+#[test]
+fn lock_step_sim_robot_runs_on_the_nodes_commands_and_sim_time() {
+    if !inside_netns("lock_step_sim_robot_runs_on_the_nodes_commands_and_sim_time") {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let world = dir.path().join("room.toml");
+    std::fs::write(&world, ROOM).unwrap();
+    let sim = Command::new(env!("CARGO_BIN_EXE_da-tpp"))
+        .arg("sim-robot")
+        .arg(&world)
+        .args(["--ros2", "--stamped", "--duration", "2.5"])
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut robot = Ros2Robot::start(NodeOptions {
+        use_sim_time: true,
+        ..options(true, false)
+    })
+    .unwrap();
+    assert!(
+        robot.wait_for_inputs(Duration::from_secs(4)),
+        "no pose and scan from sim-robot"
+    );
+    let t0 = robot.now();
+    assert!(t0 < 1.0, "sim time starts at 0 and moves with the commands: {t0}");
+    robot.send(Motion::Velocity(Twist { v: 0.4, omega: 0.0 }));
+    let p0 = robot.pose();
+    let progress = robot.advance(t0 + 1.0);
+    let t1 = robot.now();
+    assert!(t1 >= t0 + 1.0 && t1 < t0 + 1.2, "sim time {t0} -> {t1}");
+    // Poses stamped on the simulated clock, in order.
+    assert!(progress.poses.windows(2).all(|w| w[0].0 <= w[1].0));
+    assert!(progress.poses.last().unwrap().0 <= t1 + 1e-9);
+    let d = robot.pose().position - p0.position;
+    assert!((0.15..0.45).contains(&d.x), "moved {d:?} in 1 simulated second");
+    // Simulated time moves only on commands: the node stays up (sending them) until sim-robot is done.
+    let mut sim = sim;
+    let deadline = Instant::now() + Duration::from_secs(10);
+    while sim.try_wait().unwrap().is_none() {
+        if Instant::now() > deadline {
+            let _ = sim.kill();
+            panic!("sim-robot did not reach its 2.5 s on the node's commands");
+        }
+        let now = robot.now();
+        let _ = robot.advance(now + 0.1);
+    }
+    drop(robot);
+    let out = sim.wait_with_output().unwrap();
+    let summary = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success() && summary.contains(" 0 collisions"), "{summary}");
+}
