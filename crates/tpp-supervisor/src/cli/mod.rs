@@ -101,7 +101,7 @@ pub enum Command {
     SimRobot(ros2::SimRobotArgs),
     // WIRE (issue 23): `Ros2(ros2::Ros2Args)`, "DA-TPP as a ROS 2 node", goes here once the executive's
     // entry point exists: `ros2::node_options`, then `Ros2Robot::start`, `wait_for_inputs`, and the
-    // executive driving the robot (see docs/INTEROP.md, "Wiring the node").
+    // executive driving the robot (see `INTEROP.md` section 4d).
 }
 
 /// Runs a parsed command line.

@@ -2,7 +2,7 @@
 //! (sensor-data QoS), the pose (`/odom`, or `/amcl_pose`), `/clock` with sim time and `/map` when asked;
 //! it publishes `/cmd_vel` (Twist, or TwistStamped) at the control rate from its own thread, `/plan` on
 //! every [`Robot::show_path`], and `/da_tpp/sensed` and `/da_tpp/events` for the recorder. Topics, QoS and
-//! frames: `docs/CONTRACTS.md`, section "ROS 2 node".
+//! frames: `CONTRACTS.md` section 8.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
