@@ -23,13 +23,16 @@ fn sim_robot(args: &[&str], env: Option<(&str, &str)>) -> (i32, String) {
     )
 }
 
+/// Arguments, an environment variable, and what stderr must say.
+type Case<'a> = (&'a [&'a str], Option<(&'a str, &'a str)>, &'a str);
+
 #[test]
 fn sim_robot_refuses_bad_flags_with_one_sentence_and_exit_2() {
     let dir = tempfile::tempdir().unwrap();
     let world = dir.path().join("room.toml");
     std::fs::write(&world, ROOM).unwrap();
     let w = world.to_str().unwrap();
-    let cases: [(&[&str], Option<(&str, &str)>, &str); 6] = [
+    let cases: [Case; 6] = [
         (&[w], None, "sim-robot needs --ros2"),
         (
             &[w, "--ros2", "--domain-id", "233"],
