@@ -1,5 +1,5 @@
-//! The node's input/output thread: it drains the subscriptions every millisecond, keeps the latest pose,
-//! queues the scans (in the map frame), runs the [`Watchdog`], and publishes `/cmd_vel` every control
+//! The node's input/output thread: it drains the subscriptions every millisecond, keeps the latest poses,
+//! queues the scans (in the map frame, at the pose of their stamp), runs the [`Watchdog`], and publishes `/cmd_vel` every control
 //! period and at once when the command changes. It runs apart from the executive so that a stop for stale
 //! input never waits on planning.
 
@@ -9,6 +9,7 @@ use std::time::{Duration, Instant};
 
 use tpp_geom::{point, Real};
 
+use super::history::PoseHistory;
 use super::msgs::{Clock, Header, LaserScan, OccupancyGrid, Odometry, PoseWithCovarianceStamped};
 use super::msgs::{StringMsg, Twist3, TwistStamped};
 use super::transport::{Pub, Sub};
@@ -27,6 +28,8 @@ pub struct Shared {
     pub speed: Real,
     /// Poses received since the executive last asked, with their times.
     pub poses: Vec<(Real, Pose)>,
+    /// The last poses by stamp, to place scans and to measure a speed the pose source does not carry.
+    pub history: PoseHistory,
     /// Scans received since the executive last asked.
     pub scans: Vec<Scan>,
     /// When the last scan arrived (monotonic seconds).
@@ -118,7 +121,8 @@ fn warn_malformed(shared: &Arc<Mutex<Shared>>, events: &Pub<StringMsg>, topic: &
     let _ = events.publish(&StringMsg { data: line });
 }
 
-/// A scan in the map frame, taken from `pose` (the laser at the robot's centre, facing its heading).
+/// A scan in the map frame, taken from `pose` (the laser at the robot's centre, facing its heading: the
+/// pose of the robot at the scan's stamp, [`PoseHistory::at`]).
 pub fn scan_of(msg: &LaserScan, pose: Pose) -> Result<Scan, &'static str> {
     let finite = [msg.angle_min, msg.angle_increment, msg.range_min, msg.range_max]
         .iter()
@@ -202,7 +206,8 @@ impl Io {
         self.drain_pose(shared, mono);
         let topic = self.scan.topic().to_owned();
         for m in self.scan.take() {
-            let pose = lock(shared).pose.map(|p| p.1);
+            let stamp = m.as_ref().map_or(0.0, |msg| msg.header.stamp.secs());
+            let pose = lock(shared).history.at(stamp);
             match (m, pose) {
                 (Ok(msg), Some(pose)) => match scan_of(&msg, pose) {
                     Ok(scan) => {
@@ -263,8 +268,11 @@ impl Io {
                     let mut s = lock(shared);
                     s.pose = Some((t, pose, mono));
                     s.poses.push((t, pose));
+                    s.history.push(t, pose);
                     if v.is_finite() {
                         s.speed = v.abs();
+                    } else if let Some(speed) = s.history.speed() {
+                        s.speed = speed;
                     }
                 }
                 Err(e) => warn_malformed(shared, &self.events, &topic, &e),

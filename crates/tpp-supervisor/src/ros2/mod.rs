@@ -7,6 +7,7 @@
 
 pub mod cdr;
 pub mod grid;
+pub mod history;
 pub mod io;
 pub mod msgs;
 pub mod node;

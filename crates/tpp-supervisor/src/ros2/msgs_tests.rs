@@ -133,3 +133,18 @@ fn planar_poses_and_times_round_trip() {
     assert!((Time::from_secs(3.25).secs() - 3.25).abs() < 1e-9);
     assert_eq!(Time::from_secs(-1.0), Time::default());
 }
+
+proptest::proptest! {
+    /// Whatever arrives, decoding answers: a message or an error, never a panic.
+    #[test]
+    fn random_bytes_never_panic(bytes in proptest::collection::vec(proptest::num::u8::ANY, 0..400), be in proptest::bool::ANY) {
+        let _ = LaserScan::decode(&bytes, be);
+        let _ = Odometry::decode(&bytes, be);
+        let _ = OccupancyGrid::decode(&bytes, be);
+        let _ = PoseWithCovarianceStamped::decode(&bytes, be);
+        let _ = PathMsg::decode(&bytes, be);
+        let _ = StringMsg::decode(&bytes, be);
+        let _ = TwistStamped::decode(&bytes, be);
+        let _ = Clock::decode(&bytes, be);
+    }
+}

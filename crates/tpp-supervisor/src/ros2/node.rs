@@ -260,3 +260,57 @@ impl Robot for Ros2Robot {
         let _ = self.plan.publish(&path_message(path, t));
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ros2::io::scan_of;
+    use crate::ros2::msgs::LaserScan;
+    use tpp_geom::point;
+
+    #[test]
+    fn a_path_message_faces_along_each_segment_in_the_map_frame() {
+        let m = path_message(&[point(0.0, 0.0), point(1.0, 1.0), point(1.0, 3.0)], 2.5);
+        assert_eq!(m.header.frame_id, "map");
+        assert_eq!(m.header.stamp.secs(), 2.5);
+        let yaws: Vec<f64> = m.poses.iter().map(|p| p.1.yaw()).collect();
+        let q = std::f64::consts::FRAC_PI_4;
+        assert!((yaws[0] - q).abs() < 1e-12 && (yaws[1] - 2.0 * q).abs() < 1e-12 && (yaws[2] - 2.0 * q).abs() < 1e-12);
+        assert_eq!(m.poses[2].1.position, [1.0, 3.0, 0.0]);
+        assert!(path_message(&[], 0.0).poses.is_empty());
+        assert_eq!(path_message(&[point(4.0, 5.0)], 0.0).poses[0].1.yaw(), 0.0);
+    }
+
+    #[test]
+    fn a_scan_keeps_its_fan_and_a_broken_one_is_refused() {
+        let msg = LaserScan {
+            angle_min: -1.0,
+            angle_increment: 0.5,
+            range_min: 0.1,
+            range_max: 5.0,
+            ranges: vec![1.0, f32::INFINITY, 0.05],
+            ..LaserScan::default()
+        };
+        let pose = Pose::new(point(1.0, 2.0), 0.5);
+        let scan = scan_of(&msg, pose).unwrap();
+        assert_eq!(scan.returns(), vec![Some(1.0), None, None]);
+        assert_eq!(scan.pose, pose);
+        assert!(scan_of(
+            &LaserScan {
+                ranges: vec![],
+                ..msg.clone()
+            },
+            pose
+        )
+        .is_err());
+        assert!(scan_of(
+            &LaserScan {
+                angle_increment: f32::NAN,
+                ..msg.clone()
+            },
+            pose
+        )
+        .is_err());
+        assert!(scan_of(&LaserScan { range_max: 0.0, ..msg }, pose).is_err());
+    }
+}
