@@ -15,6 +15,7 @@ use std::time::{Duration, Instant};
 
 use serde_json::Value;
 use tpp_geom::point;
+use tpp_supervisor::cli::ros2::world_from_map_topic;
 use tpp_supervisor::executive::robot::{Motion, Pose, Robot, Twist};
 use tpp_supervisor::ros2::grid::known_map;
 use tpp_supervisor::ros2::node::{NodeOptions, Ros2Robot};
@@ -102,6 +103,12 @@ fn run_beside_peer() -> (Value, Vec<f64>) {
     let map = robot.map().unwrap();
     assert_eq!((map.width, map.height, map.resolution), (100, 60, 0.1));
     assert_eq!(map.data.iter().filter(|&&c| c == 100).count(), 10 * 20);
+    // --map-topic: Cyclone's map becomes the world's static map, one merged box, checked as a world file is.
+    let room = tpp_geom::parse_world(ROOM, Path::new("room.toml")).unwrap();
+    let from_topic = world_from_map_topic(&room, &map, Path::new("room.toml")).unwrap();
+    let boxes: Vec<_> = from_topic.obstacles.iter().map(|o| o.shape.bounding_box()).collect();
+    assert_eq!(boxes.len(), 1, "{boxes:?}");
+    assert!((boxes[0].0 - point(4.5, 2.0)).norm() < 1e-6 && (boxes[0].1 - point(5.5, 4.0)).norm() < 1e-6);
     robot.send(Motion::Velocity(Twist { v: 0.3, omega: 0.1 }));
     let (started, mut latencies, mut checked_scan, mut shown) = (Instant::now(), Vec::new(), false, false);
     while started.elapsed() < Duration::from_secs(7) {

@@ -3,7 +3,7 @@
 //! turns into the [`NodeOptions`] of a [`crate::ros2::node::Ros2Robot`].
 
 use std::io::Write as _;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::Args;
 use tpp_geom::World;
@@ -11,6 +11,8 @@ use tpp_geom::World;
 use super::common::load_plannable_world;
 use super::{CliError, CliResult, EXIT_OK};
 use crate::executive::robot::Pose;
+use crate::ros2::grid::world_with_map;
+use crate::ros2::msgs::OccupancyGrid;
 use crate::ros2::node::NodeOptions;
 use crate::ros2::sim_robot::{self, SimRobotOptions};
 
@@ -167,6 +169,18 @@ pub struct Ros2Args {
     /// Transport flags.
     #[command(flatten)]
     pub common: Ros2Common,
+}
+
+/// With `--map-topic`: the world with its static map from the `/map` received ([`world_with_map`]), checked
+/// as a world file is (every landmark free for the planner).
+///
+/// # Errors
+/// Bad input (exit 2) in one sentence naming the world file and the topic.
+pub fn world_from_map_topic(world: &World, map: &OccupancyGrid, file: &Path) -> Result<World, CliError> {
+    let shown = file.display();
+    let merged = world_with_map(world, map).map_err(|e| CliError::bad_input(format!("{shown} with /map: {e}")))?;
+    super::validate::planner_can_start(&merged, file)?;
+    Ok(merged)
 }
 
 /// Checks the world and the flags of `da-tpp ros2` and gives the node's settings.

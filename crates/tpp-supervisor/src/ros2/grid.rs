@@ -2,7 +2,9 @@
 //! corner, rows along +x): the world's known static map (what `sim-robot` latches on `/map`), and the
 //! robot's sensed cells (`/da_tpp/sensed`).
 
-use tpp_geom::{PlacedShape, Real, SensedMap, World};
+use tpp_geom::io::limits::MAX_OBSTACLES;
+use tpp_geom::io::ros::OccupancyGrid as RosGrid;
+use tpp_geom::{Obstacle, ObstacleSource, PlacedShape, Real, SensedMap, World};
 
 use super::msgs::{Header, OccupancyGrid, Pose3, Time};
 
@@ -78,6 +80,52 @@ pub fn sensed_map(world: &World, sensed: &SensedMap, t: Real) -> OccupancyGrid {
     grid
 }
 
+/// `world` with its static map taken from a received `/map` (`--map-topic`): the world's known static
+/// obstacles are replaced by the grid's obstacle cells (anything not declared free, unknown included, as for
+/// a ROS map file: `CONTRACTS.md` section 1), merged into rectangles, rotated by the origin's yaw; the
+/// bounds, robot, landmarks, mission, the unknown obstacles and the movers stay the world file's.
+///
+/// # Errors
+/// One sentence when the grid is empty, its resolution or origin is not finite and positive, or it has more
+/// obstacle rectangles than a world may hold.
+pub fn world_with_map(world: &World, map: &OccupancyGrid) -> Result<World, String> {
+    let res = Real::from(map.resolution);
+    let [x, y, _] = map.origin.position;
+    let yaw = map.origin.yaw();
+    if !(res.is_finite() && res > 0.0) || !(x.is_finite() && y.is_finite() && yaw.is_finite()) {
+        return Err(format!(
+            "the /map's resolution {res} or origin ({x}, {y}, yaw {yaw}) is not usable"
+        ));
+    }
+    if map.width == 0 || map.height == 0 || map.data.len() as u64 != u64::from(map.width) * u64::from(map.height) {
+        return Err(format!(
+            "the /map is {} x {} cells with {} values",
+            map.width,
+            map.height,
+            map.data.len()
+        ));
+    }
+    let grid = RosGrid {
+        width: map.width as usize,
+        height: map.height as usize,
+        resolution: res,
+        origin: [x, y, yaw],
+        cells: map.data.clone(),
+    };
+    let mut out = world.clone();
+    out.obstacles.retain(|o| !(o.known && o.is_static()));
+    let room = MAX_OBSTACLES.saturating_sub(out.obstacles.len());
+    let shapes = grid
+        .obstacle_shapes_at_most(room)
+        .map_err(|n| format!("the /map has more than {room} obstacle rectangles ({n} made before giving up)"))?;
+    out.obstacles.extend(
+        shapes
+            .into_iter()
+            .map(|shape| Obstacle::fixed(shape, true, ObstacleSource::Generated)),
+    );
+    Ok(out)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -99,5 +147,54 @@ mod tests {
         // 0.35 m cells over the box x 4-6, y 1-2: columns 11..=17 and rows 2..=5 reach within 0.175 m of
         // it, except the corner cell (17, 2), whose centre (6.125, 0.875) is 0.177 m from the corner.
         assert_eq!(odd.data.iter().filter(|&&c| c == 100).count(), 7 * 4 - 1);
+    }
+
+    #[test]
+    fn a_received_map_replaces_the_known_obstacles_and_keeps_the_unknown_ones() {
+        let text = "[bounds]\nmin = [0, 0]\nmax = [10, 5]\n[[obstacles]]\nshape = \"rect\"\nmin = [4, 1]\nmax = [6, 2]\n[[obstacles]]\nshape = \"rect\"\nmin = [1, 3]\nmax = [2, 4]\nknown = false\n[[landmarks]]\nname = \"a\"\nat = [1, 1]\n[mission]\nstart = \"a\"\n";
+        let world = tpp_geom::parse_world(text, std::path::Path::new("t.toml")).unwrap();
+        // A 4 x 2 map of 1 m cells at (2, 2): one occupied cell, one unknown, the rest free.
+        let map = OccupancyGrid {
+            resolution: 1.0,
+            width: 4,
+            height: 2,
+            origin: Pose3::planar(2.0, 2.0, 0.0),
+            data: vec![0, 100, 0, 0, 0, 0, 0, -1],
+            ..OccupancyGrid::default()
+        };
+        let got = world_with_map(&world, &map).unwrap();
+        let known: Vec<_> = got
+            .obstacles
+            .iter()
+            .filter(|o| o.known)
+            .map(|o| o.shape.bounding_box())
+            .collect();
+        let p = tpp_geom::point;
+        assert_eq!(known.len(), 2);
+        assert!(
+            known.contains(&(p(3.0, 2.0), p(4.0, 3.0))) && known.contains(&(p(5.0, 3.0), p(6.0, 4.0))),
+            "{known:?}"
+        );
+        assert_eq!(
+            got.obstacles.iter().filter(|o| !o.known).count(),
+            1,
+            "the unknown box stays"
+        );
+        assert!(world_with_map(
+            &world,
+            &OccupancyGrid {
+                data: vec![0; 3],
+                ..map.clone()
+            }
+        )
+        .is_err());
+        assert!(world_with_map(
+            &world,
+            &OccupancyGrid {
+                resolution: f32::NAN,
+                ..map
+            }
+        )
+        .is_err());
     }
 }
