@@ -92,7 +92,7 @@ pub fn world_with_map(world: &World, map: &OccupancyGrid) -> Result<World, Strin
     let res = Real::from(map.resolution);
     let [x, y, _] = map.origin.position;
     let yaw = map.origin.yaw();
-    if !(res.is_finite() && res > 0.0) || !(x.is_finite() && y.is_finite() && yaw.is_finite()) {
+    if !(res.is_finite() && res > 0.0 && x.is_finite() && y.is_finite() && yaw.is_finite()) {
         return Err(format!(
             "the /map's resolution {res} or origin ({x}, {y}, yaw {yaw}) is not usable"
         ));
