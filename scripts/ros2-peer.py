@@ -13,6 +13,8 @@ ROS 2 message types declared from their .msg definitions under their DDS names
 It listens to /cmd_vel (geometry_msgs/Twist, or TwistStamped with --stamped), /plan (nav_msgs/Path),
 /da_tpp/events (std_msgs/String) and /da_tpp/sensed (OccupancyGrid, transient local), and prints one JSON
 object on stdout at the end: what it received, decoded, with receipt times on the wall clock.
+
+With --drive it plays the other side instead: a ROS 2 client of `da-tpp sim-robot --ros2` (see drive()).
 """
 import argparse
 import json
@@ -25,7 +27,7 @@ from cyclonedds.domain import DomainParticipant
 from cyclonedds.idl import IdlStruct
 from cyclonedds.idl.types import array, float32, float64, int8, int32, sequence, uint32
 from cyclonedds.pub import DataWriter
-from cyclonedds.sub import DataReader
+from cyclonedds.sub import DataReader, InvalidSample
 from cyclonedds.topic import Topic
 from cyclonedds.util import duration
 
@@ -161,6 +163,11 @@ BEAMS = 360
 RANGE = 10.0
 
 
+def take(reader, n):
+    """The data samples among the next `n` (Cyclone also hands out InvalidSample state notifications)."""
+    return [m for m in reader.take(n) if not isinstance(m, InvalidSample)]
+
+
 def stamp(t):
     return Time(sec=int(t), nanosec=int((t - int(t)) * 1e9))
 
@@ -227,8 +234,62 @@ def odom(t):
                                                           angular=Vector3(x=0.0, y=0.0, z=0.0)), covariance=zero))
 
 
+def drive(dp, seconds, join_late):
+    """The other role: a ROS 2 client of a simulated robot. It subscribes to /scan, /odom and /clock, joins
+    /map `join_late` seconds after start (the latched map must still come), drives /cmd_vel at 0.5 m/s for
+    1 s from its first odometry and then 0, and reports what it decoded."""
+    reliable = Policy.Reliability.Reliable(duration(milliseconds=100))
+    default = Qos(reliable, Policy.Durability.Volatile, Policy.History.KeepLast(10))
+    sensor = Qos(Policy.Reliability.BestEffort, Policy.Durability.Volatile, Policy.History.KeepLast(5))
+    latched = Qos(reliable, Policy.Durability.TransientLocal, Policy.History.KeepLast(1))
+    clock_qos = Qos(Policy.Reliability.BestEffort, Policy.History.KeepLast(1))
+    r_scan = DataReader(dp, Topic(dp, "rt/scan", LaserScan, qos=sensor), qos=sensor)
+    r_odom = DataReader(dp, Topic(dp, "rt/odom", Odometry, qos=default), qos=default)
+    r_clock = DataReader(dp, Topic(dp, "rt/clock", Clock, qos=clock_qos), qos=clock_qos)
+    w_cmd = DataWriter(dp, Topic(dp, "rt/cmd_vel", Twist, qos=default), qos=default)
+    r_map = None
+    out = {"scans": 0, "odom": [], "clock": 0.0, "map": None, "first_scan": None}
+    t0 = time.time()
+    drive_from = None
+    while time.time() - t0 < seconds:
+        el = time.time() - t0
+        if r_map is None and el >= join_late:
+            r_map = DataReader(dp, Topic(dp, "rt/map", OccupancyGrid, qos=latched), qos=latched)
+        for m in take(r_scan, 16):
+            out["scans"] += 1
+            if out["first_scan"] is None:
+                out["first_scan"] = {"frame": m.header.frame_id, "n": len(m.ranges), "angle_min": m.angle_min,
+                                     "angle_increment": m.angle_increment, "range_max": m.range_max,
+                                     "ranges": list(m.ranges)}
+        for m in take(r_odom, 256):
+            p = m.pose.pose
+            yaw = 2 * math.atan2(p.orientation.z, p.orientation.w)
+            out["odom"].append([m.header.stamp.sec + m.header.stamp.nanosec * 1e-9, p.position.x, p.position.y, yaw,
+                                m.header.frame_id, m.child_frame_id])
+            if drive_from is None:
+                drive_from = el
+        for m in take(r_clock, 256):
+            out["clock"] = max(out["clock"], m.clock.sec + m.clock.nanosec * 1e-9)
+        if r_map is not None:
+            for m in take(r_map, 1):
+                out["map"] = {"width": m.info.width, "height": m.info.height, "resolution": m.info.resolution,
+                              "frame": m.header.frame_id, "occupied": sum(1 for c in m.data if c == 100),
+                              "joined_at": join_late}
+        v = 0.5 if drive_from is not None and el - drive_from < 1.0 else 0.0
+        w_cmd.write(Twist(linear=Vector3(x=v, y=0.0, z=0.0), angular=Vector3(x=0.0, y=0.0, z=0.0)))
+        time.sleep(0.02)
+    out["odom"] = out["odom"][-1:]
+    print(json.dumps(out))
+
+
+@dataclass
+class Clock(IdlStruct, typename="rosgraph_msgs::msg::dds_::Clock_"):
+    clock: Time
+
+
 def main():
     ap = argparse.ArgumentParser()
+    ap.add_argument("--drive", action="store_true", help="be the client of a simulated robot (see drive())")
     ap.add_argument("--seconds", type=float, default=6.0)
     ap.add_argument("--silence-from", type=float, default=2.5)
     ap.add_argument("--silence-until", type=float, default=4.0)
@@ -237,6 +298,9 @@ def main():
     args = ap.parse_args()
 
     dp = DomainParticipant(args.domain)
+    if args.drive:
+        drive(dp, args.seconds, 1.5)
+        return
     reliable = Policy.Reliability.Reliable(duration(milliseconds=100))
     default = Qos(reliable, Policy.Durability.Volatile, Policy.History.KeepLast(10))
     sensor = Qos(Policy.Reliability.BestEffort, Policy.Durability.Volatile, Policy.History.KeepLast(5))
@@ -275,7 +339,7 @@ def main():
         if el >= 1.0 and not sent_bad:
             w_bad.write(BrokenScan(header=Header(stamp=stamp(now), frame_id="base_scan")))
             sent_bad = True
-        for m in r_cmd.take(64):
+        for m in take(r_cmd, 64):
             tw = m.twist if args.stamped else m
             rec = {"t": el, "v": tw.linear.x, "omega": tw.angular.z}
             if args.stamped:
@@ -283,12 +347,12 @@ def main():
                 rec["frame"] = m.header.frame_id
                 rec["wall"] = now
             out["cmd"].append(rec)
-        for m in r_plan.take(16):
+        for m in take(r_plan, 16):
             out["plans"].append({"t": el, "frame": m.header.frame_id,
                                  "points": [[p.pose.position.x, p.pose.position.y] for p in m.poses]})
-        for m in r_events.take(64):
+        for m in take(r_events, 64):
             out["events"].append({"t": el, "line": m.data})
-        for m in r_sensed.take(4):
+        for m in take(r_sensed, 4):
             out["sensed"].append({"width": m.info.width, "height": m.info.height,
                                   "occupied": sum(1 for c in m.data if c == 100)})
         time.sleep(0.002)

@@ -337,3 +337,53 @@ fn lock_step_sim_robot_runs_on_the_nodes_commands_and_sim_time() {
     let summary = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success() && summary.contains(" 0 collisions"), "{summary}");
 }
+
+#[test]
+fn a_cyclone_dds_client_drives_sim_robot() {
+    if !inside_netns("a_cyclone_dds_client_drives_sim_robot") {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let world = dir.path().join("room.toml");
+    std::fs::write(&world, ROOM).unwrap();
+    let sim = Command::new(env!("CARGO_BIN_EXE_da-tpp"))
+        .arg("sim-robot")
+        .arg(&world)
+        .args(["--ros2", "--real-time", "--duration", "5"])
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let peer = Command::new("python3")
+        .arg(repo().join("scripts/ros2-peer.py"))
+        .args(["--drive", "--seconds", "4"])
+        .stdout(Stdio::piped())
+        .output()
+        .unwrap();
+    assert!(peer.status.success(), "the peer failed: {}", String::from_utf8_lossy(&peer.stderr));
+    let r: Value = serde_json::from_slice(&peer.stdout).unwrap();
+    // The latched map reaches a reader that joined 1.5 s late.
+    let map = &r["map"];
+    assert_eq!(
+        (map["width"].as_u64(), map["height"].as_u64(), map["frame"].as_str()),
+        (Some(100), Some(60), Some("map"))
+    );
+    assert_eq!(map["occupied"].as_u64(), Some(200));
+    // Best-effort scans at the world's 5 Hz: the beam at map angle 0 (k = 0, heading 0) hits the box at 2.5 m.
+    assert!(r["scans"].as_u64().unwrap() >= 10, "{} scans", r["scans"]);
+    let scan = &r["first_scan"];
+    assert_eq!(
+        (scan["frame"].as_str(), scan["n"].as_u64()),
+        (Some("base_link"), Some(360))
+    );
+    assert!((scan["ranges"][0].as_f64().unwrap() - 2.5).abs() < 1e-5);
+    assert!((scan["angle_increment"].as_f64().unwrap() - std::f64::consts::TAU / 360.0).abs() < 1e-6);
+    // Its Twist drove the body: 1 s at 0.5 m/s, accelerating and braking at 1 m/s^2, along +x.
+    let last = &r["odom"][0];
+    assert_eq!((last[4].as_str(), last[5].as_str()), (Some("map"), Some("base_link")));
+    let (x, y) = (last[1].as_f64().unwrap(), last[2].as_f64().unwrap());
+    assert!((2.3..2.7).contains(&x) && (y - 3.0).abs() < 1e-9, "ended at ({x}, {y})");
+    assert!(r["clock"].as_f64().unwrap() > 2.0, "/clock {}", r["clock"]);
+    let out = sim.wait_with_output().unwrap();
+    let summary = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success() && summary.contains(" 0 collisions"), "{summary}");
+}
