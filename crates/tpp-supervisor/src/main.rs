@@ -34,6 +34,16 @@ fn negative_number(args: &[String]) -> Option<String> {
     })
 }
 
+/// True for the commands that poll [`interrupt::requested`] and finish by themselves on a signal.
+fn stops_by_itself(command: &Command) -> bool {
+    match command {
+        Command::Simulate(_) => true,
+        #[cfg(feature = "ros2")]
+        Command::SimRobot(_) => true,
+        _ => false,
+    }
+}
+
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args_os().map(|a| a.to_string_lossy().into_owned()).collect();
     if args.len() <= 1 {
@@ -60,9 +70,9 @@ fn main() -> ExitCode {
             return ExitCode::from(EXIT_BAD_INPUT);
         }
     };
-    // `simulate` stops by itself on a signal (it writes its trace, marked interrupted); every other
-    // command ends at once, between writes.
-    let exit_at_once = !matches!(cli.command, Command::Simulate(_));
+    // `simulate` stops by itself on a signal (it writes its trace, marked interrupted), and so does
+    // `sim-robot` (it prints its summary); every other command ends at once, between writes.
+    let exit_at_once = !stops_by_itself(&cli.command);
     if let Err(e) = interrupt::install(exit_at_once) {
         eprintln!("da-tpp: cannot install the SIGINT/SIGTERM handler: {e}");
         return ExitCode::from(1);

@@ -102,3 +102,36 @@ fn the_node_flags_become_its_options() {
     assert_eq!(node_options(&missing.args).unwrap_err().code, 2);
     assert!(Path::new(w).exists());
 }
+
+#[test]
+fn sim_robot_stops_on_sigint_with_its_summary_and_exit_130() {
+    // It opens sockets: only inside a network namespace of its own (root), else skipped.
+    let uid = Command::new("id").arg("-u").output().unwrap();
+    if String::from_utf8_lossy(&uid.stdout).trim() != "0" {
+        eprintln!("skipped: it needs root to make a network namespace (unshare --net)");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let world = dir.path().join("room.toml");
+    std::fs::write(&world, ROOM).unwrap();
+    let script = format!(
+        "ip link set lo up && {} sim-robot {} --ros2 --real-time & sleep 1.5; kill -INT $!; wait $!",
+        env!("CARGO_BIN_EXE_da-tpp"),
+        world.display()
+    );
+    let out = Command::new("unshare")
+        .args(["--net", "--", "sh", "-c", &script])
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(
+        out.status.code(),
+        Some(130),
+        "{stdout} {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        stdout.starts_with("sim-robot: ") && stdout.contains(" 0 collisions"),
+        "{stdout}"
+    );
+}

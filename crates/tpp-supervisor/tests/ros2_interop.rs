@@ -359,7 +359,11 @@ fn a_cyclone_dds_client_drives_sim_robot() {
         .stdout(Stdio::piped())
         .output()
         .unwrap();
-    assert!(peer.status.success(), "the peer failed: {}", String::from_utf8_lossy(&peer.stderr));
+    assert!(
+        peer.status.success(),
+        "the peer failed: {}",
+        String::from_utf8_lossy(&peer.stderr)
+    );
     let r: Value = serde_json::from_slice(&peer.stdout).unwrap();
     // The latched map reaches a reader that joined 1.5 s late.
     let map = &r["map"];

@@ -98,7 +98,8 @@ pub struct SimRobotArgs {
     pub common: Ros2Common,
 }
 
-/// Runs `da-tpp sim-robot`.
+/// Runs `da-tpp sim-robot`: exit 0 at `--duration`, 130 when interrupted (the summary printed either way;
+/// `main` installs the signal handler that only sets the flag for this command).
 pub fn run_sim_robot(args: &SimRobotArgs) -> CliResult {
     if !args.ros2 {
         return Err(CliError::bad_input(
@@ -120,7 +121,9 @@ pub fn run_sim_robot(args: &SimRobotArgs) -> CliResult {
         duration,
         seed: args.seed,
     };
-    crate::interrupt::install(false).map_err(|e| CliError::failure(format!("cannot catch signals: {e}")))?;
+    if !options.real_time {
+        eprintln!("sim-robot: lock-step: simulated time moves one control period per /cmd_vel received");
+    }
     let s = sim_robot::run(&world, &options).map_err(|e| CliError::failure(e.to_string()))?;
     let pose = s.pose.map_or_else(String::new, |p| {
         format!(
@@ -137,7 +140,11 @@ pub fn run_sim_robot(args: &SimRobotArgs) -> CliResult {
         s.commands,
         s.collisions
     );
-    Ok(EXIT_OK)
+    Ok(if crate::interrupt::requested() {
+        super::EXIT_INTERRUPTED
+    } else {
+        EXIT_OK
+    })
 }
 
 /// Arguments of `da-tpp ros2` (the node).
