@@ -96,6 +96,9 @@ impl Ros2Robot {
             control_period: 1.0 / options.control_rate,
             epoch: Instant::now(),
         };
+        // Every endpoint before the thread starts: a failure leaves no thread behind.
+        let plan = participant.publisher("/plan", QosProfile::Default)?;
+        let sensed = participant.publisher("/da_tpp/sensed", QosProfile::Latched)?;
         let shared = Arc::new(Mutex::new(Shared::default()));
         let quit = Arc::new(AtomicBool::new(false));
         let (s, q, sim) = (Arc::clone(&shared), Arc::clone(&quit), options.use_sim_time);
@@ -104,8 +107,8 @@ impl Ros2Robot {
             .spawn(move || io.run(&s, &q, sim))
             .map_err(|e| TransportError(format!("cannot start the I/O thread: {e}")))?;
         Ok(Self {
-            plan: participant.publisher("/plan", QosProfile::Default)?,
-            sensed: participant.publisher("/da_tpp/sensed", QosProfile::Latched)?,
+            plan,
+            sensed,
             participant,
             shared,
             quit,
