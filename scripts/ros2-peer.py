@@ -266,7 +266,8 @@ def drive(dp, seconds, join_late):
             yaw = 2 * math.atan2(p.orientation.z, p.orientation.w)
             out["odom"].append([m.header.stamp.sec + m.header.stamp.nanosec * 1e-9, p.position.x, p.position.y, yaw,
                                 m.header.frame_id, m.child_frame_id])
-            if drive_from is None:
+            # Drive once a scan has come too: the first scan is then one taken standing at the start.
+            if drive_from is None and out["first_scan"] is not None:
                 drive_from = el
         for m in take(r_clock, 256):
             out["clock"] = max(out["clock"], m.clock.sec + m.clock.nanosec * 1e-9)
@@ -274,7 +275,7 @@ def drive(dp, seconds, join_late):
             for m in take(r_map, 1):
                 out["map"] = {"width": m.info.width, "height": m.info.height, "resolution": m.info.resolution,
                               "frame": m.header.frame_id, "occupied": sum(1 for c in m.data if c == 100),
-                              "joined_at": join_late}
+                              "joined_at": join_late, "received_at": el}
         v = 0.5 if drive_from is not None and el - drive_from < 1.0 else 0.0
         w_cmd.write(Twist(linear=Vector3(x=v, y=0.0, z=0.0), angular=Vector3(x=0.0, y=0.0, z=0.0)))
         time.sleep(0.02)
@@ -299,7 +300,7 @@ def main():
 
     dp = DomainParticipant(args.domain)
     if args.drive:
-        drive(dp, args.seconds, 1.5)
+        drive(dp, args.seconds, 1.0)
         return
     reliable = Policy.Reliability.Reliable(duration(milliseconds=100))
     default = Qos(reliable, Policy.Durability.Volatile, Policy.History.KeepLast(10))

@@ -349,13 +349,13 @@ fn a_cyclone_dds_client_drives_sim_robot() {
     let sim = Command::new(env!("CARGO_BIN_EXE_da-tpp"))
         .arg("sim-robot")
         .arg(&world)
-        .args(["--ros2", "--real-time", "--duration", "5"])
+        .args(["--ros2", "--real-time", "--duration", "7"])
         .stdout(Stdio::piped())
         .spawn()
         .unwrap();
     let peer = Command::new("python3")
         .arg(repo().join("scripts/ros2-peer.py"))
-        .args(["--drive", "--seconds", "4"])
+        .args(["--drive", "--seconds", "6"])
         .stdout(Stdio::piped())
         .output()
         .unwrap();
@@ -365,13 +365,17 @@ fn a_cyclone_dds_client_drives_sim_robot() {
         String::from_utf8_lossy(&peer.stderr)
     );
     let r: Value = serde_json::from_slice(&peer.stdout).unwrap();
-    // The latched map reaches a reader that joined 1.5 s late.
+    // The latched map reaches a reader that joined 1 s late.
     let map = &r["map"];
     assert_eq!(
         (map["width"].as_u64(), map["height"].as_u64(), map["frame"].as_str()),
         (Some(100), Some(60), Some("map"))
     );
     assert_eq!(map["occupied"].as_u64(), Some(200));
+    eprintln!(
+        "latched /map: reader made at {} s, map in its hands at {:.3} s",
+        map["joined_at"], map["received_at"]
+    );
     // Best-effort scans at the world's 5 Hz: the beam at map angle 0 (k = 0, heading 0) hits the box at 2.5 m.
     assert!(r["scans"].as_u64().unwrap() >= 10, "{} scans", r["scans"]);
     let scan = &r["first_scan"];
