@@ -144,6 +144,21 @@ fn run_beside_peer() -> (Value, Vec<f64>) {
 /// The peer's room as a world file (for the grid the node publishes back).
 const ROOM: &str = "[bounds]\nmin = [0, 0]\nmax = [10, 6]\n[[obstacles]]\nshape = \"rect\"\nmin = [4.5, 2]\nmax = [5.5, 4]\n[[landmarks]]\nname = \"a\"\nat = [2, 3]\n[mission]\nstart = \"a\"\n";
 
+/// Starts `da-tpp sim-robot ROOM ARGS` (the room written to a temporary folder, kept while it runs).
+fn spawn_sim_robot(args: &[&str]) -> (tempfile::TempDir, std::process::Child) {
+    let dir = tempfile::tempdir().unwrap();
+    let world = dir.path().join("room.toml");
+    std::fs::write(&world, ROOM).unwrap();
+    let sim = Command::new(env!("CARGO_BIN_EXE_da-tpp"))
+        .arg("sim-robot")
+        .arg(&world)
+        .args(args)
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    (dir, sim)
+}
+
 fn cmds_between(report: &Value, from: f64, to: f64) -> Vec<(f64, f64)> {
     report["cmd"]
         .as_array()
@@ -239,16 +254,7 @@ fn sim_robot_and_the_node_drive_over_ros2_between_two_processes() {
     if !inside_netns("sim_robot_and_the_node_drive_over_ros2_between_two_processes") {
         return;
     }
-    let dir = tempfile::tempdir().unwrap();
-    let world = dir.path().join("room.toml");
-    std::fs::write(&world, ROOM).unwrap();
-    let sim = Command::new(env!("CARGO_BIN_EXE_da-tpp"))
-        .arg("sim-robot")
-        .arg(&world)
-        .args(["--ros2", "--real-time", "--duration", "5"])
-        .stdout(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let (_dir, sim) = spawn_sim_robot(&["--ros2", "--real-time", "--duration", "5"]);
     let mut robot = Ros2Robot::start(options(false, true)).unwrap();
     assert!(
         robot.wait_for_inputs(Duration::from_secs(4)),
@@ -290,16 +296,7 @@ fn lock_step_sim_robot_runs_on_the_nodes_commands_and_sim_time() {
     if !inside_netns("lock_step_sim_robot_runs_on_the_nodes_commands_and_sim_time") {
         return;
     }
-    let dir = tempfile::tempdir().unwrap();
-    let world = dir.path().join("room.toml");
-    std::fs::write(&world, ROOM).unwrap();
-    let sim = Command::new(env!("CARGO_BIN_EXE_da-tpp"))
-        .arg("sim-robot")
-        .arg(&world)
-        .args(["--ros2", "--stamped", "--duration", "2.5"])
-        .stdout(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let (_dir, sim) = spawn_sim_robot(&["--ros2", "--stamped", "--duration", "2.5"]);
     let mut robot = Ros2Robot::start(NodeOptions {
         use_sim_time: true,
         ..options(true, false)
@@ -343,16 +340,7 @@ fn a_cyclone_dds_client_drives_sim_robot() {
     if !inside_netns("a_cyclone_dds_client_drives_sim_robot") {
         return;
     }
-    let dir = tempfile::tempdir().unwrap();
-    let world = dir.path().join("room.toml");
-    std::fs::write(&world, ROOM).unwrap();
-    let sim = Command::new(env!("CARGO_BIN_EXE_da-tpp"))
-        .arg("sim-robot")
-        .arg(&world)
-        .args(["--ros2", "--real-time", "--duration", "7"])
-        .stdout(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let (_dir, sim) = spawn_sim_robot(&["--ros2", "--real-time", "--duration", "7"]);
     let peer = Command::new("python3")
         .arg(repo().join("scripts/ros2-peer.py"))
         .args(["--drive", "--seconds", "6"])
