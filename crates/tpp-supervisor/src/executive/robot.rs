@@ -143,9 +143,9 @@ pub trait Robot {
     /// Sends a motion command; it holds until the next one.
     fn send(&mut self, motion: Motion);
 
-    /// Lets time run until `until` (the simulator drives its body there; a real robot waits on its clock),
-    /// and says what the robot did meanwhile.
-    fn advance(&mut self, until: Real) -> Progress;
+    /// Lets `dt` seconds pass (the simulator drives its body for them; a real robot waits on its clock), and
+    /// says what the robot did meanwhile.
+    fn advance(&mut self, dt: Real) -> Progress;
 
     /// The path ahead changed (for display: a ROS 2 robot publishes it on `/plan`). Does nothing by default.
     fn show_path(&mut self, _path: &[Point]) {}
