@@ -39,7 +39,7 @@ fn stops_by_itself(command: &Command) -> bool {
     match command {
         Command::Simulate(_) => true,
         #[cfg(feature = "ros2")]
-        Command::SimRobot(_) => true,
+        Command::SimRobot(_) | Command::Ros2(_) => true,
         _ => false,
     }
 }

@@ -13,6 +13,8 @@ pub mod planning;
 pub mod render;
 #[cfg(feature = "ros2")]
 pub mod ros2;
+#[cfg(feature = "ros2")]
+pub mod ros2_node;
 pub mod simulate;
 pub mod task;
 pub mod validate;
@@ -99,9 +101,9 @@ pub enum Command {
     /// The simulator's world, laser and body behind ROS 2 topics (/scan, /odom, /map, /clock; takes /cmd_vel).
     #[cfg(feature = "ros2")]
     SimRobot(ros2::SimRobotArgs),
-    // WIRE (issue 23): `Ros2(ros2::Ros2Args)`, "DA-TPP as a ROS 2 node", goes here once the executive's
-    // entry point exists: `ros2::node_options`, then `Ros2Robot::start`, `wait_for_inputs`, and the
-    // executive driving the robot (see `INTEROP.md` section 4d).
+    /// DA-TPP as a ROS 2 node: plans the mission and drives a ROS 2 robot (/scan, /odom, /map; /cmd_vel, /plan).
+    #[cfg(feature = "ros2")]
+    Ros2(ros2::Ros2Args),
 }
 
 /// Runs a parsed command line.
@@ -117,5 +119,7 @@ pub fn run(cli: Cli) -> CliResult {
         Command::Paths(args) => paths::run(&args),
         #[cfg(feature = "ros2")]
         Command::SimRobot(args) => ros2::run_sim_robot(&args),
+        #[cfg(feature = "ros2")]
+        Command::Ros2(args) => ros2_node::run(&args),
     }
 }

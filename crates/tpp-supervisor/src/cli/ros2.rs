@@ -124,6 +124,7 @@ pub fn run_sim_robot(args: &SimRobotArgs) -> CliResult {
     if !options.real_time {
         eprintln!("sim-robot: lock-step: simulated time moves one control period per /cmd_vel received");
     }
+    let world = sim_robot::unicycle_world(&world);
     let s = sim_robot::run(&world, &options).map_err(|e| CliError::failure(e.to_string()))?;
     let pose = s.pose.map_or_else(String::new, |p| {
         format!(
@@ -170,9 +171,12 @@ pub struct Ros2Args {
     /// Take the pose from `/amcl_pose` (PoseWithCovarianceStamped) instead of `/odom`.
     #[arg(long)]
     pub amcl_pose: bool,
-    /// Wait for the next mission file instead of exiting when the mission completes.
-    #[arg(long)]
-    pub keep_running: bool,
+    /// Seconds to wait for the first pose and scan (and map, with `--map-topic`) before giving up.
+    #[arg(long, value_name = "SECS", default_value_t = 10.0, allow_negative_numbers = true)]
+    pub input_timeout: f64,
+    /// Budget of the initial plan, seed and task planner.
+    #[command(flatten)]
+    pub planning: super::planning::PlanningArgs,
     /// Transport flags.
     #[command(flatten)]
     pub common: Ros2Common,

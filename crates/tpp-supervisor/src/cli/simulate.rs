@@ -147,7 +147,7 @@ pub fn run_svg(world: &World, out: &SimOutcome) -> String {
     scene.to_string()
 }
 
-fn summary(out: &SimOutcome) -> String {
+pub(crate) fn summary(out: &SimOutcome) -> String {
     let t = &out.trace;
     let count = |k: EventKind| t.events_of(k).count();
     let mut s = String::new();

@@ -52,6 +52,9 @@ impl Executive<'_> {
                 break;
             }
             self.drive(robot);
+            // A real robot's clock ran on while the tick planned: the executive takes its time (a no-op for
+            // the simulator, whose clock moves by the ticks alone).
+            self.clock.time = self.clock.time.max(robot.now());
             crate::progress::mission(self.now(), self.tasks.book.done_count(), self.tasks.book.len());
         }
         self.record(self.now(), self.body.position);

@@ -51,6 +51,10 @@ pub struct Ros2Robot {
     sensed: Pub<OccupancyGrid>,
     events: Arc<Pub<StringMsg>>,
     options: NodeOptions,
+    /// The robot's clock at the mission's `t = 0` ([`Ros2Robot::set_origin`]; 0 until then).
+    origin: Real,
+    /// When the current tick ends, mission seconds ([`Robot::advance`]).
+    deadline: Option<Real>,
 }
 
 impl std::fmt::Debug for Ros2Robot {
@@ -115,6 +119,8 @@ impl Ros2Robot {
             io: Some(handle),
             events,
             options,
+            origin: 0.0,
+            deadline: None,
         })
     }
 
@@ -148,6 +154,22 @@ impl Ros2Robot {
         lock(&self.shared).commands_sent
     }
 
+    /// Makes the robot's clock now the mission's `t = 0`: from then on [`Robot::now`], the scans' stamps and
+    /// the poses of [`Robot::advance`] are mission seconds (the trace's), while the messages keep ROS time.
+    /// The poses and scans received before are dropped.
+    pub fn set_origin(&mut self) {
+        let mut s = lock(&self.shared);
+        self.origin = robot_time(&s, self.options.use_sim_time);
+        s.poses.clear();
+        s.scans.clear();
+        self.deadline = None;
+    }
+
+    /// The publisher of `/da_tpp/events`, for a recorder's sink.
+    pub fn event_publisher(&self) -> Arc<Pub<StringMsg>> {
+        Arc::clone(&self.events)
+    }
+
     /// Publishes one trace event (a JSON line, CONTRACTS.md section 5) on `/da_tpp/events`.
     ///
     /// # Errors
@@ -167,7 +189,7 @@ impl Ros2Robot {
     }
 
     fn now_of(&self, s: &Shared) -> Real {
-        robot_time(s, self.options.use_sim_time)
+        robot_time(s, self.options.use_sim_time) - self.origin
     }
 }
 
@@ -217,7 +239,11 @@ impl Robot for Ros2Robot {
     }
 
     fn scans(&mut self) -> Vec<Scan> {
-        std::mem::take(&mut lock(&self.shared).scans)
+        let mut scans = std::mem::take(&mut lock(&self.shared).scans);
+        for scan in &mut scans {
+            scan.stamp -= self.origin;
+        }
+        scans
     }
 
     fn send(&mut self, motion: Motion) {
@@ -237,15 +263,26 @@ impl Robot for Ros2Robot {
         s.dirty = true;
     }
 
-    /// Waits on the robot's clock until `until`. When that clock stands still for [`CLOCK_STALL`] of wall
-    /// time (no `/clock` any more), it returns early so that the executive is not stuck.
-    fn advance(&mut self, until: Real) -> Progress {
+    /// Waits on the robot's clock for the end of the tick: `dt` after the last tick's end, or at once when
+    /// that has passed already (the executive planned for longer than a tick: the ticks do not pile up).
+    /// When the clock stands still for [`CLOCK_STALL`] of wall time (no `/clock` any more), it returns early
+    /// so that the executive is not stuck.
+    fn advance(&mut self, dt: Real) -> Progress {
+        let now = self.now();
+        let until = self.deadline.map_or(now + dt, |d| d + dt).max(now);
+        self.deadline = Some(until);
         let mut progress = Progress::default();
-        let (mut last, mut moved) = (self.now(), Instant::now());
+        let (mut last, mut moved) = (now, Instant::now());
         loop {
             {
                 let mut s = lock(&self.shared);
-                progress.poses.append(&mut s.poses);
+                let origin = self.origin;
+                progress.poses.extend(
+                    s.poses
+                        .drain(..)
+                        .map(|(t, p)| (t - origin, p))
+                        .filter(|&(t, _)| t >= 0.0),
+                );
                 let now = self.now_of(&s);
                 if now >= until || moved.elapsed() > CLOCK_STALL {
                     return progress;
@@ -254,12 +291,12 @@ impl Robot for Ros2Robot {
                     (last, moved) = (now, Instant::now());
                 }
             }
-            std::thread::sleep(Duration::from_millis(1));
+            std::thread::sleep(Duration::from_micros(500));
         }
     }
 
     fn show_path(&mut self, path: &[Point]) {
-        let t = self.now();
+        let t = robot_time(&lock(&self.shared), self.options.use_sim_time);
         let _ = self.plan.publish(&path_message(path, t));
     }
 }
