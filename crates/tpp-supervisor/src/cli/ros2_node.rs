@@ -14,10 +14,8 @@ use super::planning::{print_stdout, write_output};
 use super::ros2::{node_options, world_from_map_topic, Ros2Args};
 use super::{CliError, CliResult, EXIT_NO_PLAN, EXIT_OK};
 use crate::executive::robot::Robot;
-use crate::executive::trace::Event;
 use crate::executive::{start, ExecConfig};
 use crate::ros2::grid::sensed_map;
-use crate::ros2::msgs::StringMsg;
 use crate::ros2::node::Ros2Robot;
 use crate::sim::SimOutcome;
 use crate::solver::TaskSolver;
@@ -61,7 +59,7 @@ pub fn run(args: &Ros2Args) -> CliResult {
     while robot.now() < exec.now() && !stop() {
         robot.advance(exec.now() - robot.now());
     }
-    exec.rec.set_sink(event_sink(&robot));
+    exec.rec.set_sink(robot.event_sink());
     exec.run(&mut robot);
     let sensed = sensed_map(&world, exec.map.mapper.map(), robot.now());
     let _ = robot.publish_sensed(&sensed);
@@ -73,6 +71,7 @@ pub fn run(args: &Ros2Args) -> CliResult {
         log: exec.take_log(),
         sensed: exec.sensed_shapes(),
     };
+    eprintln!("da-tpp: {}", robot.latency().summary());
     drop(robot);
     views.write(&world, &out)?;
     let text = super::simulate::summary(&out).replacen("simulated", "drove", 1);
@@ -88,14 +87,4 @@ pub fn run(args: &Ros2Args) -> CliResult {
         None => print_stdout(&text)?,
     }
     Ok(if out.trace.completed { EXIT_OK } else { EXIT_NO_PLAN })
-}
-
-/// The recorder's sink: each event as one JSON line on `/da_tpp/events` (section 5's fields) as it happens.
-fn event_sink(robot: &Ros2Robot) -> Box<dyn FnMut(&Event)> {
-    let events = robot.event_publisher();
-    Box::new(move |e: &Event| {
-        if let Ok(line) = serde_json::to_string(e) {
-            let _ = events.publish(&StringMsg { data: line });
-        }
-    })
 }

@@ -48,6 +48,8 @@ pub struct Shared {
     pub commands_sent: u64,
     /// Topics whose malformed messages were warned about (one warning each).
     pub warned: Vec<String>,
+    /// Stamp differences of the answers to blocking scans.
+    pub latency: super::latency::Latency,
 }
 
 /// Locks the shared state (a poisoned lock is taken over: the data stays usable).
@@ -174,7 +176,11 @@ impl Io {
                 };
                 self.publish_cmd(out, t);
                 last_sent = mono;
-                lock(shared).commands_sent += 1;
+                let mut s = lock(shared);
+                s.commands_sent += 1;
+                if dirty && !self.watchdog.stopped() {
+                    s.latency.command(t);
+                }
             }
             std::thread::sleep(POLL);
         }

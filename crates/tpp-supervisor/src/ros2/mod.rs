@@ -9,6 +9,7 @@ pub mod cdr;
 pub mod grid;
 pub mod history;
 pub mod io;
+pub mod latency;
 pub mod msgs;
 pub mod node;
 pub mod sim_robot;

@@ -15,7 +15,10 @@ use super::io::{lock, robot_time, CmdOutput, Io, PoseInput, Shared};
 use super::msgs::{Header, OccupancyGrid, PathMsg, Pose3, StringMsg};
 use super::transport::{Participant, Pub, QosProfile, TransportError};
 use super::watchdog::Watchdog;
+use super::latency::Latency;
+use crate::executive::record::EventSink;
 use crate::executive::robot::{Motion, Pose, Progress, Robot, Scan, Twist};
+use crate::executive::trace::{Event, EventKind};
 
 /// Wall time after which [`Robot::advance`] gives up on a clock that does not move.
 pub const CLOCK_STALL: Duration = Duration::from_millis(500);
@@ -165,9 +168,26 @@ impl Ros2Robot {
         self.deadline = None;
     }
 
-    /// The publisher of `/da_tpp/events`, for a recorder's sink.
-    pub fn event_publisher(&self) -> Arc<Pub<StringMsg>> {
-        Arc::clone(&self.events)
+    /// A sink for the executive's recorder: each trace event as one JSON line on `/da_tpp/events` (the
+    /// fields of `CONTRACTS.md` section 5) as it happens; a blocking `obstacle_detected` and the correction
+    /// or re-plan that answers it start the latency measurements ([`Ros2Robot::latency`]).
+    pub fn event_sink(&self) -> EventSink<'static> {
+        let (events, shared) = (Arc::clone(&self.events), Arc::clone(&self.shared));
+        Box::new(move |e: &Event| {
+            match e.kind {
+                EventKind::ObstacleDetected if e.blocks_path == Some(true) => lock(&shared).latency.blocked(),
+                EventKind::LocalCorrection | EventKind::GlobalReplan => lock(&shared).latency.corrected(),
+                _ => {}
+            }
+            if let Ok(line) = serde_json::to_string(e) {
+                let _ = events.publish(&StringMsg { data: line });
+            }
+        })
+    }
+
+    /// The latencies measured so far.
+    pub fn latency(&self) -> Latency {
+        lock(&self.shared).latency.clone()
     }
 
     /// Publishes one trace event (a JSON line, CONTRACTS.md section 5) on `/da_tpp/events`.
@@ -239,7 +259,12 @@ impl Robot for Ros2Robot {
     }
 
     fn scans(&mut self) -> Vec<Scan> {
-        let mut scans = std::mem::take(&mut lock(&self.shared).scans);
+        let mut s = lock(&self.shared);
+        let mut scans = std::mem::take(&mut s.scans);
+        if let Some(last) = scans.last() {
+            s.latency.last_scan = Some(last.stamp);
+        }
+        drop(s);
         for scan in &mut scans {
             scan.stamp -= self.origin;
         }
@@ -296,8 +321,11 @@ impl Robot for Ros2Robot {
     }
 
     fn show_path(&mut self, path: &[Point]) {
-        let t = robot_time(&lock(&self.shared), self.options.use_sim_time);
-        let _ = self.plan.publish(&path_message(path, t));
+        let mut s = lock(&self.shared);
+        let t = robot_time(&s, self.options.use_sim_time);
+        if self.plan.publish(&path_message(path, t)).is_ok() {
+            s.latency.plan(t);
+        }
     }
 }
 

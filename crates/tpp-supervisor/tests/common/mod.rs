@@ -12,6 +12,8 @@ use tpp_geom::math::polyline_length;
 use tpp_geom::{point, ObstacleSet, Point, Real, Space, World};
 use tpp_supervisor::sim::RunLog;
 
+pub mod netns;
+
 /// The workspace's `fixtures/` directory.
 pub fn fixture(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures").join(name)
@@ -274,8 +276,8 @@ fn trace_path(world: &World, trace: &Value) -> Result<Vec<Point>, String> {
     for (i, row) in rows.iter().enumerate() {
         let r = row
             .as_array()
-            .filter(|r| r.len() == 3)
-            .ok_or_else(|| format!("executed_path[{i}] is not [t, x, y]"))?;
+            .filter(|r| r.len() == 3 || r.len() == 4)
+            .ok_or_else(|| format!("executed_path[{i}] is not [t, x, y] or [t, x, y, heading]"))?;
         let t = num(&r[0], "t")?;
         if t < last_t {
             return Err(format!("executed_path[{i}] goes back in time"));
@@ -345,7 +347,10 @@ fn trace_completion(world: &World, trace: &Value, events: &[Value], path: &[Poin
         return Err("a completed trace must end with goal_reached".into());
     }
     if let Some(goal) = world.mission.goal {
-        if path.last() != Some(&world.landmark(goal).at) {
+        // A body steered by velocity commands (rows with a heading) stands within 2 cm of its target.
+        let turning = trace["executed_path"][0].as_array().is_some_and(|r| r.len() == 4);
+        let tolerance = if turning { 0.02 + 1e-9 } else { 0.0 };
+        if path.last().is_none_or(|p| (p - world.landmark(goal).at).norm() > tolerance) {
             return Err("a completed trace must end at the goal".into());
         }
     }
