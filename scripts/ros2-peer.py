@@ -288,9 +288,94 @@ class Clock(IdlStruct, typename="rosgraph_msgs::msg::dds_::Clock_"):
     clock: Time
 
 
+# The --robot role's world (the node reads the same as a world file: tests/ros2_interop.rs ROBOT_ROOM): a
+# known box, and a wall across the room that the laser sees from WALL_FROM seconds on (it is not on the map).
+ROBOT_ROOM = (12.0, 6.0)
+ROBOT_BOX = ((4.5, 0.0), (5.5, 2.0))
+WALL = ((8.0, 0.0), (8.4, 6.0))
+WALL_FROM = 3.0
+
+
+def room_scan(t, pose, wall):
+    x, y, h = pose
+    inc = 2 * math.pi / BEAMS
+    ranges = []
+    for k in range(BEAMS):
+        a = h - math.pi + k * inc
+        dx, dy = math.cos(a), math.sin(a)
+        hits = [ray_box(x, y, dx, dy, *ROBOT_BOX)]
+        if wall:
+            hits.append(ray_box(x, y, dx, dy, *WALL))
+        ts = [(ROBOT_ROOM[0] - x) / dx if dx > 1e-12 else (-x / dx if dx < -1e-12 else math.inf),
+              (ROBOT_ROOM[1] - y) / dy if dy > 1e-12 else (-y / dy if dy < -1e-12 else math.inf)]
+        r = min([r for r in hits if r is not None] + ts)
+        ranges.append(r if r <= RANGE else math.inf)
+    return LaserScan(header=Header(stamp=stamp(t), frame_id="base_scan"), angle_min=-math.pi,
+                     angle_max=-math.pi + (BEAMS - 1) * inc, angle_increment=inc, time_increment=0.0,
+                     scan_time=0.1, range_min=0.05, range_max=RANGE, ranges=ranges, intensities=[])
+
+
+def moving_odom(t, pose, v, omega):
+    x, y, h = pose
+    q = Quaternion(x=0.0, y=0.0, z=math.sin(h / 2), w=math.cos(h / 2))
+    zero = [0.0] * 36
+    return Odometry(header=Header(stamp=stamp(t), frame_id="map"), child_frame_id="base_link",
+                    pose=PoseWithCovariance(pose=Pose(position=Point(x=x, y=y, z=0.0), orientation=q), covariance=zero),
+                    twist=TwistWithCovariance(twist=Twist(linear=Vector3(x=v, y=0.0, z=0.0),
+                                                          angular=Vector3(x=0.0, y=0.0, z=omega)), covariance=zero))
+
+
+def robot(dp, seconds, start):
+    """The third role: a ROS 2 robot for the node (`da-tpp ros2`). An ideal unicycle driven by the plain Twist
+    on /cmd_vel (v clamped to [0, 1], omega to [-1.5, 1.5], exact arcs every 10 ms), /odom of its pose at 50 Hz,
+    /scan of the room from its pose at 10 Hz (the wall from WALL_FROM s on); it reports every /plan and every
+    command with its pose then."""
+    reliable = Policy.Reliability.Reliable(duration(milliseconds=100))
+    default = Qos(reliable, Policy.Durability.Volatile, Policy.History.KeepLast(10))
+    sensor = Qos(Policy.Reliability.BestEffort, Policy.Durability.Volatile, Policy.History.KeepLast(5))
+    w_scan = DataWriter(dp, Topic(dp, "rt/scan", LaserScan, qos=sensor), qos=sensor)
+    w_odom = DataWriter(dp, Topic(dp, "rt/odom", Odometry, qos=default), qos=default)
+    r_cmd = DataReader(dp, Topic(dp, "rt/cmd_vel", Twist, qos=default), qos=default)
+    r_plan = DataReader(dp, Topic(dp, "rt/plan", Path, qos=default), qos=default)
+    out = {"cmd": [], "plans": [], "poses": [], "wall_from": WALL_FROM}
+    pose, v, omega = list(start), 0.0, 0.0
+    t0 = time.time()
+    last, next_scan, next_odom = t0, 0.0, 0.0
+    while True:
+        now = time.time()
+        el = now - t0
+        if el >= seconds:
+            break
+        for m in take(r_cmd, 64):
+            v, omega = min(max(m.linear.x, 0.0), 1.0), min(max(m.angular.z, -1.5), 1.5)
+            out["cmd"].append({"t": el, "v": m.linear.x, "omega": m.angular.z, "x": pose[0], "y": pose[1]})
+        dt = now - last
+        last = now
+        x, y, h = pose
+        if abs(omega) < 1e-12:
+            pose = [x + v * dt * math.cos(h), y + v * dt * math.sin(h), h]
+        else:
+            r = v / omega
+            nh = h + omega * dt
+            pose = [x + r * (math.sin(nh) - math.sin(h)), y - r * (math.cos(nh) - math.cos(h)), nh]
+        if el >= next_odom:
+            w_odom.write(moving_odom(now, pose, v, omega))
+            out["poses"].append([el, pose[0], pose[1]])
+            next_odom += 0.02
+        if el >= next_scan:
+            w_scan.write(room_scan(now, pose, el >= WALL_FROM))
+            next_scan += 0.1
+        for m in take(r_plan, 16):
+            out["plans"].append({"t": el, "frame": m.header.frame_id,
+                                 "points": [[p.pose.position.x, p.pose.position.y] for p in m.poses]})
+        time.sleep(0.002)
+    print(json.dumps(out))
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--drive", action="store_true", help="be the client of a simulated robot (see drive())")
+    ap.add_argument("--robot", action="store_true", help="be a robot for the node (see robot())")
     ap.add_argument("--seconds", type=float, default=6.0)
     ap.add_argument("--silence-from", type=float, default=2.5)
     ap.add_argument("--silence-until", type=float, default=4.0)
@@ -301,6 +386,9 @@ def main():
     dp = DomainParticipant(args.domain)
     if args.drive:
         drive(dp, args.seconds, 1.0)
+        return
+    if args.robot:
+        robot(dp, args.seconds, (2.0, 3.0, 0.0))
         return
     reliable = Policy.Reliability.Reliable(duration(milliseconds=100))
     default = Qos(reliable, Policy.Durability.Volatile, Policy.History.KeepLast(10))

@@ -126,7 +126,16 @@ fn sim_robot_and_the_node_complete_a_generated_world_with_a_mover_lock_step() {
         return;
     }
     let out = Command::new(env!("CARGO_BIN_EXE_da-tpp"))
-        .args(["generate", "structured", "--size", "50", "--landmarks", "4", "--seed", "1"])
+        .args([
+            "generate",
+            "structured",
+            "--size",
+            "50",
+            "--landmarks",
+            "4",
+            "--seed",
+            "1",
+        ])
         .args(["--movers", "1", "--unknown", "0.3"])
         .output()
         .unwrap();

@@ -357,3 +357,106 @@ fn a_cyclone_dds_client_drives_sim_robot() {
     let summary = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success() && summary.contains(" 0 collisions"), "{summary}");
 }
+
+/// The world of `ros2-peer.py --robot`: a known box; the wall across the room at x 8 to 8.4 that its laser
+/// sees from 3 s on is on no map.
+const ROBOT_ROOM: &str = r#"name = "peer-room"
+[bounds]
+min = [0, 0]
+max = [12, 6]
+[robot]
+kinematics = "unicycle"
+radius = 0.3
+speed = 1.0
+sensor_range = 10.0
+sensor_rays = 360
+[[obstacles]]
+shape = "rect"
+min = [4.5, 0]
+max = [5.5, 2]
+[[landmarks]]
+name = "base"
+at = [2, 3]
+[[landmarks]]
+name = "target"
+at = [10.5, 3]
+tasks = ["inspect"]
+[mission]
+start = "base"
+goal = "target"
+"#;
+
+/// `da-tpp ros2` drives Cyclone DDS's robot (`ros2-peer.py --robot`): every `/plan` it decodes is a valid
+/// path in the world, and when a wall the map does not show comes into the scans across the way, `/cmd_vel`
+/// brings the robot to a stand before it.
+#[test]
+fn the_node_drives_a_cyclone_dds_robot_and_stops_before_a_wall_it_scans() {
+    if !inside_netns("the_node_drives_a_cyclone_dds_robot_and_stops_before_a_wall_it_scans") {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let world_file = dir.path().join("peer-room.toml");
+    std::fs::write(&world_file, ROBOT_ROOM).unwrap();
+    let peer = Command::new("python3")
+        .arg(repo().join("scripts/ros2-peer.py"))
+        .args(["--robot", "--seconds", "9"])
+        .stdout(Stdio::piped())
+        .spawn()
+        .expect("python3 runs the peer (scripts/install-test-deps.sh installs cyclonedds)");
+    let node = Command::new(env!("CARGO_BIN_EXE_da-tpp"))
+        .arg("ros2")
+        .arg(&world_file)
+        .args(["--iterations", "2000"])
+        .stdout(Stdio::null())
+        .spawn()
+        .unwrap();
+    let report: Value = serde_json::from_slice(&peer.wait_with_output().unwrap().stdout).unwrap();
+    let _ = Command::new("kill").args(["-INT", &node.id().to_string()]).status();
+    let _ = node.wait_with_output();
+    let world = tpp_geom::parse_world(ROBOT_ROOM, Path::new("peer-room.toml")).unwrap();
+    let known = tpp_geom::Space::from_world(&world, tpp_geom::ObstacleSet::Known);
+    let plans = report["plans"].as_array().unwrap();
+    assert!(!plans.is_empty(), "no /plan decoded");
+    for plan in plans {
+        assert_eq!(plan["frame"], "map");
+        let points: Vec<_> = plan["points"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| point(p[0].as_f64().unwrap(), p[1].as_f64().unwrap()))
+            .collect();
+        assert!(points.len() >= 2, "{plan}");
+        for w in points.windows(2) {
+            assert!(known.segment_valid(w[0], w[1]), "an invalid /plan segment {w:?}");
+        }
+    }
+    let poses: Vec<(f64, f64, f64)> = report["poses"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| (p[0].as_f64().unwrap(), p[1].as_f64().unwrap(), p[2].as_f64().unwrap()))
+        .collect();
+    let at = |t: f64| poses.iter().rfind(|p| p.0 <= t).copied().unwrap();
+    assert!(
+        at(3.0).1 > 2.5,
+        "the robot drove toward the target before the wall came: {:?}",
+        at(3.0)
+    );
+    let furthest = poses.iter().map(|p| p.1).fold(f64::MIN, f64::max);
+    println!(
+        "furthest x {furthest:.3}; at 7 s {:?}, at the end {:?}",
+        at(7.0),
+        poses.last()
+    );
+    assert!(
+        furthest + 0.3 < 8.0,
+        "the robot's disc reached the wall at x 8 (centre {furthest})"
+    );
+    let (a, b) = (at(7.0), *poses.last().unwrap());
+    assert!(
+        ((b.1 - a.1).powi(2) + (b.2 - a.2).powi(2)).sqrt() < 0.02,
+        "still moving: {a:?} {b:?}"
+    );
+    let last_v = report["cmd"].as_array().unwrap().last().unwrap()["v"].as_f64().unwrap();
+    assert!(last_v.abs() < 1e-9, "the last /cmd_vel is not a stand: v {last_v}");
+}

@@ -147,7 +147,8 @@ pub trait Robot {
     /// says what the robot did meanwhile.
     fn advance(&mut self, dt: Real) -> Progress;
 
-    /// The path ahead changed (for display: a ROS 2 robot publishes it on `/plan`). Does nothing by default.
+    /// The path being followed, each tick of velocity steering (for display: a ROS 2 robot publishes it on
+    /// `/plan` when it changed). Does nothing by default.
     fn show_path(&mut self, _path: &[Point]) {}
 }
 

@@ -33,6 +33,8 @@ impl Executive<'_> {
             return;
         };
         active.follower.track(pose.position);
+        // For display (a ROS 2 robot publishes it on `/plan` when it changed).
+        robot.show_path(active.follower.path());
         let ahead = active.follower.remaining();
         // A move ends standing on its target; a hold and the guard's limit are stops as for a point body.
         let stop = active.follower.remaining_length().min(guard);

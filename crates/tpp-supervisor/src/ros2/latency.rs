@@ -70,7 +70,12 @@ fn stats(v: &[Real]) -> String {
     let mut s = v.to_vec();
     s.sort_by(Real::total_cmp);
     let rank = |p: Real| s[((p * s.len() as Real).ceil() as usize).clamp(1, s.len()) - 1];
-    format!("n {}, median {:.1} ms, p95 {:.1} ms", s.len(), 1e3 * rank(0.5), 1e3 * rank(0.95))
+    format!(
+        "n {}, median {:.1} ms, p95 {:.1} ms",
+        s.len(),
+        1e3 * rank(0.5),
+        1e3 * rank(0.95)
+    )
 }
 
 #[cfg(test)]

@@ -12,10 +12,10 @@ use std::time::{Duration, Instant};
 use tpp_geom::{Point, Real};
 
 use super::io::{lock, robot_time, CmdOutput, Io, PoseInput, Shared};
+use super::latency::Latency;
 use super::msgs::{Header, OccupancyGrid, PathMsg, Pose3, StringMsg};
 use super::transport::{Participant, Pub, QosProfile, TransportError};
 use super::watchdog::Watchdog;
-use super::latency::Latency;
 use crate::executive::record::EventSink;
 use crate::executive::robot::{Motion, Pose, Progress, Robot, Scan, Twist};
 use crate::executive::trace::{Event, EventKind};
@@ -58,6 +58,8 @@ pub struct Ros2Robot {
     origin: Real,
     /// When the current tick ends, mission seconds ([`Robot::advance`]).
     deadline: Option<Real>,
+    /// The path last published on `/plan`.
+    shown: Vec<Point>,
 }
 
 impl std::fmt::Debug for Ros2Robot {
@@ -124,6 +126,7 @@ impl Ros2Robot {
             options,
             origin: 0.0,
             deadline: None,
+            shown: Vec::new(),
         })
     }
 
@@ -320,7 +323,12 @@ impl Robot for Ros2Robot {
         }
     }
 
+    /// Publishes `path` on `/plan` when it differs from the last one published.
     fn show_path(&mut self, path: &[Point]) {
+        if path == self.shown.as_slice() {
+            return;
+        }
+        self.shown = path.to_vec();
         let mut s = lock(&self.shared);
         let t = robot_time(&s, self.options.use_sim_time);
         if self.plan.publish(&path_message(path, t)).is_ok() {

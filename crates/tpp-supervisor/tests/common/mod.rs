@@ -350,7 +350,10 @@ fn trace_completion(world: &World, trace: &Value, events: &[Value], path: &[Poin
         // A body steered by velocity commands (rows with a heading) stands within 2 cm of its target.
         let turning = trace["executed_path"][0].as_array().is_some_and(|r| r.len() == 4);
         let tolerance = if turning { 0.02 + 1e-9 } else { 0.0 };
-        if path.last().is_none_or(|p| (p - world.landmark(goal).at).norm() > tolerance) {
+        if path
+            .last()
+            .is_none_or(|p| (p - world.landmark(goal).at).norm() > tolerance)
+        {
             return Err("a completed trace must end at the goal".into());
         }
     }
