@@ -1,8 +1,11 @@
 //! Closed loop over ROS 2: `da-tpp sim-robot --ros2` (the simulator's robot: true world, laser, unicycle
 //! body) and `da-tpp ros2` (the node: DA-TPP's executive) as two processes on a network namespace's
 //! loopback complete a mission with 0 collisions, and the node's trace passes the project's trace checks
-//! (tests/common `validate_trace`). The small room runs in CI in real time (its latencies from the message
-//! stamps printed); the warehouse fixture and a generated dynamic world with a mover are `#[ignore]`d (minutes
+//! (tests/common `validate_trace`). All run lock-step (sim-robot's time moves one control period per
+//! `/cmd_vel`, the node on `/clock`), so that a loaded machine slows them down rather than lagging the
+//! commands behind the body (in real time at load 15 the robot once circled its target, never standing
+//! within the follower's 2 cm). The small room runs in CI (the node's stamp latencies printed); the
+//! warehouse fixture and a generated dynamic world with a mover are `#[ignore]`d (minutes
 //! in a debug build; run them with `--ignored`).
 //!
 //! Run as root (CI is); elsewhere each test prints why it is skipped.
@@ -92,11 +95,11 @@ fn closed_loop(world_text: &str, sim_flags: &[&str], node_flags: &[&str]) -> (Va
 }
 
 #[test]
-fn sim_robot_and_the_node_complete_a_room_with_an_unknown_box_in_real_time() {
-    if !inside_netns("sim_robot_and_the_node_complete_a_room_with_an_unknown_box_in_real_time") {
+fn sim_robot_and_the_node_complete_a_room_with_an_unknown_box_lock_step() {
+    if !inside_netns("sim_robot_and_the_node_complete_a_room_with_an_unknown_box_lock_step") {
         return;
     }
-    let (trace, stderr) = closed_loop(ROOM, &["--real-time"], &["--time", "1"]);
+    let (trace, stderr) = closed_loop(ROOM, &[], &["--iterations", "3000"]);
     let events = trace["events"].as_array().unwrap();
     let blocked = events
         .iter()

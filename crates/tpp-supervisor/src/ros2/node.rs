@@ -56,8 +56,11 @@ pub struct Ros2Robot {
     options: NodeOptions,
     /// The robot's clock at the mission's `t = 0` ([`Ros2Robot::set_origin`]; 0 until then).
     origin: Real,
-    /// When the current tick ends, mission seconds ([`Robot::advance`]).
-    deadline: Option<Real>,
+    /// The latest mission time the executive's clock can have reached: the largest [`Robot::now`] it was
+    /// given, plus each tick's `dt` ([`Robot::advance`]).
+    exec_clock: std::cell::Cell<Option<Real>>,
+    /// Poses stamped at or before this are not reported (the executive may have recorded a stand there).
+    floor: Real,
     /// The path last published on `/plan`.
     shown: Vec<Point>,
 }
@@ -125,7 +128,8 @@ impl Ros2Robot {
             events,
             options,
             origin: 0.0,
-            deadline: None,
+            exec_clock: std::cell::Cell::new(None),
+            floor: Real::NEG_INFINITY,
             shown: Vec::new(),
         })
     }
@@ -168,7 +172,8 @@ impl Ros2Robot {
         self.origin = robot_time(&s, self.options.use_sim_time);
         s.poses.clear();
         s.scans.clear();
-        self.deadline = None;
+        self.exec_clock.set(None);
+        self.floor = Real::NEG_INFINITY;
     }
 
     /// A sink for the executive's recorder: each trace event as one JSON line on `/da_tpp/events` (the
@@ -246,7 +251,10 @@ pub fn path_message(path: &[Point], t: Real) -> PathMsg {
 
 impl Robot for Ros2Robot {
     fn now(&self) -> Real {
-        self.now_of(&lock(&self.shared))
+        let now = self.now_of(&lock(&self.shared));
+        self.exec_clock
+            .set(Some(self.exec_clock.get().map_or(now, |c| c.max(now))));
+        now
     }
 
     fn pose(&self) -> Pose {
@@ -291,28 +299,34 @@ impl Robot for Ros2Robot {
         s.dirty = true;
     }
 
-    /// Waits on the robot's clock for the end of the tick: `dt` after the last tick's end, or at once when
-    /// that has passed already (the executive planned for longer than a tick: the ticks do not pile up).
-    /// When the clock stands still for [`CLOCK_STALL`] of wall time (no `/clock` any more), it returns early
-    /// so that the executive is not stuck.
+    /// Waits on the robot's clock for the end of the tick: `dt` after the executive's clock (its largest
+    /// [`Robot::now`] plus the ticks since), which is at once when a tick planned past it (the ticks do not
+    /// pile up). The poses come in mission time, each later than the last tick's end (a pose that arrives
+    /// after its tick is dropped: the executive may have recorded the robot standing then). When the clock
+    /// stands still for [`CLOCK_STALL`] of wall time (no `/clock` any more), it returns early so that the
+    /// executive is not stuck.
     fn advance(&mut self, dt: Real) -> Progress {
-        let now = self.now();
-        let until = self.deadline.map_or(now + dt, |d| d + dt).max(now);
-        self.deadline = Some(until);
+        let now = self.now_of(&lock(&self.shared));
+        let until = self.exec_clock.get().unwrap_or(now) + dt;
+        self.exec_clock.set(Some(until));
         let mut progress = Progress::default();
         let (mut last, mut moved) = (now, Instant::now());
         loop {
             {
                 let mut s = lock(&self.shared);
-                let origin = self.origin;
+                let (origin, floor) = (self.origin, self.floor);
                 progress.poses.extend(
                     s.poses
                         .drain(..)
                         .map(|(t, p)| (t - origin, p))
-                        .filter(|&(t, _)| t >= 0.0),
+                        .filter(|&(t, _)| t > floor),
                 );
+                if let Some(&(t, _)) = progress.poses.last() {
+                    self.floor = t;
+                }
                 let now = self.now_of(&s);
                 if now >= until || moved.elapsed() > CLOCK_STALL {
+                    self.floor = self.floor.max(until);
                     return progress;
                 }
                 if now > last {
