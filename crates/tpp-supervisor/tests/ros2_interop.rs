@@ -249,10 +249,9 @@ fn sim_robot_and_the_node_drive_over_ros2_between_two_processes() {
         .unwrap();
     assert!((scan.range(east).unwrap() - 2.5).abs() < 1e-4, "the box 2.5 m east");
     robot.send(Motion::Velocity(Twist { v: 0.5, omega: 0.0 }));
-    let t = robot.now();
-    let moving = robot.advance(t + 1.0);
+    let moving = robot.advance(1.0);
     robot.send(Motion::Stop);
-    let _ = robot.advance(t + 1.8);
+    let _ = robot.advance(0.8);
     let p1 = robot.pose();
     assert!(moving.poses.len() > 20, "{} poses in 1 s", moving.poses.len());
     // 1 s at 0.5 m/s with 1 m/s^2 of acceleration and braking: about 0.5 m east, none north.
@@ -284,7 +283,7 @@ fn lock_step_sim_robot_runs_on_the_nodes_commands_and_sim_time() {
     assert!(t0 < 1.0, "sim time starts at 0 and moves with the commands: {t0}");
     robot.send(Motion::Velocity(Twist { v: 0.4, omega: 0.0 }));
     let p0 = robot.pose();
-    let progress = robot.advance(t0 + 1.0);
+    let progress = robot.advance(1.0);
     let t1 = robot.now();
     assert!(t1 >= t0 + 1.0 && t1 < t0 + 1.2, "sim time {t0} -> {t1}");
     // Poses stamped on the simulated clock, in order.
@@ -300,8 +299,7 @@ fn lock_step_sim_robot_runs_on_the_nodes_commands_and_sim_time() {
             let _ = sim.kill();
             panic!("sim-robot did not reach its 2.5 s on the node's commands");
         }
-        let now = robot.now();
-        let _ = robot.advance(now + 0.1);
+        let _ = robot.advance(0.1);
     }
     drop(robot);
     let out = sim.wait_with_output().unwrap();
