@@ -12,6 +12,10 @@ pub mod paths;
 pub mod plan;
 pub mod planner_flags;
 pub mod render;
+#[cfg(feature = "ros2")]
+pub mod ros2;
+#[cfg(feature = "ros2")]
+pub mod ros2_node;
 pub mod simulate;
 pub mod task;
 pub mod validate;
@@ -95,6 +99,12 @@ pub enum Command {
     Task(task::TaskArgs),
     /// The path layer alone: the multi-tree T-RRT* between every landmark pair (CONTRACTS.md section 6 with --json).
     Paths(paths::PathsArgs),
+    /// The simulator's world, laser and body behind ROS 2 topics (/scan, /odom, /map, /clock; takes /cmd_vel).
+    #[cfg(feature = "ros2")]
+    SimRobot(ros2::SimRobotArgs),
+    /// DA-TPP as a ROS 2 node: plans the mission and drives a ROS 2 robot (/scan, /odom, /map; /cmd_vel, /plan).
+    #[cfg(feature = "ros2")]
+    Ros2(ros2::Ros2Args),
 }
 
 /// Runs a parsed command line.
@@ -108,5 +118,9 @@ pub fn run(cli: Cli) -> CliResult {
         Command::Simulate(args) => simulate::run(&args),
         Command::Task(args) => task::run(args),
         Command::Paths(args) => paths::run(&args),
+        #[cfg(feature = "ros2")]
+        Command::SimRobot(args) => ros2::run_sim_robot(&args),
+        #[cfg(feature = "ros2")]
+        Command::Ros2(args) => ros2_node::run(&args),
     }
 }

@@ -12,6 +12,8 @@ use tpp_geom::math::polyline_length;
 use tpp_geom::{point, ObstacleSet, Point, Real, Space, World};
 use tpp_supervisor::sim::RunLog;
 
+pub mod netns;
+
 /// The workspace's `fixtures/` directory.
 pub fn fixture(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures").join(name)
