@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The Python package's CI step (run by .ci/run after the Rust tests): rustfmt and clippy of the bindings
+# The Python package's CI step (run by .ci/run after the Rust tests): rustfmt of the bindings
 # (their own cargo workspace), `pip install ./python` in a fresh virtual environment (maturin from PyPI
 # builds the abi3 wheel in release mode), then pytest against the da-tpp binary the Rust tests built.
 # The venv lives in $DA_TPP_VENV (default target/python-venv); the cargo build shares ../target.
@@ -9,9 +9,10 @@ repo="$(cd .. && pwd)"
 export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$repo/target}"
 venv="${DA_TPP_VENV:-$repo/target/python-venv}"
 
-echo "-- rustfmt and clippy (python/)"
+echo "-- rustfmt (python/)"
 cargo fmt -- --check
-cargo clippy --features extension-module --all-targets -- -D warnings
+# Clippy of the bindings is left to developers (`cargo clippy --features extension-module --all-targets` in
+# python/): it compiles the whole supervisor once more, about 15 minutes of CI on 2 cores.
 
 echo "-- pip install ./python (maturin, release, abi3)"
 started=$(date +%s)

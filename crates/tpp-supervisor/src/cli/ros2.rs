@@ -176,7 +176,7 @@ pub struct Ros2Args {
     pub input_timeout: f64,
     /// Budget of the initial plan, seed and task planner.
     #[command(flatten)]
-    pub planning: super::planning::PlanningArgs,
+    pub planning: super::planner_flags::PlanningArgs,
     /// Transport flags.
     #[command(flatten)]
     pub common: Ros2Common,
@@ -190,7 +190,7 @@ pub struct Ros2Args {
 pub fn world_from_map_topic(world: &World, map: &OccupancyGrid, file: &Path) -> Result<World, CliError> {
     let shown = file.display();
     let merged = world_with_map(world, map).map_err(|e| CliError::bad_input(format!("{shown} with /map: {e}")))?;
-    super::validate::planner_can_start(&merged, file)?;
+    super::load::planner_can_start(&merged, file)?;
     Ok(merged)
 }
 

@@ -10,7 +10,7 @@
 
 use std::time::{Duration, Instant};
 
-use super::planning::{print_stdout, write_output};
+use super::planner_flags::{print_stdout, write_output};
 use super::ros2::{node_options, world_from_map_topic, Ros2Args};
 use super::{CliError, CliResult, EXIT_NO_PLAN, EXIT_OK};
 use crate::executive::robot::Robot;
