@@ -22,9 +22,10 @@ use std::process::Command;
 use clap::CommandFactory;
 use common::{documents, files, root, sources};
 
-/// Names outside the workspace that documents cite as items or parts of items (OMPL's namespace, the ROS
-/// message, the seeded generator of `rand_chacha`, Rust's own).
-const EXTERNAL: [&str; 8] = [
+/// Names outside the workspace's Rust that documents cite as items or parts of items (OMPL's namespace, the
+/// ROS messages and their DDS type names, Nav2's controller, the seeded generator of `rand_chacha`, Rust's
+/// own, Python's and the Python package's own classes).
+const EXTERNAL: [&str; 19] = [
     "ompl",
     "LaserScan",
     "ChaCha8Rng",
@@ -33,7 +34,22 @@ const EXTERNAL: [&str; 8] = [
     "NaN",
     "std",
     "BTreeMap",
+    "RegulatedPurePursuitController",
+    "pkg",
+    "msg",
+    "dds_",
+    "Name_",
+    "std_msgs",
+    "String_",
+    "KeyboardInterrupt",
+    "InternalError",
+    "TaskResult",
+    "BadInput",
 ];
+
+/// `da-tpp` subcommands built only with a cargo feature (`ros2`): the help this test renders, without the
+/// feature, does not list them.
+const FEATURE_SUBCOMMANDS: [&str; 2] = ["ros2", "sim-robot"];
 
 /// Path prefixes of files that commands write at run time, never in the repository.
 const WRITTEN: [&str; 3] = ["target/", "out/", "./"];
@@ -276,6 +292,9 @@ fn check_command(line: &str, helps: &mut Helps, root: &Path) -> Vec<String> {
             at("--").map_or(words.len(), |i| i + 1)
         };
         let sub = sub_of(start);
+        if sub.is_some_and(|s| FEATURE_SUBCOMMANDS.contains(&s)) {
+            return out;
+        }
         match Helps::da_tpp(sub) {
             None => out.push(format!("`da-tpp {}` is not a subcommand", sub.unwrap_or_default())),
             Some(help) => {

@@ -31,6 +31,7 @@ pub fn sources(root: &Path) -> Vec<PathBuf> {
     let mut out = Vec::new();
     files(&root.join("crates"), "rs", &mut out);
     files(&root.join("xtask"), "rs", &mut out);
+    files(&root.join("python").join("src"), "rs", &mut out);
     out
 }
 
