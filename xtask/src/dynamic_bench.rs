@@ -165,19 +165,26 @@ fn door_pair(file: &str, seed: u64, iterations: u64) -> anyhow::Result<DoorRow> 
 }
 
 /// The fixtures (every world file of `fixtures/`), then the generated dynamic worlds.
-fn worlds(args: &DynamicArgs) -> anyhow::Result<Vec<World>> {
+/// Every fixture world, in file-name order.
+pub(crate) fn fixture_worlds() -> anyhow::Result<Vec<World>> {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../fixtures");
-    let mut out = Vec::new();
-    if !args.no_fixtures {
-        let mut files: Vec<PathBuf> = std::fs::read_dir(&root)?
-            .filter_map(|e| Some(e.ok()?.path()))
-            .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-            .collect();
-        files.sort();
-        for path in files {
-            out.push(tpp_geom::load_world(&path).with_context(|| path.display().to_string())?);
-        }
-    }
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&root)?
+        .filter_map(|e| Some(e.ok()?.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    files
+        .iter()
+        .map(|path| tpp_geom::load_world(path).with_context(|| path.display().to_string()))
+        .collect()
+}
+
+fn worlds(args: &DynamicArgs) -> anyhow::Result<Vec<World>> {
+    let mut out = if args.no_fixtures {
+        Vec::new()
+    } else {
+        fixture_worlds()?
+    };
     let sizes: &[f64] = if args.no_generated { &[] } else { &args.sizes };
     for &size in sizes {
         for kind in [WorldKind::Cluttered, WorldKind::Structured(Layout::Rooms)] {

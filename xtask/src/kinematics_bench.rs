@@ -10,7 +10,6 @@
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
-use anyhow::Context as _;
 use clap::Args;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -128,18 +127,11 @@ fn row(name: &str, runs: &[(Trace, Trace)]) -> Row {
 }
 
 fn worlds(args: &KinematicsArgs) -> anyhow::Result<Vec<World>> {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../fixtures");
-    let mut out = Vec::new();
-    if !args.no_fixtures {
-        let mut files: Vec<PathBuf> = std::fs::read_dir(&root)?
-            .filter_map(|e| Some(e.ok()?.path()))
-            .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-            .collect();
-        files.sort();
-        for path in files {
-            out.push(tpp_geom::load_world(&path).with_context(|| path.display().to_string())?);
-        }
-    }
+    let mut out = if args.no_fixtures {
+        Vec::new()
+    } else {
+        crate::dynamic_bench::fixture_worlds()?
+    };
     for &size in &args.sizes {
         for kind in [WorldKind::Cluttered, WorldKind::Structured(Layout::Rooms)] {
             for seed in 1..=args.worlds {

@@ -12,6 +12,9 @@
 //!   code span or a fenced block) must name a subcommand and flags that its `--help` lists, and an example
 //!   that exists. `da-tpp`'s help is rendered by clap from `tpp_supervisor::cli::Cli`, the text `da-tpp --help`
 //!   prints; `cargo xtask`'s comes from running the xtask binary.
+//!
+//! No network: it reads files and runs `xtask --help` as a local process; it starts no networked node, so it
+//! needs no network namespace (the ROS 2 names it accepts are only words in documents).
 
 mod common;
 
